@@ -1,0 +1,148 @@
+//! The closed loop of a plant, a controller, the q-logic and the θ schedule, as a hybrid system
+//! (C, F, D, G) for the solver: eq. (12) for the oscillatory laws, eq. (8) for the averaged one.
+//!
+//! State: the continuous part is p ∈ M ⊂ R^N (the oscillators η_i are exact functions of t); the
+//! discrete part is the logic mode q and the index k of the current θ interval. Jumps are the
+//! q-logic's (μ >= δ, located by root finding) and θ's switches (at scheduled times, hit exactly).
+
+use nalgebra::SVector;
+
+use crate::controller::{Law, MinimumSeeking};
+use crate::hybrid::{HybridSystem, State};
+use crate::manifold::Manifold;
+use crate::perturbation::Perturbation;
+use crate::plant::{Plant, drive};
+use crate::synergy::{PotentialFamily, best_mode, grad_v_q, mu};
+use crate::uncertainty::Schedule;
+
+/// The discrete state: logic mode q ∈ {1, ..., |Q|} and θ interval index k.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Mode {
+    pub q: usize,
+    pub k: usize,
+}
+
+/// The closed loop H_cl (or H_V for the averaged law).
+pub struct ClosedLoop<'a, const N: usize, P, F> {
+    pub plant: &'a P,
+    pub family: &'a F,
+    pub law: Law,
+    pub es: &'a MinimumSeeking,
+    pub delta: f64,
+    pub schedule: &'a Schedule,
+    pub perturbation: Option<Perturbation<N>>,
+}
+
+/// What the closed loop shows at a state, for recording and summaries.
+#[derive(Debug, Clone)]
+pub struct Measurement {
+    /// The value the controller measures: V_q(p) with q-logic, W(p) without.
+    pub v: f64,
+    /// μ(p, q) of eq. (19).
+    pub mu: f64,
+    pub u: Vec<f64>,
+    pub perturbation: f64,
+}
+
+impl<const N: usize, P: Plant<N>, F: PotentialFamily<N>> ClosedLoop<'_, N, P, F> {
+    /// The measured potential V(x).
+    pub fn potential(&self, p: &SVector<f64, N>, q: usize) -> f64 {
+        if self.law.has_logic() { self.family.v_q(p, q) } else { self.family.w(p) }
+    }
+
+    /// The inputs u_i the controller applies at (t, p, q).
+    pub fn inputs(&self, t: f64, p: &SVector<f64, N>, d: &Mode) -> Vec<f64> {
+        let r = self.plant.inputs();
+        match self.law {
+            Law::Hybrid | Law::Nonhybrid => {
+                let v = self.potential(p, d.q);
+                (0..r).map(|i| self.es.input(i, v, t)).collect()
+            }
+            Law::Averaged => {
+                // u_i = -γ <∇V, θ_i b_i> (eq. (9)); shown for reference, the flow uses the plant's
+                // averaged field (which differs for the nonholonomic vehicle).
+                let g = grad_v_q(self.family, p, d.q);
+                let theta = self.schedule.theta(d.k);
+                (0..r)
+                    .map(|i| {
+                        let th = self.plant.direction_of(i).map_or(1.0, |k| theta[k] as f64);
+                        -self.es.gamma * th * g.dot(&self.plant.b(p, i))
+                    })
+                    .collect()
+            }
+            Law::Synergistic => {
+                // Designed for θ = 1: u_i = -γ <∇V_q, b_i>.
+                let g = grad_v_q(self.family, p, d.q);
+                (0..r).map(|i| -self.es.gamma * g.dot(&self.plant.b(p, i))).collect()
+            }
+        }
+    }
+
+    pub fn measure(&self, t: f64, s: &State<N, Mode>) -> Measurement {
+        let d = self.disturbance(&s.x);
+        Measurement {
+            v: self.potential(&s.x, s.d.q),
+            mu: if self.law.has_logic() { mu(self.family, &s.x, s.d.q) } else { 0.0 },
+            u: self.inputs(t, &s.x, &s.d),
+            perturbation: d.norm(),
+        }
+    }
+
+    fn disturbance(&self, p: &SVector<f64, N>) -> SVector<f64, N> {
+        self.perturbation.map_or(SVector::zeros(), |d| d.at(self.plant.manifold(), p))
+    }
+
+    fn schedule_guard(&self, t: f64, k: usize) -> f64 {
+        self.schedule.times.get(k).map_or(f64::NEG_INFINITY, |&ts| t - ts)
+    }
+
+    fn logic_guard(&self, s: &State<N, Mode>) -> f64 {
+        if self.law.has_logic() { mu(self.family, &s.x, s.d.q) - self.delta } else { f64::NEG_INFINITY }
+    }
+}
+
+impl<const N: usize, P: Plant<N>, F: PotentialFamily<N>> HybridSystem<N> for ClosedLoop<'_, N, P, F> {
+    type Discrete = Mode;
+
+    fn flow_map(&self, t: f64, p: &SVector<f64, N>, d: &Mode) -> SVector<f64, N> {
+        let theta = self.schedule.theta(d.k);
+        let flow = match self.law {
+            Law::Averaged => {
+                let g = grad_v_q(self.family, p, d.q);
+                self.plant.averaged_flow(p, &g, theta, self.es.gamma)
+            }
+            _ => drive(self.plant, p, theta, &self.inputs(t, p, d)),
+        };
+        flow + self.disturbance(p)
+    }
+
+    /// G: a due θ switch first (k + 1), else the q-logic's reset q⁺ ∈ argmin V_q(p).
+    fn jump_map(&self, t: f64, s: &State<N, Mode>) -> State<N, Mode> {
+        let mut d = s.d;
+        if self.schedule_guard(t, d.k) >= 0.0 {
+            d.k += 1;
+        } else {
+            d.q = best_mode(self.family, &s.x);
+        }
+        State { x: s.x, d }
+    }
+
+    /// C: μ <= δ (eq. (19)) and the dwell timer has not passed its switch time.
+    fn flow_guard(&self, t: f64, s: &State<N, Mode>) -> f64 {
+        (-self.schedule_guard(t, s.d.k)).min(-self.logic_guard(s))
+    }
+
+    /// D: μ >= δ, or a θ switch is due.
+    fn jump_guard(&self, t: f64, s: &State<N, Mode>) -> f64 {
+        self.schedule_guard(t, s.d.k).max(self.logic_guard(s))
+    }
+
+    fn next_scheduled(&self, t: f64) -> Option<f64> {
+        let k = self.schedule.index_at(t);
+        self.schedule.times.get(k).copied()
+    }
+
+    fn retract(&self, x: &SVector<f64, N>) -> SVector<f64, N> {
+        self.plant.manifold().retract(x)
+    }
+}

@@ -1,0 +1,96 @@
+//! The oscillatory minimum-seeking law (11a) with the sign of NOTES erratum 1:
+//! u_i = ε⁻¹ sqrt(4πγ / (T_i κ)) <exp(-κ V S) e1, η_i>, where exp(-κVS) e1 = (cos κV, sin κV), so
+//! u_i = ε⁻¹ sqrt(4πγ / (T_i κ)) cos(ω_i t + κV) for η_i(0) = (1, 0) and the averaged flow descends V.
+//! It uses the measured value V and the oscillator phase only.
+
+use nalgebra::Vector2;
+
+use super::Oscillator;
+
+/// How input i is driven: by oscillator `oscillator`, either η_k itself or S η_k (quadrature, used
+/// when one oscillator drives two inputs, Section 4.2), or by a constant (u_2 = 2π/ε, Section 4.5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EsInput {
+    Dither { oscillator: usize, quadrature: bool },
+    Constant(f64),
+}
+
+/// The law (11a) for all inputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MinimumSeeking {
+    pub gamma: f64,
+    pub kappa: f64,
+    pub epsilon: f64,
+    pub oscillators: Vec<Oscillator>,
+    pub inputs: Vec<EsInput>,
+}
+
+impl MinimumSeeking {
+    /// u_i(V, t).
+    pub fn input(&self, i: usize, v: f64, t: f64) -> f64 {
+        match self.inputs[i] {
+            EsInput::Constant(u) => u,
+            EsInput::Dither { oscillator, quadrature } => {
+                let osc = &self.oscillators[oscillator];
+                let mut eta = osc.eta(t);
+                if quadrature {
+                    eta = Vector2::new(eta[1], -eta[0]);
+                }
+                let gain = (4.0 * std::f64::consts::PI * self.gamma / (osc.period * self.kappa)).sqrt()
+                    / self.epsilon;
+                let (s, c) = (self.kappa * v).sin_cos();
+                gain * (c * eta[0] + s * eta[1])
+            }
+        }
+    }
+
+    /// The shortest true oscillator period, which the solver step must resolve.
+    pub fn fastest_period(&self) -> f64 {
+        let mut p = self.oscillators.iter().map(Oscillator::true_period).fold(f64::INFINITY, f64::min);
+        for input in &self.inputs {
+            if let EsInput::Constant(u) = input {
+                if *u != 0.0 {
+                    p = p.min(2.0 * std::f64::consts::PI / u.abs());
+                }
+            }
+        }
+        p
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Lie-bracket average of (11) on p' = θ u with V(p) = p²/2 is p' = -γ θ² V'(p) = -γ p
+    /// (NOTES, "the averaged closed loop"), so p(1) ≈ p(0) e^-1. The ES solution differs from it
+    /// by O(ε): the dither alone moves p by about ε sqrt(π γ / (T κ)) / π ≈ 0.006 at ε = 0.02, so a
+    /// gap of 0.02 (three dither amplitudes) separates "tracks the average" from a wrong gain or
+    /// sign (a sign error ascends, a factor 2 ends at 0.5 e^-2 = 0.068, both far outside).
+    #[test]
+    fn the_dither_descends_like_the_averaged_flow() {
+        let eps = 0.02;
+        let law = MinimumSeeking {
+            gamma: 1.0,
+            kappa: 4.0,
+            epsilon: eps,
+            oscillators: vec![Oscillator::new(1.0, eps, Vector2::new(1.0, 0.0))],
+            inputs: vec![EsInput::Dither { oscillator: 0, quadrature: false }],
+        };
+        let h = law.fastest_period() / 100.0;
+        let n = (1.0 / h).round() as usize;
+        let h = 1.0 / n as f64;
+        let mut p: f64 = 0.5;
+        let f = |t: f64, p: f64| law.input(0, 0.5 * p * p, t);
+        for k in 0..n {
+            let t = k as f64 * h;
+            let k1 = f(t, p);
+            let k2 = f(t + h / 2.0, p + h / 2.0 * k1);
+            let k3 = f(t + h / 2.0, p + h / 2.0 * k2);
+            let k4 = f(t + h, p + h * k3);
+            p += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        }
+        let averaged = 0.5 * (-1.0f64).exp();
+        assert!((p - averaged).abs() < 0.02, "ES {p} vs averaged {averaged}");
+    }
+}

@@ -1,0 +1,61 @@
+//! The controllers compared in every example, each with only the information it may use:
+//!
+//! - `hybrid`: the minimum-seeking law (11) on V(p, q) = V_q(p) with the q-logic (19); it measures
+//!   the value of V only (model-free), never θ, b_i or ∇V.
+//! - `nonhybrid`: the same oscillatory law on the single potential W (Scheinker and Krstic): no q,
+//!   no jumps of its own.
+//! - `averaged`: the ideal closed loop H_V of eq. (8)-(9), u_i = -γ <∇V, θ_i b_i>: knows θ and ∇V;
+//!   the reference the ES runs approach as ε -> 0 (Theorem 2).
+//! - `synergistic`: the vanilla model-based synergistic feedback u_i = -γ <∇V_q, b_i> with the same
+//!   q-logic, designed as if θ = 1 and applied to the true switching plant.
+
+mod minimum_seeking;
+mod oscillator;
+
+pub use minimum_seeking::{EsInput, MinimumSeeking};
+pub use oscillator::Oscillator;
+
+use serde::{Deserialize, Serialize};
+
+/// Which controller closes the loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, PartialOrd, Ord)]
+#[serde(rename_all = "lowercase")]
+pub enum Law {
+    Hybrid,
+    Nonhybrid,
+    Averaged,
+    Synergistic,
+}
+
+impl Law {
+    pub const ALL: [Law; 4] = [Law::Hybrid, Law::Nonhybrid, Law::Averaged, Law::Synergistic];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Law::Hybrid => "hybrid",
+            Law::Nonhybrid => "nonhybrid",
+            Law::Averaged => "averaged",
+            Law::Synergistic => "synergistic",
+        }
+    }
+
+    pub fn parse(name: &str) -> Option<Law> {
+        Law::ALL.into_iter().find(|l| l.name() == name)
+    }
+
+    /// Whether the law runs the q-logic (19) on the family {V_q}; otherwise it uses W alone.
+    pub fn has_logic(self) -> bool {
+        !matches!(self, Law::Nonhybrid)
+    }
+
+    /// Whether the law is the oscillatory, model-free law (11) (needs the fine step).
+    pub fn is_oscillatory(self) -> bool {
+        matches!(self, Law::Hybrid | Law::Nonhybrid)
+    }
+}
+
+impl std::fmt::Display for Law {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}

@@ -1,0 +1,22 @@
+//! Errors that are the user's input, not the program: they name the field (or file, or flag) and
+//! what is allowed, and make the process exit with code 2.
+
+/// A refused input: a command line, a scenario file, a value or a schedule.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{context}: {message}")]
+pub struct InputError {
+    /// Where: a file and field (`circle.toml: epsilon`), or a flag (`--set`).
+    pub context: String,
+    pub message: String,
+}
+
+impl InputError {
+    pub fn new(context: impl Into<String>, message: impl Into<String>) -> Self {
+        InputError { context: context.into(), message: message.into() }
+    }
+}
+
+/// `Err(InputError)` naming `field` in `context`.
+pub fn refuse<T>(context: &str, field: &str, message: impl Into<String>) -> Result<T, InputError> {
+    Err(InputError::new(format!("{context}: {field}"), message))
+}

@@ -1,0 +1,60 @@
+//! The paper's examples as data plus a thin constructor: each supplies its manifold and b_i (the
+//! plant), its synergistic family, its target and bad point, and how to draw it. No controller code
+//! is written per example.
+
+mod circle;
+mod rotation;
+mod sphere;
+
+pub use circle::Circle;
+pub use rotation::RigidBody;
+pub use sphere::Sphere2;
+
+use nalgebra::SVector;
+
+use crate::controller::EsInput;
+use crate::plant::Plant;
+use crate::scene::Scene;
+use crate::synergy::PotentialFamily;
+
+/// One of the paper's examples, instantiated from a scenario.
+pub trait Example<const N: usize>: Sync {
+    type Plant: Plant<N>;
+    type Family: PotentialFamily<N>;
+
+    fn plant(&self) -> &Self::Plant;
+    fn family(&self) -> &Self::Family;
+
+    /// p(0).
+    fn initial(&self) -> SVector<f64, N>;
+    /// p*.
+    fn target(&self) -> SVector<f64, N>;
+    /// p#, the bad critical point where continuous laws can be trapped.
+    fn bad_point(&self) -> SVector<f64, N>;
+
+    /// Distance to the target in the ambient space (chord on spheres, Frobenius on SO(3)).
+    fn distance(&self, p: &SVector<f64, N>) -> f64 {
+        (p - self.target()).norm()
+    }
+
+    /// The point drawn in the scene for state p.
+    fn display(&self, p: &SVector<f64, N>) -> [f32; 3];
+
+    /// The attitude drawn for state p, for examples that draw a rigid body.
+    fn attitude(&self, _p: &SVector<f64, N>) -> Option<[[f32; 3]; 3]> {
+        None
+    }
+
+    /// The static picture.
+    fn scene(&self) -> Scene;
+
+    /// How the law (11) drives each input: by default input i by oscillator i.
+    fn es_inputs(&self) -> Vec<EsInput> {
+        (0..self.plant().inputs()).map(|i| EsInput::Dither { oscillator: i, quadrature: false }).collect()
+    }
+}
+
+/// `[x, y, 0]` or `[x, y, z]` for display.
+pub(crate) fn point3(p: &[f64]) -> [f32; 3] {
+    [p[0] as f32, p[1] as f32, p.get(2).copied().unwrap_or(0.0) as f32]
+}

@@ -1,0 +1,72 @@
+//! Section 4.3: the sphere S2 with b_i(p) = e_i - <p, e_i> p (i = 1, 2, 3), the family of Section
+//! 4.3, target p* = (0, 0, 1), p*_⊥ = (0, 1, 0) and bad point p# = -p* (W's maximum).
+
+use nalgebra::{SVector, Vector3};
+
+use super::{Example, point3};
+use crate::manifold::Sphere;
+use crate::plant::Plant;
+use crate::scene::{Scene, SceneDim, SceneItem};
+use crate::synergy::SphereFamily;
+
+/// The plant on S2: three inputs, b_i(p) = e_i - <p, e_i> p (the projected coordinate axes).
+#[derive(Debug, Clone, Copy)]
+pub struct SpherePlant;
+
+impl Plant<3> for SpherePlant {
+    type M = Sphere;
+    fn manifold(&self) -> &Sphere {
+        &Sphere
+    }
+    fn inputs(&self) -> usize {
+        3
+    }
+    fn b(&self, p: &SVector<f64, 3>, i: usize) -> SVector<f64, 3> {
+        let mut e = Vector3::zeros();
+        e[i] = 1.0;
+        e - p * p[i]
+    }
+}
+
+/// The S2 example.
+#[derive(Debug, Clone)]
+pub struct Sphere2 {
+    pub family: SphereFamily,
+    pub p0: Vector3<f64>,
+}
+
+impl Example<3> for Sphere2 {
+    type Plant = SpherePlant;
+    type Family = SphereFamily;
+
+    fn plant(&self) -> &SpherePlant {
+        &SpherePlant
+    }
+    fn family(&self) -> &SphereFamily {
+        &self.family
+    }
+    fn initial(&self) -> SVector<f64, 3> {
+        self.p0
+    }
+    fn target(&self) -> SVector<f64, 3> {
+        self.family.target
+    }
+    fn bad_point(&self) -> SVector<f64, 3> {
+        -self.family.target
+    }
+    fn display(&self, p: &SVector<f64, 3>) -> [f32; 3] {
+        point3(p.as_slice())
+    }
+
+    fn scene(&self) -> Scene {
+        Scene {
+            dim: SceneDim::Three,
+            items: vec![
+                SceneItem::Sphere { name: "S2".into(), radius: 1.0, color: [150, 150, 150, 40] },
+                SceneItem::Marker { name: "target".into(), position: self.display(&self.target()), color: [255, 200, 0, 255], radius: 0.05, label: "p* (target)".into() },
+                SceneItem::Marker { name: "bad_point".into(), position: self.display(&self.bad_point()), color: [60, 60, 60, 255], radius: 0.05, label: "p# (bad critical point)".into() },
+            ],
+            rigid_body: false,
+        }
+    }
+}

@@ -1,0 +1,308 @@
+//! The solver of a hybrid system: fixed-step classical Runge-Kutta (order 4) during flows,
+//! state-triggered jumps located by root finding on the jump guard, time-triggered discontinuities
+//! hit exactly, and the termination causes of HyEQ plus numerical guards.
+//!
+//! A state-triggered jump inside a step is found by Illinois (regula falsi) on
+//! `sigma -> jump_guard(t + sigma, RK4(x, sigma))`: the guard is evaluated along the integrator's own
+//! one-step solution, so the located crossing is as accurate as the flow itself.
+
+use std::collections::VecDeque;
+
+use nalgebra::SVector;
+
+use super::{HybridSystem, HybridTime, Observer, State, Termination};
+
+/// What to do on C ∩ D, where both flowing and jumping are allowed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Priority {
+    /// Jump whenever the state is in D (HyEQ's `rule = 1`, the default).
+    #[default]
+    Jump,
+    /// Flow while the state is in C; jump only from D \ C (HyEQ's `rule = 2`).
+    Flow,
+}
+
+/// Numerical settings of [`simulate`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolverOptions {
+    /// Fixed step of the integrator (seconds); steps are only ever shortened, to land on t_end,
+    /// on a scheduled discontinuity or on a located jump.
+    pub step: f64,
+    /// Stop at this time.
+    pub t_end: f64,
+    /// Stop before the jump that would exceed this count.
+    pub j_max: u64,
+    pub priority: Priority,
+    /// Zeno guard: stop if more than `zeno_jumps` jumps happen within `zeno_window` seconds.
+    pub zeno_jumps: usize,
+    pub zeno_window: f64,
+    /// Width of the time bracket at which jump location stops (seconds).
+    pub event_tolerance: f64,
+    /// A state with a component larger than this in magnitude is treated as divergent.
+    pub divergence_bound: f64,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        SolverOptions {
+            step: 1e-3,
+            t_end: 1.0,
+            j_max: u64::MAX,
+            priority: Priority::Jump,
+            zeno_jumps: 100,
+            zeno_window: 1e-6,
+            event_tolerance: 1e-11,
+            divergence_bound: 1e12,
+        }
+    }
+}
+
+/// The end of a simulated solution.
+#[derive(Debug, Clone)]
+pub struct Solution<const N: usize, Dsc> {
+    pub time: HybridTime,
+    pub state: State<N, Dsc>,
+    pub termination: Termination,
+    /// Flow steps taken (including the shortened ones and not counting root-finding trials).
+    pub steps: u64,
+}
+
+/// One classical RK4 step of length `h` from `(t, x)` with discrete state `d`, then retracted.
+pub fn rk4_step<const N: usize, H: HybridSystem<N>>(
+    sys: &H,
+    t: f64,
+    x: &SVector<f64, N>,
+    d: &H::Discrete,
+    h: f64,
+) -> SVector<f64, N> {
+    let k1 = sys.flow_map(t, x, d);
+    let k2 = sys.flow_map(t + 0.5 * h, &(x + k1 * (0.5 * h)), d);
+    let k3 = sys.flow_map(t + 0.5 * h, &(x + k2 * (0.5 * h)), d);
+    let k4 = sys.flow_map(t + h, &(x + k3 * h), d);
+    sys.retract(&(x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)))
+}
+
+/// Simulates `sys` from `s0` at (0, 0) until a termination cause, reporting to `observer`.
+pub fn simulate<const N: usize, H, O>(
+    sys: &H,
+    s0: State<N, H::Discrete>,
+    opts: &SolverOptions,
+    observer: &mut O,
+) -> Solution<N, H::Discrete>
+where
+    H: HybridSystem<N>,
+    O: Observer<N, H::Discrete>,
+{
+    let mut time = HybridTime { t: 0.0, j: 0 };
+    let mut s = State { x: sys.retract(&s0.x), d: s0.d };
+    let mut steps = 0u64;
+    let mut recent_jumps: VecDeque<f64> = VecDeque::with_capacity(opts.zeno_jumps + 1);
+    observer.start(time, &s);
+
+    let termination = loop {
+        if observer.should_stop() {
+            break Termination::Interrupted { t: time.t };
+        }
+        if !is_finite(&s.x, opts.divergence_bound) {
+            break Termination::NonFinite { t: time.t };
+        }
+        let in_d = sys.jump_guard(time.t, &s) >= 0.0;
+        let in_c = sys.flow_guard(time.t, &s) >= 0.0;
+        if in_d && (opts.priority == Priority::Jump || !in_c) {
+            if time.j >= opts.j_max {
+                break Termination::JumpsReached;
+            }
+            let after = sys.jump_map(time.t, &s);
+            observer.jump(time, &s, &after);
+            s = after;
+            time.j += 1;
+            recent_jumps.push_back(time.t);
+            if recent_jumps.len() > opts.zeno_jumps {
+                let oldest = recent_jumps.pop_front().unwrap_or(time.t);
+                if time.t - oldest <= opts.zeno_window {
+                    break Termination::Zeno {
+                        t: time.t,
+                        jumps: opts.zeno_jumps,
+                        window: opts.zeno_window,
+                    };
+                }
+            }
+            continue;
+        }
+        if !in_c {
+            break Termination::LeftDomain { t: time.t };
+        }
+        if time.t >= opts.t_end {
+            break Termination::TimeReached;
+        }
+
+        // One flow step, cut short to land exactly on t_end or on the next scheduled change.
+        let mut t_next = (time.t + opts.step).min(opts.t_end);
+        if let Some(ts) = sys.next_scheduled(time.t) {
+            if ts <= t_next {
+                t_next = ts;
+            }
+        }
+        let h = t_next - time.t;
+        let mut x_next = rk4_step(sys, time.t, &s.x, &s.d, h);
+        steps += 1;
+        let next = State { x: x_next, d: s.d };
+        if sys.jump_guard(t_next, &next) >= 0.0 && !in_d {
+            // The flow entered D inside this step: move to the crossing.
+            let sigma = locate_crossing(sys, time.t, &s, h, opts.event_tolerance);
+            if sigma < h {
+                t_next = time.t + sigma;
+                x_next = rk4_step(sys, time.t, &s.x, &s.d, sigma);
+            }
+        }
+        time.t = t_next;
+        s.x = x_next;
+        observer.flow_step(time, &s);
+    };
+    observer.finish(time, &s, &termination);
+    Solution { time, state: s, termination, steps }
+}
+
+/// The smallest step length `sigma` in (0, h] (to within `tol`) at which the one-step solution
+/// from `s` enters D, given that it is outside D at 0 and inside at h. Returns a point inside D.
+fn locate_crossing<const N: usize, H: HybridSystem<N>>(
+    sys: &H,
+    t: f64,
+    s: &State<N, H::Discrete>,
+    h: f64,
+    tol: f64,
+) -> f64 {
+    let guard = |sigma: f64| {
+        let x = rk4_step(sys, t, &s.x, &s.d, sigma);
+        sys.jump_guard(t + sigma, &State { x, d: s.d })
+    };
+    // Bracket [a, b] with guard(a) < 0 <= guard(b); Illinois keeps it shrinking from both sides.
+    let (mut a, mut b) = (0.0, h);
+    let (mut ga, mut gb) = (sys.jump_guard(t, s), guard(h));
+    let mut side = 0i8;
+    for _ in 0..200 {
+        if b - a <= tol {
+            break;
+        }
+        let mut c = if ga.is_finite() && gb.is_finite() && gb != ga {
+            b - gb * (b - a) / (gb - ga)
+        } else {
+            0.5 * (a + b)
+        };
+        if !(c > a && c < b) {
+            c = 0.5 * (a + b);
+        }
+        let gc = guard(c);
+        if gc >= 0.0 {
+            b = c;
+            gb = gc;
+            if side == 1 {
+                ga *= 0.5;
+            }
+            side = 1;
+        } else {
+            a = c;
+            ga = gc;
+            if side == -1 {
+                gb *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    b
+}
+
+fn is_finite<const N: usize>(x: &SVector<f64, N>, bound: f64) -> bool {
+    x.iter().all(|v| v.is_finite() && v.abs() <= bound)
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Vector1, Vector2};
+
+    use super::*;
+    use crate::hybrid::NoObserver;
+    use crate::hybrid::test_models::{BouncingBall, DecayTimer, Harmonic, Switched};
+
+    /// Records jump times.
+    #[derive(Default)]
+    struct Jumps(Vec<f64>, Vec<f64>);
+    impl<const N: usize, D> Observer<N, D> for Jumps {
+        fn jump(&mut self, time: HybridTime, _b: &State<N, D>, _a: &State<N, D>) {
+            self.0.push(time.t);
+        }
+        fn flow_step(&mut self, time: HybridTime, _s: &State<N, D>) {
+            self.1.push(time.t);
+        }
+    }
+
+    #[test]
+    fn located_jump_matches_closed_form_crossing_time() {
+        let sys = DecayTimer { level: 0.3 };
+        let opts = SolverOptions { step: 0.01, t_end: 1.5, ..Default::default() };
+        let mut obs = Jumps::default();
+        let s0 = State { x: Vector1::new(1.0), d: 0 };
+        let sol = simulate(&sys, s0, &opts, &mut obs);
+        let exact = (1.0f64 / 0.3).ln();
+        assert_eq!(sol.termination, Termination::TimeReached);
+        assert_eq!(obs.0.len(), 1, "one crossing before t = 1.5");
+        assert!((obs.0[0] - exact).abs() < 1e-9, "jump at {} vs ln(1/0.3) = {exact}", obs.0[0]);
+    }
+
+    #[test]
+    fn halving_the_step_divides_the_error_by_about_two_to_the_fourth() {
+        let err = |h: f64| {
+            let opts = SolverOptions { step: h, t_end: 5.0, ..Default::default() };
+            let s0 = State { x: Vector2::new(1.0, 0.0), d: () };
+            let sol = simulate(&Harmonic, s0, &opts, &mut NoObserver);
+            let exact = Vector2::new(5.0f64.cos(), -5.0f64.sin());
+            (sol.state.x - exact).norm()
+        };
+        let ratio = err(0.05) / err(0.025);
+        // Classical RK4 has global order 4: the ratio tends to 2^4 = 16 as h -> 0.
+        assert!((ratio - 16.0).abs() < 1.0, "error ratio {ratio}");
+    }
+
+    #[test]
+    fn scheduled_switches_are_hit_exactly() {
+        let times = vec![0.123456789, 0.5, 0.75 + 1e-7];
+        let sys = Switched { times: times.clone() };
+        let opts = SolverOptions { step: 0.01, t_end: 1.0, ..Default::default() };
+        let mut obs = Jumps::default();
+        let sol = simulate(&sys, State { x: Vector1::new(0.0), d: 0 }, &opts, &mut obs);
+        assert_eq!(obs.0, times, "jumps happen at the scheduled times, bit for bit");
+        for ts in &times {
+            assert!(obs.1.contains(ts), "a step ends exactly at {ts}");
+        }
+        // x' = 1, 2, 3, 4 on the four intervals: an exact piecewise-linear answer.
+        let exact = times[0] + 2.0 * (times[1] - times[0]) + 3.0 * (times[2] - times[1])
+            + 4.0 * (1.0 - times[2]);
+        assert!((sol.state.x[0] - exact).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bouncing_ball_stops_with_the_zeno_cause_near_its_zeno_time() {
+        let (g, e, v0) = (9.81, 0.5, 2.0);
+        let sys = BouncingBall { gravity: g, restitution: e };
+        let opts = SolverOptions { step: 1e-3, t_end: 10.0, ..Default::default() };
+        let s0 = State { x: Vector2::new(0.0, v0), d: () };
+        let sol = simulate(&sys, s0, &opts, &mut NoObserver);
+        // The flight times 2 v0 e^k / g sum to t_Z.
+        let t_zeno = 2.0 * v0 / g / (1.0 - e);
+        assert!(matches!(sol.termination, Termination::Zeno { .. }), "{:?}", sol.termination);
+        assert!((sol.time.t - t_zeno).abs() < 1e-3, "stopped at {} vs t_Z = {t_zeno}", sol.time.t);
+    }
+
+    #[test]
+    fn jump_priority_on_the_intersection_of_c_and_d() {
+        // At x = level the state is in C ∩ D: jump-first jumps at once, flow-first flows on.
+        let sys = DecayTimer { level: 1.0 };
+        let s0 = State { x: Vector1::new(1.0), d: 0 };
+        let jump = SolverOptions { step: 0.01, t_end: 0.0, j_max: 1, ..Default::default() };
+        let sol = simulate(&sys, s0, &jump, &mut NoObserver);
+        assert_eq!(sol.state.d, 1);
+        let flow = SolverOptions { priority: Priority::Flow, ..jump };
+        let sol = simulate(&sys, s0, &flow, &mut NoObserver);
+        assert_eq!(sol.state.d, 0);
+    }
+}

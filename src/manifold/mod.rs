@@ -1,0 +1,25 @@
+//! The manifolds M the plants evolve on, embedded in an ambient R^N with its Euclidean metric
+//! (paper, Section 4): each gives the projection onto T_pM, a retraction back onto M after every
+//! solver step, and the ambient distance used for targets and perturbations.
+
+pub mod rotation;
+mod sphere;
+
+pub use rotation::Rotations;
+pub use sphere::Sphere;
+
+use nalgebra::SVector;
+
+/// An embedded submanifold M ⊂ R^N.
+pub trait Manifold<const N: usize> {
+    /// Orthogonal projection of `v` onto the tangent space T_pM.
+    fn project_tangent(&self, p: &SVector<f64, N>, v: &SVector<f64, N>) -> SVector<f64, N>;
+
+    /// The nearest point of M to `p` (used after each step: integration leaves M by O(h^5)).
+    fn retract(&self, p: &SVector<f64, N>) -> SVector<f64, N>;
+
+    /// How far `p` is from M, for validating initial states.
+    fn distance_to(&self, p: &SVector<f64, N>) -> f64 {
+        (self.retract(p) - p).norm()
+    }
+}

@@ -1,0 +1,49 @@
+//! The adversarial perturbation (NOTES, "what we chose"): a bounded, localized pull towards the bad
+//! critical point p#, d(p) = a β(|p - p#| / r) P_T(p) (p# - p), β(s) = (1 - s²)² for s < 1, else 0.
+//! It "locally stabilizes p# in the absence of switching" (Sections 4.1, 4.3-4.5) and is added to the
+//! flow of every controller of a comparison, identically.
+
+use nalgebra::SVector;
+
+use crate::manifold::Manifold;
+
+/// d(p) with amplitude a, radius r, towards p#.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perturbation<const N: usize> {
+    pub amplitude: f64,
+    pub radius: f64,
+    pub toward: SVector<f64, N>,
+}
+
+impl<const N: usize> Perturbation<N> {
+    /// d(p), tangent to M at p.
+    pub fn at<M: Manifold<N>>(&self, m: &M, p: &SVector<f64, N>) -> SVector<f64, N> {
+        let s = (p - self.toward).norm() / self.radius;
+        if self.amplitude == 0.0 || s >= 1.0 {
+            return SVector::zeros();
+        }
+        let beta = (1.0 - s * s).powi(2);
+        m.project_tangent(p, &((self.toward - p) * (self.amplitude * beta)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Vector2;
+
+    use super::*;
+    use crate::manifold::Sphere;
+
+    #[test]
+    fn vanishes_outside_its_radius_and_pulls_towards_p_sharp() {
+        let d = Perturbation { amplitude: 3.0, radius: 0.3, toward: Vector2::new(0.0, -1.0) };
+        let far = Vector2::new(1.0, 0.0);
+        assert_eq!(d.at(&Sphere, &far), Vector2::zeros());
+        let a = 0.1f64;
+        let near = Vector2::new(a.sin(), -a.cos());
+        let v = d.at(&Sphere, &near);
+        assert!(v.dot(&near).abs() < 1e-15, "tangent");
+        assert!(v[0] < 0.0, "towards p# = (0, -1)");
+        assert_eq!(d.at(&Sphere, &d.toward), Vector2::zeros(), "p# is an equilibrium of d");
+    }
+}

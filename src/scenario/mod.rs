@@ -1,0 +1,67 @@
+//! Scenarios: where their parameters come from (built-in defaults, a file, `--set` overrides), and
+//! the checks that refuse bad values before anything runs.
+
+mod build;
+mod config;
+mod overrides;
+mod validate;
+
+pub use build::{AnyExample, Prepared, prepare};
+pub use config::{BUILTIN, ExampleKind, PerturbationConfig, ScenarioConfig, SolverConfig};
+pub use overrides::apply_overrides;
+pub use validate::{Checker, Shape, validate_common};
+
+use std::path::Path;
+
+use crate::error::InputError;
+
+/// A scenario's parsed configuration and where it came from (for messages).
+#[derive(Debug, Clone)]
+pub struct Source {
+    pub config: ScenarioConfig,
+    /// "built-in scenario circle" or the file's path.
+    pub origin: String,
+}
+
+/// Names of the built-in scenarios, in the order `run all` runs them.
+pub fn builtin_names() -> Vec<&'static str> {
+    BUILTIN.iter().map(|(n, _)| *n).collect()
+}
+
+/// The TOML table of a built-in scenario.
+pub fn builtin_table(name: &str) -> Result<toml::Table, InputError> {
+    let Some((_, text)) = BUILTIN.iter().find(|(n, _)| *n == name) else {
+        return Err(InputError::new(
+            "scenario",
+            format!("unknown scenario `{name}`; the built-in ones are: {}", builtin_names().join(", ")),
+        ));
+    };
+    parse_table(text, &format!("built-in scenario {name}"))
+}
+
+/// The TOML table of a scenario file.
+pub fn file_table(path: &Path) -> Result<toml::Table, InputError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| InputError::new(path.display().to_string(), format!("cannot read the scenario file: {e}")))?;
+    parse_table(&text, &path.display().to_string())
+}
+
+fn parse_table(text: &str, origin: &str) -> Result<toml::Table, InputError> {
+    text.parse::<toml::Table>()
+        .map_err(|e| InputError::new(origin, format!("not a valid TOML document: {}", e.message())))
+}
+
+/// Loads a scenario (a built-in by name, or `--config FILE`), applies `--set` overrides, parses it.
+pub fn load(name: Option<&str>, file: Option<&Path>, sets: &[String]) -> Result<Source, InputError> {
+    let (mut table, origin) = match (file, name) {
+        (Some(path), _) => (file_table(path)?, path.display().to_string()),
+        (None, Some(name)) => (builtin_table(name)?, format!("built-in scenario {name}")),
+        (None, None) => return Err(InputError::new("scenario", "name a scenario or give --config FILE")),
+    };
+    apply_overrides(&mut table, sets)?;
+    let config: ScenarioConfig = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| {
+        let what = if sets.is_empty() { origin.clone() } else { format!("{origin} (with --set)") };
+        InputError::new(what, e.message().to_string())
+    })?;
+    Ok(Source { config, origin })
+}

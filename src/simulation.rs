@@ -1,0 +1,152 @@
+//! One run: an example closed by one controller, solved on the hybrid time domain and sampled for
+//! display. The sampler is an observer of the solver, so the same code runs with or without a
+//! recording.
+
+use std::time::Instant;
+
+use crate::closed_loop::{ClosedLoop, Mode};
+use crate::controller::{Law, MinimumSeeking};
+use crate::example::Example;
+use crate::hybrid::{HybridTime, Observer, SolverOptions, State, Termination, simulate};
+use crate::perturbation::Perturbation;
+use crate::plant::Plant;
+use crate::trace::{Event, EventKind, Trace};
+use crate::uncertainty::Schedule;
+
+/// The validated parameters a run needs besides the example.
+#[derive(Debug, Clone)]
+pub struct RunSettings {
+    pub es: MinimumSeeking,
+    pub delta: f64,
+    pub schedule: Schedule,
+    /// Amplitude a and radius r of the pull towards the example's p# (or `toward`).
+    pub perturbation: Option<(f64, f64)>,
+    pub q0: usize,
+    pub solver: SolverOptions,
+    /// Step of the non-oscillatory laws.
+    pub smooth_step: f64,
+    pub samples_per_second: f64,
+    pub interrupt: Option<&'static std::sync::atomic::AtomicBool>,
+}
+
+/// The result of one run: its samples and events, and its cost.
+#[derive(Debug, Clone)]
+pub struct RunOutput {
+    pub trace: Trace,
+    pub wall_seconds: f64,
+}
+
+/// Runs `law` on `example`.
+pub fn run<const N: usize, E: Example<N>>(example: &E, law: Law, settings: &RunSettings) -> RunOutput {
+    let plant = example.plant();
+    let perturbation = settings.perturbation.map(|(amplitude, radius)| Perturbation {
+        amplitude,
+        radius,
+        toward: example.bad_point(),
+    });
+    let system = ClosedLoop {
+        plant,
+        family: example.family(),
+        law,
+        es: &settings.es,
+        delta: settings.delta,
+        schedule: &settings.schedule,
+        perturbation,
+    };
+    let mut solver = settings.solver.clone();
+    if !law.is_oscillatory() {
+        // No dither to resolve: the averaged and model-based flows are smooth.
+        solver.step = settings.smooth_step;
+    }
+    let mut sampler = Sampler {
+        system: &system,
+        example,
+        trace: Trace::new(law.name(), plant.inputs(), plant.directions()),
+        period: 1.0 / settings.samples_per_second,
+        next: 0.0,
+        interrupt: settings.interrupt,
+    };
+    let start = Instant::now();
+    let s0 = State { x: example.initial(), d: Mode { q: settings.q0, k: 0 } };
+    let solution = simulate(&system, s0, &solver, &mut sampler);
+    let wall_seconds = start.elapsed().as_secs_f64();
+    let mut trace = sampler.trace;
+    trace.steps = solution.steps;
+    trace.termination = solution.termination;
+    RunOutput { trace, wall_seconds }
+}
+
+/// Samples the closed loop at the display rate, and at every jump (before and after).
+struct Sampler<'a, const N: usize, E: Example<N>> {
+    system: &'a ClosedLoop<'a, N, E::Plant, E::Family>,
+    example: &'a E,
+    trace: Trace,
+    period: f64,
+    next: f64,
+    interrupt: Option<&'static std::sync::atomic::AtomicBool>,
+}
+
+impl<const N: usize, E: Example<N>> Sampler<'_, N, E> {
+    fn sample(&mut self, time: HybridTime, s: &State<N, Mode>) {
+        let m = self.system.measure(time.t, s);
+        let tr = &mut self.trace;
+        tr.t.push(time.t);
+        tr.j.push(time.j as i64);
+        tr.position.push(self.example.display(&s.x));
+        if let Some(att) = self.example.attitude(&s.x) {
+            tr.attitude.get_or_insert_with(Vec::new).push(att);
+        }
+        tr.v.push(m.v);
+        tr.q.push(s.d.q as f64);
+        tr.mu.push(m.mu);
+        let theta = self.system.schedule.theta(s.d.k);
+        for (i, col) in tr.theta.iter_mut().enumerate() {
+            col.push(theta[i] as f64);
+        }
+        for (i, col) in tr.u.iter_mut().enumerate() {
+            col.push(m.u[i]);
+        }
+        tr.distance.push(self.example.distance(&s.x));
+        tr.perturbation.push(m.perturbation);
+    }
+}
+
+impl<const N: usize, E: Example<N>> Observer<N, Mode> for Sampler<'_, N, E> {
+    fn start(&mut self, time: HybridTime, s: &State<N, Mode>) {
+        self.sample(time, s);
+        self.next = self.period;
+    }
+
+    fn flow_step(&mut self, time: HybridTime, s: &State<N, Mode>) {
+        // A small slack so that samples at k/rate are not lost to rounding of t.
+        if time.t >= self.next - 1e-9 * self.period {
+            self.sample(time, s);
+            while self.next <= time.t + 1e-9 * self.period {
+                self.next += self.period;
+            }
+        }
+    }
+
+    fn jump(&mut self, time: HybridTime, before: &State<N, Mode>, after: &State<N, Mode>) {
+        self.sample(time, before);
+        let after_time = HybridTime { t: time.t, j: time.j + 1 };
+        self.sample(after_time, after);
+        let kind = if after.d.k != before.d.k {
+            let sch = self.system.schedule;
+            EventKind::ThetaSwitch { from: sch.theta(before.d.k).to_vec(), to: sch.theta(after.d.k).to_vec() }
+        } else {
+            EventKind::QJump { from: before.d.q, to: after.d.q }
+        };
+        self.trace.events.push(Event { t: time.t, j: after_time.j as i64, position: self.example.display(&before.x), kind });
+    }
+
+    fn finish(&mut self, time: HybridTime, s: &State<N, Mode>, _why: &Termination) {
+        if self.trace.t.last() != Some(&time.t) || self.trace.j.last() != Some(&(time.j as i64)) {
+            self.sample(time, s);
+        }
+    }
+
+    fn should_stop(&self) -> bool {
+        self.interrupt.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
+    }
+}
