@@ -8,6 +8,8 @@
 //! [`example`] the paper's five examples; [`closed_loop`] puts them together; [`record`] writes
 //! what a run shows.
 
+pub mod app;
+pub mod cli;
 pub mod closed_loop;
 pub mod controller;
 pub mod error;
@@ -16,6 +18,7 @@ pub mod hybrid;
 pub mod manifold;
 pub mod perturbation;
 pub mod plant;
+pub mod record;
 pub mod scenario;
 pub mod scene;
 pub mod simulation;

@@ -127,4 +127,6 @@ impl Default for SolverConfig {
 /// The built-in scenarios, embedded at compile time.
 pub const BUILTIN: &[(&str, &str)] = &[
     ("circle", include_str!("../../assets/scenarios/circle.toml")),
+    ("sphere", include_str!("../../assets/scenarios/sphere.toml")),
+    ("so3", include_str!("../../assets/scenarios/so3.toml")),
 ];

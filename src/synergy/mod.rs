@@ -100,4 +100,75 @@ pub(crate) mod checks {
             })
             .fold(0.0, f64::max)
     }
+
+    /// Finds a critical point of V_q on M by Newton's method on the tangential gradient, from `p0`.
+    /// `basis(p)` gives an orthonormal basis of T_pM and `retract` maps back onto M. Newton's
+    /// method converges to minima, saddles and maxima alike, which is what Definition 6 needs.
+    pub fn newton_critical<const N: usize, F: PotentialFamily<N>>(
+        f: &F,
+        q: usize,
+        p0: &SVector<f64, N>,
+        basis: &dyn Fn(&SVector<f64, N>) -> Vec<SVector<f64, N>>,
+        retract: &dyn Fn(&SVector<f64, N>) -> SVector<f64, N>,
+    ) -> Option<SVector<f64, N>> {
+        let mut p = *p0;
+        for _ in 0..60 {
+            let e = basis(&p);
+            let m = e.len();
+            let at = |c: &nalgebra::DVector<f64>| {
+                let x = retract(&(p + e.iter().zip(c.iter()).fold(SVector::zeros(), |a, (ek, ck)| a + ek * *ck)));
+                let g = grad_v_q(f, &x, q);
+                // The tangential gradient at x, in the basis at p (close to T_x near p).
+                let ex = basis(&x);
+                let gt = ex.iter().fold(SVector::<f64, N>::zeros(), |a, ek| a + ek * g.dot(ek));
+                nalgebra::DVector::from_iterator(m, e.iter().map(|ek| gt.dot(ek)))
+            };
+            let zero = nalgebra::DVector::zeros(m);
+            let g0 = at(&zero);
+            if g0.norm() < 1e-11 {
+                return Some(p);
+            }
+            let h = 1e-6;
+            let mut jac = nalgebra::DMatrix::zeros(m, m);
+            for k in 0..m {
+                let mut c = zero.clone();
+                c[k] = h;
+                let plus = at(&c);
+                c[k] = -h;
+                let minus = at(&c);
+                jac.set_column(k, &((plus - minus) / (2.0 * h)));
+            }
+            let step = jac.lu().solve(&(-g0))?;
+            let scale = (0.3 / step.norm()).min(1.0);
+            let step = step * scale;
+            p = retract(&(p + e.iter().zip(step.iter()).fold(SVector::zeros(), |a, (ek, ck)| a + ek * *ck)));
+        }
+        None
+    }
+
+    /// Δ* of Definition 6 (item 4): the smallest μ(p, q) over the critical points p ≠ p* of each
+    /// V_q found by Newton from `starts`. (The paper's display writes max over q̃; Mayhew's
+    /// definition and μ of eq. (19) use min_q̃, which is what is computed.) Returns (Δ*, how many
+    /// distinct critical points other than p* were found).
+    pub fn synergy_gap<const N: usize, F: PotentialFamily<N>>(
+        f: &F,
+        target: &SVector<f64, N>,
+        starts: &[SVector<f64, N>],
+        basis: &dyn Fn(&SVector<f64, N>) -> Vec<SVector<f64, N>>,
+        retract: &dyn Fn(&SVector<f64, N>) -> SVector<f64, N>,
+    ) -> (f64, usize) {
+        let mut found: Vec<(usize, SVector<f64, N>)> = Vec::new();
+        let mut gap = f64::INFINITY;
+        for q in 1..=f.modes() {
+            for s in starts {
+                let Some(p) = newton_critical(f, q, s, basis, retract) else { continue };
+                if (p - target).norm() < 1e-6 || found.iter().any(|(qq, x)| *qq == q && (x - p).norm() < 1e-6) {
+                    continue;
+                }
+                gap = gap.min(mu(f, &p, q));
+                found.push((q, p));
+            }
+        }
+        (gap, found.len())
+    }
 }

@@ -54,3 +54,72 @@ impl PotentialFamily<9> for RotationFamily {
         (0.0, 0.5)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Rotation3;
+
+    use super::*;
+    use crate::manifold::rotation::{hat, unvec, vec};
+    use crate::manifold::{Manifold, Rotations};
+    use crate::synergy::checks::{gradient_error, synergy_gap};
+    use crate::uncertainty::Rng;
+
+    fn family() -> RotationFamily {
+        RotationFamily::from_weights(Vector3::new(11.0, 12.0, 13.0))
+    }
+
+    /// Haar-random rotations (uniform unit quaternions from four normals).
+    fn haar(n: usize, seed: u64) -> Vec<SVector<f64, 9>> {
+        let mut rng = Rng::new(seed);
+        (0..n)
+            .map(|_| {
+                let q = nalgebra::Quaternion::new(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+                vec(nalgebra::UnitQuaternion::from_quaternion(q).to_rotation_matrix().matrix())
+            })
+            .collect()
+    }
+
+    /// vec(R ê_i) / sqrt(2): orthonormal in the Frobenius metric.
+    fn basis(p: &SVector<f64, 9>) -> Vec<SVector<f64, 9>> {
+        let r = unvec(p);
+        [Vector3::x(), Vector3::y(), Vector3::z()].iter().map(|e| vec(&(r * hat(e))) / 2f64.sqrt()).collect()
+    }
+
+    #[test]
+    fn the_papers_matrix_a_is_diag_11_12_13_over_12() {
+        let f = family();
+        assert!((f.a - Vector3::new(11.0, 12.0, 13.0) / 12.0).norm() < 1e-15);
+    }
+
+    #[test]
+    fn phi_q_maps_so3_to_itself_and_gradients_match_central_differences() {
+        let f = family();
+        for p in haar(100, 3) {
+            for q in 1..=2 {
+                let r = f.phi_q(&p, q);
+                assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-13);
+                assert!((r.determinant() - 1.0).abs() < 1e-13);
+                let mut dirs = basis(&p);
+                dirs.push(SVector::<f64, 9>::from_fn(|i, _| (i as f64 * 0.7).sin()));
+                let err = gradient_error(&f, &p, q, &dirs);
+                assert!(err < 1e-8, "q = {q}: {err}");
+            }
+        }
+    }
+
+    #[test]
+    fn synergy_gap_exceeds_delta() {
+        let f = family();
+        let retract = |p: &SVector<f64, 9>| Rotations.retract(p);
+        let mut starts = haar(300, 11);
+        // Include the critical points of W itself (rotations by π about each axis).
+        for axis in [Vector3::x(), Vector3::y(), Vector3::z()] {
+            starts.push(vec(Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), std::f64::consts::PI).matrix()));
+        }
+        let target = vec(&Matrix3::identity());
+        let (gap, found) = synergy_gap(&f, &target, &starts, &basis, &retract);
+        assert!(found >= 6, "each V_q has at least three critical points besides I: found {found}");
+        assert!(gap > 0.2, "Δ* = {gap} must exceed δ = 1/5");
+    }
+}

@@ -1,0 +1,124 @@
+//! The layout a recording opens with: one spatial view per run, side by side, each showing the
+//! scene and that run only; below them time series that compare the runs (theta, q, V, distance to
+//! the target, clearance). The time cursor follows the end of timeline `t`, so the first glance shows
+//! every whole path and the final state rather than the first instant.
+
+use rerun::blueprint::components::{PanelState, PlayState};
+use rerun::blueprint::{
+    Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial2DView,
+    Spatial3DView, TimePanel, TimeSeriesView, Vertical,
+};
+
+use super::run::{CLEARANCE, DISTANCE, Q, THETA, THETA_SWITCH, V, entity};
+use crate::scene::{Scene, SceneDim};
+use crate::trace::Trace;
+
+/// The blueprint of a scenario's recording (send it with `RecordingStreamBuilder::with_blueprint`
+/// or `Blueprint::send`).
+pub fn layout(scene: &Scene, traces: &[Trace]) -> Blueprint {
+    let mut runs: Vec<ContainerLike> = traces
+        .iter()
+        .map(|tr| {
+            spatial(
+                scene.dim,
+                &tr.controller,
+                vec!["/world/**".to_string(), format!("/{}/**", tr.controller)],
+            )
+        })
+        .collect();
+    if runs.is_empty() {
+        runs.push(spatial(scene.dim, "scene", vec!["/world/**".to_string()]));
+    }
+
+    let mut series: Vec<ContainerLike> = Vec::new();
+    if let Some(first) = traces.first() {
+        let c = &first.controller;
+        let contents = [format!("/{c}/{THETA}/**"), entity(c, THETA_SWITCH)];
+        series.push(
+            TimeSeriesView::new("θ (same schedule for every run)")
+                .with_contents(contents)
+                .into(),
+        );
+    }
+    series.push(compare("q", Q, traces));
+    series.push(compare("V", V, traces));
+    series.push(compare("distance to target", DISTANCE, traces));
+    if traces.iter().any(|tr| tr.clearance.is_some()) {
+        series.push(compare("clearance", CLEARANCE, traces));
+    }
+
+    let root = Vertical::new([Horizontal::new(runs).into(), Horizontal::new(series).into()])
+        .with_row_shares([3.0, 2.0]);
+    Blueprint::new(root)
+        .with_time_panel(
+            TimePanel::new()
+                .with_timeline("t")
+                .with_play_state(PlayState::Following)
+                .with_state(PanelState::Collapsed),
+        )
+        .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
+        .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
+}
+
+/// A run's own view: the origin is the scene's, the contents the world and this run only, so the
+/// runs never hide each other and rigid bodies may all sit at the origin.
+fn spatial(dim: SceneDim, title: &str, contents: Vec<String>) -> ContainerLike {
+    match dim {
+        SceneDim::Two => Spatial2DView::new(title)
+            .with_origin("/")
+            .with_contents(contents)
+            .into(),
+        SceneDim::Three => Spatial3DView::new(title)
+            .with_origin("/")
+            .with_contents(contents)
+            .into(),
+    }
+}
+
+/// One series of every run in one plot, each in its controller's colour.
+fn compare(title: &str, leaf: &str, traces: &[Trace]) -> ContainerLike {
+    let contents: Vec<String> = traces
+        .iter()
+        .map(|tr| entity(&tr.controller, leaf))
+        .collect();
+    TimeSeriesView::new(title).with_contents(contents).into()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::fixtures::{circle_scene, two_runs};
+    use super::super::{RecordOptions, inspect, write_recording};
+
+    #[test]
+    fn blueprint_has_a_view_per_run_and_per_series() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("circle.rrd");
+        write_recording(
+            &path,
+            "circle",
+            &circle_scene(),
+            &two_runs(),
+            &RecordOptions::default(),
+        )
+        .unwrap();
+        let bp = inspect(&path).unwrap().blueprint.unwrap();
+        let views = bp
+            .entities
+            .iter()
+            .filter(|e| e.starts_with("/view/") && e.matches('/').count() == 2);
+        // 2 spatial views + theta, q, V, distance (no clearance in this scenario).
+        assert_eq!(views.count(), 6, "{:?}", bp.entities);
+        for panel in [
+            "/time_panel",
+            "/blueprint_panel",
+            "/selection_panel",
+            "/viewport",
+        ] {
+            assert!(
+                bp.entities.iter().any(|e| e == panel),
+                "{panel}: {:?}",
+                bp.entities
+            );
+        }
+    }
+}

@@ -1,0 +1,15 @@
+//! Rerun recordings of a scenario: every run's trajectory, signals and events, drawn on the
+//! scenario's static scene, with a layout that puts the runs side by side; and the way back, reading
+//! a recording with the rerun crate to say what it holds.
+
+mod blueprint;
+#[cfg(test)]
+mod fixtures;
+mod readback;
+mod recording;
+mod run;
+mod world;
+
+pub use blueprint::layout;
+pub use readback::{BlueprintInfo, EntityInfo, RecordingInfo, inspect};
+pub use recording::{RecordOptions, log_to_stream, write_recording};

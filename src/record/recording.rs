@@ -1,0 +1,313 @@
+//! Writing the runs of one scenario to a Rerun recording: the static scene under `/world/`, each run
+//! under `/<controller>/` (see `run.rs`), and the layout; to a file, atomically, or to any stream.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use rerun::{RecordingStream, RecordingStreamBuilder};
+
+use super::run::log_trace;
+use super::world::log_world;
+use crate::scene::Scene;
+use crate::trace::Trace;
+
+/// How a recording is identified, so that viewers group and name it consistently.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RecordOptions {
+    /// Rerun application id: recordings of one application share their blueprint in the viewer.
+    pub application_id: String,
+    /// Seed of the runs, part of the recording id so that reruns of the same inputs get the same id.
+    pub seed: u64,
+}
+
+impl Default for RecordOptions {
+    fn default() -> Self {
+        RecordOptions {
+            application_id: "synseek".to_string(),
+            seed: 0,
+        }
+    }
+}
+
+impl RecordOptions {
+    /// The recording id of `scenario`: a function of the scenario and the seed only (never random),
+    /// so the same inputs give the same recording id.
+    pub fn recording_id(&self, scenario: &str) -> String {
+        format!("{scenario}-seed-{}", self.seed)
+    }
+}
+
+/// Writes the recording of `scenario` (scene, runs and layout) to `path`, atomically: the file is
+/// written under a temporary name in the same folder and renamed only once complete, so a reader
+/// never sees a partial recording.
+pub fn write_recording(
+    path: &Path,
+    scenario: &str,
+    scene: &Scene,
+    traces: &[Trace],
+    options: &RecordOptions,
+) -> Result<()> {
+    let tmp = temporary_path(path)?;
+    let written = (|| -> Result<()> {
+        let app = rerun::ApplicationId::try_new(options.application_id.as_str())
+            .map_err(|e| anyhow::anyhow!("application id {:?}: {e}", options.application_id))?;
+        let rec = RecordingStreamBuilder::new(app)
+            .recording_id(options.recording_id(scenario))
+            .enabled(true) // a file was asked for: ignore the RERUN environment variable
+            .with_blueprint(super::layout(scene, traces))
+            .save(&tmp)
+            .with_context(|| format!("cannot create {}", tmp.display()))?;
+        log_to_stream(&rec, scenario, scene, traces)?;
+        rec.flush_blocking()
+            .with_context(|| format!("cannot write {}", tmp.display()))?;
+        drop(rec); // the footer is written when the last handle goes
+        std::fs::rename(&tmp, path)
+            .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
+    })();
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
+}
+
+/// `.<name>.tmp-<pid>` next to `path`: same folder, so the final rename stays on one file system.
+fn temporary_path(path: &Path) -> Result<PathBuf> {
+    let name = path
+        .file_name()
+        .with_context(|| format!("{} is not a file path", path.display()))?;
+    let tmp = format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id());
+    Ok(path.with_file_name(tmp))
+}
+
+/// Logs the scene and every run to `rec`, whatever its sink (file, live viewer, memory), so that
+/// saving and streaming share one description of the recording. The blueprint is not sent here.
+pub fn log_to_stream(
+    rec: &RecordingStream,
+    scenario: &str,
+    scene: &Scene,
+    traces: &[Trace],
+) -> Result<()> {
+    for (k, trace) in traces.iter().enumerate() {
+        check(trace).with_context(|| format!("scenario {scenario}: trace {k} is inconsistent"))?;
+        if traces[..k].iter().any(|o| o.controller == trace.controller) {
+            bail!(
+                "scenario {scenario}: two traces of controller {:?}",
+                trace.controller
+            );
+        }
+    }
+    log_world(rec, scene, traces.iter().flat_map(|tr| &tr.position))?;
+    for trace in traces {
+        log_trace(rec, scene, trace)
+            .with_context(|| format!("scenario {scenario}: logging {}", trace.controller))?;
+    }
+    Ok(())
+}
+
+/// Every column of a trace must have one value per sample, or the recorded rows would be shifted.
+fn check(trace: &Trace) -> Result<()> {
+    let c = &trace.controller;
+    if c.is_empty() || c.contains(['/', ' ']) {
+        bail!("controller name {c:?} cannot be an entity path part");
+    }
+    let n = trace.len();
+    let mut columns = vec![
+        ("j", trace.j.len()),
+        ("position", trace.position.len()),
+        ("v", trace.v.len()),
+        ("q", trace.q.len()),
+        ("mu", trace.mu.len()),
+        ("distance", trace.distance.len()),
+        ("perturbation", trace.perturbation.len()),
+    ];
+    columns.extend(trace.theta.iter().map(|c| ("theta", c.len())));
+    columns.extend(trace.u.iter().map(|c| ("u", c.len())));
+    columns.extend(trace.clearance.as_ref().map(|c| ("clearance", c.len())));
+    columns.extend(trace.attitude.as_ref().map(|c| ("attitude", c.len())));
+    for (name, len) in columns {
+        if len != n {
+            bail!("{c}: column {name} has {len} values for {n} samples");
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::fixtures::{arc_trace, circle_scene, two_runs};
+    use super::super::run::entity;
+    use super::*;
+    use crate::scene::{SceneDim, SceneItem};
+
+    #[test]
+    fn recording_holds_every_run_and_no_temporary_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("circle.rrd");
+        write_recording(
+            &path,
+            "circle",
+            &circle_scene(),
+            &two_runs(),
+            &RecordOptions::default(),
+        )
+        .unwrap();
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, ["circle.rrd"], "only the recording is left");
+
+        let info = super::super::inspect(&path).unwrap();
+        assert_eq!(info.recording_id, "circle-seed-0");
+        assert_eq!(info.application_id, "synseek");
+        for t in ["t", "j"] {
+            assert!(
+                info.timelines.iter().any(|n| n == t),
+                "timeline {t}: {:?}",
+                info.timelines
+            );
+        }
+        for c in ["hybrid", "nonhybrid"] {
+            for leaf in [
+                "path",
+                "point",
+                "jumps",
+                "events",
+                "V",
+                "q",
+                "mu",
+                "distance",
+                "perturbation",
+                "theta/1",
+                "theta/2",
+                "u/1",
+                "u/2",
+                "theta_switch",
+            ] {
+                let e = info
+                    .entity(&entity(c, leaf))
+                    .unwrap_or_else(|| panic!("{c}/{leaf} missing"));
+                let rows = match leaf {
+                    "path" | "jumps" => 0,
+                    "events" => 2,
+                    "theta_switch" => 1,
+                    _ => 100,
+                };
+                assert_eq!(e.rows_on_t, rows, "{c}/{leaf}");
+            }
+            assert!(info.entity(&entity(c, "clearance")).is_none());
+            assert!(info.entity(&entity(c, "body")).is_none());
+        }
+        for w in ["/world/circle", "/world/target", "/world/bad"] {
+            assert!(info.entity(w).unwrap().static_rows > 0, "{w}");
+        }
+        let bp = info.blueprint.as_ref().expect("a blueprint");
+        assert!(bp.entity_count > 0);
+    }
+
+    #[test]
+    fn rigid_body_and_sphere_are_recorded_in_3d() {
+        let scene = Scene {
+            dim: SceneDim::Three,
+            items: vec![SceneItem::Sphere {
+                name: "sphere".into(),
+                radius: 1.0,
+                color: [120, 120, 200, 40],
+            }],
+            rigid_body: true,
+        };
+        let mut tr = arc_trace("hybrid", 50, 0.0, 1.0);
+        tr.attitude = Some(
+            (0..50)
+                .map(|k| {
+                    let (s, c) = (k as f32 * 0.05).sin_cos();
+                    [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
+                })
+                .collect(),
+        );
+        tr.clearance = Some(vec![1.0; 50]);
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("sphere.rrd");
+        let options = RecordOptions {
+            seed: 7,
+            ..RecordOptions::default()
+        };
+        write_recording(&path, "sphere", &scene, &[tr], &options).unwrap();
+        let info = super::super::inspect(&path).unwrap();
+        assert_eq!(info.recording_id, "sphere-seed-7");
+        for (e, rows) in [
+            ("/hybrid/body", 50),
+            ("/hybrid/clearance", 50),
+            ("/hybrid/point", 50),
+        ] {
+            assert_eq!(info.entity(e).unwrap().rows_on_t, rows, "{e}");
+        }
+        for e in [
+            "/hybrid/body/box",
+            "/hybrid/body/axes",
+            "/world/sphere",
+            "/hybrid/path",
+        ] {
+            assert!(info.entity(e).unwrap().static_rows > 0, "{e}");
+        }
+    }
+
+    #[test]
+    fn inconsistent_traces_are_refused() {
+        let mut tr = arc_trace("hybrid", 10, 0.0, 1.0);
+        tr.q.pop();
+        let (rec, _storage) = RecordingStreamBuilder::new("synseek").memory().unwrap();
+        let err = log_to_stream(&rec, "circle", &circle_scene(), &[tr]).unwrap_err();
+        assert!(
+            format!("{err:#}").contains("column q has 9 values for 10 samples"),
+            "{err:#}"
+        );
+        let twice = [
+            arc_trace("hybrid", 10, 0.0, 1.0),
+            arc_trace("hybrid", 10, 0.0, 1.0),
+        ];
+        assert!(log_to_stream(&rec, "circle", &circle_scene(), &twice).is_err());
+    }
+
+    #[test]
+    fn non_finite_samples_and_empty_runs_are_recorded() {
+        let mut broken = arc_trace("hybrid", 20, 0.0, 1.0);
+        broken.position[19] = [f32::NAN, 0.0, 0.0];
+        broken.v[19] = f64::INFINITY;
+        let empty = Trace::new("nonhybrid", 1, 1);
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("broken.rrd");
+        write_recording(
+            &path,
+            "broken",
+            &circle_scene(),
+            &[broken, empty],
+            &RecordOptions::default(),
+        )
+        .unwrap();
+        let info = super::super::inspect(&path).unwrap();
+        assert_eq!(info.entity("/hybrid/point").unwrap().rows_on_t, 19);
+        assert_eq!(info.entity("/hybrid/V").unwrap().rows_on_t, 20);
+        assert!(info.entity("/nonhybrid/path").is_some());
+        assert!(info.entity("/nonhybrid/V").is_none());
+    }
+
+    #[test]
+    fn failed_write_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut tr = arc_trace("hybrid", 10, 0.0, 1.0);
+        tr.v.clear();
+        let path = dir.path().join("bad.rrd");
+        assert!(
+            write_recording(
+                &path,
+                "circle",
+                &circle_scene(),
+                &[tr],
+                &RecordOptions::default()
+            )
+            .is_err()
+        );
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+}
