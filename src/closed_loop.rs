@@ -8,9 +8,9 @@
 use nalgebra::SVector;
 
 use crate::controller::{Law, MinimumSeeking};
+use crate::example::Example;
 use crate::hybrid::{HybridSystem, State};
 use crate::manifold::Manifold;
-use crate::perturbation::Perturbation;
 use crate::plant::{Plant, drive};
 use crate::synergy::{PotentialFamily, best_mode, grad_v_q, mu};
 use crate::uncertainty::Schedule;
@@ -23,14 +23,16 @@ pub struct Mode {
 }
 
 /// The closed loop H_cl (or H_V for the averaged law).
-pub struct ClosedLoop<'a, const N: usize, P, F> {
-    pub plant: &'a P,
-    pub family: &'a F,
+pub struct ClosedLoop<'a, const N: usize, E: Example<N>> {
+    pub example: &'a E,
+    pub plant: &'a E::Plant,
+    pub family: &'a E::Family,
     pub law: Law,
     pub es: &'a MinimumSeeking,
     pub delta: f64,
     pub schedule: &'a Schedule,
-    pub perturbation: Option<Perturbation<N>>,
+    /// Amplitude a and radius r of the adversarial pull (the example says towards where and how).
+    pub perturbation: Option<(f64, f64)>,
 }
 
 /// What the closed loop shows at a state, for recording and summaries.
@@ -44,7 +46,12 @@ pub struct Measurement {
     pub perturbation: f64,
 }
 
-impl<const N: usize, P: Plant<N>, F: PotentialFamily<N>> ClosedLoop<'_, N, P, F> {
+impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
+    /// The closed loop of `example` under `law`.
+    pub fn new(example: &'a E, law: Law, es: &'a MinimumSeeking, delta: f64, schedule: &'a Schedule, perturbation: Option<(f64, f64)>) -> Self {
+        ClosedLoop { example, plant: example.plant(), family: example.family(), law, es, delta, schedule, perturbation }
+    }
+
     /// The measured potential V(x).
     pub fn potential(&self, p: &SVector<f64, N>, q: usize) -> f64 {
         if self.law.has_logic() { self.family.v_q(p, q) } else { self.family.w(p) }
@@ -89,7 +96,7 @@ impl<const N: usize, P: Plant<N>, F: PotentialFamily<N>> ClosedLoop<'_, N, P, F>
     }
 
     fn disturbance(&self, p: &SVector<f64, N>) -> SVector<f64, N> {
-        self.perturbation.map_or(SVector::zeros(), |d| d.at(self.plant.manifold(), p))
+        self.perturbation.map_or(SVector::zeros(), |(a, r)| self.example.disturbance(p, a, r))
     }
 
     fn schedule_guard(&self, t: f64, k: usize) -> f64 {
@@ -101,7 +108,7 @@ impl<const N: usize, P: Plant<N>, F: PotentialFamily<N>> ClosedLoop<'_, N, P, F>
     }
 }
 
-impl<const N: usize, P: Plant<N>, F: PotentialFamily<N>> HybridSystem<N> for ClosedLoop<'_, N, P, F> {
+impl<const N: usize, E: Example<N>> HybridSystem<N> for ClosedLoop<'_, N, E> {
     type Discrete = Mode;
 
     fn flow_map(&self, t: f64, p: &SVector<f64, N>, d: &Mode) -> SVector<f64, N> {

@@ -8,7 +8,6 @@ use crate::closed_loop::{ClosedLoop, Mode};
 use crate::controller::{Law, MinimumSeeking};
 use crate::example::Example;
 use crate::hybrid::{HybridTime, Observer, SolverOptions, State, Termination, simulate};
-use crate::perturbation::Perturbation;
 use crate::plant::Plant;
 use crate::trace::{Event, EventKind, Trace};
 use crate::uncertainty::Schedule;
@@ -39,20 +38,7 @@ pub struct RunOutput {
 /// Runs `law` on `example`.
 pub fn run<const N: usize, E: Example<N>>(example: &E, law: Law, settings: &RunSettings) -> RunOutput {
     let plant = example.plant();
-    let perturbation = settings.perturbation.map(|(amplitude, radius)| Perturbation {
-        amplitude,
-        radius,
-        toward: example.bad_point(),
-    });
-    let system = ClosedLoop {
-        plant,
-        family: example.family(),
-        law,
-        es: &settings.es,
-        delta: settings.delta,
-        schedule: &settings.schedule,
-        perturbation,
-    };
+    let system = ClosedLoop::new(example, law, &settings.es, settings.delta, &settings.schedule, settings.perturbation);
     let mut solver = settings.solver.clone();
     if !law.is_oscillatory() {
         // No dither to resolve: the averaged and model-based flows are smooth.
@@ -65,6 +51,7 @@ pub fn run<const N: usize, E: Example<N>>(example: &E, law: Law, settings: &RunS
         period: 1.0 / settings.samples_per_second,
         next: 0.0,
         interrupt: settings.interrupt,
+        clear: true,
     };
     let start = Instant::now();
     let s0 = State { x: example.initial(), d: Mode { q: settings.q0, k: 0 } };
@@ -78,15 +65,31 @@ pub fn run<const N: usize, E: Example<N>>(example: &E, law: Law, settings: &RunS
 
 /// Samples the closed loop at the display rate, and at every jump (before and after).
 struct Sampler<'a, const N: usize, E: Example<N>> {
-    system: &'a ClosedLoop<'a, N, E::Plant, E::Family>,
+    system: &'a ClosedLoop<'a, N, E>,
     example: &'a E,
     trace: Trace,
     period: f64,
     next: f64,
     interrupt: Option<&'static std::sync::atomic::AtomicBool>,
+    /// Whether the vehicle was clear of the obstacle at the last step.
+    clear: bool,
 }
 
 impl<const N: usize, E: Example<N>> Sampler<'_, N, E> {
+    /// Clearance is checked at every solver step, not only at samples, so that no collision
+    /// between two samples goes unseen; a collision is an entry into penetration.
+    fn watch_clearance(&mut self, x: &nalgebra::SVector<f64, N>) {
+        if let Some(c) = self.example.clearance(x) {
+            let tr = &mut self.trace;
+            let was_clear = tr.min_clearance.is_none_or(|_| self.clear);
+            tr.min_clearance = Some(tr.min_clearance.map_or(c, |m| m.min(c)));
+            self.clear = c > 0.0;
+            if was_clear && !self.clear {
+                tr.collisions += 1;
+            }
+        }
+    }
+
     fn sample(&mut self, time: HybridTime, s: &State<N, Mode>) {
         let m = self.system.measure(time.t, s);
         let tr = &mut self.trace;
@@ -108,16 +111,21 @@ impl<const N: usize, E: Example<N>> Sampler<'_, N, E> {
         }
         tr.distance.push(self.example.distance(&s.x));
         tr.perturbation.push(m.perturbation);
+        if let Some(c) = self.example.clearance(&s.x) {
+            tr.clearance.get_or_insert_with(Vec::new).push(c);
+        }
     }
 }
 
 impl<const N: usize, E: Example<N>> Observer<N, Mode> for Sampler<'_, N, E> {
     fn start(&mut self, time: HybridTime, s: &State<N, Mode>) {
+        self.watch_clearance(&s.x);
         self.sample(time, s);
         self.next = self.period;
     }
 
     fn flow_step(&mut self, time: HybridTime, s: &State<N, Mode>) {
+        self.watch_clearance(&s.x);
         // A small slack so that samples at k/rate are not lost to rounding of t.
         if time.t >= self.next - 1e-9 * self.period {
             self.sample(time, s);

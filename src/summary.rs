@@ -22,6 +22,12 @@ pub struct RunSummary {
     /// The largest |d(p)| along the run.
     pub max_perturbation: f64,
     pub termination: String,
+    /// The smallest clearance to the obstacle's true shape at any solver step (vehicles only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_clearance: Option<f64>,
+    /// Entries into the obstacle (vehicles only); a collision makes the run a failure.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub collisions: Option<usize>,
     /// The termination with its data (time of the cause, ...).
     pub termination_detail: Termination,
 }
@@ -55,13 +61,15 @@ pub fn summarize(trace: &Trace, t_end: f64, tolerance: f64, wall_seconds: f64) -
         controller: trace.controller.clone(),
         final_distance,
         time_to_target,
-        success: trace.termination.is_normal() && final_distance <= tolerance,
+        success: trace.termination.is_normal() && final_distance <= tolerance && trace.collisions == 0,
         q_jumps: count(|k| matches!(k, EventKind::QJump { .. })),
         theta_switches: count(|k| matches!(k, EventKind::ThetaSwitch { .. })),
         steps: trace.steps,
         wall_seconds,
         max_perturbation: trace.perturbation.iter().copied().fold(0.0, f64::max),
         termination: trace.termination.name().to_string(),
+        min_clearance: trace.min_clearance,
+        collisions: trace.min_clearance.map(|_| trace.collisions),
         termination_detail: trace.termination.clone(),
     }
 }

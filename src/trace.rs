@@ -35,6 +35,10 @@ pub struct Trace {
     pub perturbation: Vec<f64>,
     /// Clearance to the obstacle's true shape (vehicle examples only).
     pub clearance: Option<Vec<f64>>,
+    /// The smallest clearance met at any solver step (vehicle examples only).
+    pub min_clearance: Option<f64>,
+    /// How many times the vehicle entered the obstacle (checked at every solver step).
+    pub collisions: usize,
     /// Jumps of q and switches of theta, in order.
     pub events: Vec<Event>,
     /// Why the solver stopped.
@@ -80,6 +84,8 @@ impl Trace {
             distance: Vec::new(),
             perturbation: Vec::new(),
             clearance: None,
+            min_clearance: None,
+            collisions: 0,
             events: Vec::new(),
             termination: Termination::TimeReached,
             steps: 0,

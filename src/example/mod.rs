@@ -13,6 +13,7 @@ pub use sphere::Sphere2;
 use nalgebra::SVector;
 
 use crate::controller::EsInput;
+use crate::perturbation::Perturbation;
 use crate::plant::Plant;
 use crate::scene::Scene;
 use crate::synergy::PotentialFamily;
@@ -47,6 +48,19 @@ pub trait Example<const N: usize>: Sync {
 
     /// The static picture.
     fn scene(&self) -> Scene;
+
+    /// The adversarial perturbation d(p) with amplitude a and radius r (NOTES): by default the
+    /// ambient pull towards p#, projected on T_pM. An example whose pull lives elsewhere (the
+    /// vehicles, in the plane) overrides it.
+    fn disturbance(&self, p: &SVector<f64, N>, amplitude: f64, radius: f64) -> SVector<f64, N> {
+        Perturbation { amplitude, radius, toward: self.bad_point() }.at(self.plant().manifold(), p)
+    }
+
+    /// Clearance between the vehicle and the obstacle's true shape (negative when penetrating),
+    /// for examples with an obstacle.
+    fn clearance(&self, _p: &SVector<f64, N>) -> Option<f64> {
+        None
+    }
 
     /// How the law (11) drives each input: by default input i by oscillator i.
     fn es_inputs(&self) -> Vec<EsInput> {
