@@ -5,7 +5,8 @@
 //! The layout follows the mathematics: [`hybrid`] is a generic hybrid system (C, F, D, G) and its
 //! solver; [`manifold`] the spaces; [`synergy`] the synergistic potentials and the q-logic;
 //! [`uncertainty`] the unknown directions θ; [`controller`] the laws compared; [`plant`] and
-//! [`example`] the paper's five examples; [`closed_loop`] puts them together; [`record`] writes
+//! [`example`] the paper's five examples, [`obstacle`] the vehicles' obstacle (parry geometry and the
+//! diffeomorphism φ of eq. (24)); [`closed_loop`] puts them together; [`record`] writes
 //! what a run shows.
 
 pub mod app;
@@ -16,6 +17,7 @@ pub mod error;
 pub mod example;
 pub mod hybrid;
 pub mod manifold;
+pub mod obstacle;
 pub mod perturbation;
 pub mod plant;
 pub mod record;

@@ -1,10 +1,13 @@
 //! The manifolds M the plants evolve on, embedded in an ambient R^N with its Euclidean metric
 //! (paper, Section 4): each gives the projection onto T_pM, a retraction back onto M after every
-//! solver step, and the ambient distance used for targets and perturbations.
+//! solver step, and the ambient distance used for targets and perturbations. The vehicles' R × S1
+//! (and R × S1 × S1 with the heading) are the images of the plane under φ of eq. (24).
 
+mod cylinder;
 pub mod rotation;
 mod sphere;
 
+pub use cylinder::Cylinder;
 pub use rotation::Rotations;
 pub use sphere::Sphere;
 

@@ -7,10 +7,12 @@
 //! can drift from its potential.
 
 mod circle;
+mod cylinder;
 mod rotation;
 mod sphere;
 
 pub use circle::CircleFamily;
+pub use cylinder::CylinderFamily;
 pub use rotation::RotationFamily;
 pub use sphere::SphereFamily;
 

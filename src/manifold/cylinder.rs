@@ -1,0 +1,68 @@
+//! The manifolds of the vehicles (Sections 4.2 and 4.5): R × S1 ⊂ R^3, with p = (ρ, ϑ_1, ϑ_2) the
+//! image of the plane outside the obstacle's bounding ball under φ of eq. (24), and
+//! R × S1 × S1 ⊂ R^5 for the nonholonomic vehicle, p = (μ, ψ) with its heading ψ ∈ S1. Both are
+//! R × (S1)^k ⊂ R^{1+2k}: coordinate 0 is the line, each following pair a unit circle.
+
+use nalgebra::SVector;
+
+use super::Manifold;
+
+/// R × (S1)^k in R^N, N = 1 + 2k (N = 3: R × S1; N = 5: R × S1 × S1).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Cylinder;
+
+impl<const N: usize> Manifold<N> for Cylinder {
+    /// T_p = R × T_ϑS1 × ...: the line's component is kept, each circle's loses its radial part.
+    fn project_tangent(&self, p: &SVector<f64, N>, v: &SVector<f64, N>) -> SVector<f64, N> {
+        debug_assert!(N % 2 == 1, "R x (S1)^k lives in an odd dimension, got {N}");
+        let mut out = *v;
+        for k in (1..N).step_by(2) {
+            let (a, b) = (p[k], p[k + 1]);
+            let n2 = a * a + b * b;
+            let radial = (v[k] * a + v[k + 1] * b) / n2;
+            out[k] -= radial * a;
+            out[k + 1] -= radial * b;
+        }
+        out
+    }
+
+    /// Normalises each circle's pair; the line's coordinate is free.
+    fn retract(&self, p: &SVector<f64, N>) -> SVector<f64, N> {
+        let mut out = *p;
+        for k in (1..N).step_by(2) {
+            let n = p[k].hypot(p[k + 1]);
+            out[k] /= n;
+            out[k + 1] /= n;
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Vector3, Vector5};
+
+    use super::*;
+
+    #[test]
+    fn retraction_normalises_each_circle_and_fixes_the_line() {
+        let p = Vector5::new(-2.5, 3.0, 4.0, 0.0, -0.5);
+        let r = Cylinder.retract(&p);
+        assert_eq!(r, Vector5::new(-2.5, 0.6, 0.8, 0.0, -1.0));
+        assert!(Manifold::<5>::distance_to(&Cylinder, &r) < 1e-15);
+    }
+
+    #[test]
+    fn projection_is_orthogonal_onto_the_tangent_space() {
+        let p = Vector3::new(0.7, 0.6, -0.8);
+        let v = Vector3::new(1.5, 2.0, -1.0);
+        let pv = Cylinder.project_tangent(&p, &v);
+        // Tangent: no component along ϑ; the line's component untouched.
+        assert!((pv[1] * p[1] + pv[2] * p[2]).abs() < 1e-15);
+        assert_eq!(pv[0], v[0]);
+        // Orthogonal: the residual is along (0, ϑ).
+        let res = v - pv;
+        assert!(res[0] == 0.0 && (res[1] * p[2] - res[2] * p[1]).abs() < 1e-15);
+        assert!((Cylinder.project_tangent(&p, &pv) - pv).norm() < 1e-15);
+    }
+}
