@@ -1,0 +1,128 @@
+//! The paper's claims on the circle (Sec. 4.1), the sphere (4.3) and SO(3) (4.4), for seeds 1-5:
+//! the hybrid law and the averaged flow reach the target from p# despite the adversarial pull,
+//! the non-hybrid law stays trapped; and invariants of the simulation itself.
+
+use nalgebra::SVector;
+use synseek::closed_loop::{ClosedLoop, Mode};
+use synseek::controller::Law;
+use synseek::example::Example;
+use synseek::hybrid::{HybridTime, Observer, State, simulate};
+use synseek::manifold::Manifold;
+use synseek::plant::Plant;
+use synseek::scenario::AnyExample;
+use synseek::summary::{RunSummary, summarize};
+
+use crate::prepared;
+
+fn verdicts(name: &str, seed: u64) -> Vec<RunSummary> {
+    let p = prepared(name, &[&format!("seed={seed}")]);
+    p.config
+        .controllers
+        .iter()
+        .map(|&law| {
+            let out = p.run(law);
+            summarize(&out.trace, p.config.t_end, p.config.tolerance, out.wall_seconds)
+        })
+        .collect()
+}
+
+/// Hybrid and averaged succeed (final distance <= tolerance), non-hybrid ends at least `trapped`
+/// away (p# is 2 away on a sphere, 2√2 on SO(3) in |R - I|_F).
+fn check_example(name: &str, trapped: f64) {
+    for seed in 1..=5 {
+        for r in verdicts(name, seed) {
+            let ctx = format!("{name}, seed {seed}, {}: final distance {:.4}", r.controller, r.final_distance);
+            assert_eq!(r.termination, "time reached", "{ctx}");
+            match r.controller.as_str() {
+                "hybrid" | "averaged" => assert!(r.success, "{ctx}"),
+                "nonhybrid" => assert!(r.final_distance >= trapped, "{ctx}: should stay trapped at p#"),
+                other => panic!("unexpected controller {other}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn circle_hybrid_escapes_and_nonhybrid_stays_trapped() {
+    check_example("circle", 1.5);
+}
+
+#[test]
+fn sphere_hybrid_escapes_and_nonhybrid_stays_trapped() {
+    check_example("sphere", 1.5);
+}
+
+#[test]
+fn so3_hybrid_escapes_and_nonhybrid_stays_trapped() {
+    check_example("so3", 2.0);
+}
+
+/// Watches every solver step: the largest distance of p from M, and the potential along flows.
+struct Watch<'a, const N: usize, E: Example<N>> {
+    system: &'a ClosedLoop<'a, N, E>,
+    drift: f64,
+    /// The largest increase of V between consecutive flow steps.
+    rise: f64,
+    last_v: Option<f64>,
+}
+
+impl<const N: usize, E: Example<N>> Observer<N, Mode> for Watch<'_, N, E> {
+    fn flow_step(&mut self, _time: HybridTime, s: &State<N, Mode>) {
+        let m = self.system.plant.manifold();
+        self.drift = self.drift.max(m.distance_to(&s.x));
+        let v = self.system.potential(&s.x, s.d.q);
+        if let Some(prev) = self.last_v {
+            self.rise = self.rise.max(v - prev);
+        }
+        self.last_v = Some(v);
+    }
+    fn jump(&mut self, _time: HybridTime, _b: &State<N, Mode>, a: &State<N, Mode>) {
+        // V may only drop at a q-jump (by at least δ); restart the comparison after it.
+        self.last_v = Some(self.system.potential(&a.x, a.d.q));
+    }
+}
+
+/// (drift from M over the run, largest rise of V along flows) for `law` without perturbation.
+fn watch<const N: usize, E: Example<N>>(e: &E, p: &synseek::scenario::Prepared, law: Law) -> (f64, f64) {
+    let st = &p.settings;
+    let system = ClosedLoop::new(e, law, &st.es, st.delta, &st.schedule, None);
+    let mut solver = st.solver.clone();
+    if !law.is_oscillatory() {
+        solver.step = st.smooth_step;
+    }
+    let mut w = Watch { system: &system, drift: 0.0, rise: 0.0, last_v: None };
+    let s0 = State { x: e.initial() + SVector::<f64, N>::zeros(), d: Mode { q: st.q0, k: 0 } };
+    simulate(&system, s0, &solver, &mut w);
+    (w.drift, w.rise)
+}
+
+fn watch_any(name: &str, law: Law) -> (f64, f64) {
+    let p = prepared(name, &[]);
+    match &p.example {
+        AnyExample::Circle(e) => watch(e, &p, law),
+        AnyExample::Sphere(e) => watch(e, &p, law),
+        AnyExample::So3(e) => watch(e, &p, law),
+        #[allow(unreachable_patterns)]
+        _ => unreachable!(),
+    }
+}
+
+#[test]
+fn states_stay_on_their_manifold_over_a_whole_run() {
+    for name in ["circle", "sphere", "so3"] {
+        for law in [Law::Hybrid, Law::Averaged] {
+            let (drift, _) = watch_any(name, law);
+            assert!(drift < 1e-9, "{name} {law}: drift {drift:e}");
+        }
+    }
+}
+
+/// Along the averaged flow (the ideal closed loop H_V, no perturbation) V = V_q is a Lyapunov
+/// function: it does not increase during flows (eq. (7b)); RK4 rounding allows 1e-12 per step.
+#[test]
+fn along_the_averaged_flow_v_does_not_increase() {
+    for name in ["circle", "sphere", "so3"] {
+        let (_, rise) = watch_any(name, Law::Averaged);
+        assert!(rise < 1e-12, "{name}: V rose by {rise:e} between two steps");
+    }
+}
