@@ -18,12 +18,18 @@ pub struct Perturbation<const N: usize> {
 impl<const N: usize> Perturbation<N> {
     /// d(p), tangent to M at p.
     pub fn at<M: Manifold<N>>(&self, m: &M, p: &SVector<f64, N>) -> SVector<f64, N> {
+        m.project_tangent(p, &self.ambient(p))
+    }
+
+    /// The pull before projection, a β(|p - p#| / r) (p# - p): d itself in a flat space (the
+    /// vehicles' plane).
+    pub fn ambient(&self, p: &SVector<f64, N>) -> SVector<f64, N> {
         let s = (p - self.toward).norm() / self.radius;
         if self.amplitude == 0.0 || s >= 1.0 {
             return SVector::zeros();
         }
         let beta = (1.0 - s * s).powi(2);
-        m.project_tangent(p, &((self.toward - p) * (self.amplitude * beta)))
+        (self.toward - p) * (self.amplitude * beta)
     }
 }
 

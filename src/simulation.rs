@@ -77,8 +77,8 @@ struct Sampler<'a, const N: usize, E: Example<N>> {
 
 impl<const N: usize, E: Example<N>> Sampler<'_, N, E> {
     /// Clearance is checked at every solver step, not only at samples, so that no collision
-    /// between two samples goes unseen; a collision is an entry into penetration.
-    fn watch_clearance(&mut self, x: &nalgebra::SVector<f64, N>) {
+    /// between two samples goes unseen; a collision is an entry into penetration, kept as an event.
+    fn watch_clearance(&mut self, time: HybridTime, x: &nalgebra::SVector<f64, N>) {
         if let Some(c) = self.example.clearance(x) {
             let tr = &mut self.trace;
             let was_clear = tr.min_clearance.is_none_or(|_| self.clear);
@@ -86,6 +86,7 @@ impl<const N: usize, E: Example<N>> Sampler<'_, N, E> {
             self.clear = c > 0.0;
             if was_clear && !self.clear {
                 tr.collisions += 1;
+                tr.events.push(Event { t: time.t, j: time.j as i64, position: self.example.display(x), kind: EventKind::Collision });
             }
         }
     }
@@ -98,6 +99,9 @@ impl<const N: usize, E: Example<N>> Sampler<'_, N, E> {
         tr.position.push(self.example.display(&s.x));
         if let Some(att) = self.example.attitude(&s.x) {
             tr.attitude.get_or_insert_with(Vec::new).push(att);
+        }
+        if let Some(h) = self.example.heading(&s.x) {
+            tr.heading.get_or_insert_with(Vec::new).push(h);
         }
         tr.v.push(m.v);
         tr.q.push(s.d.q as f64);
@@ -119,13 +123,13 @@ impl<const N: usize, E: Example<N>> Sampler<'_, N, E> {
 
 impl<const N: usize, E: Example<N>> Observer<N, Mode> for Sampler<'_, N, E> {
     fn start(&mut self, time: HybridTime, s: &State<N, Mode>) {
-        self.watch_clearance(&s.x);
+        self.watch_clearance(time, &s.x);
         self.sample(time, s);
         self.next = self.period;
     }
 
     fn flow_step(&mut self, time: HybridTime, s: &State<N, Mode>) {
-        self.watch_clearance(&s.x);
+        self.watch_clearance(time, &s.x);
         // A small slack so that samples at k/rate are not lost to rounding of t.
         if time.t >= self.next - 1e-9 * self.period {
             self.sample(time, s);

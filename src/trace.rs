@@ -19,6 +19,8 @@ pub struct Trace {
     pub position: Vec<[f32; 3]>,
     /// Attitude of a rigid body (row-major rotation matrix), for examples that draw one.
     pub attitude: Option<Vec<[[f32; 3]; 3]>>,
+    /// The vehicle's heading (a vector in scene coordinates) for examples with one (Section 4.5).
+    pub heading: Option<Vec<[f32; 3]>>,
     /// The measured potential V = V_q(p) (hybrid) or W(p) (non-hybrid).
     pub v: Vec<f64>,
     /// Logic mode q (constant 1 for controllers without q-logic).
@@ -39,7 +41,7 @@ pub struct Trace {
     pub min_clearance: Option<f64>,
     /// How many times the vehicle entered the obstacle (checked at every solver step).
     pub collisions: usize,
-    /// Jumps of q and switches of theta, in order.
+    /// Jumps of q, switches of theta and entries into the obstacle, in order.
     pub events: Vec<Event>,
     /// Why the solver stopped.
     pub termination: Termination,
@@ -65,6 +67,9 @@ pub enum EventKind {
     QJump { from: usize, to: usize },
     /// The unknown control directions switched (a jump of the automaton (14)).
     ThetaSwitch { from: Vec<i8>, to: Vec<i8> },
+    /// The vehicle entered the obstacle (its clearance became negative) during a flow; not a jump,
+    /// so `j` is the jump counter at that time.
+    Collision,
 }
 
 impl Trace {
@@ -76,6 +81,7 @@ impl Trace {
             j: Vec::new(),
             position: Vec::new(),
             attitude: None,
+            heading: None,
             v: Vec::new(),
             q: Vec::new(),
             mu: Vec::new(),

@@ -46,6 +46,12 @@ pub trait Example<const N: usize>: Sync {
         None
     }
 
+    /// The direction the vehicle faces (a vector in scene coordinates, drawn as an arrow at
+    /// `display(p)`), for examples with a heading: the nonholonomic vehicle's ψ.
+    fn heading(&self, _p: &SVector<f64, N>) -> Option<[f32; 3]> {
+        None
+    }
+
     /// The static picture.
     fn scene(&self) -> Scene;
 

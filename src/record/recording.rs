@@ -124,6 +124,7 @@ fn check(trace: &Trace) -> Result<()> {
     columns.extend(trace.u.iter().map(|c| ("u", c.len())));
     columns.extend(trace.clearance.as_ref().map(|c| ("clearance", c.len())));
     columns.extend(trace.attitude.as_ref().map(|c| ("attitude", c.len())));
+    columns.extend(trace.heading.as_ref().map(|c| ("heading", c.len())));
     for (name, len) in columns {
         if len != n {
             bail!("{c}: column {name} has {len} values for {n} samples");

@@ -1,14 +1,16 @@
 //! One run drawn and plotted, under `/<controller>/`: the whole trajectory (`path`, static), the state
 //! at the time cursor (`point`), the q-jumps (`jumps`, static) and every event (`events`), the
 //! series `V`, `q`, `mu`, `distance`, `perturbation`, `theta/<i>`, `u/<i>` (1-based) and `clearance`,
-//! with `theta_switch` markers, and for rigid-body scenes the attitude (`body`, a transform over time,
-//! with `body/box` and `body/axes`). Every sample carries both timelines of the hybrid time domain:
+//! with `theta_switch` markers, for rigid-body scenes the attitude (`body`, a transform over time,
+//! with `body/box` and `body/axes`), for vehicles with a heading an arrow at the vehicle over time
+//! (`heading`), and entries into an obstacle (`collisions`, static). Every sample carries both
+//! timelines of the hybrid time domain:
 //! `t` (a duration) and `j` (a sequence).
 
 use anyhow::Result;
 use rerun::components::{InterpolationMode, MarkerShape, Radius};
 use rerun::{
-    Arrows3D, Boxes3D, Color, FillMode, Points2D, Points3D, RecordingStream, Scalars, SeriesLines,
+    Arrows2D, Arrows3D, Boxes3D, Color, FillMode, Points2D, Points3D, RecordingStream, Scalars, SeriesLines,
     SeriesPoints, TextLog, TimeColumn, Transform3D,
 };
 
@@ -27,6 +29,10 @@ pub(super) const THETA_SWITCH: &str = "theta_switch";
 /// Colour of q-jump markers in the scene: cyan, distinct from every controller colour and from the
 /// examples' amber target.
 const JUMP_COLOR: Rgba = [0, 220, 220, 255];
+/// Colour of collision markers: magenta, distinct from the controllers and the q-jumps.
+const COLLISION_COLOR: Rgba = [255, 0, 255, 255];
+/// Length of the heading arrow, in scene units (the vehicles' scenes span a few units).
+const HEADING_LENGTH: f32 = 0.4;
 /// Colours of the components theta_i and u_i, by index.
 const INDEXED: [Rgba; 6] = [
     [211, 54, 130, 255],
@@ -90,6 +96,9 @@ pub(super) fn log_trace(rec: &RecordingStream, scene: &Scene, trace: &Trace) -> 
         series(CLEARANCE, "clearance", clearance, tint, Linear)?;
     }
     log_point(rec, scene.dim, trace, tint)?;
+    if let Some(heading) = &trace.heading {
+        log_heading(rec, scene.dim, trace, heading, tint)?;
+    }
     log_events(rec, scene.dim, trace, tint)?;
     if scene.rigid_body
         && let Some(attitude) = &trace.attitude
@@ -189,8 +198,57 @@ fn log_point(rec: &RecordingStream, dim: SceneDim, trace: &Trace, tint: Rgba) ->
     Ok(())
 }
 
-/// Events as a text log over time; q-jumps also as static points in the scene; theta switches also
-/// as markers on the theta plot (at 0, mid-way between -1 and +1).
+/// The heading at the time cursor: an arrow of fixed length from the vehicle's position.
+fn log_heading(
+    rec: &RecordingStream,
+    dim: SceneDim,
+    trace: &Trace,
+    heading: &[[f32; 3]],
+    tint: Rgba,
+) -> Result<()> {
+    let path = entity(&trace.controller, "heading");
+    let keep: Vec<usize> = (0..trace.len())
+        .filter(|&k| finite(&trace.position[k]) && finite(&heading[k]))
+        .collect();
+    let t: Vec<f64> = keep.iter().map(|&k| trace.t[k]).collect();
+    let j: Vec<i64> = keep.iter().map(|&k| trace.j[k]).collect();
+    let times = time_columns(&t, &j);
+    let arrow = |k: usize| {
+        let h = heading[k];
+        let n = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt().max(f32::EPSILON);
+        h.map(|x| x * HEADING_LENGTH / n)
+    };
+    let radius = [Radius::new_ui_points(1.5)];
+    match dim {
+        SceneDim::Two => {
+            let style = Arrows2D::update_fields()
+                .with_radii(radius)
+                .with_colors([color(tint)])
+                .with_draw_order(ORDER_POINT);
+            rec.log_static(path.as_str(), &style)?;
+            let columns = Arrows2D::update_fields()
+                .with_vectors(keep.iter().map(|&k| [arrow(k)[0], arrow(k)[1]]))
+                .with_origins(keep.iter().map(|&k| [trace.position[k][0], trace.position[k][1]]))
+                .columns_of_unit_batches()?;
+            rec.send_columns(path.as_str(), times, columns)?;
+        }
+        SceneDim::Three => {
+            let style = Arrows3D::update_fields()
+                .with_radii(radius)
+                .with_colors([color(tint)]);
+            rec.log_static(path.as_str(), &style)?;
+            let columns = Arrows3D::update_fields()
+                .with_vectors(keep.iter().map(|&k| arrow(k)))
+                .with_origins(keep.iter().map(|&k| trace.position[k]))
+                .columns_of_unit_batches()?;
+            rec.send_columns(path.as_str(), times, columns)?;
+        }
+    }
+    Ok(())
+}
+
+/// Events as a text log over time; q-jumps and collisions also as static points in the scene; theta
+/// switches also as markers on the theta plot (at 0, mid-way between -1 and +1).
 fn log_events(rec: &RecordingStream, dim: SceneDim, trace: &Trace, tint: Rgba) -> Result<()> {
     let c = trace.controller.as_str();
     if trace.events.is_empty() {
@@ -201,10 +259,15 @@ fn log_events(rec: &RecordingStream, dim: SceneDim, trace: &Trace, tint: Rgba) -
     let text = trace.events.iter().map(|e| match &e.kind {
         EventKind::QJump { from, to } => format!("q jump {from} → {to}"),
         EventKind::ThetaSwitch { from, to } => format!("θ switch {} → {}", signs(from), signs(to)),
+        EventKind::Collision => "collision: the vehicle entered the obstacle".to_string(),
     });
+    let level = |e: &crate::trace::Event| match e.kind {
+        EventKind::Collision => rerun::TextLogLevel::WARN,
+        _ => rerun::TextLogLevel::INFO,
+    };
     let log = TextLog::update_fields()
         .with_many_text(text)
-        .with_many_level(trace.events.iter().map(|_| rerun::TextLogLevel::INFO))
+        .with_many_level(trace.events.iter().map(level))
         .with_many_color(trace.events.iter().map(|_| color(tint)));
     rec.send_columns(
         entity(c, "events"),
@@ -226,6 +289,24 @@ fn log_events(rec: &RecordingStream, dim: SceneDim, trace: &Trace, tint: Rgba) -
             &jumps,
             Radius::new_ui_points(4.0),
             color(JUMP_COLOR),
+            None,
+        )?;
+    }
+
+    let collisions: Vec<[f32; 3]> = trace
+        .events
+        .iter()
+        .filter(|e| matches!(e.kind, EventKind::Collision))
+        .map(|e| e.position)
+        .collect();
+    if !collisions.is_empty() {
+        log_points(
+            rec,
+            &entity(c, "collisions"),
+            dim,
+            &collisions,
+            Radius::new_ui_points(7.0),
+            color(COLLISION_COLOR),
             None,
         )?;
     }
@@ -292,7 +373,27 @@ fn columns(rows: &[[f32; 3]; 3]) -> [[f32; 3]; 3] {
 
 #[cfg(test)]
 mod tests {
+    use super::super::fixtures::{arc_trace, circle_scene};
+    use super::super::{RecordOptions, inspect, write_recording};
     use super::*;
+    use crate::trace::Event;
+
+    #[test]
+    fn the_heading_is_an_arrow_over_time_and_collisions_are_marked() {
+        let mut tr = arc_trace("hybrid", 40, 0.0, 1.0);
+        tr.heading = Some((0..40).map(|k| [(k as f32).cos(), (k as f32).sin(), 0.0]).collect());
+        tr.events.push(Event { t: 4.0, j: 1, position: [0.5, 0.5, 0.0], kind: EventKind::Collision });
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("vehicle.rrd");
+        write_recording(&path, "vehicle", &circle_scene(), &[tr], &RecordOptions::default()).unwrap();
+        let info = inspect(&path).unwrap();
+        let heading = info.entity("/hybrid/heading").expect("heading arrows");
+        assert_eq!(heading.rows_on_t, 40);
+        assert!(heading.archetypes.iter().any(|a| a == "Arrows2D"), "{:?}", heading.archetypes);
+        assert!(info.entity("/hybrid/collisions").is_some_and(|e| e.static_rows >= 1));
+        // One more event row on t (the collision) than the fixture's two.
+        assert_eq!(info.entity("/hybrid/events").unwrap().rows_on_t, 3);
+    }
 
     #[test]
     fn attitude_rows_become_rerun_columns() {
