@@ -3,12 +3,18 @@
 //! is written per example.
 
 mod circle;
+mod holonomic;
+mod nonholonomic;
 mod rotation;
 mod sphere;
+mod vehicle;
 
 pub use circle::Circle;
+pub use holonomic::{Holonomic, HolonomicPlant};
+pub use nonholonomic::{Nonholonomic, NonholonomicPlant};
 pub use rotation::RigidBody;
 pub use sphere::Sphere2;
+pub use vehicle::Vehicle;
 
 use nalgebra::SVector;
 

@@ -7,12 +7,14 @@ use super::validate::Shape;
 use super::{Checker, ExampleKind, ScenarioConfig, Source, validate_common};
 use crate::controller::{Law, MinimumSeeking, Oscillator};
 use crate::error::{InputError, refuse};
-use crate::example::{Circle, Example, RigidBody, Sphere2};
+use crate::controller::EsInput;
+use crate::example::{Circle, Example, Holonomic, Nonholonomic, RigidBody, Sphere2, Vehicle};
 use crate::hybrid::{Priority, SolverOptions};
 use crate::manifold::{Manifold, Rotations, Sphere};
+use crate::obstacle::Obstacle;
 use crate::scene::Scene;
 use crate::simulation::{RunOutput, RunSettings, run};
-use crate::synergy::{CircleFamily, PotentialFamily, RotationFamily, SphereFamily};
+use crate::synergy::{CircleFamily, CylinderFamily, PotentialFamily, RotationFamily, SphereFamily};
 
 /// One of the examples, concretely.
 #[derive(Debug, Clone)]
@@ -20,6 +22,8 @@ pub enum AnyExample {
     Circle(Circle),
     Sphere(Sphere2),
     So3(RigidBody),
+    Holonomic(Holonomic),
+    Nonholonomic(Nonholonomic),
 }
 
 /// A scenario ready to run.
@@ -41,6 +45,8 @@ impl Prepared {
             AnyExample::Circle(e) => run(e, law, &self.settings),
             AnyExample::Sphere(e) => run(e, law, &self.settings),
             AnyExample::So3(e) => run(e, law, &self.settings),
+            AnyExample::Holonomic(e) => run(e, law, &self.settings),
+            AnyExample::Nonholonomic(e) => run(e, law, &self.settings),
         }
     }
 
@@ -49,6 +55,21 @@ impl Prepared {
             AnyExample::Circle(e) => e.scene(),
             AnyExample::Sphere(e) => e.scene(),
             AnyExample::So3(e) => e.scene(),
+            AnyExample::Holonomic(e) => e.scene(),
+            AnyExample::Nonholonomic(e) => e.scene(),
+        }
+    }
+}
+
+impl AnyExample {
+    /// How the law (11) drives each input of this example.
+    fn es_inputs(&self) -> Vec<EsInput> {
+        match self {
+            AnyExample::Circle(e) => e.es_inputs(),
+            AnyExample::Sphere(e) => e.es_inputs(),
+            AnyExample::So3(e) => e.es_inputs(),
+            AnyExample::Holonomic(e) => e.es_inputs(),
+            AnyExample::Nonholonomic(e) => e.es_inputs(),
         }
     }
 }
@@ -94,7 +115,33 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
             let family = RotationFamily::from_weights(Vector3::from_column_slice(&w));
             (AnyExample::So3(RigidBody { family, r0 }), shape(3, 3, &family, "SO(3)"))
         }
+        ExampleKind::Holonomic => {
+            if c.psi0.is_some() {
+                return refuse(&source.origin, "psi0", "the holonomic vehicle has no heading; psi0 is for example = \"nonholonomic\"");
+            }
+            if c.theta0.as_ref().is_some_and(|t| t.get(1) != Some(&1)) {
+                return refuse(&source.origin, "theta0", "theta_2 = 1 in the holonomic example (Section 4.2); only theta_1 switches: give [theta_1, 1]");
+            }
+            let v = vehicle(&ck, c)?;
+            let mut sh = shape::<3, CylinderFamily>(2, 1, &v.family, "R x S1 (the plane outside the obstacle's bounding ball)");
+            sh.switching = vec![true, false];
+            (AnyExample::Holonomic(Holonomic::new(v)), sh)
+        }
+        ExampleKind::Nonholonomic => {
+            let psi0 = c.psi0.clone().unwrap_or_else(|| vec![1.0, 0.0]);
+            let psi0 = unit::<2>(&ck, "psi0", &psi0)?;
+            let v = vehicle(&ck, c)?;
+            let sh = shape::<5, CylinderFamily>(1, 1, &v.family, "R x S1 x S1 (position outside the obstacle's bounding ball, heading)");
+            (AnyExample::Nonholonomic(Nonholonomic::new(v, psi0, c.epsilon)), sh)
+        }
     };
+    if !matches!(c.example, ExampleKind::Holonomic | ExampleKind::Nonholonomic) {
+        for (field, given) in [("obstacle", c.obstacle.is_some()), ("vehicle_radius", c.vehicle_radius.is_some()), ("psi0", c.psi0.is_some())] {
+            if given {
+                return refuse(&source.origin, field, "only the vehicle examples (holonomic, nonholonomic) have an obstacle, a vehicle radius and a heading");
+            }
+        }
+    }
     let schedule = validate_common(c, &source.origin, &shape)?;
     let eta0 = c.eta0.clone().unwrap_or_else(|| vec![[1.0, 0.0]; c.periods.len()]);
     let oscillators: Vec<Oscillator> = c
@@ -103,15 +150,12 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
         .zip(&eta0)
         .map(|(t, e)| Oscillator::new(*t, c.epsilon, Vector2::new(e[0], e[1]).normalize()))
         .collect();
-    let inputs = match &example {
-        AnyExample::Circle(e) => e.es_inputs(),
-        AnyExample::Sphere(e) => e.es_inputs(),
-        AnyExample::So3(e) => e.es_inputs(),
-    };
+    let inputs = example.es_inputs();
     let es = MinimumSeeking { gamma: c.gamma, kappa: c.kappa, epsilon: c.epsilon, oscillators, inputs };
     let s = &c.solver;
+    let sample = 1.0 / s.samples_per_second;
     let solver = SolverOptions {
-        step: es.fastest_period() / s.steps_per_period,
+        step: dividing(sample, es.fastest_period() / s.steps_per_period),
         t_end: c.t_end,
         j_max: s.j_max,
         priority: if s.priority == "flow" { Priority::Flow } else { Priority::Jump },
@@ -130,15 +174,55 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
         perturbation,
         q0: c.q0,
         solver,
-        smooth_step: s.smooth_step,
+        smooth_step: dividing(sample, s.smooth_step),
         samples_per_second: s.samples_per_second,
         interrupt: None,
     };
     Ok(Prepared { config: source.config.clone(), origin: source.origin.clone(), example, settings })
 }
 
+/// The largest step <= `h` that divides the sample period, so that every run's samples fall on
+/// solver steps at exactly k / rate, whatever the law (runs then compare at equal times).
+fn dividing(sample: f64, h: f64) -> f64 {
+    sample / (sample / h).ceil()
+}
+
 fn shape<const N: usize, F: PotentialFamily<N>>(r: usize, osc: usize, f: &F, manifold: &'static str) -> Shape {
     Shape { directions: r, switching: vec![true; r], oscillators: osc, delta_range: f.delta_range(), modes: f.modes(), manifold }
+}
+
+/// The vehicles' plane: the obstacle (its shape checked), the start z(0) and the target z*, both
+/// outside the ball z_O + d0 B that bounds the obstacle (where φ of eq. (24) is defined; for the
+/// target this is Assumption 6) and with the vehicle's disk clear of the true shape.
+fn vehicle(ck: &Checker, c: &ScenarioConfig) -> Result<Vehicle, InputError> {
+    let Some(shape) = &c.obstacle else {
+        return refuse(
+            ck.origin,
+            "obstacle",
+            "the vehicle examples need an [obstacle] table: shape = \"disk\" (center, radius), \"box\" (center, half_extents, rotation), \"convex_polygon\" (points) or \"compound\" (parts)",
+        );
+    };
+    shape.validate().map_err(|e| InputError::new(format!("{}: obstacle.{}", ck.origin, e.field), e.message))?;
+    let rv = ck.non_negative("vehicle_radius", c.vehicle_radius.unwrap_or(0.05))?;
+    let obstacle = Obstacle::new(shape.clone(), rv);
+    let (zo, d0) = (obstacle.center, obstacle.radius);
+    let ball = format!("the ball that bounds the obstacle (z_O = ({:.4}, {:.4}), d0 = {:.4})", zo[0], zo[1], d0);
+    let z0 = Vector2::from_column_slice(&ck.vector("p0", &c.p0, 2)?);
+    let target = Vector2::from_column_slice(&ck.vector("target", &c.target, 2)?);
+    let target_r = (target - zo).norm();
+    if !(target_r > d0) {
+        return refuse(ck.origin, "target", format!("violates Assumption 6: z* must lie outside {ball}, i.e. |z* - z_O| > d0; here |z* - z_O| = {target_r:.4}"));
+    }
+    let start_r = (z0 - zo).norm();
+    if !(start_r > d0) {
+        return refuse(ck.origin, "p0", format!("the start z(0) must lie outside {ball}, where φ of eq. (24) is defined, i.e. |z(0) - z_O| > d0; here |z(0) - z_O| = {start_r:.4}"));
+    }
+    for (field, z, what) in [("target", target, "the target"), ("p0", z0, "the start")] {
+        if obstacle.penetrates(&z) {
+            return refuse(ck.origin, field, format!("the vehicle (radius vehicle_radius = {rv}) at {what} overlaps the obstacle: clearance {:.4} must be > 0", obstacle.clearance(&z)));
+        }
+    }
+    Ok(Vehicle::new(obstacle, z0, target))
 }
 
 /// A point of S^{N-1} given in R^N, within 1e-6 of the sphere, then normalised.

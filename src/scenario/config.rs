@@ -5,6 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::controller::Law;
+use crate::obstacle::ShapeConfig;
 
 /// Which of the paper's examples a scenario instantiates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -16,6 +17,10 @@ pub enum ExampleKind {
     Sphere,
     /// Section 4.4: SO(3).
     So3,
+    /// Section 4.2: the holonomic vehicle around an obstacle.
+    Holonomic,
+    /// Section 4.5: the nonholonomic vehicle around an obstacle.
+    Nonholonomic,
 }
 
 /// Everything a scenario file may say. Unknown keys are refused.
@@ -63,9 +68,10 @@ pub struct ScenarioConfig {
     pub tolerance: f64,
     /// Initial logic mode q(0).
     pub q0: usize,
-    /// Initial point p(0) in the ambient space (S1, S2), or R(0) as rows for SO(3).
+    /// Initial point p(0) in the ambient space (S1, S2), R(0) as rows for SO(3), or the vehicle's
+    /// position z(0) in the plane.
     pub p0: Vec<f64>,
-    /// Target p* (R* = I for SO(3), as rows).
+    /// Target p* (R* = I for SO(3), as rows; z* in the plane for the vehicles).
     pub target: Vec<f64>,
     /// p*_⊥ for the sphere family.
     #[serde(default)]
@@ -73,6 +79,16 @@ pub struct ScenarioConfig {
     /// w~ for the SO(3) family: A = 3 diag(w~) / Σ w~_i, w = w~ / |w~|.
     #[serde(default)]
     pub weights: Option<Vec<f64>>,
+    /// The vehicles' obstacle O, its true shape (`shape = "disk" | "box" | "convex_polygon" |
+    /// "compound"`); the controller avoids the ball that bounds it (Sections 4.2, 4.5).
+    #[serde(default)]
+    pub obstacle: Option<ShapeConfig>,
+    /// Radius r_v of the vehicle's disk, for clearance and collisions (vehicles; default 0.05).
+    #[serde(default)]
+    pub vehicle_radius: Option<f64>,
+    /// The nonholonomic vehicle's initial heading ψ(0), a unit vector (default (1, 0)).
+    #[serde(default)]
+    pub psi0: Option<Vec<f64>>,
     pub perturbation: PerturbationConfig,
     #[serde(default)]
     pub solver: SolverConfig,
@@ -84,7 +100,8 @@ pub struct ScenarioConfig {
 pub struct PerturbationConfig {
     /// a: the pull's largest gain (0 turns it off).
     pub amplitude: f64,
-    /// r: the ambient distance to p# beyond which it vanishes.
+    /// r: the ambient distance to p# beyond which it vanishes (for the vehicles, the distance in
+    /// the plane to z# = φ^-1(ρ*, -ϑ*)).
     pub radius: f64,
     /// p#, the point it pulls towards (default: the example's bad critical point).
     #[serde(default)]
@@ -129,4 +146,6 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("circle", include_str!("../../assets/scenarios/circle.toml")),
     ("sphere", include_str!("../../assets/scenarios/sphere.toml")),
     ("so3", include_str!("../../assets/scenarios/so3.toml")),
+    ("holonomic", include_str!("../../assets/scenarios/holonomic.toml")),
+    ("nonholonomic", include_str!("../../assets/scenarios/nonholonomic.toml")),
 ];

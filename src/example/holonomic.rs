@@ -1,0 +1,137 @@
+//! Section 4.2: target seeking with obstacle avoidance for the single integrator
+//! z' = Σ_i e_i θ_i u_i in the plane, pushed forward by φ of eq. (24) to p' = Σ_i b_i(p) θ_i u_i on
+//! R × S1 with b_i(p) = Dφ(φ^-1(p)) e_i, i = 1, 2. θ_1 switches, θ_2 = 1; one oscillator (T_1 = 1)
+//! drives both inputs in quadrature (u_1 from η, u_2 from S η), which the paper's "π/2 phase shift"
+//! is and which makes the Lie-bracket cross terms cancel (NOTES).
+
+use nalgebra::SVector;
+
+use super::{Example, Vehicle};
+use crate::controller::EsInput;
+use crate::manifold::Cylinder;
+use crate::obstacle::Diffeomorphism;
+use crate::plant::Plant;
+use crate::scene::{Scene, SceneDim};
+use crate::synergy::CylinderFamily;
+
+/// The single integrator in the chart: two inputs, b_i(p) = Dφ(φ^-1(p)) e_i.
+#[derive(Debug, Clone, Copy)]
+pub struct HolonomicPlant {
+    pub chart: Diffeomorphism,
+}
+
+impl Plant<3> for HolonomicPlant {
+    type M = Cylinder;
+    fn manifold(&self) -> &Cylinder {
+        &Cylinder
+    }
+    fn inputs(&self) -> usize {
+        2
+    }
+    /// b_i(p) = Dφ(φ^-1(p)) e_i, the i-th column of Dφ (Section 4.2).
+    fn b(&self, p: &SVector<f64, 3>, i: usize) -> SVector<f64, 3> {
+        self.chart.jacobian_at(p).column(i).into_owned()
+    }
+}
+
+/// The holonomic vehicle example.
+#[derive(Debug, Clone)]
+pub struct Holonomic {
+    pub vehicle: Vehicle,
+    pub plant: HolonomicPlant,
+}
+
+impl Holonomic {
+    pub fn new(vehicle: Vehicle) -> Self {
+        let plant = HolonomicPlant { chart: vehicle.chart };
+        Holonomic { vehicle, plant }
+    }
+}
+
+impl Example<3> for Holonomic {
+    type Plant = HolonomicPlant;
+    type Family = CylinderFamily;
+
+    fn plant(&self) -> &HolonomicPlant {
+        &self.plant
+    }
+    fn family(&self) -> &CylinderFamily {
+        &self.vehicle.family
+    }
+    /// p(0) = φ(z(0)).
+    fn initial(&self) -> SVector<f64, 3> {
+        self.vehicle.chart.phi(&self.vehicle.z0)
+    }
+    /// p* = φ(z*).
+    fn target(&self) -> SVector<f64, 3> {
+        self.vehicle.mu_star()
+    }
+    /// p# = (ρ*, -ϑ*).
+    fn bad_point(&self) -> SVector<f64, 3> {
+        self.vehicle.bad_mu()
+    }
+    fn distance(&self, p: &SVector<f64, 3>) -> f64 {
+        self.vehicle.distance(p.as_slice())
+    }
+    fn display(&self, p: &SVector<f64, 3>) -> [f32; 3] {
+        self.vehicle.display(p.as_slice())
+    }
+    fn scene(&self) -> Scene {
+        Scene { dim: SceneDim::Two, items: self.vehicle.scene_items(), rigid_body: false }
+    }
+    /// The pull of NOTES towards z# in the plane, pushed forward by Dφ.
+    fn disturbance(&self, p: &SVector<f64, 3>, amplitude: f64, radius: f64) -> SVector<f64, 3> {
+        self.vehicle.pull(p.as_slice(), amplitude, radius)
+    }
+    fn clearance(&self, p: &SVector<f64, 3>) -> Option<f64> {
+        Some(self.vehicle.clearance(p.as_slice()))
+    }
+    /// One oscillator for both inputs: u_1 from η_1, u_2 from S η_1 (Section 4.2).
+    fn es_inputs(&self) -> Vec<EsInput> {
+        vec![EsInput::Dither { oscillator: 0, quadrature: false }, EsInput::Dither { oscillator: 0, quadrature: true }]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Vector2, Vector3};
+
+    use super::*;
+    use crate::obstacle::{Obstacle, ShapeConfig};
+
+    fn example() -> Holonomic {
+        let o = Obstacle::new(ShapeConfig::Disk { center: [0.0, 0.0], radius: 1.0 }, 0.05);
+        Holonomic::new(Vehicle::new(o, Vector2::new(0.0, -4.0), Vector2::new(0.0, 2.0)))
+    }
+
+    /// b_i is the push-forward of e_i: moving z along e_i moves p = φ(z) along b_i.
+    #[test]
+    fn b_i_pushes_the_plane_axes_forward() {
+        let e = example();
+        let chart = e.vehicle.chart;
+        for z in [Vector2::new(0.3, -1.5), Vector2::new(-2.0, 0.7), Vector2::new(5.0, 4.0)] {
+            let p = chart.phi(&z);
+            for i in 0..2 {
+                let h = 1e-6;
+                let step = Vector2::ith(i, h);
+                let fd = (chart.phi(&(z + step)) - chart.phi(&(z - step))) / (2.0 * h);
+                assert!((fd - e.plant.b(&p, i)).norm() < 1e-6 * fd.norm(), "z = {z:?}, i = {i}");
+            }
+        }
+    }
+
+    /// Assumption 1 (span): b_1, b_2 span T_p(R × S1), so the averaged flow is a descent for V.
+    #[test]
+    fn the_inputs_span_the_tangent_space() {
+        let e = example();
+        let p = e.initial();
+        let (b1, b2) = (e.plant.b(&p, 0), e.plant.b(&p, 1));
+        let tangent_theta = Vector3::new(0.0, -p[2], p[1]);
+        // Both tangent, and independent.
+        for b in [b1, b2] {
+            assert!((b[1] * p[1] + b[2] * p[2]).abs() < 1e-15);
+        }
+        let det = b1[0] * b2.dot(&tangent_theta) - b2[0] * b1.dot(&tangent_theta);
+        assert!(det.abs() > 1e-3, "det = {det}");
+    }
+}

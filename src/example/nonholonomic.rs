@@ -1,0 +1,196 @@
+//! Section 4.5: the nonholonomic vehicle z' = θ_1 u_1 ψ, ψ' = u_2 S ψ (eq. (nonholonomicmodel)),
+//! pushed forward by φ of eq. (24) to p = (μ, ψ) ∈ R × S1 × S1 ⊂ R^5 (eq.
+//! (obstacle_avoidance_kinematics_nonholonomic)): b_1(p) = (Dφ(φ^-1(μ)) ψ, 0, 0), gated by the
+//! unknown θ_1, and b_2(p) = (0, 0, 0, S ψ), with no unknown direction. The law
+//! (eq. (obstacle_avoidance_kinematics_nonholonomic_ES_law), with the sign of NOTES erratum 1) is
+//! the oscillatory law (11a) with T_1 = 1 on u_1 and the constant turning rate u_2 = 2π/ε.
+//!
+//! Its Lie-bracket average is not eq. (9): the proof of Prop. 5 averages the heading out too and
+//! finds μ' = -(θ_1² γ / 2) Σ_{i=1,2} <b_i, ∇V_q> b_i with the holonomic b_i = Dφ e_i.
+
+use nalgebra::{SVector, Vector2, Vector3};
+
+use super::{Example, Vehicle};
+use crate::controller::EsInput;
+use crate::manifold::Cylinder;
+use crate::obstacle::Diffeomorphism;
+use crate::plant::Plant;
+use crate::scene::{Scene, SceneDim};
+use crate::synergy::CylinderFamily;
+
+/// The unicycle in the chart: input 1 drives along the heading, input 2 turns it.
+#[derive(Debug, Clone, Copy)]
+pub struct NonholonomicPlant {
+    pub chart: Diffeomorphism,
+}
+
+fn mu(p: &SVector<f64, 5>) -> Vector3<f64> {
+    Vector3::new(p[0], p[1], p[2])
+}
+
+fn psi(p: &SVector<f64, 5>) -> Vector2<f64> {
+    Vector2::new(p[3], p[4])
+}
+
+/// (v, 0, 0): a velocity of μ as a vector of R^5 (the heading unchanged).
+fn lift(v: &Vector3<f64>) -> SVector<f64, 5> {
+    SVector::<f64, 5>::new(v[0], v[1], v[2], 0.0, 0.0)
+}
+
+impl Plant<5> for NonholonomicPlant {
+    type M = Cylinder;
+    fn manifold(&self) -> &Cylinder {
+        &Cylinder
+    }
+    fn inputs(&self) -> usize {
+        2
+    }
+    /// Only the drive u_1 has an unknown gain θ_1.
+    fn directions(&self) -> usize {
+        1
+    }
+    fn direction_of(&self, i: usize) -> Option<usize> {
+        (i == 0).then_some(0)
+    }
+    /// b_1 = (Dφ(φ^-1(μ)) ψ, 0, 0) and b_2 = (0, 0, 0, S ψ), S ψ = (ψ_2, -ψ_1).
+    fn b(&self, p: &SVector<f64, 5>, i: usize) -> SVector<f64, 5> {
+        let h = psi(p);
+        if i == 0 {
+            lift(&(self.chart.jacobian_at(&mu(p)) * h))
+        } else {
+            SVector::<f64, 5>::new(0.0, 0.0, 0.0, h[1], -h[0])
+        }
+    }
+    /// The averaged flow of the proof of Prop. 5, μ' = -(θ_1² γ / 2) Σ_{i=1,2} <b_i, ∇V_q> b_i with
+    /// b_i = Dφ e_i. The heading is frozen (ψ' = 0): H_V of the proof has no heading (it is averaged
+    /// out with the fast turning), and a frozen ψ keeps the state an exact copy of H_V's μ.
+    fn averaged_flow(&self, p: &SVector<f64, 5>, grad: &SVector<f64, 5>, theta: &[i8], gamma: f64) -> SVector<f64, 5> {
+        let th = theta[0] as f64;
+        let jac = self.chart.jacobian_at(&mu(p));
+        let g = mu(grad);
+        let v = (0..2).fold(Vector3::zeros(), |acc, i| {
+            let b = jac.column(i).into_owned();
+            acc - b * (0.5 * gamma * th * th * g.dot(&b))
+        });
+        lift(&v)
+    }
+}
+
+/// The nonholonomic vehicle example.
+#[derive(Debug, Clone)]
+pub struct Nonholonomic {
+    pub vehicle: Vehicle,
+    pub plant: NonholonomicPlant,
+    /// ψ(0), a unit vector.
+    pub psi0: Vector2<f64>,
+    /// ε of the law, for the turning rate u_2 = 2π/ε.
+    pub epsilon: f64,
+}
+
+impl Nonholonomic {
+    pub fn new(vehicle: Vehicle, psi0: Vector2<f64>, epsilon: f64) -> Self {
+        let plant = NonholonomicPlant { chart: vehicle.chart };
+        Nonholonomic { vehicle, plant, psi0, epsilon }
+    }
+}
+
+impl Example<5> for Nonholonomic {
+    type Plant = NonholonomicPlant;
+    type Family = CylinderFamily;
+
+    fn plant(&self) -> &NonholonomicPlant {
+        &self.plant
+    }
+    fn family(&self) -> &CylinderFamily {
+        &self.vehicle.family
+    }
+    /// p(0) = (φ(z(0)), ψ(0)).
+    fn initial(&self) -> SVector<f64, 5> {
+        let m = self.vehicle.chart.phi(&self.vehicle.z0);
+        SVector::<f64, 5>::new(m[0], m[1], m[2], self.psi0[0], self.psi0[1])
+    }
+    /// (μ*, ψ(0)); the target is the set {μ*} × S1, the heading is free.
+    fn target(&self) -> SVector<f64, 5> {
+        let m = self.vehicle.mu_star();
+        SVector::<f64, 5>::new(m[0], m[1], m[2], self.psi0[0], self.psi0[1])
+    }
+    /// ((ρ*, -ϑ*), ψ(0)); the heading is again free.
+    fn bad_point(&self) -> SVector<f64, 5> {
+        let m = self.vehicle.bad_mu();
+        SVector::<f64, 5>::new(m[0], m[1], m[2], self.psi0[0], self.psi0[1])
+    }
+    /// |z - z*|, whatever the heading.
+    fn distance(&self, p: &SVector<f64, 5>) -> f64 {
+        self.vehicle.distance(p.as_slice())
+    }
+    fn display(&self, p: &SVector<f64, 5>) -> [f32; 3] {
+        self.vehicle.display(p.as_slice())
+    }
+    /// ψ in the plane.
+    fn heading(&self, p: &SVector<f64, 5>) -> Option<[f32; 3]> {
+        Some([p[3] as f32, p[4] as f32, 0.0])
+    }
+    fn scene(&self) -> Scene {
+        Scene { dim: SceneDim::Two, items: self.vehicle.scene_items(), rigid_body: false }
+    }
+    /// The pull of NOTES towards z# in the plane, pushed forward to μ; it does not turn the heading.
+    fn disturbance(&self, p: &SVector<f64, 5>, amplitude: f64, radius: f64) -> SVector<f64, 5> {
+        lift(&self.vehicle.pull(p.as_slice(), amplitude, radius))
+    }
+    fn clearance(&self, p: &SVector<f64, 5>) -> Option<f64> {
+        Some(self.vehicle.clearance(p.as_slice()))
+    }
+    /// u_1: the law (11a) with oscillator 1; u_2 = 2π/ε.
+    fn es_inputs(&self) -> Vec<EsInput> {
+        vec![EsInput::Dither { oscillator: 0, quadrature: false }, EsInput::Constant(std::f64::consts::TAU / self.epsilon)]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::obstacle::{Obstacle, ShapeConfig};
+    use crate::plant::drive;
+
+    fn example() -> Nonholonomic {
+        let o = Obstacle::new(ShapeConfig::Disk { center: [0.0, 0.0], radius: 1.0 }, 0.05);
+        Nonholonomic::new(Vehicle::new(o, Vector2::new(0.0, -3.0), Vector2::new(0.0, 2.0)), Vector2::new(1.0, 0.0), 0.1)
+    }
+
+    /// In the plane the vehicle moves along its heading with speed θ_1 u_1 and turns at rate u_2:
+    /// the chart's velocity is Dφ of that, and the heading's derivative is u_2 S ψ.
+    #[test]
+    fn the_chart_velocity_is_the_pushforward_of_the_unicycle() {
+        let e = example();
+        let chart = e.vehicle.chart;
+        let z = Vector2::new(1.5, -0.5);
+        let a = 0.4f64;
+        let m = chart.phi(&z);
+        let p = SVector::<f64, 5>::new(m[0], m[1], m[2], a.cos(), a.sin());
+        let (u1, u2) = (0.7, -2.0);
+        for theta in [-1i8, 0, 1] {
+            let v = drive(&e.plant, &p, &[theta], &[u1, u2]);
+            let zdot = Vector2::new(a.cos(), a.sin()) * (theta as f64 * u1);
+            let h = 1e-6;
+            let fd = (chart.phi(&(z + zdot * h)) - chart.phi(&(z - zdot * h))) / (2.0 * h);
+            assert!((mu(&v) - fd).norm() < 1e-7, "θ = {theta}");
+            assert!((psi(&v) - Vector2::new(a.sin(), -a.cos()) * u2).norm() < 1e-15);
+        }
+    }
+
+    /// The averaged flow is half the holonomic one (same b_i, gain γ/2), and descends V.
+    #[test]
+    fn the_averaged_flow_is_half_the_holonomic_and_leaves_the_heading() {
+        let e = example();
+        let hol = super::super::HolonomicPlant { chart: e.vehicle.chart };
+        let p = e.initial();
+        let grad = crate::synergy::grad_v_q(e.family(), &p, 1);
+        let f = e.plant.averaged_flow(&p, &grad, &[-1], 2.0);
+        let g3 = mu(&grad);
+        let fh = hol.averaged_flow(&mu(&p), &g3, &[1, 1], 2.0);
+        assert!((mu(&f) * 2.0 - fh).norm() < 1e-14);
+        assert_eq!((f[3], f[4]), (0.0, 0.0));
+        assert!(grad.dot(&f) < 0.0);
+        assert_eq!(e.plant.averaged_flow(&p, &grad, &[0], 2.0), SVector::<f64, 5>::zeros());
+    }
+}

@@ -1,0 +1,152 @@
+//! What the two vehicle examples (Sections 4.2 and 4.5) share: the plane with its obstacle O, the
+//! diffeomorphism φ of eq. (24) for the ball that bounds O, the family after eq. (25) for the
+//! target z*, the bad point z# = φ^-1(ρ*, -ϑ*) straight behind the obstacle, the adversarial pull
+//! (NOTES) defined in the plane and pushed forward by Dφ, and the picture.
+
+use nalgebra::{Vector2, Vector3};
+
+use crate::obstacle::{Diffeomorphism, Obstacle};
+use crate::perturbation::Perturbation;
+use crate::scene::SceneItem;
+use crate::synergy::{CircleFamily, CylinderFamily};
+
+/// Vertices of the polygon that draws a disk's outline.
+const DISK_VERTICES: usize = 128;
+
+/// A vehicle in the plane around one obstacle, from z(0) to z*.
+#[derive(Debug, Clone)]
+pub struct Vehicle {
+    pub obstacle: Obstacle,
+    /// φ for the bounding ball z_O + d0 B.
+    pub chart: Diffeomorphism,
+    /// {V_q} for p* = φ(z*).
+    pub family: CylinderFamily,
+    /// z(0).
+    pub z0: Vector2<f64>,
+    /// z*.
+    pub target: Vector2<f64>,
+}
+
+impl Vehicle {
+    /// The vehicle around `obstacle`; z0 and target must lie outside its bounding ball.
+    pub fn new(obstacle: Obstacle, z0: Vector2<f64>, target: Vector2<f64>) -> Self {
+        let chart = Diffeomorphism { center: obstacle.center, d0: obstacle.radius };
+        let p_star = chart.phi(&target);
+        let family = CylinderFamily { rho_star: p_star[0], circle: CircleFamily { target: Vector2::new(p_star[1], p_star[2]) } };
+        Vehicle { obstacle, chart, family, z0, target }
+    }
+
+    /// μ* = φ(z*) = (ρ*, ϑ*).
+    pub fn mu_star(&self) -> Vector3<f64> {
+        self.chart.phi(&self.target)
+    }
+
+    /// (ρ*, -ϑ*): where W(ϑ) has its maximum at the target's distance, the point a continuous law
+    /// can be trapped at (NOTES, bad critical points).
+    pub fn bad_mu(&self) -> Vector3<f64> {
+        let m = self.mu_star();
+        Vector3::new(m[0], -m[1], -m[2])
+    }
+
+    /// z = φ^-1(μ) from the first three coordinates of p.
+    pub fn position(&self, p: &[f64]) -> Vector2<f64> {
+        self.chart.phi_inv(&Vector3::new(p[0], p[1], p[2]))
+    }
+
+    /// |z - z*| in the plane (NOTES: Euclidean distance for vehicles).
+    pub fn distance(&self, p: &[f64]) -> f64 {
+        (self.position(p) - self.target).norm()
+    }
+
+    /// Clearance of the vehicle's disk to the true shape at z = φ^-1(μ).
+    pub fn clearance(&self, p: &[f64]) -> f64 {
+        self.obstacle.clearance(&self.position(p))
+    }
+
+    /// The pull of NOTES in the plane, d_z(z) = a β(|z - z#| / r) (z# - z), pushed forward to
+    /// μ = φ(z) by Dφ(z) (the same vector field in the chart, as b_i = Dφ e_i is).
+    pub fn pull(&self, p: &[f64], amplitude: f64, radius: f64) -> Vector3<f64> {
+        let z = self.position(p);
+        let toward = self.chart.phi_inv(&self.bad_mu());
+        let dz = Perturbation { amplitude, radius, toward }.ambient(&z);
+        self.chart.jacobian_at(&Vector3::new(p[0], p[1], p[2])) * dz
+    }
+
+    /// [x, y, 0] for the point z = φ^-1(μ).
+    pub fn display(&self, p: &[f64]) -> [f32; 3] {
+        let z = self.position(p);
+        [z[0] as f32, z[1] as f32, 0.0]
+    }
+
+    /// The obstacle's true outline (filled, one polygon per part), its bounding ball (dashed: what
+    /// the controller avoids) with its centre z_O, the target and the bad point.
+    pub fn scene_items(&self) -> Vec<SceneItem> {
+        let flat = |z: &Vector2<f64>| [z[0] as f32, z[1] as f32, 0.0];
+        let outlines = self.obstacle.config.outlines(DISK_VERTICES);
+        let many = outlines.len() > 1;
+        let mut items: Vec<SceneItem> = outlines
+            .iter()
+            .enumerate()
+            .map(|(k, o)| SceneItem::Polygon {
+                name: if many { format!("obstacle/part_{}", k + 1) } else { "obstacle".into() },
+                points: o.iter().map(flat).collect(),
+                color: [120, 120, 120, 90],
+            })
+            .collect();
+        let (c, d0) = (self.obstacle.center, self.obstacle.radius);
+        let ball = (0..=DISK_VERTICES)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / DISK_VERTICES as f64;
+                flat(&(c + Vector2::new(a.cos(), a.sin()) * d0))
+            })
+            .collect();
+        // Light blue dashes, so that the ball shows even where it coincides with a disk's outline.
+        items.push(SceneItem::Curve { name: "bounding_ball".into(), points: ball, color: [150, 190, 255, 255], width: 0.025, dashed: true });
+        items.push(SceneItem::Marker {
+            name: "bounding_ball/center".into(),
+            position: flat(&c),
+            color: [150, 190, 255, 255],
+            radius: 0.04,
+            label: format!("z_O (d0 = {d0:.2})"),
+        });
+        items.push(SceneItem::Marker { name: "target".into(), position: flat(&self.target), color: [255, 200, 0, 255], radius: 0.08, label: "z* (target)".into() });
+        let bad = self.chart.phi_inv(&self.bad_mu());
+        items.push(SceneItem::Marker { name: "bad_point".into(), position: flat(&bad), color: [60, 60, 60, 255], radius: 0.08, label: "z# (behind the obstacle)".into() });
+        items
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::obstacle::ShapeConfig;
+
+    fn paper() -> Vehicle {
+        let o = Obstacle::new(ShapeConfig::Disk { center: [0.0, 0.0], radius: 1.0 }, 0.05);
+        Vehicle::new(o, Vector2::new(0.0, -4.0), Vector2::new(0.0, 2.0))
+    }
+
+    #[test]
+    fn the_papers_target_and_bad_point() {
+        let v = paper();
+        assert!((v.mu_star() - Vector3::new(0.0, 0.0, 1.0)).norm() < 1e-15);
+        assert!((v.chart.phi_inv(&v.bad_mu()) - Vector2::new(0.0, -2.0)).norm() < 1e-15, "NOTES: towards (0, -2)");
+        assert!((v.distance(v.chart.phi(&v.z0).as_slice()) - 6.0).abs() < 1e-14);
+        assert!((v.clearance(v.chart.phi(&v.z0).as_slice()) - (4.0 - 1.0 - 0.05)).abs() < 1e-9);
+    }
+
+    /// The chart's pull moves μ as the plane's pull moves z: φ(z + h d_z) ≈ μ + h d_μ.
+    #[test]
+    fn the_pull_is_the_planes_pushed_forward() {
+        let v = paper();
+        let z = Vector2::new(0.2, -2.3);
+        let mu = v.chart.phi(&z);
+        let d = v.pull(mu.as_slice(), 1.5, 0.5);
+        let dz = Perturbation { amplitude: 1.5, radius: 0.5, toward: Vector2::new(0.0, -2.0) }.ambient(&z);
+        assert!(dz.norm() > 0.1, "inside the pull's radius");
+        let h = 1e-6;
+        let fd = (v.chart.phi(&(z + dz * h)) - v.chart.phi(&(z - dz * h))) / (2.0 * h);
+        assert!((fd - d).norm() < 1e-7 * d.norm(), "{fd:?} vs {d:?}");
+        assert_eq!(v.pull(v.chart.phi(&Vector2::new(0.0, 3.0)).as_slice(), 1.5, 0.5), Vector3::zeros());
+    }
+}
