@@ -17,6 +17,21 @@ pub enum Command {
     List,
     /// Run scenarios and write their recordings and summaries.
     Run(RunArgs),
+    /// Studies over many runs: the eps-sweep, Monte Carlo success rates, merging shards.
+    #[command(subcommand)]
+    Sweep(SweepCommand),
+    /// Run every scenario for a range of seeds plus each eps-sweep; write REPORT.md and SVG figures.
+    Report {
+        /// Output folder (REPORT.md and figures/).
+        #[arg(long, default_value = "recordings/report")]
+        out: PathBuf,
+        /// Seeds, A..B inclusive.
+        #[arg(long, default_value = "1..10")]
+        seeds: String,
+        /// Also replace the results block of this README.
+        #[arg(long)]
+        readme: Option<PathBuf>,
+    },
     /// Print what a recording holds (entities, timelines, samples, blueprint); exit 1 if it does not decode.
     Inspect {
         /// Recordings (.rrd) to inspect.
@@ -48,6 +63,67 @@ pub struct RunArgs {
     #[arg(long, default_value = "recordings")]
     pub out: PathBuf,
     /// Do not write recordings (summaries are still written).
+    #[arg(long = "no-record")]
+    pub no_record: bool,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum SweepCommand {
+    /// Track the averaged closed loop as eps shrinks (Theorem 2): hybrid vs averaged per eps factor.
+    Eps {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Factors f of eps = f * eps_paper.
+        #[arg(long, value_delimiter = ',', default_value = "1,0.5,0.25,0.125")]
+        factors: Vec<f64>,
+    },
+    /// Success rates from N uniformly drawn initial states, every controller from each.
+    #[command(name = "monte-carlo")]
+    MonteCarlo {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Number of initial states N.
+        #[arg(long)]
+        runs: usize,
+        /// Worker threads (default: every core); results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Run only the K-th of N disjoint parts (initial states i with i mod N = K - 1).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+    },
+    /// Merge Monte Carlo shards (their JSON files) into the study's result.
+    Merge {
+        /// The shards' `.monte-carlo*.json` files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "recordings")]
+        out: PathBuf,
+    },
+}
+
+/// One scenario and its overrides, as for `run`.
+#[derive(Debug, Args, Clone)]
+pub struct ScenarioArgs {
+    /// A built-in scenario (or use --config FILE).
+    pub scenario: Option<String>,
+    /// A scenario file that replaces the built-in defaults.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Override one value of the scenario.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Seed of the study.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Horizon in seconds.
+    #[arg(long = "t-end")]
+    pub t_end: Option<f64>,
+    /// Output folder.
+    #[arg(long, default_value = "recordings")]
+    pub out: PathBuf,
+    /// Do not write the study's recording.
     #[arg(long = "no-record")]
     pub no_record: bool,
 }

@@ -48,6 +48,16 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
                 }
             })
         }
+        Command::Sweep(command) => {
+            print!("{}", synseek::study::sweep(&command)?);
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Report { out, seeds, readme } => {
+            let seeds = synseek::report::parse_seeds(&seeds)?;
+            synseek::report::report(&out, &seeds, readme.as_deref())?;
+            println!("wrote {}", out.join("REPORT.md").display());
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Inspect { files } => {
             let mut code = ExitCode::SUCCESS;
             for f in files {

@@ -96,6 +96,7 @@ impl<const N: usize, E: Example<N>> Sampler<'_, N, E> {
         let tr = &mut self.trace;
         tr.t.push(time.t);
         tr.j.push(time.j as i64);
+        tr.state.push(s.x.as_slice().to_vec());
         tr.position.push(self.example.display(&s.x));
         if let Some(att) = self.example.attitude(&s.x) {
             tr.attitude.get_or_insert_with(Vec::new).push(att);

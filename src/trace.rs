@@ -15,6 +15,8 @@ pub struct Trace {
     pub t: Vec<f64>,
     /// Jump counter j of each sample: every jump of the closed loop, q-jumps and theta switches.
     pub j: Vec<i64>,
+    /// The full state p ∈ R^N at each sample (ambient coordinates), for comparing runs.
+    pub state: Vec<Vec<f64>>,
     /// The point drawn in the scene (2D scenes use z = 0).
     pub position: Vec<[f32; 3]>,
     /// Attitude of a rigid body (row-major rotation matrix), for examples that draw one.
@@ -79,6 +81,7 @@ impl Trace {
             controller: controller.to_string(),
             t: Vec::new(),
             j: Vec::new(),
+            state: Vec::new(),
             position: Vec::new(),
             attitude: None,
             heading: None,

@@ -25,8 +25,8 @@ pub enum Priority {
 /// Numerical settings of [`simulate`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolverOptions {
-    /// Fixed step of the integrator (seconds); steps are only ever shortened, to land on t_end,
-    /// on a scheduled discontinuity or on a located jump.
+    /// Fixed step h of the integrator (seconds): steps end on the grid k·h, and are only ever
+    /// shortened, to land on t_end, on a scheduled discontinuity or on a located jump.
     pub step: f64,
     /// Stop at this time.
     pub t_end: f64,
@@ -136,8 +136,10 @@ where
             break Termination::TimeReached;
         }
 
-        // One flow step, cut short to land exactly on t_end or on the next scheduled change.
-        let mut t_next = (time.t + opts.step).min(opts.t_end);
+        // One flow step to the next point k·h of the global grid (so that runs with the same step
+        // sample at the same instants even after a jump inside a step), cut short to land exactly
+        // on t_end or on the next scheduled change.
+        let mut t_next = grid_after(time.t, opts.step).min(opts.t_end);
         if let Some(ts) = sys.next_scheduled(time.t) {
             if ts <= t_next {
                 t_next = ts;
@@ -210,6 +212,12 @@ fn locate_crossing<const N: usize, H: HybridSystem<N>>(
         }
     }
     b
+}
+
+/// The first grid point k·h after t (by more than a rounding error).
+fn grid_after(t: f64, h: f64) -> f64 {
+    let k = (t / h + 1e-9).floor();
+    (k + 1.0) * h
 }
 
 fn is_finite<const N: usize>(x: &SVector<f64, N>, bound: f64) -> bool {

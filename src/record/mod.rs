@@ -8,8 +8,10 @@ mod fixtures;
 mod readback;
 mod recording;
 mod run;
+mod study;
 mod world;
 
 pub use blueprint::layout;
 pub use readback::{BlueprintInfo, EntityInfo, RecordingInfo, inspect};
 pub use recording::{RecordOptions, log_to_stream, write_recording};
+pub use study::{save_atomically, write_eps_recording, write_mc_recording};

@@ -1,0 +1,163 @@
+//! `synseek report`: every built-in scenario for a range of seeds plus the ε-sweep of each,
+//! written to `<out>/REPORT.md` with the paper's claim, the measured numbers and the command behind
+//! each, and one SVG figure per example in `<out>/figures/`. The README's "Results" table is a
+//! copy of the report's, replaced between two markers by `--readme`.
+
+pub mod figures;
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::Context;
+use rayon::prelude::*;
+
+use crate::app::write_atomically;
+use crate::error::InputError;
+use crate::scenario::{self, ExampleKind};
+use crate::summary::{RunSummary, summarize};
+use crate::sweep::eps::{EpsSweep, eps_sweep};
+
+/// The ε factors of the report's sweeps.
+pub const FACTORS: [f64; 3] = [1.0, 0.5, 0.25];
+
+/// What the paper claims for each example.
+fn claim(kind: ExampleKind) -> &'static str {
+    match kind {
+        ExampleKind::Circle => "Sec. 4.1, Fig. 1: from p# = (0, -1) the hybrid law reaches p* = (0, 1) despite the adversarial pull; the non-hybrid ES law is trapped near p#.",
+        ExampleKind::Sphere => "Sec. 4.3, Fig. 3: from p# = (0, 0, -1) the hybrid law reaches p* = (0, 0, 1); the non-hybrid ES law is trapped near p#.",
+        ExampleKind::So3 => "Sec. 4.4, Fig. 4: from R# = diag(-1, 1, -1) the hybrid law reaches R* = I; the non-hybrid ES law is trapped near R#.",
+        #[allow(unreachable_patterns)]
+        _ => vehicle_claim(kind),
+    }
+}
+
+fn vehicle_claim(kind: ExampleKind) -> &'static str {
+    match format!("{kind:?}").as_str() {
+        "Holonomic" => "Sec. 4.2, Fig. 2: the hybrid law reaches z* = (0, 2) around the obstacle under switching and vanishing theta_1; the vanilla synergistic feedback (designed for theta = 1) fails.",
+        "Nonholonomic" => "Sec. 4.5, Fig. 5: the hybrid law steers the unicycle to z* = (0, 2); the non-hybrid ES law is trapped behind the obstacle by the adversarial pull.",
+        _ => "",
+    }
+}
+
+/// Per (scenario, controller): the runs of every seed.
+struct Row {
+    scenario: String,
+    controller: String,
+    runs: Vec<RunSummary>,
+}
+
+/// Parses `A..B` (inclusive) or a single seed.
+pub fn parse_seeds(text: &str) -> Result<Vec<u64>, InputError> {
+    let bad = || InputError::new("--seeds", format!("expected A..B (inclusive) or N, got {text:?}"));
+    let (a, b) = match text.split_once("..") {
+        Some((a, b)) => (a.trim().parse::<u64>().map_err(|_| bad())?, b.trim().parse::<u64>().map_err(|_| bad())?),
+        None => {
+            let s = text.trim().parse::<u64>().map_err(|_| bad())?;
+            (s, s)
+        }
+    };
+    if a > b {
+        return Err(bad());
+    }
+    Ok((a..=b).collect())
+}
+
+/// Runs the report into `out`; returns REPORT.md's text.
+pub fn report(out: &Path, seeds: &[u64], readme: Option<&Path>) -> anyhow::Result<String> {
+    let names = scenario::builtin_names();
+    let sources: Vec<_> = names.iter().map(|n| scenario::load(Some(n), None, &[])).collect::<Result<_, _>>()?;
+    // Every (scenario, seed) prepared up front: bad input fails before any run.
+    let jobs: Vec<(usize, u64, scenario::Prepared)> = sources
+        .iter()
+        .enumerate()
+        .flat_map(|(i, s)| seeds.iter().map(move |&seed| (i, seed, s)))
+        .map(|(i, seed, s)| {
+            let mut src = s.clone();
+            src.config.seed = seed;
+            scenario::prepare(src).map(|p| (i, seed, p))
+        })
+        .collect::<Result<_, _>>()?;
+    let outputs: Vec<(usize, u64, Vec<crate::simulation::RunOutput>)> = jobs
+        .par_iter()
+        .map(|(i, seed, p)| (*i, *seed, p.config.controllers.par_iter().map(|&l| p.run(l)).collect()))
+        .collect();
+    let sweeps: Vec<EpsSweep> = sources.par_iter().map(|s| eps_sweep(s, &FACTORS).map(|r| r.0)).collect::<Result<_, _>>()?;
+
+    let figures = out.join("figures");
+    std::fs::create_dir_all(&figures).with_context(|| format!("cannot create {}", figures.display()))?;
+    let mut rows: Vec<Row> = Vec::new();
+    for (i, seed, outs) in &outputs {
+        let p = &jobs.iter().find(|(j, s, _)| j == i && s == seed).expect("prepared").2;
+        if *seed == seeds[0] {
+            let traces: Vec<_> = outs.iter().map(|o| o.trace.clone()).collect();
+            let title = format!("{} (seed {seed}): {}", p.name(), p.config.description);
+            figures::render(&figures.join(format!("{}.svg", p.name())), &title, p.config.example, &p.scene(), &traces)?;
+        }
+        for o in outs {
+            let s = summarize(&o.trace, p.config.t_end, p.config.tolerance, o.wall_seconds);
+            match rows.iter_mut().find(|r| r.scenario == p.name() && r.controller == s.controller) {
+                Some(r) => r.runs.push(s),
+                None => rows.push(Row { scenario: p.name().to_string(), controller: s.controller.clone(), runs: vec![s] }),
+            }
+        }
+    }
+    let seeds_text = if seeds.len() == 1 { seeds[0].to_string() } else { format!("{}..{}", seeds[0], seeds[seeds.len() - 1]) };
+    let table = results_table(&rows, &sweeps, &seeds_text);
+    let mut md = String::new();
+    writeln!(md, "# synseek results\n\nGenerated by `synseek report --seeds {seeds_text}`; every number below comes from the command shown with it.\n")?;
+    writeln!(md, "## Summary\n\n{table}")?;
+    for (s, sweep) in sources.iter().zip(&sweeps) {
+        let c = &s.config;
+        writeln!(md, "## {}\n\n**Claim.** {}\n", c.name, claim(c.example))?;
+        writeln!(md, "Per-seed verdicts (`synseek run {} --seed S`; tolerance {}, horizon {} s):\n", c.name, c.tolerance, c.t_end)?;
+        writeln!(md, "| controller | seed | final distance | time to target | success | q jumps | theta switches | min clearance |\n|---|---|---|---|---|---|---|---|")?;
+        for r in rows.iter().filter(|r| r.scenario == c.name) {
+            for (seed, run) in seeds.iter().zip(&r.runs) {
+                let ttt = run.time_to_target.map_or("never".into(), |t| format!("{t:.2}"));
+                let clear = run.min_clearance.map_or("-".into(), |v| format!("{v:.3}"));
+                writeln!(md, "| {} | {seed} | {:.4} | {ttt} | {} | {} | {} | {clear} |", r.controller, run.final_distance, if run.success { "yes" } else { "no" }, run.q_jumps, run.theta_switches)?;
+            }
+        }
+        writeln!(md, "\nThe eps-sweep (`synseek sweep eps {} --factors 1,0.5,0.25`, seed {}): {}; slope of log e against log eps = {:.3}.\n", c.name, sweep.seed,
+            sweep.rows.iter().map(|r| format!("e({}) = {:.4} over {:.1} s", r.factor, r.error, r.interval)).collect::<Vec<_>>().join(", "), sweep.slope)?;
+        writeln!(md, "![{}](figures/{}.svg)\n", c.name, c.name)?;
+    }
+    write_atomically(&out.join("REPORT.md"), md.as_bytes())?;
+    if let Some(readme) = readme {
+        replace_results(readme, &table, &seeds_text)?;
+    }
+    Ok(md)
+}
+
+/// The summary table: a row per example and controller.
+fn results_table(rows: &[Row], sweeps: &[EpsSweep], seeds: &str) -> String {
+    let mut t = String::from("| example | controller | success (seeds ".to_string() + seeds + ") | mean final distance | worst final distance | min clearance | eps-sweep slope |\n|---|---|---|---|---|---|---|\n");
+    for r in rows {
+        let n = r.runs.len();
+        let ok = r.runs.iter().filter(|x| x.success).count();
+        let mean = r.runs.iter().map(|x| x.final_distance).sum::<f64>() / n as f64;
+        let worst = r.runs.iter().map(|x| x.final_distance).fold(f64::MIN, f64::max);
+        let clear = r.runs.iter().filter_map(|x| x.min_clearance).reduce(f64::min).map_or("-".into(), |v| format!("{v:.3}"));
+        let slope = if r.controller == "hybrid" {
+            sweeps.iter().find(|s| s.scenario == r.scenario).map_or("-".into(), |s| format!("{:.2}", s.slope))
+        } else {
+            "-".into()
+        };
+        t += &format!("| {} | {} | {ok}/{n} | {mean:.4} | {worst:.4} | {clear} | {slope} |\n", r.scenario, r.controller);
+    }
+    t
+}
+
+const BEGIN: &str = "<!-- results:begin (generated by synseek report --readme README.md; do not edit) -->";
+const END: &str = "<!-- results:end -->";
+
+/// Replaces the README's generated results block.
+fn replace_results(readme: &Path, table: &str, seeds: &str) -> anyhow::Result<()> {
+    let text = std::fs::read_to_string(readme).with_context(|| format!("cannot read {}", readme.display()))?;
+    let (Some(a), Some(b)) = (text.find(BEGIN), text.find(END)) else {
+        anyhow::bail!("{} has no results block ({BEGIN} ... {END})", readme.display());
+    };
+    let block = format!("{BEGIN}\nMeasured by `synseek report --seeds {seeds} --readme README.md` (per-seed numbers and figures in `REPORT.md`):\n\n{table}");
+    let new = format!("{}{}{}", &text[..a], block, &text[b..]);
+    write_atomically(readme, new.as_bytes())
+}

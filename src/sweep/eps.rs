@@ -1,0 +1,162 @@
+//! `synseek sweep eps`: Theorem 2 says the ES closed loop tracks the ideal averaged closed loop H_V
+//! on compact time intervals, closer as ε -> 0; Lie-bracket averaging predicts an error of first
+//! order in ε. For each factor f, ε = f ε_paper; `hybrid` and `averaged` run from the same initial
+//! state with the same θ schedule, and the tracking error is max_t |x_ES(t) - x_avg(t)| over the
+//! interval on which both runs have had the same sequence of q (after the sequences differ, the
+//! two solutions follow different potentials and need not be close).
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::stats::slope;
+use super::variant;
+use crate::controller::Law;
+use crate::error::InputError;
+use crate::scenario::{ExampleKind, Source};
+use crate::trace::{EventKind, Trace};
+
+/// One factor's result.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct EpsRow {
+    pub factor: f64,
+    pub epsilon: f64,
+    /// max_t |x_ES(t) - x_avg(t)| over the common-q interval.
+    pub error: f64,
+    /// Length of the interval on which both runs had the same q sequence (seconds).
+    pub interval: f64,
+    pub hybrid_steps: u64,
+    pub wall_seconds: f64,
+}
+
+/// The sweep's result, `<out>/<scenario>.eps-sweep.json`.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct EpsSweep {
+    pub scenario: String,
+    pub seed: u64,
+    pub t_end: f64,
+    pub epsilon_paper: f64,
+    /// What the error measures.
+    pub metric: String,
+    pub rows: Vec<EpsRow>,
+    /// Least-squares slope of log e against log ε (about 1 for first-order tracking).
+    pub slope: f64,
+}
+
+/// The error over time for one factor, for the recording.
+#[derive(Debug, Clone)]
+pub struct ErrorCurve {
+    pub factor: f64,
+    pub t: Vec<f64>,
+    pub error: Vec<f64>,
+}
+
+/// Runs the sweep over `factors`.
+pub fn eps_sweep(source: &Source, factors: &[f64]) -> Result<(EpsSweep, Vec<ErrorCurve>), InputError> {
+    let eps0 = source.config.epsilon;
+    for f in factors {
+        if !(f.is_finite() && *f > 0.0) {
+            return Err(InputError::new("--factors", format!("factors must be finite and > 0, got {f}")));
+        }
+    }
+    let planar = !matches!(source.config.example, ExampleKind::Circle | ExampleKind::Sphere | ExampleKind::So3);
+    let prepared: Vec<_> = factors
+        .iter()
+        .map(|f| variant(source, |c| {
+            c.epsilon = f * eps0;
+            c.controllers = vec![Law::Hybrid, Law::Averaged];
+        }))
+        .collect::<Result<_, _>>()?;
+    let results: Vec<(EpsRow, ErrorCurve)> = prepared
+        .par_iter()
+        .zip(factors.par_iter())
+        .map(|(p, &factor)| {
+            let (es, avg) = rayon::join(|| p.run(Law::Hybrid), || p.run(Law::Averaged));
+            let interval = common_q_interval(&es.trace, &avg.trace, p.config.t_end);
+            let (t, error) = tracking_error(&es.trace, &avg.trace, interval, planar);
+            let row = EpsRow {
+                factor,
+                epsilon: p.config.epsilon,
+                error: error.iter().copied().fold(0.0, f64::max),
+                interval,
+                hybrid_steps: es.trace.steps,
+                wall_seconds: es.wall_seconds + avg.wall_seconds,
+            };
+            (row, ErrorCurve { factor, t, error })
+        })
+        .collect();
+    let (rows, curves): (Vec<_>, Vec<_>) = results.into_iter().unzip();
+    let x: Vec<f64> = rows.iter().map(|r: &EpsRow| r.epsilon.ln()).collect();
+    let y: Vec<f64> = rows.iter().map(|r| r.error.max(1e-300).ln()).collect();
+    let sweep = EpsSweep {
+        scenario: source.config.name.clone(),
+        seed: source.config.seed,
+        t_end: source.config.t_end,
+        epsilon_paper: eps0,
+        metric: if planar { "Euclidean distance of the vehicle positions in the plane" } else { "ambient distance of the states (chord, Frobenius)" }.into(),
+        slope: if rows.len() >= 2 { slope(&x, &y) } else { f64::NAN },
+        rows,
+    };
+    Ok((sweep, curves))
+}
+
+/// The time until which both runs have made the same q-jumps (the horizon if they never differ).
+pub fn common_q_interval(a: &Trace, b: &Trace, t_end: f64) -> f64 {
+    let jumps = |t: &Trace| -> Vec<(f64, usize)> {
+        t.events.iter().filter_map(|e| if let EventKind::QJump { to, .. } = e.kind { Some((e.t, to)) } else { None }).collect()
+    };
+    let (ja, jb) = (jumps(a), jumps(b));
+    let same = ja.iter().zip(&jb).take_while(|(x, y)| x.1 == y.1).count();
+    let first_diff = |j: &[(f64, usize)]| j.get(same).map_or(t_end, |e| e.0);
+    first_diff(&ja).min(first_diff(&jb)).min(t_end)
+}
+
+/// |x_a(t) - x_b(t)| at the sample times the two traces share, up to `until`. Samples are at
+/// k / rate in both runs (the solver steps divide the sample period); at a jump the state after it
+/// is taken.
+pub fn tracking_error(a: &Trace, b: &Trace, until: f64, planar: bool) -> (Vec<f64>, Vec<f64>) {
+    let (mut i, mut k) = (0, 0);
+    let (mut ts, mut es) = (Vec::new(), Vec::new());
+    while i < a.len() && k < b.len() {
+        let (ta, tb) = (a.t[i], b.t[k]);
+        if (ta - tb).abs() <= 1e-9 {
+            // Advance both to the last sample at this instant (after any jumps).
+            while i + 1 < a.len() && (a.t[i + 1] - ta).abs() <= 1e-9 {
+                i += 1;
+            }
+            while k + 1 < b.len() && (b.t[k + 1] - tb).abs() <= 1e-9 {
+                k += 1;
+            }
+            if ta > until + 1e-9 {
+                break;
+            }
+            let d = if planar {
+                let (pa, pb) = (a.position[i], b.position[k]);
+                (0..3).map(|m| (pa[m] as f64 - pb[m] as f64).powi(2)).sum::<f64>().sqrt()
+            } else {
+                a.state[i].iter().zip(&b.state[k]).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
+            };
+            ts.push(ta);
+            es.push(d);
+            i += 1;
+            k += 1;
+        } else if ta < tb {
+            i += 1;
+        } else {
+            k += 1;
+        }
+    }
+    (ts, es)
+}
+
+/// The table printed by `sweep eps`.
+pub fn table(s: &EpsSweep) -> String {
+    let mut out = format!(
+        "eps-sweep {} (seed {}, t_end {} s, eps_paper {:.6}; error = max |x_ES - x_avg| while the q sequences agree)\n{:>8} {:>10} {:>10} {:>10} {:>10} {:>8}\n",
+        s.scenario, s.seed, s.t_end, s.epsilon_paper, "factor", "epsilon", "error", "interval", "steps", "wall s"
+    );
+    for r in &s.rows {
+        out += &format!("{:>8.4} {:>10.5} {:>10.5} {:>10.2} {:>10} {:>8.3}\n", r.factor, r.epsilon, r.error, r.interval, r.hybrid_steps, r.wall_seconds);
+    }
+    out += &format!("slope of log e against log eps: {:.3} (first-order averaging predicts about 1)\n", s.slope);
+    out
+}

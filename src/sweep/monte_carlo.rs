@@ -1,0 +1,249 @@
+//! `synseek sweep monte-carlo`: global practical stability checked by sampling. N initial states
+//! are drawn uniformly (Haar measure on the manifold; a random q(0)), each with its own seeded θ
+//! schedule, and every controller of the scenario runs from each with the perturbation on.
+//!
+//! Run i is a pure function of (scenario, seed, i): runs are computed in parallel, collected in
+//! index order, and a study split into shards (`--shard K/N`) merges back to the same result.
+
+use std::collections::BTreeMap;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::stats::{quantile, wilson};
+use super::{sampler, variant};
+use crate::error::InputError;
+use crate::scenario::{ExampleKind, Source};
+use crate::summary::summarize;
+use crate::uncertainty::Rng;
+
+/// One (initial state, controller) run.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct McRun {
+    /// The index i of the initial state (0-based).
+    pub index: usize,
+    /// Seed of this initial state's θ schedule and draw.
+    pub seed: u64,
+    pub q0: usize,
+    /// p(0) as the scenario file writes it.
+    pub p0: Vec<f64>,
+    pub controller: String,
+    pub success: bool,
+    pub final_distance: f64,
+    pub time_to_target: Option<f64>,
+    pub min_clearance: Option<f64>,
+    pub termination: String,
+    pub steps: u64,
+}
+
+/// Per-controller statistics.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct McController {
+    pub controller: String,
+    pub runs: usize,
+    pub successes: usize,
+    pub success_rate: f64,
+    /// 95% Wilson score interval of the success rate.
+    pub wilson_95: (f64, f64),
+    /// Median and 90th percentile of time_to_target over the runs that reach the target.
+    pub median_time_to_target: Option<f64>,
+    pub p90_time_to_target: Option<f64>,
+    pub worst_min_clearance: Option<f64>,
+    /// Terminations other than "time reached", with their counts.
+    pub abnormal: BTreeMap<String, usize>,
+}
+
+/// The study, `<out>/<scenario>.monte-carlo.json`; `runs` holds every run so shards can merge.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct MonteCarlo {
+    pub scenario: String,
+    pub seed: u64,
+    /// The total number of initial states of the study (all shards).
+    pub initial_states: usize,
+    pub controllers: Vec<McController>,
+    pub runs: Vec<McRun>,
+}
+
+/// Which part of a study to run: initial states i with i mod count == index - 1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    pub const WHOLE: Shard = Shard { index: 1, count: 1 };
+
+    /// Parses `K/N` with 1 <= K <= N.
+    pub fn parse(text: &str) -> Result<Shard, InputError> {
+        let bad = || InputError::new("--shard", format!("expected K/N with 1 <= K <= N, got {text:?}"));
+        let (k, n) = text.split_once('/').ok_or_else(bad)?;
+        let (index, count): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+        if index < 1 || index > count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+
+    fn contains(&self, i: usize) -> bool {
+        i % self.count == self.index - 1
+    }
+}
+
+/// The seed of initial state i of a study with seed `seed` (SplitMix64's increment, so that
+/// nearby studies do not share draws).
+pub fn run_seed(seed: u64, i: usize) -> u64 {
+    seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(i as u64).wrapping_add(1)
+}
+
+/// A uniform initial state (as scenario values) and q(0) for the scenario's example.
+pub fn draw_initial(kind: ExampleKind, rng: &mut Rng) -> Result<(Vec<f64>, usize), InputError> {
+    let p0 = match kind {
+        ExampleKind::Circle => sampler::sphere(rng, 2),
+        ExampleKind::Sphere => sampler::sphere(rng, 3),
+        ExampleKind::So3 => sampler::rotation(rng),
+        #[allow(unreachable_patterns)]
+        _ => return Err(InputError::new("sweep monte-carlo", "this example has no sampler of initial states yet")),
+    };
+    Ok((p0, 1 + rng.below(2)))
+}
+
+/// Runs `runs` initial states (those of `shard`), every controller from each; `progress` is called
+/// after each initial state.
+pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn Fn() + Sync)) -> Result<MonteCarlo, InputError> {
+    if runs == 0 {
+        return Err(InputError::new("--runs", "must be at least 1"));
+    }
+    let seed = source.config.seed;
+    let indices: Vec<usize> = (0..runs).filter(|i| shard.contains(*i)).collect();
+    // Draw and check every variant first, so that a bad scenario fails before any run.
+    let variants: Vec<_> = indices
+        .iter()
+        .map(|&i| {
+            let s = run_seed(seed, i);
+            let (p0, q0) = draw_initial(source.config.example, &mut Rng::new(s))?;
+            let p = variant(source, |c| {
+                c.p0 = p0.clone();
+                c.q0 = q0;
+                c.seed = s;
+            })?;
+            Ok((i, s, p0, q0, p))
+        })
+        .collect::<Result<_, InputError>>()?;
+    let rows: Vec<Vec<McRun>> = variants
+        .par_iter()
+        .map(|(i, s, p0, q0, p)| {
+            let out: Vec<McRun> = p
+                .config
+                .controllers
+                .iter()
+                .map(|&law| {
+                    let o = p.run(law);
+                    let r = summarize(&o.trace, p.config.t_end, p.config.tolerance, o.wall_seconds);
+                    McRun {
+                        index: *i,
+                        seed: *s,
+                        q0: *q0,
+                        p0: p0.clone(),
+                        controller: r.controller,
+                        success: r.success,
+                        final_distance: r.final_distance,
+                        time_to_target: r.time_to_target,
+                        min_clearance: r.min_clearance,
+                        termination: r.termination,
+                        steps: r.steps,
+                    }
+                })
+                .collect();
+            progress();
+            out
+        })
+        .collect();
+    let controllers: Vec<String> = source.config.controllers.iter().map(|l| l.name().to_string()).collect();
+    Ok(summarise(&source.config.name, seed, runs, &controllers, rows.into_iter().flatten().collect()))
+}
+
+/// The statistics of a set of runs (also what `sweep merge` recomputes).
+pub fn summarise(scenario: &str, seed: u64, initial_states: usize, controllers: &[String], mut runs: Vec<McRun>) -> MonteCarlo {
+    runs.sort_by(|a, b| (a.index, controllers.iter().position(|c| *c == a.controller)).cmp(&(b.index, controllers.iter().position(|c| *c == b.controller))));
+    let stats = controllers
+        .iter()
+        .map(|c| {
+            let mine: Vec<&McRun> = runs.iter().filter(|r| &r.controller == c).collect();
+            let successes = mine.iter().filter(|r| r.success).count();
+            let times: Vec<f64> = mine.iter().filter(|r| r.success).filter_map(|r| r.time_to_target).collect();
+            let mut abnormal = BTreeMap::new();
+            for r in mine.iter().filter(|r| r.termination != "time reached") {
+                *abnormal.entry(r.termination.clone()).or_insert(0) += 1;
+            }
+            McController {
+                controller: c.clone(),
+                runs: mine.len(),
+                successes,
+                success_rate: if mine.is_empty() { 0.0 } else { successes as f64 / mine.len() as f64 },
+                wilson_95: wilson(successes, mine.len()),
+                median_time_to_target: quantile(&times, 0.5),
+                p90_time_to_target: quantile(&times, 0.9),
+                worst_min_clearance: mine.iter().filter_map(|r| r.min_clearance).reduce(f64::min),
+                abnormal,
+            }
+        })
+        .collect();
+    MonteCarlo { scenario: scenario.to_string(), seed, initial_states, controllers: stats, runs }
+}
+
+/// Merges shards of one study; refuses parts of different studies and overlapping shards.
+pub fn merge(parts: &[MonteCarlo]) -> Result<MonteCarlo, InputError> {
+    let Some(first) = parts.first() else {
+        return Err(InputError::new("sweep merge", "give at least one file"));
+    };
+    let controllers: Vec<String> = first.controllers.iter().map(|c| c.controller.clone()).collect();
+    let mut runs = Vec::new();
+    let mut seen = std::collections::BTreeSet::new();
+    for p in parts {
+        let cs: Vec<String> = p.controllers.iter().map(|c| c.controller.clone()).collect();
+        if p.scenario != first.scenario || p.seed != first.seed || p.initial_states != first.initial_states || cs != controllers {
+            return Err(InputError::new("sweep merge", format!("the parts are of different studies ({} seed {} N {} vs {} seed {} N {})", p.scenario, p.seed, p.initial_states, first.scenario, first.seed, first.initial_states)));
+        }
+        for r in &p.runs {
+            if !seen.insert((r.index, r.controller.clone())) {
+                return Err(InputError::new("sweep merge", format!("run {} ({}) appears in two parts", r.index, r.controller)));
+            }
+            runs.push(r.clone());
+        }
+    }
+    Ok(summarise(&first.scenario, first.seed, first.initial_states, &controllers, runs))
+}
+
+/// One CSV row per run.
+pub fn csv(mc: &MonteCarlo) -> String {
+    let mut out = String::from("index,seed,q0,p0,controller,success,final_distance,time_to_target,min_clearance,termination,steps\n");
+    for r in &mc.runs {
+        let p0: Vec<String> = r.p0.iter().map(|x| format!("{x:.9}")).collect();
+        out += &format!(
+            "{},{},{},\"{}\",{},{},{:.6},{},{},{},{}\n",
+            r.index, r.seed, r.q0, p0.join(" "), r.controller, r.success, r.final_distance,
+            r.time_to_target.map_or(String::new(), |t| format!("{t:.4}")),
+            r.min_clearance.map_or(String::new(), |c| format!("{c:.6}")),
+            r.termination, r.steps
+        );
+    }
+    out
+}
+
+/// The table printed by `sweep monte-carlo`.
+pub fn table(mc: &MonteCarlo) -> String {
+    let mut out = format!(
+        "monte-carlo {} (seed {}, {} initial states)\n{:<12} {:>9} {:>17} {:>9} {:>9} {:>12}  {}\n",
+        mc.scenario, mc.seed, mc.initial_states, "controller", "success", "95% Wilson", "median t", "p90 t", "min clear.", "abnormal"
+    );
+    for c in &mc.controllers {
+        let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.2}"));
+        out += &format!(
+            "{:<12} {:>8.1}% {:>17} {:>9} {:>9} {:>12}  {:?}\n",
+            c.controller, 100.0 * c.success_rate, format!("[{:.3}, {:.3}]", c.wilson_95.0, c.wilson_95.1),
+            f(c.median_time_to_target), f(c.p90_time_to_target), c.worst_min_clearance.map_or("-".into(), |v| format!("{v:.4}")), c.abnormal
+        );
+    }
+    out
+}
