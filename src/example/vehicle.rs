@@ -79,7 +79,7 @@ impl Vehicle {
     }
 
     /// The obstacle's true outline (filled, one polygon per part), its bounding ball (dashed: what
-    /// the controller avoids) with its centre z_O, the target and the bad point.
+    /// the controller avoids, labelled with d0), the target and the bad point.
     pub fn scene_items(&self) -> Vec<SceneItem> {
         let flat = |z: &Vector2<f64>| [z[0] as f32, z[1] as f32, 0.0];
         let outlines = self.obstacle.config.outlines(DISK_VERTICES);
@@ -102,12 +102,14 @@ impl Vehicle {
             .collect();
         // Light blue dashes, so that the ball shows even where it coincides with a disk's outline.
         items.push(SceneItem::Curve { name: "bounding_ball".into(), points: ball, color: [150, 190, 255, 255], width: 0.025, dashed: true });
+        // Its label on the ring, lower right, where it covers neither the shape nor the target.
+        let corner = std::f64::consts::FRAC_1_SQRT_2;
         items.push(SceneItem::Marker {
-            name: "bounding_ball/center".into(),
-            position: flat(&c),
+            name: "bounding_ball/label".into(),
+            position: flat(&(c + Vector2::new(corner, -corner) * d0)),
             color: [150, 190, 255, 255],
             radius: 0.04,
-            label: format!("z_O (d0 = {d0:.2})"),
+            label: format!("bounding ball, d0 = {d0:.2}"),
         });
         items.push(SceneItem::Marker { name: "target".into(), position: flat(&self.target), color: [255, 200, 0, 255], radius: 0.08, label: "z* (target)".into() });
         let bad = self.chart.phi_inv(&self.bad_mu());
