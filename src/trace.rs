@@ -7,7 +7,7 @@
 use crate::hybrid::Termination;
 
 /// One closed-loop run of one controller, sampled for display.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Trace {
     /// Controller name, also the entity prefix in the recording (`/hybrid/...`).
     pub controller: String,

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use super::stats::{quantile, wilson};
 use super::{sampler, variant};
 use crate::error::InputError;
-use crate::scenario::{ExampleKind, Source};
+use crate::scenario::{AnyExample, Prepared, Source};
 use crate::summary::summarize;
 use crate::uncertainty::Rng;
 
@@ -96,16 +96,42 @@ pub fn run_seed(seed: u64, i: usize) -> u64 {
     seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(i as u64).wrapping_add(1)
 }
 
-/// A uniform initial state (as scenario values) and q(0) for the scenario's example.
-pub fn draw_initial(kind: ExampleKind, rng: &mut Rng) -> Result<(Vec<f64>, usize), InputError> {
-    let p0 = match kind {
-        ExampleKind::Circle => sampler::sphere(rng, 2),
-        ExampleKind::Sphere => sampler::sphere(rng, 3),
-        ExampleKind::So3 => sampler::rotation(rng),
-        #[allow(unreachable_patterns)]
-        _ => return Err(InputError::new("sweep monte-carlo", "this example has no sampler of initial states yet")),
+/// A drawn initial state, as scenario values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Initial {
+    pub p0: Vec<f64>,
+    pub q0: usize,
+    /// A heading ψ(0) for the nonholonomic vehicle.
+    pub psi0: Option<Vec<f64>>,
+}
+
+/// A uniform initial state for the scenario's example: Haar on S1, S2 and SO(3); for the vehicles,
+/// uniform (by area) on the annulus between the obstacle's bounding ball (plus the vehicle's
+/// radius and a margin of 5%) and twice the target's distance from its centre, with a uniform
+/// heading. q(0) is uniform on {1, 2}.
+pub fn draw_initial(base: &Prepared, rng: &mut Rng) -> Initial {
+    let (p0, psi0) = match &base.example {
+        AnyExample::Circle(_) => (sampler::sphere(rng, 2), None),
+        AnyExample::Sphere(_) => (sampler::sphere(rng, 3), None),
+        AnyExample::So3(_) => (sampler::rotation(rng), None),
+        AnyExample::Holonomic(e) => (annulus(&e.vehicle, rng), None),
+        AnyExample::Nonholonomic(e) => (annulus(&e.vehicle, rng), Some(sampler::sphere(rng, 2))),
     };
-    Ok((p0, 1 + rng.below(2)))
+    Initial { p0, q0: 1 + rng.below(2), psi0 }
+}
+
+fn annulus(v: &crate::example::Vehicle, rng: &mut Rng) -> Vec<f64> {
+    let o = &v.obstacle;
+    let inner = (o.radius + o.vehicle_radius) * 1.05;
+    let outer = (2.0 * (v.target - o.center).norm()).max(inner + 1.0);
+    loop {
+        let r = (rng.uniform() * (outer * outer - inner * inner) + inner * inner).sqrt();
+        let a = 2.0 * std::f64::consts::PI * rng.uniform();
+        let z = o.center + nalgebra::Vector2::new(r * a.cos(), r * a.sin());
+        if o.clearance(&z) > 0.0 {
+            return vec![z[0], z[1]];
+        }
+    }
 }
 
 /// Runs `runs` initial states (those of `shard`), every controller from each; `progress` is called
@@ -115,19 +141,23 @@ pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn F
         return Err(InputError::new("--runs", "must be at least 1"));
     }
     let seed = source.config.seed;
+    let base = crate::scenario::prepare(source.clone())?;
     let indices: Vec<usize> = (0..runs).filter(|i| shard.contains(*i)).collect();
     // Draw and check every variant first, so that a bad scenario fails before any run.
     let variants: Vec<_> = indices
         .iter()
         .map(|&i| {
             let s = run_seed(seed, i);
-            let (p0, q0) = draw_initial(source.config.example, &mut Rng::new(s))?;
+            let init = draw_initial(&base, &mut Rng::new(s));
             let p = variant(source, |c| {
-                c.p0 = p0.clone();
-                c.q0 = q0;
+                c.p0 = init.p0.clone();
+                c.q0 = init.q0;
                 c.seed = s;
+                if init.psi0.is_some() {
+                    c.psi0 = init.psi0.clone();
+                }
             })?;
-            Ok((i, s, p0, q0, p))
+            Ok((i, s, init.p0, init.q0, p))
         })
         .collect::<Result<_, InputError>>()?;
     let rows: Vec<Vec<McRun>> = variants

@@ -48,7 +48,7 @@ mod tests {
         assert!((lo - 0.4902).abs() < 5e-4 && (hi - 0.9433).abs() < 5e-4, "({lo}, {hi})");
         assert_eq!(wilson(0, 0), (0.0, 1.0));
         let (lo, hi) = wilson(10, 10);
-        assert!(hi == 1.0 && (lo - 0.7225).abs() < 5e-4, "({lo}, {hi})");
+        assert!((hi - 1.0).abs() < 1e-12 && (lo - 0.7225).abs() < 5e-4, "({lo}, {hi})");
     }
 
     #[test]

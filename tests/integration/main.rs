@@ -3,6 +3,7 @@
 mod cli;
 mod examples;
 mod recording;
+mod studies;
 mod vehicles;
 
 use synseek::scenario::{self, Prepared};

@@ -1,0 +1,111 @@
+//! The studies of the evidence issue: the eps-sweep against the averaged flow, Monte Carlo
+//! determinism and sharding, the report; and determinism of `run` for any thread count.
+
+use std::path::Path;
+use std::process::Command;
+
+use synseek::scenario;
+use synseek::sweep::eps::eps_sweep;
+
+fn synseek(args: &[&str], cwd: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_synseek")).args(args).current_dir(cwd).output().expect("runs")
+}
+
+/// Theorem 2 with first-order Lie-bracket averaging: the ES solution stays within O(ε) of the
+/// averaged one on compact intervals, so the error should shrink with ε, with a log-log slope
+/// near 1 (measured: about 1.1 on the circle). A slope in [0.5, 2] rules out both "does not
+/// converge" (slope near 0) and a mismatched averaged gain (the error then stalls at O(1)).
+#[test]
+fn circle_eps_sweep_error_decreases_with_a_slope_near_one() {
+    let source = scenario::load(Some("circle"), None, &[]).unwrap();
+    let (sweep, curves) = eps_sweep(&source, &[1.0, 0.5, 0.25]).unwrap();
+    let e: Vec<f64> = sweep.rows.iter().map(|r| r.error).collect();
+    assert!(e[0] > e[1] && e[1] > e[2], "errors {e:?} must decrease with eps");
+    assert!(sweep.slope > 0.5 && sweep.slope < 2.0, "slope {} (errors {e:?})", sweep.slope);
+    for r in &sweep.rows {
+        assert!(r.interval > 0.5 * source.config.t_end, "a long common-q interval: {}", r.interval);
+    }
+    assert_eq!(curves.len(), 3);
+}
+
+#[test]
+fn monte_carlo_is_identical_for_one_and_two_threads_and_shards_merge_to_the_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let common = ["sweep", "monte-carlo", "circle", "--runs", "9", "--t-end", "8", "--no-record"];
+    let run = |extra: &[&str], out: &str| {
+        let mut args: Vec<&str> = common.to_vec();
+        args.extend(extra);
+        args.extend(["--out", out]);
+        let o = synseek(&args, dir.path());
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    run(&["--threads", "1"], "one");
+    run(&["--threads", "2"], "two");
+    let read = |p: &str| std::fs::read_to_string(dir.path().join(p)).unwrap();
+    let whole = read("one/circle.monte-carlo.json");
+    assert_eq!(whole, read("two/circle.monte-carlo.json"), "JSON identical for 1 and 2 threads");
+    assert_eq!(read("one/circle.monte-carlo.csv"), read("two/circle.monte-carlo.csv"));
+
+    run(&["--shard", "1/2"], "parts");
+    run(&["--shard", "2/2"], "parts");
+    let o = synseek(
+        &["sweep", "merge", "parts/circle.monte-carlo.shard-1-of-2.json", "parts/circle.monte-carlo.shard-2-of-2.json", "--out", "merged"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(read("merged/circle.monte-carlo.json"), whole, "merged shards equal the unsharded study");
+    // A shard merged twice is refused.
+    let o = synseek(&["sweep", "merge", "parts/circle.monte-carlo.shard-1-of-2.json", "parts/circle.monte-carlo.shard-1-of-2.json", "--out", "bad"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+}
+
+/// The same seed gives the same traces (every recorded sample) whatever the thread count, and on
+/// a repeated run.
+#[test]
+fn runs_are_deterministic_across_thread_counts_and_repeats() {
+    let args = synseek::cli::RunArgs {
+        scenarios: vec!["all".into()],
+        controllers: None,
+        seed: Some(3),
+        t_end: Some(6.0),
+        config: None,
+        sets: vec![],
+        out: "unused".into(),
+        no_record: true,
+    };
+    let prepared = synseek::app::prepare_all(&args).unwrap();
+    let traces = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| synseek::app::simulate_all(&prepared))
+            .into_iter()
+            .map(|runs| runs.into_iter().map(|o| o.trace).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    };
+    let one = traces(1);
+    assert_eq!(one, traces(2), "1 vs 2 threads");
+    assert_eq!(one, traces(2), "a repeated run");
+}
+
+#[test]
+fn report_writes_a_table_row_per_example_and_controller_and_an_svg_per_example() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = synseek(&["report", "--seeds", "1..1", "--out", "rep"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(dir.path().join("rep/REPORT.md")).unwrap();
+    for name in scenario::builtin_names() {
+        let p = scenario::prepare(scenario::load(Some(name), None, &[]).unwrap()).unwrap();
+        for law in &p.config.controllers {
+            let row = format!("| {name} | {law} |");
+            assert!(md.contains(&row), "REPORT.md lacks the row {row}");
+        }
+        let svg = std::fs::read_to_string(dir.path().join(format!("rep/figures/{name}.svg"))).unwrap();
+        let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{name}.svg is not XML: {e}"));
+        assert_eq!(doc.root_element().tag_name().name(), "svg");
+        for law in &p.config.controllers {
+            let [r, g, b, _] = synseek::scene::controller_color(law.name());
+            let stroke = format!("#{r:02X}{g:02X}{b:02X}");
+            let paths = doc.descendants().filter(|n| n.tag_name().name() == "polyline" && n.attribute("stroke").is_some_and(|s| s.eq_ignore_ascii_case(&stroke))).count();
+            assert!(paths >= 1, "{name}.svg: no path of {law} (stroke {stroke})");
+        }
+    }
+}
