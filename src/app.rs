@@ -76,25 +76,34 @@ pub fn simulate_all(prepared: &[Prepared]) -> Vec<Vec<RunOutput>> {
     grouped
 }
 
-/// `synseek run`: returns the printed tables and the outcome.
+/// `synseek run`: returns the printed tables and the outcome. Scenarios run in parallel, each
+/// writing its recording as soon as its own runs are done (so writing overlaps simulating); the
+/// tables are printed in the scenarios' order.
 pub fn run(args: &RunArgs) -> anyhow::Result<(String, Outcome)> {
     let prepared = prepare_all(args)?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
-    let results = simulate_all(&prepared);
+    let done: Vec<anyhow::Result<ScenarioSummary>> = prepared
+        .par_iter()
+        .map(|p| {
+            let outputs: Vec<RunOutput> = p.config.controllers.par_iter().map(|&l| p.run(l)).collect();
+            let summary = scenario_summary(p, &outputs);
+            if !args.no_record {
+                let traces: Vec<_> = outputs.into_iter().map(|o| o.trace).collect();
+                let path = args.out.join(format!("{}.rrd", p.name()));
+                write_recording(&path, p.name(), &p.scene(), &traces, &RecordOptions { seed: p.config.seed, ..RecordOptions::default() })
+                    .with_context(|| format!("cannot write the recording {}", path.display()))?;
+            }
+            write_json(&args.out.join(format!("{}.summary.json", p.name())), &summary)?;
+            Ok(summary)
+        })
+        .collect();
     let mut printed = String::new();
     let mut outcome = Outcome::Completed;
-    for (p, outputs) in prepared.iter().zip(&results) {
-        let summary = scenario_summary(p, outputs);
+    for summary in done {
+        let summary = summary?;
         if summary.runs.iter().any(|r| !r.termination_detail.is_normal()) {
             outcome = Outcome::Abnormal;
         }
-        if !args.no_record {
-            let traces: Vec<_> = outputs.iter().map(|o| o.trace.clone()).collect();
-            let path = args.out.join(format!("{}.rrd", p.name()));
-            write_recording(&path, p.name(), &p.scene(), &traces, &RecordOptions { seed: p.config.seed, ..RecordOptions::default() })
-                .with_context(|| format!("cannot write the recording {}", path.display()))?;
-        }
-        write_json(&args.out.join(format!("{}.summary.json", p.name())), &summary)?;
         printed += &table(&summary);
         printed += "\n";
     }

@@ -32,6 +32,12 @@ pub enum Command {
         #[arg(long)]
         readme: Option<PathBuf>,
     },
+    /// Measure the solver and recording overheads, throughput and the speed goals (Markdown).
+    Bench {
+        /// Repetitions of each measurement (the fastest is reported).
+        #[arg(long, default_value_t = 5)]
+        repeats: usize,
+    },
     /// Print what a recording holds (entities, timelines, samples, blueprint); exit 1 if it does not decode.
     Inspect {
         /// Recordings (.rrd) to inspect.

@@ -11,7 +11,7 @@ use crate::controller::{Law, MinimumSeeking};
 use crate::example::Example;
 use crate::hybrid::{HybridSystem, State};
 use crate::manifold::Manifold;
-use crate::plant::{Plant, drive};
+use crate::plant::{MAX_INPUTS, Plant, drive};
 use crate::synergy::{PotentialFamily, best_mode, grad_v_q, mu};
 use crate::uncertainty::Schedule;
 
@@ -58,31 +58,37 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     }
 
     /// The inputs u_i the controller applies at (t, p, q).
-    pub fn inputs(&self, t: f64, p: &SVector<f64, N>, d: &Mode) -> Vec<f64> {
+    /// (A fixed-size array, not a Vec: this runs at every integrator stage.)
+    pub fn inputs(&self, t: f64, p: &SVector<f64, N>, d: &Mode) -> [f64; MAX_INPUTS] {
         let r = self.plant.inputs();
+        let mut u = [0.0; MAX_INPUTS];
+        let mut fill = |f: &dyn Fn(usize) -> f64| {
+            for (i, ui) in u.iter_mut().enumerate().take(r) {
+                *ui = f(i);
+            }
+        };
         match self.law {
             Law::Hybrid | Law::Nonhybrid => {
                 let v = self.potential(p, d.q);
-                (0..r).map(|i| self.es.input(i, v, t)).collect()
+                fill(&|i| self.es.input(i, v, t));
             }
             Law::Averaged => {
                 // u_i = -γ <∇V, θ_i b_i> (eq. (9)); shown for reference, the flow uses the plant's
                 // averaged field (which differs for the nonholonomic vehicle).
                 let g = grad_v_q(self.family, p, d.q);
                 let theta = self.schedule.theta(d.k);
-                (0..r)
-                    .map(|i| {
-                        let th = self.plant.direction_of(i).map_or(1.0, |k| theta[k] as f64);
-                        -self.es.gamma * th * g.dot(&self.plant.b(p, i))
-                    })
-                    .collect()
+                fill(&|i| {
+                    let th = self.plant.direction_of(i).map_or(1.0, |k| theta[k] as f64);
+                    -self.es.gamma * th * g.dot(&self.plant.b(p, i))
+                });
             }
             Law::Synergistic => {
                 // Designed for θ = 1: u_i = -γ <∇V_q, b_i>.
                 let g = grad_v_q(self.family, p, d.q);
-                (0..r).map(|i| -self.es.gamma * g.dot(&self.plant.b(p, i))).collect()
+                fill(&|i| -self.es.gamma * g.dot(&self.plant.b(p, i)));
             }
         }
+        u
     }
 
     pub fn measure(&self, t: f64, s: &State<N, Mode>) -> Measurement {
@@ -90,7 +96,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
         Measurement {
             v: self.potential(&s.x, s.d.q),
             mu: if self.law.has_logic() { mu(self.family, &s.x, s.d.q) } else { 0.0 },
-            u: self.inputs(t, &s.x, &s.d),
+            u: self.inputs(t, &s.x, &s.d)[..self.plant.inputs()].to_vec(),
             perturbation: d.norm(),
         }
     }
@@ -142,6 +148,12 @@ impl<const N: usize, E: Example<N>> HybridSystem<N> for ClosedLoop<'_, N, E> {
     /// D: μ >= δ, or a θ switch is due.
     fn jump_guard(&self, t: f64, s: &State<N, Mode>) -> f64 {
         self.schedule_guard(t, s.d.k).max(self.logic_guard(s))
+    }
+
+    /// μ is computed once for both guards.
+    fn guards(&self, t: f64, s: &State<N, Mode>) -> (f64, f64) {
+        let (sched, logic) = (self.schedule_guard(t, s.d.k), self.logic_guard(s));
+        ((-sched).min(-logic), sched.max(logic))
     }
 
     fn next_scheduled(&self, t: f64) -> Option<f64> {

@@ -10,6 +10,7 @@
 //! what a run shows.
 
 pub mod app;
+pub mod bench;
 pub mod cli;
 pub mod closed_loop;
 pub mod controller;

@@ -58,6 +58,10 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
             println!("wrote {}", out.join("REPORT.md").display());
             Ok(ExitCode::SUCCESS)
         }
+        Command::Bench { repeats } => {
+            print!("{}", synseek::bench::bench(repeats)?);
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Inspect { files } => {
             let mut code = ExitCode::SUCCESS;
             for f in files {

@@ -6,6 +6,9 @@ use nalgebra::SVector;
 
 use crate::manifold::Manifold;
 
+/// The most inputs a plant may have (the examples have at most 3).
+pub const MAX_INPUTS: usize = 4;
+
 /// A plant p' = Σ_i b_i(p) θ_{σ(i)} u_i on M.
 pub trait Plant<const N: usize>: Sync {
     type M: Manifold<N>;

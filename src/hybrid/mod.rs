@@ -51,6 +51,12 @@ pub trait HybridSystem<const N: usize> {
     /// crosses zero during a step by root finding.
     fn jump_guard(&self, t: f64, s: &State<N, Self::Discrete>) -> f64;
 
+    /// Both guards at once, (flow, jump): systems whose guards share work (the q-logic's μ)
+    /// override it so that the solver evaluates that work once per step.
+    fn guards(&self, t: f64, s: &State<N, Self::Discrete>) -> (f64, f64) {
+        (self.flow_guard(t, s), self.jump_guard(t, s))
+    }
+
     /// The earliest time strictly after `t` at which the data change discontinuously in time (for
     /// example a switch of the unknown control directions). Steps are cut to land exactly on it.
     fn next_scheduled(&self, _t: f64) -> Option<f64> {

@@ -97,6 +97,7 @@ where
     let mut s = State { x: sys.retract(&s0.x), d: s0.d };
     let mut steps = 0u64;
     let mut recent_jumps: VecDeque<f64> = VecDeque::with_capacity(opts.zeno_jumps + 1);
+    let mut cached: Option<(f64, f64)> = None;
     observer.start(time, &s);
 
     let termination = loop {
@@ -106,8 +107,9 @@ where
         if !is_finite(&s.x, opts.divergence_bound) {
             break Termination::NonFinite { t: time.t };
         }
-        let in_d = sys.jump_guard(time.t, &s) >= 0.0;
-        let in_c = sys.flow_guard(time.t, &s) >= 0.0;
+        // The guards at the end of the last flow step are those of this state: reuse them.
+        let (g_c, g_d) = cached.take().unwrap_or_else(|| sys.guards(time.t, &s));
+        let (in_c, in_d) = (g_c >= 0.0, g_d >= 0.0);
         if in_d && (opts.priority == Priority::Jump || !in_c) {
             if time.j >= opts.j_max {
                 break Termination::JumpsReached;
@@ -149,12 +151,15 @@ where
         let mut x_next = rk4_step(sys, time.t, &s.x, &s.d, h);
         steps += 1;
         let next = State { x: x_next, d: s.d };
-        if sys.jump_guard(t_next, &next) >= 0.0 && !in_d {
+        let end = sys.guards(t_next, &next);
+        cached = Some(end);
+        if end.1 >= 0.0 && !in_d {
             // The flow entered D inside this step: move to the crossing.
             let sigma = locate_crossing(sys, time.t, &s, h, opts.event_tolerance);
             if sigma < h {
                 t_next = time.t + sigma;
                 x_next = rk4_step(sys, time.t, &s.x, &s.d, sigma);
+                cached = None;
             }
         }
         time.t = t_next;
