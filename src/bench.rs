@@ -92,7 +92,7 @@ pub fn bench(repeats: usize) -> Result<String> {
     let mut md = String::new();
     let machine = std::fs::read_to_string("/proc/cpuinfo").ok().and_then(|c| c.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())).unwrap_or_else(|| "unknown CPU".into());
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    md += &format!("Measured by `synseek bench` (release build, {cores} cores, {machine}); each figure is the fastest of {repeats} runs.\n\n");
+    md += &format!("Measured by `synseek bench --readme README.md` (release build, {cores} cores, {machine}); each figure is the fastest of {repeats} runs.\n\n");
 
     md += "Solver overhead: `hybrid::simulate` (guards, jump location, scheduled switches) against a plain fixed-step RK4 loop over the same vector field and step, hybrid law, one thread:\n\n| scenario | solver steps | plain steps | solver ms | plain ms | ratio (goal <= 1.3) |\n|---|---|---|---|---|---|\n";
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;

@@ -37,6 +37,9 @@ pub enum Command {
         /// Repetitions of each measurement (the fastest is reported).
         #[arg(long, default_value_t = 5)]
         repeats: usize,
+        /// Also replace the performance block of this README.
+        #[arg(long)]
+        readme: Option<PathBuf>,
     },
     /// Print what a recording holds (entities, timelines, samples, blueprint); exit 1 if it does not decode.
     Inspect {

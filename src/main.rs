@@ -58,8 +58,12 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
             println!("wrote {}", out.join("REPORT.md").display());
             Ok(ExitCode::SUCCESS)
         }
-        Command::Bench { repeats } => {
-            print!("{}", synseek::bench::bench(repeats)?);
+        Command::Bench { repeats, readme } => {
+            let md = synseek::bench::bench(repeats)?;
+            if let Some(readme) = readme {
+                synseek::report::replace_block(&readme, "<!-- bench:begin (output of synseek bench) -->", "<!-- bench:end -->", &md)?;
+            }
+            print!("{md}");
             Ok(ExitCode::SUCCESS)
         }
         Command::Inspect { files } => {

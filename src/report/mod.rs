@@ -153,11 +153,16 @@ const END: &str = "<!-- results:end -->";
 
 /// Replaces the README's generated results block.
 fn replace_results(readme: &Path, table: &str, seeds: &str) -> anyhow::Result<()> {
+    let body = format!("Measured by `synseek report --seeds {seeds} --readme README.md` (per-seed numbers and figures in `REPORT.md`):\n\n{table}");
+    replace_block(readme, BEGIN, END, &body)
+}
+
+/// Replaces the text between the lines `begin` and `end` of a generated block in `readme`.
+pub fn replace_block(readme: &Path, begin: &str, end: &str, body: &str) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(readme).with_context(|| format!("cannot read {}", readme.display()))?;
-    let (Some(a), Some(b)) = (text.find(BEGIN), text.find(END)) else {
-        anyhow::bail!("{} has no results block ({BEGIN} ... {END})", readme.display());
+    let (Some(a), Some(b)) = (text.find(begin), text.find(end)) else {
+        anyhow::bail!("{} has no generated block ({begin} ... {end})", readme.display());
     };
-    let block = format!("{BEGIN}\nMeasured by `synseek report --seeds {seeds} --readme README.md` (per-seed numbers and figures in `REPORT.md`):\n\n{table}");
-    let new = format!("{}{}{}", &text[..a], block, &text[b..]);
+    let new = format!("{}{begin}\n{body}{}", &text[..a], &text[b..]);
     write_atomically(readme, new.as_bytes())
 }
