@@ -86,21 +86,13 @@ fn compare(title: &str, leaf: &str, traces: &[Trace]) -> ContainerLike {
 
 #[cfg(test)]
 mod tests {
-    use super::super::fixtures::{circle_scene, two_runs};
-    use super::super::{RecordOptions, inspect, write_recording};
+    use super::super::fixtures::written_circle;
+    use super::super::inspect;
 
     #[test]
     fn blueprint_has_a_view_per_run_and_per_series() {
         let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("circle.rrd");
-        write_recording(
-            &path,
-            "circle",
-            &circle_scene(),
-            &two_runs(),
-            &RecordOptions::default(),
-        )
-        .unwrap();
+        let path = written_circle(dir.path());
         let bp = inspect(&path).unwrap().blueprint.unwrap();
         let views = bp
             .entities

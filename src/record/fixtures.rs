@@ -102,3 +102,10 @@ pub(super) fn two_runs() -> Vec<Trace> {
         arc_trace("nonhybrid", 100, -1.5, -1.6),
     ]
 }
+
+/// The synthetic circle scenario written to `dir/circle.rrd`, with the default options.
+pub fn written_circle(dir: &std::path::Path) -> std::path::PathBuf {
+    let path = dir.join("circle.rrd");
+    super::write_recording(&path, "circle", &circle_scene(), &two_runs(), &super::RecordOptions::default()).unwrap();
+    path
+}

@@ -197,8 +197,7 @@ impl fmt::Display for RecordingInfo {
 
 #[cfg(test)]
 mod tests {
-    use super::super::fixtures::{circle_scene, two_runs};
-    use super::super::{RecordOptions, write_recording};
+    use super::super::fixtures::written_circle;
     use super::*;
 
     #[test]
@@ -218,15 +217,7 @@ mod tests {
     #[test]
     fn a_truncated_recording_does_not_panic() {
         let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("circle.rrd");
-        write_recording(
-            &path,
-            "circle",
-            &circle_scene(),
-            &two_runs(),
-            &RecordOptions::default(),
-        )
-        .unwrap();
+        let path = written_circle(dir.path());
         let bytes = std::fs::read(&path).unwrap();
         std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
         let _ = inspect(&path); // an error or a partial recording, but no panic
@@ -235,15 +226,7 @@ mod tests {
     #[test]
     fn summary_lists_entities_and_ranges() {
         let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("circle.rrd");
-        write_recording(
-            &path,
-            "circle",
-            &circle_scene(),
-            &two_runs(),
-            &RecordOptions::default(),
-        )
-        .unwrap();
+        let path = written_circle(dir.path());
         let info = inspect(&path).unwrap();
         assert_eq!(info.recordings, 1);
         let (t0, t1) = info.t_range.unwrap();

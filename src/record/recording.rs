@@ -1,10 +1,10 @@
 //! Writing the runs of one scenario to a Rerun recording: the static scene under `/world/`, each run
 //! under `/<controller>/` (see `run.rs`), and the layout; to a file, atomically, or to any stream.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Context, Result, bail};
-use rerun::{RecordingStream, RecordingStreamBuilder};
+use rerun::RecordingStream;
 
 use super::run::log_trace;
 use super::world::log_world;
@@ -47,36 +47,13 @@ pub fn write_recording(
     traces: &[Trace],
     options: &RecordOptions,
 ) -> Result<()> {
-    let tmp = temporary_path(path)?;
-    let written = (|| -> Result<()> {
-        let app = rerun::ApplicationId::try_new(options.application_id.as_str())
-            .map_err(|e| anyhow::anyhow!("application id {:?}: {e}", options.application_id))?;
-        let rec = RecordingStreamBuilder::new(app)
-            .recording_id(options.recording_id(scenario))
-            .enabled(true) // a file was asked for: ignore the RERUN environment variable
-            .with_blueprint(super::layout(scene, traces))
-            .save(&tmp)
-            .with_context(|| format!("cannot create {}", tmp.display()))?;
-        log_to_stream(&rec, scenario, scene, traces)?;
-        rec.flush_blocking()
-            .with_context(|| format!("cannot write {}", tmp.display()))?;
-        drop(rec); // the footer is written when the last handle goes
-        std::fs::rename(&tmp, path)
-            .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
-    })();
-    if written.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    written
-}
-
-/// `.<name>.tmp-<pid>` next to `path`: same folder, so the final rename stays on one file system.
-fn temporary_path(path: &Path) -> Result<PathBuf> {
-    let name = path
-        .file_name()
-        .with_context(|| format!("{} is not a file path", path.display()))?;
-    let tmp = format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id());
-    Ok(path.with_file_name(tmp))
+    super::study::save_atomically(
+        path,
+        &options.application_id,
+        &options.recording_id(scenario),
+        super::layout(scene, traces),
+        |rec| log_to_stream(rec, scenario, scene, traces),
+    )
 }
 
 /// Logs the scene and every run to `rec`, whatever its sink (file, live viewer, memory), so that
@@ -135,7 +112,7 @@ fn check(trace: &Trace) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::fixtures::{arc_trace, circle_scene, two_runs};
+    use super::super::fixtures::{arc_trace, circle_scene, written_circle};
     use super::super::run::entity;
     use super::*;
     use crate::scene::{SceneDim, SceneItem};
@@ -143,15 +120,7 @@ mod tests {
     #[test]
     fn recording_holds_every_run_and_no_temporary_file() {
         let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("circle.rrd");
-        write_recording(
-            &path,
-            "circle",
-            &circle_scene(),
-            &two_runs(),
-            &RecordOptions::default(),
-        )
-        .unwrap();
+        let path = written_circle(dir.path());
         let names: Vec<_> = std::fs::read_dir(dir.path())
             .unwrap()
             .map(|e| e.unwrap().file_name())
@@ -257,7 +226,7 @@ mod tests {
     fn inconsistent_traces_are_refused() {
         let mut tr = arc_trace("hybrid", 10, 0.0, 1.0);
         tr.q.pop();
-        let (rec, _storage) = RecordingStreamBuilder::new("synseek").memory().unwrap();
+        let (rec, _storage) = rerun::RecordingStreamBuilder::new("synseek").memory().unwrap();
         let err = log_to_stream(&rec, "circle", &circle_scene(), &[tr]).unwrap_err();
         assert!(
             format!("{err:#}").contains("column q has 9 values for 10 samples"),

@@ -12,13 +12,16 @@ use crate::scene::{Scene, SceneDim};
 use crate::sweep::eps::{EpsSweep, ErrorCurve};
 use crate::sweep::monte_carlo::MonteCarlo;
 
-/// Saves a recording built by `log` to `path` through a temporary file renamed when complete.
-pub fn save_atomically(path: &Path, recording_id: &str, blueprint: Blueprint, log: impl FnOnce(&RecordingStream) -> Result<()>) -> Result<()> {
+/// Saves a recording built by `log` to `path`, atomically: it is written under a temporary name
+/// in the same folder and renamed only once complete (the footer is written when the stream is
+/// dropped), so a reader never sees a partial recording; on error the temporary file is removed.
+pub fn save_atomically(path: &Path, application_id: &str, recording_id: &str, blueprint: Blueprint, log: impl FnOnce(&RecordingStream) -> Result<()>) -> Result<()> {
     let tmp = crate::app::temporary_name(path);
     let written = (|| -> Result<()> {
-        let rec = RecordingStreamBuilder::new("synseek")
+        let app = rerun::ApplicationId::try_new(application_id).map_err(|e| anyhow::anyhow!("application id {application_id:?}: {e}"))?;
+        let rec = RecordingStreamBuilder::new(app)
             .recording_id(recording_id)
-            .enabled(true)
+            .enabled(true) // a file was asked for: ignore the RERUN environment variable
             .with_blueprint(blueprint)
             .save(&tmp)
             .with_context(|| format!("cannot create {}", tmp.display()))?;
@@ -49,7 +52,7 @@ fn shade(k: usize, n: usize) -> [u8; 4] {
 pub fn write_eps_recording(path: &Path, sweep: &EpsSweep, curves: &[ErrorCurve]) -> Result<()> {
     let view = TimeSeriesView::new(format!("{}: |x_ES(t) - x_avg(t)| per eps factor", sweep.scenario)).with_contents(["/error/**"]);
     let bp = panels(Blueprint::new(Vertical::new([ContainerLike::from(view)])));
-    save_atomically(path, &format!("{}-eps-sweep-seed-{}", sweep.scenario, sweep.seed), bp, |rec| {
+    save_atomically(path, "synseek", &format!("{}-eps-sweep-seed-{}", sweep.scenario, sweep.seed), bp, |rec| {
         for (k, c) in curves.iter().enumerate() {
             let e = format!("/error/f={}", c.factor);
             rec.log_static(
@@ -89,7 +92,7 @@ pub fn write_mc_recording(path: &Path, mc: &MonteCarlo, scene: &Scene, rotation:
         })
         .collect();
     let bp = panels(Blueprint::new(Horizontal::new(views)));
-    save_atomically(path, &format!("{}-monte-carlo-seed-{}", mc.scenario, mc.seed), bp, |rec| {
+    save_atomically(path, "synseek", &format!("{}-monte-carlo-seed-{}", mc.scenario, mc.seed), bp, |rec| {
         let starts: Vec<[f32; 3]> = mc.runs.iter().map(|r| initial_point(&r.p0, rotation)).collect();
         super::world::log_world(rec, scene, starts.iter())?;
         for c in &mc.controllers {
