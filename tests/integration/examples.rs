@@ -126,3 +126,34 @@ fn along_the_averaged_flow_v_does_not_increase() {
         assert!(rise < 1e-12, "{name}: V rose by {rise:e} between two steps");
     }
 }
+
+/// The q-logic at work: at the maximum of V_1 on S1 (angle about 5.548 rad, where V_1 = 2 and
+/// μ = 1.1 > δ; located here by bisection on V_1's tangential derivative) a continuous descent of
+/// V_1 cannot start, so the hybrid law must jump to q = 2 at once, then reach the target.
+#[test]
+fn from_a_critical_point_of_v1_the_hybrid_law_jumps_to_q2_and_escapes() {
+    use synseek::synergy::{CircleFamily, grad_v_q, mu};
+    use synseek::trace::EventKind;
+    let family = CircleFamily { target: nalgebra::Vector2::new(0.0, 1.0) };
+    let at = |a: f64| nalgebra::Vector2::new(a.cos(), a.sin());
+    let slope = |a: f64| {
+        let p = at(a);
+        grad_v_q(&family, &p, 1).dot(&nalgebra::Vector2::new(-p[1], p[0]))
+    };
+    let (mut lo, mut hi) = (5.5, 5.6);
+    assert!(slope(lo) * slope(hi) < 0.0, "a critical point of V_1 lies in [5.5, 5.6]");
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if slope(lo) * slope(mid) <= 0.0 { hi = mid } else { lo = mid }
+    }
+    let p0 = at(0.5 * (lo + hi));
+    assert!(mu(&family, &p0, 1) > 0.25, "μ = {}", mu(&family, &p0, 1));
+    let set = format!("p0=[{:?}, {:?}]", p0[0], p0[1]);
+    let p = prepared("circle", &[&set, "q0=1"]);
+    let out = p.run(Law::Hybrid);
+    let first = out.trace.events.iter().find(|e| matches!(e.kind, EventKind::QJump { .. })).expect("a q-jump");
+    assert_eq!(first.kind, EventKind::QJump { from: 1, to: 2 });
+    assert_eq!(first.t, 0.0);
+    let r = summarize(&out.trace, p.config.t_end, p.config.tolerance, out.wall_seconds);
+    assert!(r.success, "final distance {}", r.final_distance);
+}
