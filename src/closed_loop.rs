@@ -5,7 +5,9 @@
 //! discrete part is the logic mode q and the index k of the current θ interval. Jumps are the
 //! q-logic's (μ >= δ, located by root finding) and θ's switches (at scheduled times, hit exactly).
 
-use nalgebra::SVector;
+use std::cell::Cell;
+
+use nalgebra::{SVector, Vector2};
 
 use crate::controller::{Law, MinimumSeeking};
 use crate::example::Example;
@@ -33,6 +35,12 @@ pub struct ClosedLoop<'a, const N: usize, E: Example<N>> {
     pub schedule: &'a Schedule,
     /// Amplitude a and radius r of the adversarial pull (the example says towards where and how).
     pub perturbation: Option<(f64, f64)>,
+    /// η_k(t) at the last t asked for: RK4's 2nd and 3rd stages share t, and a step's 1st stage is
+    /// the previous step's 4th, so half of the oscillator evaluations are repeats.
+    eta_memo: Cell<(f64, [Vector2<f64>; MAX_INPUTS])>,
+    /// V(p, q) at the last (p, q) measured: the guards at a step's end and the next step's first
+    /// stage measure the same state.
+    v_memo: Cell<Option<(SVector<f64, N>, usize, f64)>>,
 }
 
 /// What the closed loop shows at a state, for recording and summaries.
@@ -49,12 +57,46 @@ pub struct Measurement {
 impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     /// The closed loop of `example` under `law`.
     pub fn new(example: &'a E, law: Law, es: &'a MinimumSeeking, delta: f64, schedule: &'a Schedule, perturbation: Option<(f64, f64)>) -> Self {
-        ClosedLoop { example, plant: example.plant(), family: example.family(), law, es, delta, schedule, perturbation }
+        assert!(es.oscillators.len() <= MAX_INPUTS, "at most {MAX_INPUTS} oscillators");
+        ClosedLoop {
+            example,
+            plant: example.plant(),
+            family: example.family(),
+            law,
+            es,
+            delta,
+            schedule,
+            perturbation,
+            eta_memo: Cell::new((f64::NAN, [Vector2::zeros(); MAX_INPUTS])),
+            v_memo: Cell::new(None),
+        }
     }
 
-    /// The measured potential V(x).
+    /// The measured potential V(x): V_q(p) with q-logic, W(p) without (memoised for one state).
     pub fn potential(&self, p: &SVector<f64, N>, q: usize) -> f64 {
-        if self.law.has_logic() { self.family.v_q(p, q) } else { self.family.w(p) }
+        let key = if self.law.has_logic() { q } else { 0 };
+        if let Some((x, k, v)) = self.v_memo.get() {
+            if k == key && x == *p {
+                return v;
+            }
+        }
+        let v = if self.law.has_logic() { self.family.v_q(p, q) } else { self.family.w(p) };
+        self.v_memo.set(Some((*p, key, v)));
+        v
+    }
+
+    /// η_k(t) for every oscillator (memoised for one t).
+    fn etas(&self, t: f64) -> [Vector2<f64>; MAX_INPUTS] {
+        let (t0, e) = self.eta_memo.get();
+        if t0 == t {
+            return e;
+        }
+        let mut e = [Vector2::zeros(); MAX_INPUTS];
+        for (k, o) in self.es.oscillators.iter().enumerate() {
+            e[k] = o.eta(t);
+        }
+        self.eta_memo.set((t, e));
+        e
     }
 
     /// The inputs u_i the controller applies at (t, p, q).
@@ -69,8 +111,9 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
         };
         match self.law {
             Law::Hybrid | Law::Nonhybrid => {
-                let v = self.potential(p, d.q);
-                fill(&|i| self.es.input(i, v, t));
+                let phase = self.es.phase(self.potential(p, d.q));
+                let etas = self.etas(t);
+                fill(&|i| self.es.input_with(i, phase, &etas));
             }
             Law::Averaged => {
                 // u_i = -γ <∇V, θ_i b_i> (eq. (9)); shown for reference, the flow uses the plant's
@@ -109,8 +152,21 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
         self.schedule.times.get(k).map_or(f64::NEG_INFINITY, |&ts| t - ts)
     }
 
+    /// μ(p, q) - δ, eq. (19): every V_q' once, keeping V_q for the next flow evaluation.
     fn logic_guard(&self, s: &State<N, Mode>) -> f64 {
-        if self.law.has_logic() { mu(self.family, &s.x, s.d.q) - self.delta } else { f64::NEG_INFINITY }
+        if !self.law.has_logic() {
+            return f64::NEG_INFINITY;
+        }
+        let (mut vq, mut min) = (f64::NAN, f64::INFINITY);
+        for m in 1..=self.family.modes() {
+            let v = self.family.v_q(&s.x, m);
+            if m == s.d.q {
+                vq = v;
+            }
+            min = min.min(v);
+        }
+        self.v_memo.set(Some((s.x, s.d.q, vq)));
+        vq - min - self.delta
     }
 }
 

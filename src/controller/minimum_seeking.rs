@@ -28,17 +28,29 @@ pub struct MinimumSeeking {
 impl MinimumSeeking {
     /// u_i(V, t).
     pub fn input(&self, i: usize, v: f64, t: f64) -> f64 {
+        let etas: Vec<Vector2<f64>> = self.oscillators.iter().map(|o| o.eta(t)).collect();
+        self.input_with(i, self.phase(v), &etas)
+    }
+
+    /// exp(-κ V S) e1 = (cos κV, sin κV): the measured value's part of (11a), the same for every
+    /// input (computed once per evaluation of the law).
+    pub fn phase(&self, v: f64) -> (f64, f64) {
+        let (s, c) = (self.kappa * v).sin_cos();
+        (c, s)
+    }
+
+    /// u_i given the phase of V and the oscillators' states η_k(t).
+    pub fn input_with(&self, i: usize, (c, s): (f64, f64), etas: &[Vector2<f64>]) -> f64 {
         match self.inputs[i] {
             EsInput::Constant(u) => u,
             EsInput::Dither { oscillator, quadrature } => {
                 let osc = &self.oscillators[oscillator];
-                let mut eta = osc.eta(t);
+                let mut eta = etas[oscillator];
                 if quadrature {
                     eta = Vector2::new(eta[1], -eta[0]);
                 }
                 let gain = (4.0 * std::f64::consts::PI * self.gamma / (osc.period * self.kappa)).sqrt()
                     / self.epsilon;
-                let (s, c) = (self.kappa * v).sin_cos();
                 gain * (c * eta[0] + s * eta[1])
             }
         }

@@ -44,8 +44,16 @@ pub(crate) fn c<T: RealField + Copy>(x: f64) -> T {
 
 /// μ(p, q) = V_q(p) - min_q' V_q'(p), eq. (19).
 pub fn mu<const N: usize, F: PotentialFamily<N>>(f: &F, p: &SVector<f64, N>, q: usize) -> f64 {
-    let vq = f.v_q(p, q);
-    vq - min_value(f, p)
+    // One evaluation per mode (this runs at every solver step).
+    let (mut vq, mut min) = (f64::NAN, f64::INFINITY);
+    for m in 1..=f.modes() {
+        let v = f.v_q(p, m);
+        if m == q {
+            vq = v;
+        }
+        min = min.min(v);
+    }
+    vq - min
 }
 
 /// min_q V_q(p).
