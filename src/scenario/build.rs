@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, SVector, Vector2, Vector3};
 
-use super::validate::Shape;
+use super::validate::{MAX_STEPS, Shape, num};
 use super::{Checker, ExampleKind, ScenarioConfig, Source, validate_common};
 use crate::controller::{Law, MinimumSeeking, Oscillator};
 use crate::error::{InputError, refuse};
@@ -150,6 +150,16 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
         .zip(&eta0)
         .map(|(t, e)| Oscillator::new(*t, c.epsilon, Vector2::new(e[0], e[1]).normalize()))
         .collect();
+    for (i, o) in oscillators.iter().enumerate() {
+        let period = o.true_period();
+        if !(period.is_finite() && period > 0.0) {
+            return refuse(
+                &source.origin,
+                "epsilon",
+                format!("the true period periods[{i}] × epsilon² = {} × {}² of oscillator {} is {}; it must be a finite number > 0 (epsilon is too small or too large)", num(c.periods[i]), num(c.epsilon), i + 1, num(period)),
+            );
+        }
+    }
     let inputs = example.es_inputs();
     let es = MinimumSeeking { gamma: c.gamma, kappa: c.kappa, epsilon: c.epsilon, oscillators, inputs };
     let s = &c.solver;
@@ -163,6 +173,11 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
         zeno_window: s.zeno_window,
         ..SolverOptions::default()
     };
+    let smooth_step = dividing(sample, s.smooth_step);
+    check_steps(&source.origin, "solver.steps_per_period", solver.step, c.t_end, "the dither's step (fastest period T_i epsilon² / steps_per_period)")?;
+    if c.controllers.iter().any(|l| !l.is_oscillatory()) {
+        check_steps(&source.origin, "solver.smooth_step", smooth_step, c.t_end, "smooth_step")?;
+    }
     let perturbation = (c.perturbation.amplitude > 0.0).then_some((c.perturbation.amplitude, c.perturbation.radius));
     if c.perturbation.toward.is_some() {
         return refuse(&source.origin, "perturbation.toward", "is not supported for this example yet; the pull is towards its bad point p#");
@@ -174,11 +189,28 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
         perturbation,
         q0: c.q0,
         solver,
-        smooth_step: dividing(sample, s.smooth_step),
+        smooth_step,
         samples_per_second: s.samples_per_second,
         interrupt: None,
     };
     Ok(Prepared { config: source.config.clone(), origin: source.origin.clone(), example, settings })
+}
+
+/// Refuses a solver step that is not a finite positive number or that would take more than
+/// [`MAX_STEPS`] steps to reach t_end.
+fn check_steps(origin: &str, field: &str, step: f64, t_end: f64, what: &str) -> Result<(), InputError> {
+    let steps = t_end / step;
+    if !(step.is_finite() && step > 0.0) {
+        return refuse(origin, field, format!("gives a solver step of {} s for {what}; it must be a finite number > 0", num(step)));
+    }
+    if steps > MAX_STEPS {
+        return refuse(
+            origin,
+            field,
+            format!("gives a solver step of {} s for {what}, so t_end = {} s takes {} steps; at most {MAX_STEPS:e} are allowed (a larger step or a shorter t_end)", num(step), num(t_end), num(steps)),
+        );
+    }
+    Ok(())
 }
 
 /// The largest step <= `h` that divides the sample period, so that every run's samples fall on

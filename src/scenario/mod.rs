@@ -59,9 +59,52 @@ pub fn load(name: Option<&str>, file: Option<&Path>, sets: &[String]) -> Result<
         (None, None) => return Err(InputError::new("scenario", "name a scenario or give --config FILE")),
     };
     apply_overrides(&mut table, sets)?;
-    let config: ScenarioConfig = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| {
+    let config: ScenarioConfig = toml::Value::Table(table.clone()).try_into().map_err(|e: toml::de::Error| {
         let what = if sets.is_empty() { origin.clone() } else { format!("{origin} (with --set)") };
-        InputError::new(what, e.message().to_string())
+        match refused_field(&table, e.message()) {
+            Some(field) => InputError::new(format!("{what}: {field}"), e.message().to_string()),
+            None => InputError::new(what, e.message().to_string()),
+        }
     })?;
     Ok(Source { config, origin })
 }
+
+/// The dotted key of the field a scenario table is refused for (with `message`). Deserialising a
+/// table in memory says what is wrong but not where; deserialising its text again gives the
+/// error's position, and the key written at that position (under its `[table]` header) is the
+/// field. If the text is not refused the same way, the field is the top-level key without which
+/// the table is accepted or only misses that key.
+fn refused_field(table: &toml::Table, message: &str) -> Option<String> {
+    let doc = toml::to_string(table).ok()?;
+    if let Err(e) = toml::from_str::<ScenarioConfig>(&doc)
+        && e.message() == message
+        && let Some(field) = e.span().and_then(|span| field_at(&doc, span.start))
+    {
+        return Some(field);
+    }
+    table.keys().find(|k| {
+        let mut without = table.clone();
+        without.remove(*k);
+        match toml::Value::Table(without).try_into::<ScenarioConfig>() {
+            Ok(_) => true,
+            Err(e) => e.message() == format!("missing field `{k}`"),
+        }
+    }).cloned()
+}
+
+/// The dotted key of the line of `doc` (a TOML document as `toml` writes it) holding `offset`.
+fn field_at(doc: &str, offset: usize) -> Option<String> {
+    let start = doc.get(..offset)?.rfind('\n').map_or(0, |k| k + 1);
+    let line = doc[start..].lines().next()?.trim();
+    let header = |l: &str| l.trim_start_matches('[').trim_end_matches(']').trim().to_string();
+    if line.starts_with('[') {
+        return Some(header(line));
+    }
+    let key = line.split_once('=')?.0.trim().trim_matches('"').to_string();
+    let table = doc[..start].lines().rev().map(str::trim).find(|l| l.starts_with('[')).map(header);
+    Some(match table {
+        Some(t) => format!("{t}.{key}"),
+        None => key,
+    })
+}
+

@@ -5,6 +5,24 @@ use super::ScenarioConfig;
 use crate::error::{InputError, refuse};
 use crate::uncertainty::{AutomatonParams, Schedule, check_bounds, generate};
 
+/// Most samples one run may record (t_end × samples_per_second): each sample holds the state and
+/// every signal, so 10^7 of them already take gigabytes per run.
+pub const MAX_SAMPLES: f64 = 1e7;
+/// Most switches a generated θ schedule may have (about χ1 t_end): the schedule is drawn and
+/// checked before the runs start.
+pub const MAX_SWITCHES: f64 = 1e6;
+/// Most solver steps one run may take (t_end / step): beyond this a run takes days, and its step
+/// is so small next to t that time would stop advancing in floating point.
+pub const MAX_STEPS: f64 = 1e9;
+/// Largest Zeno guard: the solver keeps this many recent jump times.
+pub const MAX_ZENO_JUMPS: usize = 1_000_000;
+
+/// A number as a message shows it: plain when of moderate size, in exponent form otherwise (Rust's
+/// `{}` writes 1e-200 with two hundred zeros).
+pub fn num(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e7).contains(&v.abs()) { format!("{v}") } else { format!("{v:e}") }
+}
+
 /// Checks fields of one scenario, naming `origin` in every message.
 pub struct Checker<'a> {
     pub origin: &'a str,
@@ -12,19 +30,19 @@ pub struct Checker<'a> {
 
 impl Checker<'_> {
     pub fn finite(&self, field: &str, v: f64) -> Result<f64, InputError> {
-        if v.is_finite() { Ok(v) } else { refuse(self.origin, field, format!("must be a finite number, got {v}")) }
+        if v.is_finite() { Ok(v) } else { refuse(self.origin, field, format!("must be a finite number, got {}", num(v))) }
     }
 
     /// v in (0, ∞).
     pub fn positive(&self, field: &str, v: f64) -> Result<f64, InputError> {
         self.finite(field, v)?;
-        if v > 0.0 { Ok(v) } else { refuse(self.origin, field, format!("must be > 0, got {v}")) }
+        if v > 0.0 { Ok(v) } else { refuse(self.origin, field, format!("must be > 0, got {}", num(v))) }
     }
 
     /// v in [0, ∞).
     pub fn non_negative(&self, field: &str, v: f64) -> Result<f64, InputError> {
         self.finite(field, v)?;
-        if v >= 0.0 { Ok(v) } else { refuse(self.origin, field, format!("must be >= 0, got {v}")) }
+        if v >= 0.0 { Ok(v) } else { refuse(self.origin, field, format!("must be >= 0, got {}", num(v))) }
     }
 
     /// v in the open interval (lo, hi).
@@ -33,7 +51,7 @@ impl Checker<'_> {
         if v > lo && v < hi {
             Ok(v)
         } else {
-            refuse(self.origin, field, format!("must be in the open interval ({lo}, {hi}), got {v}"))
+            refuse(self.origin, field, format!("must be in the open interval ({lo}, {hi}), got {}", num(v)))
         }
     }
 
@@ -89,6 +107,11 @@ pub fn validate_common(c: &ScenarioConfig, origin: &str, shape: &Shape) -> Resul
     if c.controllers.is_empty() {
         return refuse(origin, "controllers", "name at least one controller");
     }
+    for (i, law) in c.controllers.iter().enumerate() {
+        if c.controllers[..i].contains(law) {
+            return refuse(origin, "controllers", format!("each controller runs once; {law} appears twice"));
+        }
+    }
     if c.periods.len() != shape.oscillators {
         return refuse(origin, "periods", format!("this example has {} oscillator(s); got {} period(s)", shape.oscillators, c.periods.len()));
     }
@@ -115,13 +138,24 @@ pub fn validate_common(c: &ScenarioConfig, origin: &str, shape: &Shape) -> Resul
     ck.positive("perturbation.radius", c.perturbation.radius)?;
     let s = &c.solver;
     if !(s.steps_per_period.is_finite() && s.steps_per_period >= 16.0) {
-        return refuse(origin, "solver.steps_per_period", format!("must be >= 16 (RK4 needs it to resolve the dither), got {}", s.steps_per_period));
+        return refuse(origin, "solver.steps_per_period", format!("must be >= 16 (RK4 needs it to resolve the dither), got {}", num(s.steps_per_period)));
     }
     ck.positive("solver.smooth_step", s.smooth_step)?;
     ck.positive("solver.samples_per_second", s.samples_per_second)?;
+    if !(1.0 / s.samples_per_second).is_finite() {
+        return refuse(origin, "solver.samples_per_second", format!("is too small: its sample period 1 / {} s is not a finite number", num(s.samples_per_second)));
+    }
+    let samples = c.t_end * s.samples_per_second;
+    if samples > MAX_SAMPLES {
+        return refuse(
+            origin,
+            "solver.samples_per_second",
+            format!("t_end × samples_per_second = {} × {} = {} samples per run; at most {MAX_SAMPLES:e} are allowed (lower one of them)", num(c.t_end), num(s.samples_per_second), num(samples)),
+        );
+    }
     ck.positive("solver.zeno_window", s.zeno_window)?;
-    if s.zeno_jumps < 2 {
-        return refuse(origin, "solver.zeno_jumps", format!("must be >= 2, got {}", s.zeno_jumps));
+    if !(2..=MAX_ZENO_JUMPS).contains(&s.zeno_jumps) {
+        return refuse(origin, "solver.zeno_jumps", format!("must be in 2..={MAX_ZENO_JUMPS}, got {}", s.zeno_jumps));
     }
     if s.priority != "jump" && s.priority != "flow" {
         return refuse(origin, "solver.priority", format!("must be \"jump\" or \"flow\", got {:?}", s.priority));
@@ -139,6 +173,14 @@ pub fn validate_common(c: &ScenarioConfig, origin: &str, shape: &Shape) -> Resul
     let schedule = match &c.schedule {
         Some(rows) => user_schedule(&ck, rows, r, &shape.switching, &theta0, c.t_end)?,
         None => {
+            let switches = c.chi_1 * c.t_end;
+            if switches > MAX_SWITCHES {
+                return refuse(
+                    origin,
+                    "chi_1",
+                    format!("chi_1 × t_end = {} × {} = {}: the generated schedule would switch up to that many times; at most {MAX_SWITCHES:e} are allowed (lower chi_1 or t_end)", num(c.chi_1), num(c.t_end), num(switches)),
+                );
+            }
             let params = AutomatonParams { chi_1: c.chi_1, chi_2: c.chi_2, t_0: c.t_0, theta0, switching: shape.switching.clone() };
             generate(&params, c.t_end, c.seed)
         }
@@ -163,7 +205,7 @@ fn user_schedule(ck: &Checker, rows: &[Vec<f64>], r: usize, switching: &[bool], 
         let t = ck.finite(&name, row[0])?;
         let theta: Vec<i8> = row[1..]
             .iter()
-            .map(|&x| if x == -1.0 || x == 0.0 || x == 1.0 { Ok(x as i8) } else { refuse(ck.origin, &name, format!("theta values must be -1, 0 or 1, got {x}")) })
+            .map(|&x| if x == -1.0 || x == 0.0 || x == 1.0 { Ok(x as i8) } else { refuse(ck.origin, &name, format!("theta values must be -1, 0 or 1, got {}", num(x))) })
             .collect::<Result<_, _>>()?;
         for i in 0..r {
             if !switching[i] && theta[i] != theta0[i] {
@@ -172,12 +214,12 @@ fn user_schedule(ck: &Checker, rows: &[Vec<f64>], r: usize, switching: &[bool], 
         }
         if k == 0 {
             if t != 0.0 {
-                return refuse(ck.origin, &name, format!("the first row must be at t = 0, got {t}"));
+                return refuse(ck.origin, &name, format!("the first row must be at t = 0, got {}", num(t)));
             }
         } else {
             let prev = s.times.last().copied().unwrap_or(0.0);
             if t <= prev {
-                return refuse(ck.origin, &name, format!("times must increase strictly; {t} follows {prev}"));
+                return refuse(ck.origin, &name, format!("times must increase strictly; {} follows {}", num(t), num(prev)));
             }
             if s.values.last() == Some(&theta) {
                 return refuse(ck.origin, &name, "a switch must change theta (theta+ in E minus {theta})");

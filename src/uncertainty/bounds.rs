@@ -38,14 +38,22 @@ pub fn check_bounds(
 
 /// (15a): for switches a <= b, an open window just wider than [s_a, s_b] holds b - a + 1 of them,
 /// so the bound over all windows is b - a <= χ1 (s_b - s_a). The worst pair is reported.
+///
+/// The excess is h(b) - h(a) with h(k) = k - χ1 s_k, so for each b the worst a is the argmin of h
+/// before it: one pass, not a pass per pair (a long schedule has 10^5 switches or more). The excess
+/// of the chosen pair is recomputed from differences, which do not lose digits to large k and s_k.
 fn check_dwell(s: &Schedule, chi_1: f64) -> Result<(), BoundViolation> {
+    let h = |k: usize| k as f64 - chi_1 * s.times[k];
     let mut worst: Option<(f64, usize, usize)> = None;
-    for a in 0..s.times.len() {
-        for b in a + 1..s.times.len() {
-            let excess = (b - a) as f64 - chi_1 * (s.times[b] - s.times[a]);
-            if excess > ROUNDING && worst.is_none_or(|w| excess > w.0) {
-                worst = Some((excess, a, b));
-            }
+    let mut argmin = 0usize;
+    for b in 1..s.times.len() {
+        if h(b - 1) < h(argmin) {
+            argmin = b - 1;
+        }
+        let a = argmin;
+        let excess = (b - a) as f64 - chi_1 * (s.times[b] - s.times[a]);
+        if excess > ROUNDING && worst.is_none_or(|w| excess > w.0) {
+            worst = Some((excess, a, b));
         }
     }
     match worst {
@@ -108,6 +116,32 @@ mod tests {
         let err = check_bounds(&s, 1.0, 0.5, 1.0, 5.0).unwrap_err();
         assert!(matches!(err, BoundViolation::DwellTime { t1, t2, .. } if t1 == 1.0 && t2 == 1.4));
         assert!(err.to_string().contains("(15a)"));
+    }
+
+    #[test]
+    fn the_one_pass_dwell_check_finds_the_worst_pair_of_the_quadratic_one() {
+        let mut rng = crate::uncertainty::Rng::new(3);
+        for _ in 0..200 {
+            let n = 2 + rng.below(30);
+            let mut t = 0.0;
+            let times: Vec<f64> = (0..n).map(|_| { t += 0.05 + rng.uniform(); t }).collect();
+            let s = Schedule { values: vec![vec![1]; n + 1], times: times.clone() };
+            let chi_1 = 0.5 + 2.0 * rng.uniform();
+            let mut worst = 0.0f64;
+            for a in 0..n {
+                for b in a + 1..n {
+                    worst = worst.max((b - a) as f64 - chi_1 * (times[b] - times[a]));
+                }
+            }
+            match check_dwell(&s, chi_1) {
+                Ok(()) => assert!(worst <= ROUNDING, "missed an excess of {worst}"),
+                Err(BoundViolation::DwellTime { t1, t2, switches, .. }) => {
+                    let excess = (switches - 1) as f64 - chi_1 * (t2 - t1);
+                    assert!((excess - worst).abs() < 1e-12, "{excess} vs {worst}");
+                }
+                Err(other) => panic!("{other}"),
+            }
+        }
     }
 
     #[test]

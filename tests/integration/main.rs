@@ -2,6 +2,7 @@
 
 mod cli;
 mod examples;
+mod properties;
 mod recording;
 mod studies;
 mod vehicles;
