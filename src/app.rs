@@ -129,12 +129,8 @@ pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> anyhow::Result
 
 /// Writes `bytes` to `path` through a temporary file in the same folder.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let tmp = temporary_name(path);
-    let result = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.with_context(|| format!("cannot write {}", path.display()))
+    let tmp = crate::interrupt::TemporaryFile::new(temporary_name(path));
+    std::fs::write(tmp.path(), bytes).and_then(|_| std::fs::rename(tmp.path(), path)).with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// `.<name>.tmp-<pid>` beside `path`.

@@ -17,6 +17,7 @@ pub mod controller;
 pub mod error;
 pub mod example;
 pub mod hybrid;
+pub mod interrupt;
 pub mod manifold;
 pub mod obstacle;
 pub mod perturbation;

@@ -1,14 +1,28 @@
-//! `synseek`: parse, dispatch, print, exit with a code that says what happened
-//! (0 completed, 1 I/O or other failure, 2 bad input, 3 a run ended abnormally).
+//! `synseek`: parse, dispatch, print, exit with a code that says what happened: 0 completed,
+//! 1 I/O or other failure, 2 bad input, 3 a run ended abnormally, 130 interrupted by a signal.
+//! No message is a Rust panic or a backtrace: a panic (a bug) becomes one line and exit code 1.
 
+use std::io::Write as _;
 use std::process::ExitCode;
 
 use clap::Parser;
 use synseek::app::{self, Outcome};
 use synseek::cli::{Cli, Command};
 use synseek::error::InputError;
+use synseek::interrupt::{self, Interrupted};
 
 fn main() -> ExitCode {
+    // One line for a panic, wherever it happens (rayon passes worker panics on to `dispatch`).
+    std::panic::set_hook(Box::new(|info| {
+        let what = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown cause".into());
+        let at = info.location().map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
+        say_err(&format!("synseek: internal error: {what}{at} (this is a bug; please report it with the command that caused it)"));
+    }));
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
@@ -17,16 +31,45 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
-    match dispatch(cli.command) {
-        Ok(code) => code,
-        Err(e) => {
+    if let Err(e) = interrupt::install() {
+        say_err(&format!("synseek: warning: cannot handle interrupts ({e}); Ctrl-C will stop at once"));
+    }
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| dispatch(cli.command))) {
+        Ok(Ok(code)) => code,
+        Ok(Err(e)) => {
             if let Some(input) = e.downcast_ref::<InputError>() {
-                eprintln!("synseek: bad input: {input}");
+                say_err(&format!("synseek: bad input: {input}"));
                 ExitCode::from(2)
+            } else if let Some(stop) = e.downcast_ref::<Interrupted>() {
+                say_err(&format!("synseek: {stop}"));
+                ExitCode::from(interrupt::EXIT_CODE)
             } else {
-                eprintln!("synseek: error: {e:#}");
+                say_err(&format!("synseek: error: {e:#}"));
                 ExitCode::from(1)
             }
+        }
+        Err(_) => ExitCode::from(1), // the hook has said what happened
+    }
+}
+
+/// Standard output, as an error rather than a panic if it is closed (`synseek list | head -0`).
+fn say(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes()).and_then(|_| out.flush()).map_err(|e| anyhow::anyhow!("cannot write to standard output: {e}"))
+}
+
+/// Standard error; nothing more can be done if it is closed.
+fn say_err(text: &str) {
+    let _ = writeln!(std::io::stderr(), "{text}");
+}
+
+/// The exit code of a `run` whose runs ended with `outcome`.
+fn outcome_code(outcome: Outcome) -> ExitCode {
+    match outcome {
+        Outcome::Completed => ExitCode::SUCCESS,
+        Outcome::Abnormal => {
+            say_err("synseek: at least one run ended abnormally (see the termination column)");
+            ExitCode::from(3)
         }
     }
 }
@@ -34,28 +77,26 @@ fn main() -> ExitCode {
 fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
     match command {
         Command::List => {
-            print!("{}", app::list()?);
+            say(&app::list()?)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Run(args) => {
             let (printed, outcome) = app::run(&args)?;
-            print!("{printed}");
-            Ok(match outcome {
-                Outcome::Completed => ExitCode::SUCCESS,
-                Outcome::Abnormal => {
-                    eprintln!("synseek: at least one run ended abnormally (see the termination column)");
-                    ExitCode::from(3)
-                }
-            })
+            say(&printed)?;
+            if interrupt::requested() {
+                // The runs stopped where the signal found them; their files are complete.
+                return Err(Interrupted("the runs stopped early; the recordings and summaries of what they computed are written".into()).into());
+            }
+            Ok(outcome_code(outcome))
         }
         Command::Sweep(command) => {
-            print!("{}", synseek::study::sweep(&command)?);
+            say(&synseek::study::sweep(&command)?)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Report { out, seeds, readme } => {
             let seeds = synseek::report::parse_seeds(&seeds)?;
             synseek::report::report(&out, &seeds, readme.as_deref())?;
-            println!("wrote {}", out.join("REPORT.md").display());
+            say(&format!("wrote {}\n", out.join("REPORT.md").display()))?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Bench { repeats, readme } => {
@@ -63,16 +104,16 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
             if let Some(readme) = readme {
                 synseek::report::replace_block(&readme, "<!-- bench:begin (output of synseek bench) -->", "<!-- bench:end -->", &md)?;
             }
-            print!("{md}");
+            say(&md)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Inspect { files } => {
             let mut code = ExitCode::SUCCESS;
             for f in files {
                 match synseek::record::inspect(&f) {
-                    Ok(info) => println!("{}\n{info}", f.display()),
+                    Ok(info) => say(&format!("{}\n{info}\n", f.display()))?,
                     Err(e) => {
-                        eprintln!("synseek: {} does not decode as a recording: {e:#}", f.display());
+                        say_err(&format!("synseek: {} does not decode as a recording: {e:#}", f.display()));
                         code = ExitCode::from(1);
                     }
                 }

@@ -37,6 +37,7 @@ pub fn sweep(command: &SweepCommand) -> anyhow::Result<String> {
             scenario::prepare(source.clone())?;
             let start = std::time::Instant::now();
             let (result, curves) = eps_sweep(&source, factors)?;
+            stopped_early()?;
             let secs = start.elapsed().as_secs_f64();
             let out = &scenario.out;
             std::fs::create_dir_all(out).with_context(|| format!("cannot create the output folder {}", out.display()))?;
@@ -59,6 +60,7 @@ pub fn sweep(command: &SweepCommand) -> anyhow::Result<String> {
             let start = std::time::Instant::now();
             let mc = pool.install(|| monte_carlo::monte_carlo(&source, *runs, shard, &|| bar.inc(1)))?;
             bar.finish_and_clear();
+            stopped_early()?;
             let secs = start.elapsed().as_secs_f64();
             let out = &scenario.out;
             std::fs::create_dir_all(out).with_context(|| format!("cannot create the output folder {}", out.display()))?;
@@ -80,6 +82,14 @@ pub fn sweep(command: &SweepCommand) -> anyhow::Result<String> {
             Ok(monte_carlo::table(&mc))
         }
     }
+}
+
+/// A study whose runs a signal cut short would report wrong rates and errors: write nothing.
+fn stopped_early() -> anyhow::Result<()> {
+    if crate::interrupt::requested() {
+        return Err(crate::interrupt::Interrupted("the study's runs were stopped early, so nothing was written".into()).into());
+    }
+    Ok(())
 }
 
 fn write_outputs(out: &std::path::Path, stem: &str, mc: &MonteCarlo, record: Option<(crate::scene::Scene, ExampleKind)>) -> anyhow::Result<()> {

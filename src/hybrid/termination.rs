@@ -47,7 +47,7 @@ impl std::fmt::Display for Termination {
             Termination::LeftDomain { t } => write!(f, "left C u D at t = {t:.6}"),
             Termination::NonFinite { t } => write!(f, "non-finite or divergent state at t = {t:.6}"),
             Termination::Zeno { t, jumps, window } => {
-                write!(f, "Zeno guard at t = {t:.6}: {jumps} jumps within {window:e} s")
+                write!(f, "Zeno guard at t = {t:.6}: more than {jumps} jumps within {window:e} s")
             }
             Termination::Interrupted { t } => write!(f, "interrupted at t = {t:.6}"),
         }

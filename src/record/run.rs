@@ -3,9 +3,13 @@
 //! series `V`, `q`, `mu`, `distance`, `perturbation`, `theta/<i>`, `u/<i>` (1-based) and `clearance`,
 //! with `theta_switch` markers, for rigid-body scenes the attitude (`body`, a transform over time,
 //! with `body/box` and `body/axes`), for vehicles with a heading an arrow at the vehicle over time
-//! (`heading`), and entries into an obstacle (`collisions`, static). Every sample carries both
-//! timelines of the hybrid time domain:
-//! `t` (a duration) and `j` (a sequence).
+//! (`heading`), entries into an obstacle (`collisions`, static), and why the run stopped
+//! (`termination`, a text log at its last instant). Every sample carries both timelines of the
+//! hybrid time domain: `t` (a duration) and `j` (a sequence).
+//!
+//! A run can also be logged piece by piece while it is computed ([`log_trace_since`]): the rows
+//! gained since the last piece are appended, and the static parts (the whole path, the jump and
+//! collision markers) are replaced by those of the trace so far.
 
 use anyhow::Result;
 use rerun::components::{InterpolationMode, MarkerShape, Radius};
@@ -47,14 +51,96 @@ pub(super) fn entity(controller: &str, leaf: &str) -> String {
     format!("/{controller}/{leaf}")
 }
 
-/// Logs one run (its columns already checked to have one value per sample).
+/// How much of a run has been logged: its first `samples` samples and `events` events.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Logged {
+    pub samples: usize,
+    pub events: usize,
+}
+
+/// Logs one whole run (its columns already checked to have one value per sample), with its
+/// termination.
 pub(super) fn log_trace(rec: &RecordingStream, scene: &Scene, trace: &Trace) -> Result<()> {
+    log_trace_since(rec, scene, trace, Logged::default(), None)?;
+    log_termination(rec, trace)
+}
+
+/// Logs what `trace` gained since `from` (its samples and events after those), and the static
+/// parts of the trace so far; the whole path is thinned to `path_points` points if given (a
+/// live view redraws it at every piece). Returns what is now logged.
+pub(super) fn log_trace_since(
+    rec: &RecordingStream,
+    scene: &Scene,
+    trace: &Trace,
+    from: Logged,
+    path_points: Option<usize>,
+) -> Result<Logged> {
     let c = trace.controller.as_str();
     let tint = controller_color(c);
-    if scene.dim == SceneDim::Two {
+    if scene.dim == SceneDim::Two && from == Logged::default() {
         flip_y(rec, &format!("/{c}"))?;
     }
-    log_path(rec, scene.dim, trace, tint)?;
+    log_path(rec, scene.dim, trace, tint, path_points)?;
+    if trace.events.len() > from.events {
+        log_markers(rec, scene.dim, trace)?;
+    }
+    let now = Logged { samples: trace.len(), events: trace.events.len() };
+    if from == Logged::default() {
+        log_new(rec, scene, trace, tint)?;
+    } else if now != from {
+        log_new(rec, scene, &tail(trace, from), tint)?;
+    }
+    Ok(now)
+}
+
+/// The samples and events of `trace` after `from`, as a trace of their own.
+fn tail(trace: &Trace, from: Logged) -> Trace {
+    let k = from.samples.min(trace.len());
+    let cut = |v: &[f64]| v[k..].to_vec();
+    Trace {
+        controller: trace.controller.clone(),
+        t: cut(&trace.t),
+        j: trace.j[k..].to_vec(),
+        state: Vec::new(), // not logged
+        position: trace.position[k..].to_vec(),
+        attitude: trace.attitude.as_ref().map(|a| a[k..].to_vec()),
+        heading: trace.heading.as_ref().map(|h| h[k..].to_vec()),
+        v: cut(&trace.v),
+        q: cut(&trace.q),
+        mu: cut(&trace.mu),
+        theta: trace.theta.iter().map(|c| cut(c)).collect(),
+        u: trace.u.iter().map(|c| cut(c)).collect(),
+        distance: cut(&trace.distance),
+        perturbation: cut(&trace.perturbation),
+        clearance: trace.clearance.as_ref().map(|c| cut(c)),
+        min_clearance: trace.min_clearance,
+        collisions: trace.collisions,
+        events: trace.events[from.events.min(trace.events.len())..].to_vec(),
+        termination: trace.termination.clone(),
+        steps: trace.steps,
+    }
+}
+
+/// Why the run stopped, as one text-log row at its last sample (warning if interrupted, error if
+/// it ended abnormally otherwise), so that a recording says it as the summary does.
+pub(super) fn log_termination(rec: &RecordingStream, trace: &Trace) -> Result<()> {
+    let (t, j) = (trace.t.last().copied().unwrap_or(0.0), trace.j.last().copied().unwrap_or(0));
+    let why = &trace.termination;
+    let level = match why {
+        w if w.is_normal() => rerun::TextLogLevel::INFO,
+        crate::hybrid::Termination::Interrupted { .. } => rerun::TextLogLevel::WARN,
+        _ => rerun::TextLogLevel::ERROR,
+    };
+    let text = format!("{}: {why} after {} solver steps", trace.controller, trace.steps);
+    let log = TextLog::update_fields().with_many_text([text]).with_many_level([level]);
+    rec.send_columns(entity(&trace.controller, "termination"), time_columns(&[t], &[j]), log.columns_of_unit_batches()?)?;
+    Ok(())
+}
+
+/// The temporal parts of a run: series, point, heading, events, attitude.
+fn log_new(rec: &RecordingStream, scene: &Scene, trace: &Trace, tint: Rgba) -> Result<()> {
+    let c = trace.controller.as_str();
+    log_events(rec, trace, tint)?;
     if trace.is_empty() {
         return Ok(());
     }
@@ -99,7 +185,6 @@ pub(super) fn log_trace(rec: &RecordingStream, scene: &Scene, trace: &Trace) -> 
     if let Some(heading) = &trace.heading {
         log_heading(rec, scene.dim, trace, heading, tint)?;
     }
-    log_events(rec, scene.dim, trace, tint)?;
     if scene.rigid_body
         && let Some(attitude) = &trace.attitude
     {
@@ -141,9 +226,13 @@ fn finite(p: &[f32; 3]) -> bool {
     p.iter().all(|x| x.is_finite())
 }
 
-/// The whole trajectory as one static strip, so the run is visible at any time cursor.
-fn log_path(rec: &RecordingStream, dim: SceneDim, trace: &Trace, tint: Rgba) -> Result<()> {
-    let finite: Vec<[f32; 3]> = trace.position.iter().copied().filter(finite).collect();
+/// The whole trajectory as one static strip, so the run is visible at any time cursor; thinned
+/// to about `points` points if given (keeping the last).
+fn log_path(rec: &RecordingStream, dim: SceneDim, trace: &Trace, tint: Rgba, points: Option<usize>) -> Result<()> {
+    let every = points.map_or(1, |p| trace.position.len().div_ceil(p.max(1)).max(1));
+    let n = trace.position.len();
+    let finite: Vec<[f32; 3]> =
+        trace.position.iter().enumerate().filter(|(k, _)| k % every == 0 || k + 1 == n).map(|(_, p)| *p).filter(finite).collect();
     let radius = Radius::new_ui_points(1.25);
     log_strips(
         rec,
@@ -247,9 +336,9 @@ fn log_heading(
     Ok(())
 }
 
-/// Events as a text log over time; q-jumps and collisions also as static points in the scene; theta
-/// switches also as markers on the theta plot (at 0, mid-way between -1 and +1).
-fn log_events(rec: &RecordingStream, dim: SceneDim, trace: &Trace, tint: Rgba) -> Result<()> {
+/// Events as a text log over time, and theta switches also as markers on the theta plot (at 0,
+/// mid-way between -1 and +1).
+fn log_events(rec: &RecordingStream, trace: &Trace, tint: Rgba) -> Result<()> {
     let c = trace.controller.as_str();
     if trace.events.is_empty() {
         return Ok(());
@@ -275,6 +364,31 @@ fn log_events(rec: &RecordingStream, dim: SceneDim, trace: &Trace, tint: Rgba) -
         log.columns_of_unit_batches()?,
     )?;
 
+    let switches: Vec<usize> = (0..trace.events.len())
+        .filter(|&k| matches!(trace.events[k].kind, EventKind::ThetaSwitch { .. }))
+        .collect();
+    if !switches.is_empty() {
+        let t: Vec<f64> = switches.iter().map(|&k| t[k]).collect();
+        let j: Vec<i64> = switches.iter().map(|&k| j[k]).collect();
+        let style = SeriesPoints::new()
+            .with_colors([color(tint)])
+            .with_names([format!("{c} θ switch")])
+            .with_markers([MarkerShape::Diamond])
+            .with_marker_sizes([5.0]);
+        send_series(
+            rec,
+            &entity(c, THETA_SWITCH),
+            &time_columns(&t, &j),
+            &vec![0.0; t.len()],
+            &style,
+        )?;
+    }
+    Ok(())
+}
+
+/// q-jumps and collisions as static points in the scene (all of the trace so far).
+fn log_markers(rec: &RecordingStream, dim: SceneDim, trace: &Trace) -> Result<()> {
+    let c = trace.controller.as_str();
     let jumps: Vec<[f32; 3]> = trace
         .events
         .iter()
@@ -308,26 +422,6 @@ fn log_events(rec: &RecordingStream, dim: SceneDim, trace: &Trace, tint: Rgba) -
             Radius::new_ui_points(7.0),
             color(COLLISION_COLOR),
             None,
-        )?;
-    }
-
-    let switches: Vec<usize> = (0..trace.events.len())
-        .filter(|&k| matches!(trace.events[k].kind, EventKind::ThetaSwitch { .. }))
-        .collect();
-    if !switches.is_empty() {
-        let t: Vec<f64> = switches.iter().map(|&k| t[k]).collect();
-        let j: Vec<i64> = switches.iter().map(|&k| j[k]).collect();
-        let style = SeriesPoints::new()
-            .with_colors([color(tint)])
-            .with_names([format!("{c} θ switch")])
-            .with_markers([MarkerShape::Diamond])
-            .with_marker_sizes([5.0]);
-        send_series(
-            rec,
-            &entity(c, THETA_SWITCH),
-            &time_columns(&t, &j),
-            &vec![0.0; t.len()],
-            &style,
         )?;
     }
     Ok(())

@@ -83,6 +83,9 @@ pub fn report(out: &Path, seeds: &[u64], readme: Option<&Path>) -> anyhow::Resul
         .collect();
     let sweeps: Vec<EpsSweep> = sources.par_iter().map(|s| eps_sweep(s, &FACTORS).map(|r| r.0)).collect::<Result<_, _>>()?;
 
+    if crate::interrupt::requested() {
+        return Err(crate::interrupt::Interrupted("the report's runs were stopped early, so nothing was written".into()).into());
+    }
     let figures = out.join("figures");
     std::fs::create_dir_all(&figures).with_context(|| format!("cannot create {}", figures.display()))?;
     let mut rows: Vec<Row> = Vec::new();

@@ -191,7 +191,9 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
         solver,
         smooth_step,
         samples_per_second: s.samples_per_second,
-        interrupt: None,
+        // Every run stops on the process's interrupt flag, which only the binary's signal
+        // handler sets (see `interrupt`).
+        interrupt: Some(&crate::interrupt::INTERRUPTED),
     };
     Ok(Prepared { config: source.config.clone(), origin: source.origin.clone(), example, settings })
 }

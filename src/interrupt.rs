@@ -1,0 +1,100 @@
+//! Stopping cleanly on SIGINT, SIGTERM or SIGHUP, and the temporary files that must not outlive
+//! the process.
+//!
+//! The first signal sets [`INTERRUPTED`], which every prepared run's solver polls between steps:
+//! the runs end with `Termination::Interrupted`, what they computed is kept, and the command
+//! finishes the files it writes and exits with [`EXIT_CODE`] (130, the shell's code for SIGINT). A
+//! second signal does not wait: it removes the temporary files being written and exits at once.
+//! Only the binary installs the handler ([`install`]), so the library never stops on its own.
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Set by the first signal; polled by the solvers (through `RunSettings::interrupt`) and by the
+/// commands between their stages.
+pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// The exit code of an interrupted command.
+pub const EXIT_CODE: u8 = 130;
+
+/// Temporary files being written, so that a second signal can remove them before exiting.
+static TEMPORARY: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Installs the signal handler (once per process).
+pub fn install() -> Result<(), ctrlc::Error> {
+    ctrlc::set_handler(|| {
+        if INTERRUPTED.swap(true, Ordering::SeqCst) {
+            // Hold the lock until exit, so that no new temporary file is registered meanwhile.
+            let files = TEMPORARY.lock().unwrap_or_else(|e| e.into_inner());
+            for f in files.iter() {
+                let _ = std::fs::remove_file(f);
+            }
+            let _ = writeln!(std::io::stderr(), "synseek: interrupted again; stopped at once");
+            std::process::exit(EXIT_CODE.into());
+        }
+        let _ = writeln!(
+            std::io::stderr(),
+            "synseek: interrupted; stopping the runs and finishing what is being written (interrupt again to stop at once)"
+        );
+    })
+}
+
+/// Whether a signal asked the process to stop.
+pub fn requested() -> bool {
+    INTERRUPTED.load(Ordering::SeqCst)
+}
+
+/// What a command returns when a signal stopped it before it had results to write: the
+/// binary exits with [`EXIT_CODE`].
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("interrupted: {0}")]
+pub struct Interrupted(pub String);
+
+/// A temporary file being written (the caller renames it when complete). It is registered for
+/// the second signal, and removed when dropped if it still exists: after a failed write, an error
+/// or a panic, nothing is left behind (after a successful rename there is nothing to remove).
+#[derive(Debug)]
+pub struct TemporaryFile {
+    path: PathBuf,
+}
+
+impl TemporaryFile {
+    pub fn new(path: PathBuf) -> Self {
+        TEMPORARY.lock().unwrap_or_else(|e| e.into_inner()).push(path.clone());
+        TemporaryFile { path }
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+impl Drop for TemporaryFile {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.path);
+        let mut files = TEMPORARY.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(k) = files.iter().position(|f| *f == self.path) {
+            files.swap_remove(k);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_temporary_file_is_removed_when_dropped_and_forgotten() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join(".x.tmp");
+        {
+            let tmp = TemporaryFile::new(path.clone());
+            std::fs::write(tmp.path(), b"partial").unwrap();
+            assert!(TEMPORARY.lock().unwrap().contains(&path));
+        }
+        assert!(!path.exists());
+        assert!(!TEMPORARY.lock().unwrap().contains(&path));
+    }
+}
