@@ -80,12 +80,37 @@ pub fn simulate_all(prepared: &[Prepared]) -> Vec<Vec<RunOutput>> {
 /// writing its recording as soon as its own runs are done (so writing overlaps simulating); the
 /// tables are printed in the scenarios' order.
 pub fn run(args: &RunArgs) -> anyhow::Result<(String, Outcome)> {
+    run_with(args, None)
+}
+
+/// `synseek run --connect URL`: as [`run`], and every run is also streamed to the viewer at `connect`
+/// while it proceeds (see `live`). A failed stream is an error once the files are written.
+pub fn run_with(args: &RunArgs, connect: Option<&str>) -> anyhow::Result<(String, Outcome)> {
+    if let Some(url) = connect {
+        // First: `--connect circle` takes the scenario for the URL, which the message explains.
+        crate::live::proxy_address(url)?;
+    }
     let prepared = prepare_all(args)?;
+    if let Some(url) = connect {
+        crate::live::check_viewer(url)?;
+    }
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
+    let sink = connect.map(|url| crate::live::Sink::Viewer(url.to_string()));
+    let lives: Vec<Option<crate::record::LiveRecording>> =
+        prepared.iter().map(|p| sink.as_ref().map(|s| crate::live::open(s, p)).transpose()).collect::<anyhow::Result<_>>()?;
+    let streamed = std::sync::Mutex::new(Ok(()));
     let done: Vec<anyhow::Result<ScenarioSummary>> = prepared
         .par_iter()
-        .map(|p| {
-            let outputs: Vec<RunOutput> = p.config.controllers.par_iter().map(|&l| p.run(l)).collect();
+        .zip(&lives)
+        .map(|(p, live)| {
+            let (outputs, stream) = crate::live::run_scenario(p, live.as_ref());
+            let stream = stream.and_then(|()| live.as_ref().map_or(Ok(()), |l| l.finish(outputs.iter().flat_map(|o| &o.trace.position), crate::live::DELIVERY_TIMEOUT)));
+            if let Err(e) = stream {
+                let mut first = streamed.lock().unwrap_or_else(|e| e.into_inner());
+                if first.is_ok() {
+                    *first = Err(e.context(format!("the recordings and summaries are written, but streaming to {} failed", connect.unwrap_or_default())));
+                }
+            }
             let summary = scenario_summary(p, &outputs);
             if !args.no_record {
                 let traces: Vec<_> = outputs.into_iter().map(|o| o.trace).collect();
@@ -107,6 +132,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<(String, Outcome)> {
         printed += &table(&summary);
         printed += "\n";
     }
+    streamed.into_inner().unwrap_or_else(|e| e.into_inner())?;
     Ok((printed, outcome))
 }
 

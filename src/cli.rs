@@ -15,8 +15,10 @@ pub struct Cli {
 pub enum Command {
     /// List the built-in scenarios.
     List,
-    /// Run scenarios and write their recordings and summaries.
-    Run(RunArgs),
+    /// Run scenarios and write their recordings and summaries (and stream them to a viewer).
+    Run(RunCommand),
+    /// Run scenarios and serve them over gRPC to Rerun viewers, until interrupted.
+    Serve(ServeArgs),
     /// Studies over many runs: the eps-sweep, Monte Carlo success rates, merging shards.
     #[command(subcommand)]
     Sweep(SweepCommand),
@@ -47,6 +49,45 @@ pub enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+}
+
+/// `run`: the runs, and a live viewer to stream them to.
+#[derive(Debug, Args, Clone)]
+pub struct RunCommand {
+    #[command(flatten)]
+    pub args: RunArgs,
+    /// Also stream the runs as they proceed to the Rerun viewer at URL (default
+    /// rerun+http://127.0.0.1:9876/proxy); with --no-record, stream only.
+    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = crate::live::DEFAULT_URL)]
+    pub connect: Option<String>,
+}
+
+/// `serve`: the runs (as for `run`) and where to listen.
+#[derive(Debug, Args, Clone)]
+pub struct ServeArgs {
+    /// Built-in scenarios to run, or `all`.
+    pub scenarios: Vec<String>,
+    /// Address to listen on: 127.0.0.1 (default) serves this machine only; 0.0.0.0 every interface.
+    #[arg(long, default_value = "127.0.0.1")]
+    pub bind: String,
+    /// Port to listen on (the viewer's default is 9876).
+    #[arg(long, default_value_t = 9876)]
+    pub port: u16,
+    /// Controllers to run, comma-separated; default: the scenario's.
+    #[arg(long, value_delimiter = ',')]
+    pub controllers: Option<Vec<String>>,
+    /// Seed of the theta schedule generator.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Horizon in seconds.
+    #[arg(long = "t-end")]
+    pub t_end: Option<f64>,
+    /// A scenario file that replaces the built-in defaults.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Override one value of the scenario.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
 }
 
 #[derive(Debug, Args, Clone)]

@@ -18,6 +18,7 @@ pub mod error;
 pub mod example;
 pub mod hybrid;
 pub mod interrupt;
+pub mod live;
 pub mod manifold;
 pub mod obstacle;
 pub mod perturbation;

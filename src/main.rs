@@ -63,7 +63,7 @@ fn say_err(text: &str) {
     let _ = writeln!(std::io::stderr(), "{text}");
 }
 
-/// The exit code of a `run` whose runs ended with `outcome`.
+/// The exit code of a `run` or `serve` whose runs ended with `outcome`.
 fn outcome_code(outcome: Outcome) -> ExitCode {
     match outcome {
         Outcome::Completed => ExitCode::SUCCESS,
@@ -80,8 +80,8 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
             say(&app::list()?)?;
             Ok(ExitCode::SUCCESS)
         }
-        Command::Run(args) => {
-            let (printed, outcome) = app::run(&args)?;
+        Command::Run(cmd) => {
+            let (printed, outcome) = app::run_with(&cmd.args, cmd.connect.as_deref())?;
             say(&printed)?;
             if interrupt::requested() {
                 // The runs stopped where the signal found them; their files are complete.
@@ -89,6 +89,8 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
             }
             Ok(outcome_code(outcome))
         }
+        // Stopping a server with a signal is its normal end (exit 0, or 3 if a run was abnormal).
+        Command::Serve(args) => Ok(outcome_code(synseek::live::serve(&args)?)),
         Command::Sweep(command) => {
             say(&synseek::study::sweep(&command)?)?;
             Ok(ExitCode::SUCCESS)

@@ -35,8 +35,23 @@ pub struct RunOutput {
     pub wall_seconds: f64,
 }
 
+/// How often a watched run shows its trace so far (wall-clock time).
+pub const WATCH_PERIOD: std::time::Duration = std::time::Duration::from_millis(250);
+
 /// Runs `law` on `example`.
 pub fn run<const N: usize, E: Example<N>>(example: &E, law: Law, settings: &RunSettings) -> RunOutput {
+    run_watched(example, law, settings, None)
+}
+
+/// Runs `law` on `example`, calling `watch` with the trace so far at most every [`WATCH_PERIOD`]
+/// (after a sample, so the trace's columns have equal lengths): a live viewer is fed this way
+/// while the run proceeds. The complete trace is the returned one.
+pub fn run_watched<const N: usize, E: Example<N>>(
+    example: &E,
+    law: Law,
+    settings: &RunSettings,
+    watch: Option<&mut dyn FnMut(&Trace)>,
+) -> RunOutput {
     let plant = example.plant();
     let system = ClosedLoop::new(example, law, &settings.es, settings.delta, &settings.schedule, settings.perturbation);
     let mut solver = settings.solver.clone();
@@ -52,6 +67,8 @@ pub fn run<const N: usize, E: Example<N>>(example: &E, law: Law, settings: &RunS
         next: 0.0,
         interrupt: settings.interrupt,
         clear: true,
+        watch,
+        watched: Instant::now(),
     };
     let start = Instant::now();
     let s0 = State { x: example.initial(), d: Mode { q: settings.q0, k: 0 } };
@@ -64,7 +81,7 @@ pub fn run<const N: usize, E: Example<N>>(example: &E, law: Law, settings: &RunS
 }
 
 /// Samples the closed loop at the display rate, and at every jump (before and after).
-struct Sampler<'a, const N: usize, E: Example<N>> {
+struct Sampler<'a, 'w, const N: usize, E: Example<N>> {
     system: &'a ClosedLoop<'a, N, E>,
     example: &'a E,
     trace: Trace,
@@ -73,9 +90,12 @@ struct Sampler<'a, const N: usize, E: Example<N>> {
     interrupt: Option<&'static std::sync::atomic::AtomicBool>,
     /// Whether the vehicle was clear of the obstacle at the last step.
     clear: bool,
+    watch: Option<&'w mut dyn FnMut(&Trace)>,
+    /// When `watch` was last called.
+    watched: Instant,
 }
 
-impl<const N: usize, E: Example<N>> Sampler<'_, N, E> {
+impl<const N: usize, E: Example<N>> Sampler<'_, '_, N, E> {
     /// Clearance is checked at every solver step, not only at samples, so that no collision
     /// between two samples goes unseen; a collision is an entry into penetration, kept as an event.
     fn watch_clearance(&mut self, time: HybridTime, x: &nalgebra::SVector<f64, N>) {
@@ -119,10 +139,16 @@ impl<const N: usize, E: Example<N>> Sampler<'_, N, E> {
         if let Some(c) = self.example.clearance(&s.x) {
             tr.clearance.get_or_insert_with(Vec::new).push(c);
         }
+        if let Some(watch) = self.watch.as_mut()
+            && self.watched.elapsed() >= WATCH_PERIOD
+        {
+            watch(&self.trace);
+            self.watched = Instant::now();
+        }
     }
 }
 
-impl<const N: usize, E: Example<N>> Observer<N, Mode> for Sampler<'_, N, E> {
+impl<const N: usize, E: Example<N>> Observer<N, Mode> for Sampler<'_, '_, N, E> {
     fn start(&mut self, time: HybridTime, s: &State<N, Mode>) {
         self.watch_clearance(time, &s.x);
         self.sample(time, s);

@@ -5,6 +5,7 @@
 mod blueprint;
 #[cfg(test)]
 mod fixtures;
+mod live;
 mod readback;
 mod recording;
 mod run;
@@ -12,6 +13,7 @@ mod study;
 mod world;
 
 pub use blueprint::layout;
+pub use live::{LiveRecording, LiveRun, live_builder};
 pub use readback::{BlueprintInfo, EntityInfo, RecordingInfo, inspect};
 pub use recording::{RecordOptions, log_to_stream, write_recording};
 pub use study::{save_atomically, write_eps_recording, write_mc_recording};

@@ -82,7 +82,7 @@ pub fn log_to_stream(
 }
 
 /// Every column of a trace must have one value per sample, or the recorded rows would be shifted.
-fn check(trace: &Trace) -> Result<()> {
+pub(super) fn check(trace: &Trace) -> Result<()> {
     let c = &trace.controller;
     if c.is_empty() || c.contains(['/', ' ']) {
         bail!("controller name {c:?} cannot be an entity path part");

@@ -13,7 +13,7 @@ use crate::hybrid::{Priority, SolverOptions};
 use crate::manifold::{Manifold, Rotations, Sphere};
 use crate::obstacle::Obstacle;
 use crate::scene::Scene;
-use crate::simulation::{RunOutput, RunSettings, run};
+use crate::simulation::{RunOutput, RunSettings, run_watched};
 use crate::synergy::{CircleFamily, CylinderFamily, PotentialFamily, RotationFamily, SphereFamily};
 
 /// One of the examples, concretely.
@@ -41,13 +41,23 @@ impl Prepared {
     }
 
     pub fn run(&self, law: Law) -> RunOutput {
+        self.run_watched(law, None)
+    }
+
+    /// Runs `law`, showing the trace so far to `watch` as it grows (see `simulation::run_watched`).
+    pub fn run_watched(&self, law: Law, watch: Option<&mut dyn FnMut(&crate::trace::Trace)>) -> RunOutput {
         match &self.example {
-            AnyExample::Circle(e) => run(e, law, &self.settings),
-            AnyExample::Sphere(e) => run(e, law, &self.settings),
-            AnyExample::So3(e) => run(e, law, &self.settings),
-            AnyExample::Holonomic(e) => run(e, law, &self.settings),
-            AnyExample::Nonholonomic(e) => run(e, law, &self.settings),
+            AnyExample::Circle(e) => run_watched(e, law, &self.settings, watch),
+            AnyExample::Sphere(e) => run_watched(e, law, &self.settings, watch),
+            AnyExample::So3(e) => run_watched(e, law, &self.settings, watch),
+            AnyExample::Holonomic(e) => run_watched(e, law, &self.settings, watch),
+            AnyExample::Nonholonomic(e) => run_watched(e, law, &self.settings, watch),
         }
+    }
+
+    /// Whether this scenario's runs measure a clearance to an obstacle (the vehicles).
+    pub fn has_obstacle(&self) -> bool {
+        matches!(self.example, AnyExample::Holonomic(_) | AnyExample::Nonholonomic(_))
     }
 
     pub fn scene(&self) -> Scene {

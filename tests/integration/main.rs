@@ -3,6 +3,7 @@
 mod cli;
 mod examples;
 mod faults;
+mod live;
 mod properties;
 mod recording;
 mod studies;

@@ -1,0 +1,144 @@
+//! A recording fed while its runs are computed, for a live viewer: the layout and the scene first
+//! ([`LiveRecording::start`]), then each run's new rows every quarter of a second from the
+//! solver's sampler ([`LiveRun::update`]), then the rest of each run and why it stopped
+//! ([`LiveRun::finish`]). The same entities as in a file, so a viewer shows a live run as it would
+//! show its recording. Which sink the stream goes to (a viewer's gRPC proxy, our own gRPC server)
+//! is the caller's choice.
+
+use std::time::Duration;
+
+use anyhow::{Context, Result};
+use rerun::{RecordingStream, RecordingStreamBuilder};
+
+use super::RecordOptions;
+use super::recording::check;
+use super::run::{Logged, log_termination, log_trace_since};
+use super::world::log_world;
+use crate::scene::Scene;
+use crate::trace::Trace;
+
+/// Points of the whole path redrawn at each live update (the final update draws all of them).
+const LIVE_PATH_POINTS: usize = 5_000;
+
+/// A builder for the live recording of `scenario`: the same ids as its file, and the layout for
+/// `controllers` (runs measure a clearance if `obstacle`), sent first so the viewer opens on it.
+pub fn live_builder(scenario: &str, scene: &Scene, controllers: &[&str], obstacle: bool, options: &RecordOptions) -> Result<RecordingStreamBuilder> {
+    let app = rerun::ApplicationId::try_new(options.application_id.as_str())
+        .map_err(|e| anyhow::anyhow!("application id {:?}: {e}", options.application_id))?;
+    // The layout only needs the runs' names and whether they have a clearance.
+    let stubs: Vec<Trace> = controllers
+        .iter()
+        .map(|c| {
+            let mut t = Trace::new(c, 0, 0);
+            t.clearance = obstacle.then(Vec::new);
+            t
+        })
+        .collect();
+    Ok(RecordingStreamBuilder::new(app)
+        .recording_id(options.recording_id(scenario))
+        .enabled(true) // streaming was asked for: ignore the RERUN environment variable
+        .with_blueprint(super::layout(scene, &stubs)))
+}
+
+/// One scenario's live recording.
+pub struct LiveRecording {
+    rec: RecordingStream,
+    scene: Scene,
+    scenario: String,
+}
+
+impl LiveRecording {
+    /// Starts on `rec` (made from [`live_builder`]): logs the scene.
+    pub fn start(rec: RecordingStream, scenario: &str, scene: &Scene) -> Result<Self> {
+        log_world(&rec, scene, std::iter::empty())?;
+        Ok(LiveRecording { rec, scene: scene.clone(), scenario: scenario.to_string() })
+    }
+
+    /// A run to feed.
+    pub fn run(&self) -> LiveRun<'_> {
+        LiveRun { live: self, logged: Logged::default(), error: None }
+    }
+
+    /// Frames the scene around every finished run (their `positions`, for 2D views), and waits up
+    /// to `timeout` for everything to leave: a viewer that went away is an error here.
+    pub fn finish<'a>(&self, positions: impl Iterator<Item = &'a [f32; 3]>, timeout: Duration) -> Result<()> {
+        log_world(&self.rec, &self.scene, positions)?;
+        self.rec.flush_with_timeout(timeout).with_context(|| format!("scenario {}: the live stream was not delivered", self.scenario))
+    }
+}
+
+/// One run being streamed. An error while streaming is kept (the run goes on) and returned by
+/// [`LiveRun::finish`].
+pub struct LiveRun<'a> {
+    live: &'a LiveRecording,
+    logged: Logged,
+    error: Option<anyhow::Error>,
+}
+
+impl LiveRun<'_> {
+    /// Sends what `trace` gained since the last update.
+    pub fn update(&mut self, trace: &Trace) {
+        if self.error.is_some() {
+            return;
+        }
+        match log_trace_since(&self.live.rec, &self.live.scene, trace, self.logged, Some(LIVE_PATH_POINTS)) {
+            Ok(logged) => self.logged = logged,
+            Err(e) => self.error = Some(e),
+        }
+    }
+
+    /// Sends the rest of the finished run, its whole path and its termination.
+    pub fn finish(self, trace: &Trace) -> Result<()> {
+        let what = || format!("scenario {}: streaming {}", self.live.scenario, trace.controller);
+        if let Some(e) = self.error {
+            return Err(e).with_context(what);
+        }
+        check(trace).with_context(what)?;
+        log_trace_since(&self.live.rec, &self.live.scene, trace, self.logged, None).with_context(what)?;
+        log_termination(&self.live.rec, trace).with_context(what)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::fixtures::{arc_trace, circle_scene};
+    use super::*;
+
+    /// A run streamed in pieces ends up with the rows of the same run logged at once.
+    #[test]
+    fn a_run_streamed_in_pieces_has_every_row_once() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("live.rrd");
+        let full = arc_trace("hybrid", 100, 0.0, 1.0);
+        let rec = live_builder("circle", &circle_scene(), &["hybrid"], false, &RecordOptions::default()).unwrap().save(&path).unwrap();
+        let live = LiveRecording::start(rec, "circle", &circle_scene()).unwrap();
+        let mut run = live.run();
+        for n in [1, 7, 7, 40, 99] {
+            let mut part = full.clone();
+            // The trace so far: its first n samples and the events before them.
+            part.t.truncate(n);
+            part.j.truncate(n);
+            part.position.truncate(n);
+            part.v.truncate(n);
+            part.q.truncate(n);
+            part.mu.truncate(n);
+            part.distance.truncate(n);
+            part.perturbation.truncate(n);
+            part.state.truncate(n);
+            part.theta.iter_mut().for_each(|c| c.truncate(n));
+            part.u.iter_mut().for_each(|c| c.truncate(n));
+            let t_last = part.t[n - 1];
+            part.events.retain(|e| e.t <= t_last);
+            run.update(&part);
+        }
+        run.finish(&full).unwrap();
+        live.finish(full.position.iter(), Duration::from_secs(10)).unwrap();
+        let info = super::super::inspect(&path).unwrap();
+        for leaf in ["V", "q", "point", "theta/1", "u/2"] {
+            assert_eq!(info.entity(&format!("/hybrid/{leaf}")).unwrap().rows_on_t, 100, "{leaf}");
+        }
+        assert_eq!(info.entity("/hybrid/events").unwrap().rows_on_t, full.events.len() as u64);
+        assert_eq!(info.entity("/hybrid/termination").unwrap().rows_on_t, 1);
+        assert!(info.blueprint.is_some());
+    }
+}
