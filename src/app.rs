@@ -41,7 +41,7 @@ pub fn prepare_all(args: &RunArgs) -> Result<Vec<Prepared>, InputError> {
         sets.push(format!("seed={seed}"));
     }
     if let Some(t) = args.t_end {
-        sets.push(format!("t_end={t}"));
+        sets.push(format!("t_end={}", toml::Value::Float(t))); // TOML spells NaN `nan`
     }
     if let Some(list) = &args.controllers {
         for name in list {

@@ -117,6 +117,9 @@ pub fn serve(args: &ServeArgs) -> Result<Outcome> {
         no_record: true,
     };
     let prepared = prepare_all(&run_args)?;
+    if args.port == 0 {
+        return Err(InputError::new("--port", "must be in 1..=65535 (a viewer has to know the port)").into());
+    }
     let ip: IpAddr = args.bind.parse().map_err(|e| InputError::new("--bind", format!("`{}` is not an IP address ({e}); e.g. 127.0.0.1 (this machine only) or 0.0.0.0 (every interface)", args.bind)))?;
     let addr = SocketAddr::new(ip, args.port);
     // The server reports a failure to listen only to a log: try the address first.

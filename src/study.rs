@@ -20,7 +20,7 @@ pub fn load_source(a: &ScenarioArgs) -> Result<Source, InputError> {
         sets.push(format!("seed={seed}"));
     }
     if let Some(t) = a.t_end {
-        sets.push(format!("t_end={t}"));
+        sets.push(format!("t_end={}", toml::Value::Float(t))); // TOML spells NaN `nan`
     }
     match (&a.config, &a.scenario) {
         (Some(_), Some(_)) => Err(InputError::new("--config", "give either a scenario name or --config FILE, not both")),

@@ -306,6 +306,62 @@ mod tests {
         assert!((sol.time.t - t_zeno).abs() < 1e-3, "stopped at {} vs t_Z = {t_zeno}", sol.time.t);
     }
 
+    /// D everywhere and G the identity: a jump map that chatters, with no flow in between.
+    struct Chatter;
+    impl HybridSystem<1> for Chatter {
+        type Discrete = ();
+        fn flow_map(&self, _t: f64, _x: &Vector1<f64>, _d: &()) -> Vector1<f64> {
+            Vector1::new(1.0)
+        }
+        fn jump_map(&self, _t: f64, s: &State<1, ()>) -> State<1, ()> {
+            *s
+        }
+        fn flow_guard(&self, _t: f64, _s: &State<1, ()>) -> f64 {
+            1.0
+        }
+        fn jump_guard(&self, _t: f64, _s: &State<1, ()>) -> f64 {
+            1.0
+        }
+    }
+
+    #[test]
+    fn a_jump_map_that_chatters_stops_at_the_zeno_guard() {
+        let opts = SolverOptions { step: 0.01, t_end: 1.0, zeno_jumps: 10, ..Default::default() };
+        let mut obs = Jumps::default();
+        let sol = simulate(&Chatter, State { x: Vector1::new(0.0), d: () }, &opts, &mut obs);
+        assert_eq!(sol.termination, Termination::Zeno { t: 0.0, jumps: 10, window: opts.zeno_window });
+        assert_eq!(obs.0.len(), 11, "the jump that exceeds the guard is the last");
+        // Flow priority on C ∩ D: the same data flow to the horizon instead.
+        let flow = SolverOptions { priority: Priority::Flow, ..opts };
+        assert_eq!(simulate(&Chatter, State { x: Vector1::new(0.0), d: () }, &flow, &mut NoObserver).termination, Termination::TimeReached);
+    }
+
+    /// x' = x² from 1 blows up at t = 1: the run stops there with the non-finite cause.
+    struct BlowUp;
+    impl HybridSystem<1> for BlowUp {
+        type Discrete = ();
+        fn flow_map(&self, _t: f64, x: &Vector1<f64>, _d: &()) -> Vector1<f64> {
+            Vector1::new(x[0] * x[0])
+        }
+        fn jump_map(&self, _t: f64, s: &State<1, ()>) -> State<1, ()> {
+            *s
+        }
+        fn flow_guard(&self, _t: f64, _s: &State<1, ()>) -> f64 {
+            1.0
+        }
+        fn jump_guard(&self, _t: f64, _s: &State<1, ()>) -> f64 {
+            -1.0
+        }
+    }
+
+    #[test]
+    fn a_finite_time_blow_up_stops_with_the_non_finite_cause() {
+        let opts = SolverOptions { step: 1e-3, t_end: 2.0, ..Default::default() };
+        let sol = simulate(&BlowUp, State { x: Vector1::new(1.0), d: () }, &opts, &mut NoObserver);
+        let Termination::NonFinite { t } = sol.termination else { panic!("{:?}", sol.termination) };
+        assert!((t - 1.0).abs() < 0.01, "stopped at t = {t}, the blow-up is at 1");
+    }
+
     #[test]
     fn jump_priority_on_the_intersection_of_c_and_d() {
         // At x = level the state is in C ∩ D: jump-first jumps at once, flow-first flows on.

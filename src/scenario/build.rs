@@ -250,7 +250,8 @@ fn vehicle(ck: &Checker, c: &ScenarioConfig) -> Result<Vehicle, InputError> {
     let rv = ck.non_negative("vehicle_radius", c.vehicle_radius.unwrap_or(0.05))?;
     let obstacle = Obstacle::new(shape.clone(), rv);
     let (zo, d0) = (obstacle.center, obstacle.radius);
-    let ball = format!("the ball that bounds the obstacle (z_O = ({:.4}, {:.4}), d0 = {:.4})", zo[0], zo[1], d0);
+    let f = |v: f64| if v.abs() < 1e7 { format!("{v:.4}") } else { num(v) };
+    let ball = format!("the ball that bounds the obstacle (z_O = ({}, {}), d0 = {})", f(zo[0]), f(zo[1]), f(d0));
     let z0 = Vector2::from_column_slice(&ck.vector("p0", &c.p0, 2)?);
     let target = Vector2::from_column_slice(&ck.vector("target", &c.target, 2)?);
     let target_r = (target - zo).norm();

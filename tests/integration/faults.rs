@@ -99,6 +99,8 @@ fn every_exit_code() {
         (&["run", "circle", "--set", "epsilon=-1", "--out", "bad"], 2),
         (&["run", "circle", "--no-such-flag"], 2),
         (&["run", "circle", "--t-end", "abc"], 2),
+        (&["run", "circle", "--t-end", "nan", "--out", "bad"], 2),
+        (&["serve", "circle", "--port", "0"], 2),
         (&["sweep", "merge", "missing.json"], 2),
         (&["run", "circle", "--t-end", "1", "--set", "gamma=1e9", "--out", "abnormal"], 3),
         (&["run", "circle", "--t-end", "1", "--out", "file/sub"], 1),
@@ -109,6 +111,9 @@ fn every_exit_code() {
         assert_eq!(o.status.code(), Some(*code), "{args:?}: {}", stderr(&o));
         assert_no_panic(&o);
     }
+    let o = synseek(&["run", "circle", "--t-end", "nan", "--out", "bad"], dir.path());
+    assert!(stderr(&o).contains("t_end: must be a finite number, got NaN"), "{}", stderr(&o));
+    assert!(!dir.path().join("bad").exists(), "bad input writes nothing");
 }
 
 /// `--set gamma=1e9`: the averaged flow's gain makes the state blow up at once; the run stops
