@@ -38,6 +38,7 @@ struct Received {
     rows: BTreeMap<String, usize>,
     chunks: BTreeMap<String, usize>,
     entities: BTreeSet<String>,
+    /// The termination logs, as their chunks print.
     text: BTreeMap<String, String>,
     recordings: BTreeSet<String>,
     blueprints: usize,
@@ -57,7 +58,9 @@ impl Received {
         if !chunk.is_static() {
             *self.rows.entry(path.clone()).or_default() += chunk.num_rows();
             *self.chunks.entry(path.clone()).or_default() += 1;
-            self.text.entry(path).or_default().push_str(&chunk.to_string());
+            if path.ends_with("/termination") {
+                self.text.entry(path).or_default().push_str(&chunk.to_string());
+            }
         }
     }
 }

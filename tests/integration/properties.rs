@@ -17,6 +17,12 @@ const KEYS: &[&str] = &[
     "obstacle.radius", "obstacle.half_extents", "obstacle.rotation", "obstacle.points", "obstacle.parts",
 ];
 
+/// The fields that take one positive number.
+const NUMERIC: &[&str] = &[
+    "gamma", "kappa", "epsilon", "delta", "chi_1", "chi_2", "t_0", "tolerance", "vehicle_radius", "perturbation.amplitude",
+    "perturbation.radius", "solver.steps_per_period", "solver.smooth_step", "solver.samples_per_second", "solver.zeno_window",
+];
+
 /// Words that mean something to some field, so that random values are sometimes nearly right.
 const WORDS: &[&str] = &[
     "flow", "jump", "hybrid", "nonhybrid", "averaged", "synergistic", "disk", "box", "convex_polygon", "compound",
@@ -161,6 +167,21 @@ proptest! {
                     }
                 }
             }
+        }
+    }
+
+    /// Positive values over six decades for the numeric fields, most of them accepted: odd but
+    /// valid combinations are run (a random value of any kind is mostly refused).
+    #[test]
+    fn plausible_numbers_for_the_numeric_fields_run_or_are_refused(
+        name in builtin(),
+        sets in prop::collection::vec((prop::sample::select(NUMERIC), -3.0..3.0f64), 1..5),
+    ) {
+        let mut all = vec!["t_end=0.3".to_string()];
+        all.extend(sets.iter().map(|(k, e)| format!("{k}={:?}", 10f64.powf(*e))));
+        match scenario::load(Some(name), None, &all).and_then(scenario::prepare) {
+            Ok(p) => run_if_cheap(&p),
+            Err(e) => prop_assert!(!e.message.is_empty() && e.context.starts_with(&format!("built-in scenario {name}")), "{e}"),
         }
     }
 
