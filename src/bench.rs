@@ -15,63 +15,13 @@ use std::time::Instant;
 
 use anyhow::Result;
 
-use crate::closed_loop::{ClosedLoop, Mode};
 use crate::controller::Law;
-use crate::example::Example;
-use crate::hybrid::{HybridSystem, NoObserver, State, simulate};
-use crate::manifold::Manifold;
-use crate::plant::Plant;
-use crate::scenario::{self, AnyExample, Prepared};
+use crate::run::RunRequest;
+use crate::scenario::{self, Prepared, Selection};
+use crate::simulation::reference::{Overhead, fastest};
 
-/// The fastest of `repeats` timings of `f`, in seconds, and its last result.
-fn fastest<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, T) {
-    let mut best = f64::INFINITY;
-    let mut last = None;
-    for _ in 0..repeats.max(1) {
-        let start = Instant::now();
-        let out = f();
-        best = best.min(start.elapsed().as_secs_f64());
-        last = Some(out);
-    }
-    (best, last.expect("ran at least once"))
-}
-
-/// A plain RK4 loop over the closed loop's flow map: what a hand-written script would do.
-fn plain_loop<const N: usize, E: Example<N>>(system: &ClosedLoop<'_, N, E>, x0: nalgebra::SVector<f64, N>, q: usize, h: f64, t_end: f64) -> (u64, nalgebra::SVector<f64, N>) {
-    let m = system.plant.manifold();
-    let (mut t, mut x, mut steps) = (0.0, x0, 0u64);
-    let n = (t_end / h).round() as u64;
-    for k in 0..n {
-        let d = Mode { q, k: system.schedule.index_at(t) };
-        let k1 = system.flow_map(t, &x, &d);
-        let k2 = system.flow_map(t + 0.5 * h, &(x + k1 * (0.5 * h)), &d);
-        let k3 = system.flow_map(t + 0.5 * h, &(x + k2 * (0.5 * h)), &d);
-        let k4 = system.flow_map(t + h, &(x + k3 * h), &d);
-        x = m.retract(&(x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)));
-        t = (k + 1) as f64 * h;
-        steps += 1;
-    }
-    (steps, x)
-}
-
-/// (solver seconds, plain seconds, solver steps, plain steps) for `law` on one example.
-fn overhead_of<const N: usize, E: Example<N>>(e: &E, p: &Prepared, law: Law, repeats: usize) -> (f64, f64, u64, u64) {
-    let st = &p.settings;
-    let system = ClosedLoop::new(e, law, &st.es, st.delta, &st.schedule, st.perturbation);
-    let s0 = State { x: e.initial(), d: Mode { q: st.q0, k: 0 } };
-    let (solver_secs, sol) = fastest(repeats, || simulate(&system, s0, &st.solver, &mut NoObserver));
-    let (plain_secs, (plain_steps, _)) = fastest(repeats, || plain_loop(&system, e.initial(), st.q0, st.solver.step, st.solver.t_end));
-    (solver_secs, plain_secs, sol.steps, plain_steps)
-}
-
-fn overhead(p: &Prepared, law: Law, repeats: usize) -> (f64, f64, u64, u64) {
-    match &p.example {
-        AnyExample::Circle(e) => overhead_of(e, p, law, repeats),
-        AnyExample::Sphere(e) => overhead_of(e, p, law, repeats),
-        AnyExample::So3(e) => overhead_of(e, p, law, repeats),
-        AnyExample::Holonomic(e) => overhead_of(e, p, law, repeats),
-        AnyExample::Nonholonomic(e) => overhead_of(e, p, law, repeats),
-    }
+fn overhead(p: &Prepared, law: Law, repeats: usize) -> Overhead {
+    p.example.solver_overhead(law, &p.settings, repeats)
 }
 
 /// The peak resident memory of a child process running `synseek run all` (kilobytes).
@@ -98,7 +48,7 @@ pub fn bench(repeats: usize) -> Result<String> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     for name in ["circle", "so3"] {
         let p = scenario::prepare(scenario::load(Some(name), None, &[])?)?;
-        let (s, pl, ss, ps) = pool.install(|| overhead(&p, Law::Hybrid, repeats));
+        let Overhead { solver_seconds: s, plain_seconds: pl, solver_steps: ss, plain_steps: ps } = pool.install(|| overhead(&p, Law::Hybrid, repeats));
         md += &format!("| {name} | {ss} | {ps} | {:.2} | {:.2} | {:.2} |\n", s * 1e3, pl * 1e3, s / pl);
     }
 
@@ -112,9 +62,9 @@ pub fn bench(repeats: usize) -> Result<String> {
     }
 
     let dir = tempfile_dir()?;
-    let args = |no_record: bool| crate::cli::RunArgs { scenarios: vec!["all".into()], controllers: None, seed: None, t_end: None, config: None, sets: vec![], out: dir.clone(), no_record };
-    let (with, _) = fastest(repeats, || crate::app::run(&args(false)).map(|_| ()));
-    let (without, _) = fastest(repeats, || crate::app::run(&args(true)).map(|_| ()));
+    let args = |record: bool| RunRequest { record, ..RunRequest::new(Selection::builtin("all"), dir.clone()) };
+    let (with, _) = fastest(repeats, || crate::run::run(&args(true)).map(|_| ()));
+    let (without, _) = fastest(repeats, || crate::run::run(&args(false)).map(|_| ()));
     md += &format!("\nRecording overhead: `run all` in-process with recordings {:.1} ms, with `--no-record` {:.1} ms: ratio {:.2} (goal <= 1.25).\n", with * 1e3, without * 1e3, with / without);
 
     let (child_secs, peak_kb) = peak_memory_of_run_all(&dir)?;

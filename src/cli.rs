@@ -1,8 +1,18 @@
-//! The command line (clap definitions only; `app` does the work).
+//! The command line: clap definitions, and their conversion into the library's requests. Nothing
+//! here runs anything; `main.rs` dispatches.
 
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+use synseek::error::InputError;
+use synseek::run::RunRequest;
+use synseek::scenario::Selection;
+use synseek::serve::ServeRequest;
+use synseek::study::{EpsRequest, MonteCarloRequest, StudyOutput};
+use synseek::sweep::monte_carlo::Shard;
+
+/// Where `run --connect` streams unless given a URL (the Rerun viewer's default).
+const DEFAULT_URL: &str = synseek::live::DEFAULT_URL;
 
 #[derive(Debug, Parser)]
 #[command(name = "synseek", version, about = "Hybrid minimum-seeking control under unknown switching control directions, recorded to Rerun")]
@@ -18,7 +28,7 @@ pub enum Command {
     /// Run scenarios and write their recordings and summaries (and stream them to a viewer).
     Run(RunCommand),
     /// Run scenarios and serve them over gRPC to Rerun viewers, until interrupted.
-    Serve(ServeArgs),
+    Serve(ServeCommand),
     /// Studies over many runs: the eps-sweep, Monte Carlo success rates, merging shards.
     #[command(subcommand)]
     Sweep(SweepCommand),
@@ -51,70 +61,98 @@ pub enum Command {
     },
 }
 
-/// `run`: the runs, and a live viewer to stream them to.
+/// The scenarios and their overrides: the options `run`, `serve` and the sweeps share.
+#[derive(Debug, Args, Clone)]
+pub struct ScenarioArgs {
+    /// Built-in scenarios (see `synseek list`), or `all`; a sweep takes exactly one.
+    pub scenarios: Vec<String>,
+    /// A scenario file instead of built-in scenarios.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Override one value of the scenario (TOML syntax, dotted keys for tables), e.g.
+    /// --set epsilon=0.1 --set perturbation.amplitude=0.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Controllers to run side by side, comma-separated (hybrid, nonhybrid, averaged,
+    /// synergistic); default: the scenario's.
+    #[arg(long, value_delimiter = ',')]
+    pub controllers: Option<Vec<String>>,
+    /// Seed of the theta schedule generator (and of a study's draws).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Horizon in seconds.
+    #[arg(long = "t-end")]
+    pub t_end: Option<f64>,
+}
+
+impl ScenarioArgs {
+    fn selection(&self) -> Selection {
+        Selection {
+            names: self.scenarios.clone(),
+            config: self.config.clone(),
+            sets: self.sets.clone(),
+            seed: self.seed,
+            t_end: self.t_end,
+            controllers: self.controllers.clone(),
+        }
+    }
+}
+
+/// Where outputs go: the options `run` and the sweeps share.
+#[derive(Debug, Args, Clone)]
+pub struct OutputArgs {
+    /// Output folder (created if missing).
+    #[arg(long, default_value = "recordings")]
+    pub out: PathBuf,
+    /// Do not write recordings (summaries, JSON and CSV are still written).
+    #[arg(long = "no-record")]
+    pub no_record: bool,
+}
+
+impl OutputArgs {
+    fn study(&self) -> StudyOutput {
+        StudyOutput { out: self.out.clone(), record: !self.no_record }
+    }
+}
+
+/// `run`: the runs, where they go, and a live viewer to stream them to.
 #[derive(Debug, Args, Clone)]
 pub struct RunCommand {
     #[command(flatten)]
-    pub args: RunArgs,
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
     /// Also stream the runs as they proceed to the Rerun viewer at URL (default
     /// rerun+http://127.0.0.1:9876/proxy); with --no-record, stream only.
-    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = crate::live::DEFAULT_URL)]
+    #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = DEFAULT_URL)]
     pub connect: Option<String>,
+}
+
+impl RunCommand {
+    /// The library's request.
+    pub fn request(&self) -> RunRequest {
+        RunRequest { selection: self.scenario.selection(), out: self.output.out.clone(), record: !self.output.no_record, connect: self.connect.clone() }
+    }
 }
 
 /// `serve`: the runs (as for `run`) and where to listen.
 #[derive(Debug, Args, Clone)]
-pub struct ServeArgs {
-    /// Built-in scenarios to run, or `all`.
-    pub scenarios: Vec<String>,
+pub struct ServeCommand {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
     /// Address to listen on: 127.0.0.1 (default) serves this machine only; 0.0.0.0 every interface.
     #[arg(long, default_value = "127.0.0.1")]
     pub bind: String,
     /// Port to listen on (the viewer's default is 9876).
     #[arg(long, default_value_t = 9876)]
     pub port: u16,
-    /// Controllers to run, comma-separated; default: the scenario's.
-    #[arg(long, value_delimiter = ',')]
-    pub controllers: Option<Vec<String>>,
-    /// Seed of the theta schedule generator.
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Horizon in seconds.
-    #[arg(long = "t-end")]
-    pub t_end: Option<f64>,
-    /// A scenario file that replaces the built-in defaults.
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Override one value of the scenario.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub sets: Vec<String>,
 }
 
-#[derive(Debug, Args, Clone)]
-pub struct RunArgs {
-    /// Built-in scenarios to run, or `all`.
-    pub scenarios: Vec<String>,
-    /// Controllers to run, comma-separated (hybrid, nonhybrid, averaged, synergistic); default: the scenario's.
-    #[arg(long, value_delimiter = ',')]
-    pub controllers: Option<Vec<String>>,
-    /// Seed of the theta schedule generator.
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Horizon in seconds.
-    #[arg(long = "t-end")]
-    pub t_end: Option<f64>,
-    /// A scenario file that replaces the built-in defaults.
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Override one value of the scenario, e.g. --set epsilon=0.1 --set perturbation.amplitude=0.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub sets: Vec<String>,
-    /// Output folder for recordings and summaries.
-    #[arg(long, default_value = "recordings")]
-    pub out: PathBuf,
-    /// Do not write recordings (summaries are still written).
-    #[arg(long = "no-record")]
-    pub no_record: bool,
+impl ServeCommand {
+    /// The library's request.
+    pub fn request(&self) -> ServeRequest {
+        ServeRequest { selection: self.scenario.selection(), bind: self.bind.clone(), port: self.port }
+    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -123,6 +161,8 @@ pub enum SweepCommand {
     Eps {
         #[command(flatten)]
         scenario: ScenarioArgs,
+        #[command(flatten)]
+        output: OutputArgs,
         /// Factors f of eps = f * eps_paper.
         #[arg(long, value_delimiter = ',', default_value = "1,0.5,0.25,0.125")]
         factors: Vec<f64>,
@@ -132,6 +172,8 @@ pub enum SweepCommand {
     MonteCarlo {
         #[command(flatten)]
         scenario: ScenarioArgs,
+        #[command(flatten)]
+        output: OutputArgs,
         /// Number of initial states N.
         #[arg(long)]
         runs: usize,
@@ -153,27 +195,13 @@ pub enum SweepCommand {
     },
 }
 
-/// One scenario and its overrides, as for `run`.
-#[derive(Debug, Args, Clone)]
-pub struct ScenarioArgs {
-    /// A built-in scenario (or use --config FILE).
-    pub scenario: Option<String>,
-    /// A scenario file that replaces the built-in defaults.
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// Override one value of the scenario.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub sets: Vec<String>,
-    /// Seed of the study.
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Horizon in seconds.
-    #[arg(long = "t-end")]
-    pub t_end: Option<f64>,
-    /// Output folder.
-    #[arg(long, default_value = "recordings")]
-    pub out: PathBuf,
-    /// Do not write the study's recording.
-    #[arg(long = "no-record")]
-    pub no_record: bool,
+/// The eps-sweep's request.
+pub fn eps_request(scenario: &ScenarioArgs, output: &OutputArgs, factors: &[f64]) -> EpsRequest {
+    EpsRequest { selection: scenario.selection(), factors: factors.to_vec(), output: output.study() }
+}
+
+/// The Monte Carlo study's request (`--shard K/N` parsed).
+pub fn monte_carlo_request(scenario: &ScenarioArgs, output: &OutputArgs, runs: usize, threads: Option<usize>, shard: Option<&str>) -> Result<MonteCarloRequest, InputError> {
+    let shard = shard.map(Shard::parse).transpose()?.unwrap_or(Shard::WHOLE);
+    Ok(MonteCarloRequest { selection: scenario.selection(), runs, threads, shard, output: output.study() })
 }

@@ -20,18 +20,27 @@ use crate::uncertainty::Schedule;
 /// The discrete state: logic mode q ∈ {1, ..., |Q|} and θ interval index k.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Mode {
+    /// The logic mode q (1-based).
     pub q: usize,
+    /// The index k of the current θ interval of the schedule.
     pub k: usize,
 }
 
 /// The closed loop H_cl (or H_V for the averaged law).
 pub struct ClosedLoop<'a, const N: usize, E: Example<N>> {
+    /// The example closed by the controller.
     pub example: &'a E,
+    /// Its plant (manifold and b_i).
     pub plant: &'a E::Plant,
+    /// Its synergistic family {V_q} and W.
     pub family: &'a E::Family,
+    /// The controller.
     pub law: Law,
+    /// The parameters of the law (11): γ, κ, ε, the oscillators and how they drive the inputs.
     pub es: &'a MinimumSeeking,
+    /// δ of the q-logic (19).
     pub delta: f64,
+    /// The θ schedule (the switching signal of eq. (14)).
     pub schedule: &'a Schedule,
     /// Amplitude a and radius r of the adversarial pull (the example says towards where and how).
     pub perturbation: Option<(f64, f64)>,
@@ -50,7 +59,9 @@ pub struct Measurement {
     pub v: f64,
     /// μ(p, q) of eq. (19).
     pub mu: f64,
+    /// The inputs u_i.
     pub u: Vec<f64>,
+    /// |d(p)|, the size of the adversarial pull at the state.
     pub perturbation: f64,
 }
 
@@ -134,6 +145,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
         u
     }
 
+    /// What the closed loop shows at (t, s): V, μ, the inputs and |d|.
     pub fn measure(&self, t: f64, s: &State<N, Mode>) -> Measurement {
         let d = self.disturbance(&s.x);
         Measurement {

@@ -7,10 +7,12 @@
 pub struct InputError {
     /// Where: a file and field (`circle.toml: epsilon`), or a flag (`--set`).
     pub context: String,
+    /// What is wrong, and what is allowed.
     pub message: String,
 }
 
 impl InputError {
+    /// A refusal of `context` (a file and field, or a flag) with `message`.
     pub fn new(context: impl Into<String>, message: impl Into<String>) -> Self {
         InputError { context: context.into(), message: message.into() }
     }

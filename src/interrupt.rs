@@ -61,11 +61,13 @@ pub struct TemporaryFile {
 }
 
 impl TemporaryFile {
+    /// Registers `path` as a temporary file being written.
     pub fn new(path: PathBuf) -> Self {
         TEMPORARY.lock().unwrap_or_else(|e| e.into_inner()).push(path.clone());
         TemporaryFile { path }
     }
 
+    /// Its path.
     pub fn path(&self) -> &Path {
         &self.path
     }

@@ -6,16 +6,72 @@
 //! solver; [`manifold`] the spaces; [`synergy`] the synergistic potentials and the q-logic;
 //! [`uncertainty`] the unknown directions θ; [`controller`] the laws compared; [`plant`] and
 //! [`example`] the paper's five examples, [`obstacle`] the vehicles' obstacle (parry geometry and the
-//! diffeomorphism φ of eq. (24)); [`closed_loop`] puts them together; [`record`] writes
-//! what a run shows.
+//! diffeomorphism φ of eq. (24)); [`closed_loop`] puts them together; [`simulation`] runs one law
+//! on one example; [`record`] writes what a run shows. Above them: [`scenario`] (files, checks and
+//! the registry of built-in examples), [`run`], [`serve`] and [`study`] (what the commands do, as
+//! library calls), [`sweep`] and [`report`].
+//!
+//! # A hybrid system of your own
+//!
+//! As in the HyEQ toolbox, a system is its four data: the flow map F, the jump map G, and the
+//! flow and jump sets C and D as guards (`x ∈ C ⇔ flow_guard >= 0`). The solver does the rest.
+//! A ball falling from 1 m bounces when it reaches the floor (h <= 0 and v <= 0):
+//!
+//! ```
+//! use synseek::prelude::*;
+//!
+//! struct Ball;
+//!
+//! impl HybridSystem<2> for Ball {
+//!     type Discrete = ();
+//!     fn flow_map(&self, _t: f64, x: &SVector<f64, 2>, _d: &()) -> SVector<f64, 2> {
+//!         SVector::<f64, 2>::new(x[1], -9.81) // h' = v, v' = -g
+//!     }
+//!     fn jump_map(&self, _t: f64, s: &State<2, ()>) -> State<2, ()> {
+//!         State { x: SVector::<f64, 2>::new(0.0, -0.8 * s.x[1]), d: () } // restitution 0.8
+//!     }
+//!     fn flow_guard(&self, _t: f64, s: &State<2, ()>) -> f64 {
+//!         s.x[0] // C = {h >= 0}
+//!     }
+//!     fn jump_guard(&self, _t: f64, s: &State<2, ()>) -> f64 {
+//!         (-s.x[0]).min(-s.x[1]) // D = {h <= 0, v <= 0}
+//!     }
+//! }
+//!
+//! let opts = SolverOptions { step: 1e-3, t_end: 0.5, ..SolverOptions::default() };
+//! let end = simulate(&Ball, State { x: SVector::<f64, 2>::new(1.0, 0.0), d: () }, &opts, &mut NoObserver);
+//! assert_eq!(end.time.j, 1); // one bounce, at t = sqrt(2 / g) = 0.4515 s
+//! assert!(end.state.x[1] > 0.0);
+//! ```
+//!
+//! # A built-in scenario from code
+//!
+//! ```
+//! use synseek::prelude::*;
+//!
+//! let source = synseek::scenario::load(Some("circle"), None, &["t_end=2.0".to_string()]).unwrap();
+//! let scenario = synseek::scenario::prepare(source).unwrap();
+//! let traces: Vec<Trace> = scenario.config.controllers.iter().map(|&law| scenario.run(law).trace).collect();
+//! assert!(traces.iter().all(|t| t.termination == Termination::TimeReached));
+//! // Written whole (through a temporary file), readable by the Rerun viewer and `synseek inspect`.
+//! let path = std::env::temp_dir().join(format!("synseek-doc-{}.rrd", std::process::id()));
+//! write_recording(&path, scenario.name(), &scenario.scene(), &traces, &RecordOptions::default()).unwrap();
+//! let info = synseek::record::inspect(&path).unwrap();
+//! assert!(info.entities.iter().any(|e| e.path == "/hybrid/V"));
+//! # std::fs::remove_file(&path).unwrap();
+//! ```
+//!
+//! A system on a manifold with unknown control directions implements [`plant::Plant`],
+//! [`synergy::PotentialFamily`] and [`example::Example`], and runs with [`simulation::run`]; the
+//! crate's `examples/` folder holds complete programs.
+#![warn(missing_docs)]
 
-pub mod app;
 pub mod bench;
-pub mod cli;
 pub mod closed_loop;
 pub mod controller;
 pub mod error;
 pub mod example;
+pub mod files;
 pub mod hybrid;
 pub mod interrupt;
 pub mod live;
@@ -25,8 +81,10 @@ pub mod perturbation;
 pub mod plant;
 pub mod record;
 pub mod report;
+pub mod run;
 pub mod scenario;
 pub mod scene;
+pub mod serve;
 pub mod simulation;
 pub mod study;
 pub mod summary;
@@ -34,3 +92,25 @@ pub mod sweep;
 pub mod synergy;
 pub mod trace;
 pub mod uncertainty;
+
+/// The linear algebra crate synseek's types are written in, re-exported so that a user's
+/// `SVector` is synseek's (no second, mismatched version of nalgebra).
+pub use nalgebra;
+
+/// What a user's program needs, in one import: `use synseek::prelude::*;`.
+pub mod prelude {
+    pub use crate::controller::{EsInput, Law, MinimumSeeking, Oscillator};
+    pub use crate::example::{Example, Initial, StudyExample, TrackingMetric};
+    pub use crate::hybrid::{HybridSystem, HybridTime, NoObserver, Observer, Priority, Solution, SolverOptions, State, Termination, simulate};
+    pub use crate::manifold::{Cylinder, Manifold, Rotations, Sphere};
+    pub use crate::plant::Plant;
+    pub use crate::record::{RecordOptions, write_recording};
+    pub use crate::run::RunRequest;
+    pub use crate::scenario::{Prepared, Selection};
+    pub use crate::scene::{Projection, Scene, SceneDim, SceneItem};
+    pub use crate::simulation::{RunOutput, RunSettings, Runnable, Typed};
+    pub use crate::synergy::{CircleFamily, CylinderFamily, PotentialFamily, RotationFamily, SphereFamily};
+    pub use crate::trace::Trace;
+    pub use crate::uncertainty::{Rng, Schedule};
+    pub use nalgebra::{Matrix3, SVector, Vector2, Vector3};
+}

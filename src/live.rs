@@ -4,11 +4,10 @@
 //! rerun+http://HOST:PORT/proxy`), for a headless machine. Both stream per step, not per run: the
 //! solver's sampler hands each run's trace to the stream every quarter of a second of wall time,
 //! and the stream sends the rows gained since (see `record::live`), so a long run is watched as it
-//! proceeds.
+//! proceeds. The `serve` command itself is `serve`.
 
-use std::io::Write as _;
-use std::net::{IpAddr, SocketAddr, TcpListener, TcpStream, ToSocketAddrs};
-use std::sync::{Arc, Mutex};
+use std::net::{SocketAddr, TcpStream, ToSocketAddrs};
+use std::sync::Arc;
 use std::time::Duration;
 
 use anyhow::{Context, Result};
@@ -16,14 +15,10 @@ use rayon::prelude::*;
 use rerun::grpc_server::GrpcServerSink;
 use rerun::sink::{LogSink, SinkFlushError};
 
-use crate::app::{Outcome, prepare_all, scenario_summary};
-use crate::cli::{RunArgs, ServeArgs};
 use crate::error::InputError;
-use crate::interrupt::{self, Interrupted};
 use crate::record::{LiveRecording, RecordOptions, live_builder};
 use crate::scenario::Prepared;
 use crate::simulation::RunOutput;
-use crate::summary::table;
 
 /// Where a viewer listens unless told otherwise (the Rerun viewer's default).
 pub const DEFAULT_URL: &str = "rerun+http://127.0.0.1:9876/proxy";
@@ -100,86 +95,6 @@ pub fn run_scenario(p: &Prepared, live: Option<&LiveRecording>) -> (Vec<RunOutpu
         .collect();
     let (outputs, streamed): (Vec<RunOutput>, Vec<Result<()>>) = results.into_iter().unzip();
     (outputs, streamed.into_iter().collect())
-}
-
-/// `synseek serve`: runs the scenarios while serving them over gRPC, prints their tables, and
-/// keeps serving until a signal. Returns how the runs ended (the signal that stops the server is
-/// its normal end); a signal before the runs are done is an interruption.
-pub fn serve(args: &ServeArgs) -> Result<Outcome> {
-    let run_args = RunArgs {
-        scenarios: args.scenarios.clone(),
-        controllers: args.controllers.clone(),
-        seed: args.seed,
-        t_end: args.t_end,
-        config: args.config.clone(),
-        sets: args.sets.clone(),
-        out: "unused".into(),
-        no_record: true,
-    };
-    let prepared = prepare_all(&run_args)?;
-    if args.port == 0 {
-        return Err(InputError::new("--port", "must be in 1..=65535 (a viewer has to know the port)").into());
-    }
-    let ip: IpAddr = args.bind.parse().map_err(|e| InputError::new("--bind", format!("`{}` is not an IP address ({e}); e.g. 127.0.0.1 (this machine only) or 0.0.0.0 (every interface)", args.bind)))?;
-    let addr = SocketAddr::new(ip, args.port);
-    // The server reports a failure to listen only to a log: try the address first.
-    drop(TcpListener::bind(addr).with_context(|| format!("cannot listen on {addr}"))?);
-    let server = GrpcServerSink::new(&args.bind, args.port, rerun::ServerOptions {
-        // Everything stays available to a viewer that connects late (static data is never dropped).
-        memory_limit: rerun::MemoryLimit::from_fraction_of_total(0.25),
-        ..Default::default()
-    })
-    .with_context(|| format!("cannot serve on {addr}"))?;
-    let shown = if ip.is_unspecified() { SocketAddr::new(IpAddr::from([127, 0, 0, 1]), args.port) } else { addr };
-    let url = format!("rerun+http://{shown}/proxy");
-    say(&format!("serving {} scenario(s) on {addr}: view them with `rerun --connect {url}`{}; stop with Ctrl-C\n", prepared.len(), if ip.is_unspecified() { " (or this machine's address)" } else { "" }))?;
-    let sink = Sink::Server(Arc::new(server));
-    let lives: Vec<LiveRecording> = prepared.iter().map(|p| open(&sink, p)).collect::<Result<_>>()?;
-    let failures = Mutex::new(Vec::new());
-    let done: Vec<_> = prepared
-        .par_iter()
-        .zip(&lives)
-        .map(|(p, live)| {
-            let (outputs, streamed) = run_scenario(p, Some(live));
-            if let Err(e) = streamed {
-                failures.lock().unwrap_or_else(|e| e.into_inner()).push(e);
-            }
-            let summary = scenario_summary(p, &outputs);
-            (summary, outputs.into_iter().map(|o| o.trace).collect::<Vec<_>>())
-        })
-        .collect();
-    let mut outcome = Outcome::Completed;
-    let mut printed = String::new();
-    for (summary, _) in &done {
-        if summary.runs.iter().any(|r| !r.termination_detail.is_normal()) {
-            outcome = Outcome::Abnormal;
-        }
-        printed += &table(summary);
-        printed += "\n";
-    }
-    say(&printed)?;
-    for (live, (_, traces)) in lives.iter().zip(&done) {
-        live.finish(traces.iter().flat_map(|tr| &tr.position), DELIVERY_TIMEOUT)?;
-    }
-    if let Some(e) = failures.into_inner().unwrap_or_else(|e| e.into_inner()).into_iter().next() {
-        return Err(e);
-    }
-    if interrupt::requested() {
-        return Err(Interrupted("the runs were stopped before their horizon; the server is closed".into()).into());
-    }
-    say(&format!("all runs done; still serving on {addr} until Ctrl-C\n"))?;
-    while !interrupt::requested() {
-        std::thread::sleep(Duration::from_millis(100));
-    }
-    drop(lives);
-    drop(sink); // the last handle on the server: it shuts down
-    Ok(outcome)
-}
-
-/// Prints to standard output at once (a server's messages must not wait in a buffer).
-fn say(text: &str) -> Result<()> {
-    let mut out = std::io::stdout().lock();
-    out.write_all(text.as_bytes()).and_then(|_| out.flush()).context("cannot write to standard output")
 }
 
 /// One gRPC server shared by the recordings of several scenarios: each recording stream owns its

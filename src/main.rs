@@ -5,9 +5,11 @@
 use std::io::Write as _;
 use std::process::ExitCode;
 
+mod cli;
+
 use clap::Parser;
-use synseek::app::{self, Outcome};
-use synseek::cli::{Cli, Command};
+use cli::{Cli, Command, SweepCommand};
+use synseek::run::Outcome;
 use synseek::error::InputError;
 use synseek::interrupt::{self, Interrupted};
 
@@ -77,11 +79,11 @@ fn outcome_code(outcome: Outcome) -> ExitCode {
 fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
     match command {
         Command::List => {
-            say(&app::list()?)?;
+            say(&synseek::run::list()?)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Run(cmd) => {
-            let (printed, outcome) = app::run_with(&cmd.args, cmd.connect.as_deref())?;
+            let (printed, outcome) = synseek::run::run(&cmd.request())?;
             say(&printed)?;
             if interrupt::requested() {
                 // The runs stopped where the signal found them; their files are complete.
@@ -90,9 +92,16 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
             Ok(outcome_code(outcome))
         }
         // Stopping a server with a signal is its normal end (exit 0, or 3 if a run was abnormal).
-        Command::Serve(args) => Ok(outcome_code(synseek::live::serve(&args)?)),
+        Command::Serve(cmd) => Ok(outcome_code(synseek::serve::serve(&cmd.request())?)),
         Command::Sweep(command) => {
-            say(&synseek::study::sweep(&command)?)?;
+            let printed = match command {
+                SweepCommand::Eps { scenario, output, factors } => synseek::study::sweep_eps(&cli::eps_request(&scenario, &output, &factors))?,
+                SweepCommand::MonteCarlo { scenario, output, runs, threads, shard } => {
+                    synseek::study::sweep_monte_carlo(&cli::monte_carlo_request(&scenario, &output, runs, threads, shard.as_deref())?)?
+                }
+                SweepCommand::Merge { files, out } => synseek::study::sweep_merge(&files, &out)?,
+            };
+            say(&printed)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Report { out, seeds, readme } => {

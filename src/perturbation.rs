@@ -10,8 +10,11 @@ use crate::manifold::Manifold;
 /// d(p) with amplitude a, radius r, towards p#.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Perturbation<const N: usize> {
+    /// a: the pull's largest gain.
     pub amplitude: f64,
+    /// r: the distance to p# beyond which it vanishes.
     pub radius: f64,
+    /// p#, the point it pulls towards.
     pub toward: SVector<f64, N>,
 }
 

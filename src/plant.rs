@@ -11,8 +11,10 @@ pub const MAX_INPUTS: usize = 4;
 
 /// A plant p' = Σ_i b_i(p) θ_{σ(i)} u_i on M.
 pub trait Plant<const N: usize>: Sync {
+    /// The manifold M the plant evolves on.
     type M: Manifold<N>;
 
+    /// The manifold M.
     fn manifold(&self) -> &Self::M;
 
     /// The number r of inputs.

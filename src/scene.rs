@@ -7,7 +7,9 @@ pub type Rgba = [u8; 4];
 /// Whether the scenario is drawn in a 2D or a 3D view.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SceneDim {
+    /// A 2D view (S1, the plane).
     Two,
+    /// A 3D view (S2, SO(3)).
     Three,
 }
 
@@ -15,19 +17,67 @@ pub enum SceneDim {
 #[derive(Debug, Clone)]
 pub enum SceneItem {
     /// A polyline (closed if the last point equals the first), e.g. the circle S1.
-    Curve { name: String, points: Vec<[f32; 3]>, color: Rgba, width: f32, dashed: bool },
+    Curve {
+        /// The leaf under `/world/`.
+        name: String,
+        /// Its vertices.
+        points: Vec<[f32; 3]>,
+        /// Its colour.
+        color: Rgba,
+        /// Its width in scene units.
+        width: f32,
+        /// Drawn in dashes (e.g. the bounding ball, which is not a physical object).
+        dashed: bool,
+    },
     /// A labelled marker, e.g. the target p* or the bad point p#.
-    Marker { name: String, position: [f32; 3], color: Rgba, radius: f32, label: String },
+    Marker {
+        /// The leaf under `/world/`.
+        name: String,
+        /// Where.
+        position: [f32; 3],
+        /// Its colour.
+        color: Rgba,
+        /// Its radius in scene units.
+        radius: f32,
+        /// The text shown beside it.
+        label: String,
+    },
     /// A translucent sphere centred at the origin, e.g. S2; must not hide the paths.
-    Sphere { name: String, radius: f32, color: Rgba },
+    Sphere {
+        /// The leaf under `/world/`.
+        name: String,
+        /// Its radius.
+        radius: f32,
+        /// Its colour (translucent).
+        color: Rgba,
+    },
     /// A filled polygon in the plane (an obstacle's outline), points in order.
-    Polygon { name: String, points: Vec<[f32; 3]>, color: Rgba },
+    Polygon {
+        /// The leaf under `/world/`.
+        name: String,
+        /// Its vertices, in order.
+        points: Vec<[f32; 3]>,
+        /// Its fill colour.
+        color: Rgba,
+    },
+}
+
+/// How a figure (the report's SVG) projects the displayed points onto the page.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Projection {
+    /// The plane (x, y), in a window around the scene's extent: S1, the vehicles' plane.
+    Plane,
+    /// The unit sphere seen orthographically along the y-axis, (x, z): S2, and SO(3)'s body
+    /// z-axis; the target (0, 0, 1) at the top of the disk, the bad point at the bottom.
+    SphereSide,
 }
 
 /// The static scene of a scenario.
 #[derive(Debug, Clone)]
 pub struct Scene {
+    /// Whether the scene is drawn in 2D or 3D.
     pub dim: SceneDim,
+    /// The static elements.
     pub items: Vec<SceneItem>,
     /// Draw a rigid body (a box with body axes) at each run's attitude.
     pub rigid_body: bool,

@@ -8,6 +8,7 @@ use crate::trace::{EventKind, Trace};
 /// One run's verdict.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct RunSummary {
+    /// The controller's name.
     pub controller: String,
     /// Mean distance to the target over the last 10% of the horizon.
     pub final_distance: f64,
@@ -15,12 +16,17 @@ pub struct RunSummary {
     pub time_to_target: Option<f64>,
     /// final_distance <= tolerance, and the run reached its horizon.
     pub success: bool,
+    /// Jumps of the logic mode q.
     pub q_jumps: usize,
+    /// Switches of θ.
     pub theta_switches: usize,
+    /// Solver steps.
     pub steps: u64,
+    /// Wall-clock seconds.
     pub wall_seconds: f64,
     /// The largest |d(p)| along the run.
     pub max_perturbation: f64,
+    /// Why the run stopped, in words.
     pub termination: String,
     /// The smallest clearance to the obstacle's true shape at any solver step (vehicles only).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -35,10 +41,15 @@ pub struct RunSummary {
 /// A scenario's summary file, `<out>/<scenario>.summary.json`.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct ScenarioSummary {
+    /// The scenario's name.
     pub scenario: String,
+    /// The seed of its θ schedule.
     pub seed: u64,
+    /// The horizon (s).
     pub t_end: f64,
+    /// The success threshold on `final_distance`.
     pub tolerance: f64,
+    /// One summary per controller, in the scenario's order.
     pub runs: Vec<RunSummary>,
 }
 

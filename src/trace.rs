@@ -60,21 +60,63 @@ pub struct Event {
     pub j: i64,
     /// Where the state was when it happened, in scene coordinates.
     pub position: [f32; 3],
+    /// What happened.
     pub kind: EventKind,
 }
 
 #[derive(Debug, Clone, PartialEq)]
+/// The kinds of event.
 pub enum EventKind {
     /// The q-logic of eq. (19) jumped: mu reached delta and q was reset to argmin V_q.
-    QJump { from: usize, to: usize },
+    QJump {
+        /// q before.
+        from: usize,
+        /// q after.
+        to: usize,
+    },
     /// The unknown control directions switched (a jump of the automaton (14)).
-    ThetaSwitch { from: Vec<i8>, to: Vec<i8> },
+    ThetaSwitch {
+        /// θ before.
+        from: Vec<i8>,
+        /// θ after.
+        to: Vec<i8>,
+    },
     /// The vehicle entered the obstacle (its clearance became negative) during a flow; not a jump,
     /// so `j` is the jump counter at that time.
     Collision,
 }
 
 impl Trace {
+    /// The samples after the first `samples` and the events after the first `events`, as a trace
+    /// of their own (a live stream's next piece); the state column is left empty.
+    pub fn since(&self, samples: usize, events: usize) -> Trace {
+        let trace = self;
+        let k = samples.min(trace.len());
+        let cut = |v: &[f64]| v[k..].to_vec();
+        Trace {
+            controller: trace.controller.clone(),
+            t: cut(&trace.t),
+            j: trace.j[k..].to_vec(),
+            state: trace.state[k.min(trace.state.len())..].to_vec(),
+            position: trace.position[k..].to_vec(),
+            attitude: trace.attitude.as_ref().map(|a| a[k..].to_vec()),
+            heading: trace.heading.as_ref().map(|h| h[k..].to_vec()),
+            v: cut(&trace.v),
+            q: cut(&trace.q),
+            mu: cut(&trace.mu),
+            theta: trace.theta.iter().map(|c| cut(c)).collect(),
+            u: trace.u.iter().map(|c| cut(c)).collect(),
+            distance: cut(&trace.distance),
+            perturbation: cut(&trace.perturbation),
+            clearance: trace.clearance.as_ref().map(|c| cut(c)),
+            min_clearance: trace.min_clearance,
+            collisions: trace.collisions,
+            events: trace.events[events.min(trace.events.len())..].to_vec(),
+            termination: trace.termination.clone(),
+            steps: trace.steps,
+        }
+    }
+
     /// An empty trace for `controller` with `inputs` columns of theta and u.
     pub fn new(controller: &str, inputs: usize, directions: usize) -> Self {
         Trace {
@@ -106,6 +148,7 @@ impl Trace {
         self.t.len()
     }
 
+    /// Whether the trace has no sample.
     pub fn is_empty(&self) -> bool {
         self.t.is_empty()
     }

@@ -11,17 +11,29 @@ use super::Oscillator;
 /// when one oscillator drives two inputs, Section 4.2), or by a constant (u_2 = 2π/ε, Section 4.5).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum EsInput {
-    Dither { oscillator: usize, quadrature: bool },
+    /// Input driven by oscillator `oscillator` (with `quadrature`, by its quarter-period shift S η).
+    Dither {
+        /// Which oscillator (0-based).
+        oscillator: usize,
+        /// S η_k instead of η_k.
+        quadrature: bool,
+    },
+    /// A constant input (the nonholonomic vehicle's turning rate).
     Constant(f64),
 }
 
 /// The law (11a) for all inputs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MinimumSeeking {
+    /// γ, the gain of the averaged flow.
     pub gamma: f64,
+    /// κ, the dither phase gain.
     pub kappa: f64,
+    /// ε: the oscillators' true periods are T_i ε².
     pub epsilon: f64,
+    /// The oscillators η_i on S1.
     pub oscillators: Vec<Oscillator>,
+    /// How each input is driven.
     pub inputs: Vec<EsInput>,
 }
 

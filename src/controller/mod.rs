@@ -21,15 +21,21 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, PartialOrd, Ord)]
 #[serde(rename_all = "lowercase")]
 pub enum Law {
+    /// The minimum-seeking law (11) with the q-logic (19).
     Hybrid,
+    /// The same law on W alone (Scheinker and Krstic).
     Nonhybrid,
+    /// The ideal averaged closed loop H_V of eq. (8)-(9).
     Averaged,
+    /// The model-based synergistic feedback designed for θ = 1.
     Synergistic,
 }
 
 impl Law {
+    /// Every law, in the order of the help texts.
     pub const ALL: [Law; 4] = [Law::Hybrid, Law::Nonhybrid, Law::Averaged, Law::Synergistic];
 
+    /// The name scenario files and the command line use.
     pub fn name(self) -> &'static str {
         match self {
             Law::Hybrid => "hybrid",
@@ -39,6 +45,7 @@ impl Law {
         }
     }
 
+    /// The law of a name, if any.
     pub fn parse(name: &str) -> Option<Law> {
         Law::ALL.into_iter().find(|l| l.name() == name)
     }

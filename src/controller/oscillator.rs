@@ -7,13 +7,16 @@ use nalgebra::Vector2;
 /// One oscillator η_i with its period T_i (in units of ε², i.e. its true period is T_i ε²).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Oscillator {
+    /// T_i: the true period is T_i ε².
     pub period: f64,
     /// ω_i = 2π / (T_i ε²).
     pub omega: f64,
+    /// η_i(0), a unit vector.
     pub eta0: Vector2<f64>,
 }
 
 impl Oscillator {
+    /// The oscillator of period T_i = `period` for ε = `epsilon`, starting at `eta0`.
     pub fn new(period: f64, epsilon: f64, eta0: Vector2<f64>) -> Self {
         Oscillator { period, omega: 2.0 * std::f64::consts::PI / (period * epsilon * epsilon), eta0 }
     }

@@ -3,10 +3,11 @@
 
 use nalgebra::{SVector, Vector2};
 
-use super::{Example, point3};
-use crate::manifold::Sphere;
+use super::{Example, Initial, StudyExample, TrackingMetric, point3};
+use crate::manifold::{Sphere, sampler};
 use crate::plant::Plant;
-use crate::scene::{Scene, SceneDim, SceneItem};
+use crate::scene::{Projection, Scene, SceneDim, SceneItem};
+use crate::uncertainty::Rng;
 use crate::synergy::CircleFamily;
 
 /// The plant on S1: one input, b_1(p) = S p.
@@ -30,7 +31,9 @@ impl Plant<2> for CirclePlant {
 /// The S1 example.
 #[derive(Debug, Clone)]
 pub struct Circle {
+    /// The family (22) for the target.
     pub family: CircleFamily,
+    /// p(0).
     pub p0: Vector2<f64>,
 }
 
@@ -73,5 +76,18 @@ impl Example<2> for Circle {
             ],
             rigid_body: false,
         }
+    }
+}
+
+impl StudyExample<2> for Circle {
+    /// Haar (uniform) on S1.
+    fn draw_initial(&self, rng: &mut Rng) -> Initial {
+        Initial { p0: sampler::sphere(rng, 2), psi0: None }
+    }
+    fn projection(&self) -> Projection {
+        Projection::Plane
+    }
+    fn tracking_metric(&self) -> TrackingMetric {
+        TrackingMetric::State
     }
 }

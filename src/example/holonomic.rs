@@ -6,17 +6,19 @@
 
 use nalgebra::SVector;
 
-use super::{Example, Vehicle};
+use super::{Example, Initial, StudyExample, TrackingMetric, Vehicle};
 use crate::controller::EsInput;
 use crate::manifold::Cylinder;
 use crate::obstacle::Diffeomorphism;
 use crate::plant::Plant;
-use crate::scene::{Scene, SceneDim};
+use crate::scene::{Projection, Scene, SceneDim};
+use crate::uncertainty::Rng;
 use crate::synergy::CylinderFamily;
 
 /// The single integrator in the chart: two inputs, b_i(p) = Dφ(φ^-1(p)) e_i.
 #[derive(Debug, Clone, Copy)]
 pub struct HolonomicPlant {
+    /// φ of eq. (24) for the obstacle's bounding ball.
     pub chart: Diffeomorphism,
 }
 
@@ -37,11 +39,14 @@ impl Plant<3> for HolonomicPlant {
 /// The holonomic vehicle example.
 #[derive(Debug, Clone)]
 pub struct Holonomic {
+    /// The plane, the obstacle, the chart and the family.
     pub vehicle: Vehicle,
+    /// The plant in the chart.
     pub plant: HolonomicPlant,
 }
 
 impl Holonomic {
+    /// The holonomic vehicle around `vehicle`'s obstacle.
     pub fn new(vehicle: Vehicle) -> Self {
         let plant = HolonomicPlant { chart: vehicle.chart };
         Holonomic { vehicle, plant }
@@ -89,6 +94,19 @@ impl Example<3> for Holonomic {
     /// One oscillator for both inputs: u_1 from η_1, u_2 from S η_1 (Section 4.2).
     fn es_inputs(&self) -> Vec<EsInput> {
         vec![EsInput::Dither { oscillator: 0, quadrature: false }, EsInput::Dither { oscillator: 0, quadrature: true }]
+    }
+}
+
+impl StudyExample<3> for Holonomic {
+    /// Uniform by area on an annulus around the obstacle (see [`Vehicle::draw_position`]).
+    fn draw_initial(&self, rng: &mut Rng) -> Initial {
+        Initial { p0: self.vehicle.draw_position(rng), psi0: None }
+    }
+    fn projection(&self) -> Projection {
+        Projection::Plane
+    }
+    fn tracking_metric(&self) -> TrackingMetric {
+        TrackingMetric::Display
     }
 }
 

@@ -1,6 +1,10 @@
 //! The paper's examples as data plus a thin constructor: each supplies its manifold and b_i (the
 //! plant), its synergistic family, its target and bad point, and how to draw it. No controller code
 //! is written per example.
+//!
+//! Two traits: [`Example`] is what a run needs (any user system implements it and runs with
+//! `simulation::run`); [`StudyExample`] adds what the studies, the report and the figures need of a
+//! built-in (registered) example, with no defaults, so that a forgotten piece is a compile error.
 
 mod circle;
 mod holonomic;
@@ -16,20 +20,26 @@ pub use rotation::RigidBody;
 pub use sphere::Sphere2;
 pub use vehicle::Vehicle;
 
+
 use nalgebra::SVector;
 
 use crate::controller::EsInput;
 use crate::perturbation::Perturbation;
 use crate::plant::Plant;
-use crate::scene::Scene;
+use crate::scene::{Projection, Scene};
+use crate::uncertainty::Rng;
 use crate::synergy::PotentialFamily;
 
 /// One of the paper's examples, instantiated from a scenario.
 pub trait Example<const N: usize>: Sync {
+    /// The plant p' = Σ_i b_i(p) θ_i u_i.
     type Plant: Plant<N>;
+    /// The synergistic family {V_q} (and W).
     type Family: PotentialFamily<N>;
 
+    /// The plant.
     fn plant(&self) -> &Self::Plant;
+    /// The synergistic family.
     fn family(&self) -> &Self::Family;
 
     /// p(0).
@@ -77,6 +87,49 @@ pub trait Example<const N: usize>: Sync {
     /// How the law (11) drives each input: by default input i by oscillator i.
     fn es_inputs(&self) -> Vec<EsInput> {
         (0..self.plant().inputs()).map(|i| EsInput::Dither { oscillator: i, quadrature: false }).collect()
+    }
+}
+
+/// What the studies (Monte Carlo, the eps-sweep), the report and its figures need to know about
+/// an example beyond running it. Every example registered as a built-in implements it (the
+/// registration requires it), and none of its methods has a default.
+pub trait StudyExample<const N: usize>: Example<N> {
+    /// A uniformly drawn start for Monte Carlo studies (global practical stability is checked
+    /// by sampling), as the scenario file writes it.
+    fn draw_initial(&self, rng: &mut Rng) -> Initial;
+
+    /// How the report's figure projects the displayed points.
+    fn projection(&self) -> Projection;
+
+    /// How the eps-sweep measures the distance between the ES run and the averaged run.
+    fn tracking_metric(&self) -> TrackingMetric;
+}
+
+/// A drawn initial state, as scenario values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Initial {
+    /// `p0` as the scenario file writes it.
+    pub p0: Vec<f64>,
+    /// A heading ψ(0) (the nonholonomic vehicle), `psi0` in the scenario file.
+    pub psi0: Option<Vec<f64>>,
+}
+
+/// The distance the eps-sweep measures between two runs at equal times.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrackingMetric {
+    /// The ambient distance of the states (chord on spheres, Frobenius on SO(3)).
+    State,
+    /// The Euclidean distance of the displayed points (the vehicles' positions in the plane).
+    Display,
+}
+
+impl TrackingMetric {
+    /// The words the eps-sweep's result file uses for the metric.
+    pub fn describe(self) -> &'static str {
+        match self {
+            TrackingMetric::State => "ambient distance of the states (chord, Frobenius)",
+            TrackingMetric::Display => "Euclidean distance of the vehicle positions in the plane",
+        }
     }
 }
 

@@ -10,17 +10,19 @@
 
 use nalgebra::{SVector, Vector2, Vector3};
 
-use super::{Example, Vehicle};
+use super::{Example, Initial, StudyExample, TrackingMetric, Vehicle};
 use crate::controller::EsInput;
-use crate::manifold::Cylinder;
+use crate::manifold::{Cylinder, sampler};
 use crate::obstacle::Diffeomorphism;
 use crate::plant::Plant;
-use crate::scene::{Scene, SceneDim};
+use crate::scene::{Projection, Scene, SceneDim};
+use crate::uncertainty::Rng;
 use crate::synergy::CylinderFamily;
 
 /// The unicycle in the chart: input 1 drives along the heading, input 2 turns it.
 #[derive(Debug, Clone, Copy)]
 pub struct NonholonomicPlant {
+    /// φ of eq. (24) for the obstacle's bounding ball.
     pub chart: Diffeomorphism,
 }
 
@@ -79,7 +81,9 @@ impl Plant<5> for NonholonomicPlant {
 /// The nonholonomic vehicle example.
 #[derive(Debug, Clone)]
 pub struct Nonholonomic {
+    /// The plane, the obstacle, the chart and the family.
     pub vehicle: Vehicle,
+    /// The plant in the chart, with the heading.
     pub plant: NonholonomicPlant,
     /// ψ(0), a unit vector.
     pub psi0: Vector2<f64>,
@@ -88,6 +92,7 @@ pub struct Nonholonomic {
 }
 
 impl Nonholonomic {
+    /// The unicycle around `vehicle`'s obstacle with heading ψ(0) = `psi0` and the law's ε.
     pub fn new(vehicle: Vehicle, psi0: Vector2<f64>, epsilon: f64) -> Self {
         let plant = NonholonomicPlant { chart: vehicle.chart };
         Nonholonomic { vehicle, plant, psi0, epsilon }
@@ -143,6 +148,21 @@ impl Example<5> for Nonholonomic {
     /// u_1: the law (11a) with oscillator 1; u_2 = 2π/ε.
     fn es_inputs(&self) -> Vec<EsInput> {
         vec![EsInput::Dither { oscillator: 0, quadrature: false }, EsInput::Constant(std::f64::consts::TAU / self.epsilon)]
+    }
+}
+
+impl StudyExample<5> for Nonholonomic {
+    /// Uniform by area on an annulus around the obstacle (see [`Vehicle::draw_position`]), with a
+    /// uniform heading.
+    fn draw_initial(&self, rng: &mut Rng) -> Initial {
+        let p0 = self.vehicle.draw_position(rng);
+        Initial { p0, psi0: Some(sampler::sphere(rng, 2)) }
+    }
+    fn projection(&self) -> Projection {
+        Projection::Plane
+    }
+    fn tracking_metric(&self) -> TrackingMetric {
+        TrackingMetric::Display
     }
 }
 

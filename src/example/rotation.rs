@@ -4,11 +4,12 @@
 
 use nalgebra::{Matrix3, SVector, Vector3};
 
-use super::Example;
-use crate::manifold::Rotations;
+use super::{Example, Initial, StudyExample, TrackingMetric};
+use crate::manifold::{Rotations, sampler};
 use crate::manifold::rotation::{hat, unvec, vec};
 use crate::plant::Plant;
-use crate::scene::{Scene, SceneDim, SceneItem};
+use crate::scene::{Projection, Scene, SceneDim, SceneItem};
+use crate::uncertainty::Rng;
 use crate::synergy::RotationFamily;
 
 /// The attitude kinematics: three body-axis inputs.
@@ -34,7 +35,9 @@ impl Plant<9> for AttitudePlant {
 /// The SO(3) example.
 #[derive(Debug, Clone)]
 pub struct RigidBody {
+    /// The SO(3) family of Section 4.4.
     pub family: RotationFamily,
+    /// R(0).
     pub r0: Matrix3<f64>,
 }
 
@@ -76,5 +79,19 @@ impl Example<9> for RigidBody {
             ],
             rigid_body: true,
         }
+    }
+}
+
+impl StudyExample<9> for RigidBody {
+    /// Haar (uniform) on SO(3).
+    fn draw_initial(&self, rng: &mut Rng) -> Initial {
+        Initial { p0: sampler::rotation(rng), psi0: None }
+    }
+    /// The body z-axis R e3 on the sphere.
+    fn projection(&self) -> Projection {
+        Projection::SphereSide
+    }
+    fn tracking_metric(&self) -> TrackingMetric {
+        TrackingMetric::State
     }
 }

@@ -3,10 +3,11 @@
 
 use nalgebra::{SVector, Vector3};
 
-use super::{Example, point3};
-use crate::manifold::Sphere;
+use super::{Example, Initial, StudyExample, TrackingMetric, point3};
+use crate::manifold::{Sphere, sampler};
 use crate::plant::Plant;
-use crate::scene::{Scene, SceneDim, SceneItem};
+use crate::scene::{Projection, Scene, SceneDim, SceneItem};
+use crate::uncertainty::Rng;
 use crate::synergy::SphereFamily;
 
 /// The plant on S2: three inputs, b_i(p) = e_i - <p, e_i> p (the projected coordinate axes).
@@ -31,7 +32,9 @@ impl Plant<3> for SpherePlant {
 /// The S2 example.
 #[derive(Debug, Clone)]
 pub struct Sphere2 {
+    /// The S2 family of Section 4.3.
     pub family: SphereFamily,
+    /// p(0).
     pub p0: Vector3<f64>,
 }
 
@@ -68,5 +71,18 @@ impl Example<3> for Sphere2 {
             ],
             rigid_body: false,
         }
+    }
+}
+
+impl StudyExample<3> for Sphere2 {
+    /// Haar (uniform) on S2.
+    fn draw_initial(&self, rng: &mut Rng) -> Initial {
+        Initial { p0: sampler::sphere(rng, 3), psi0: None }
+    }
+    fn projection(&self) -> Projection {
+        Projection::SphereSide
+    }
+    fn tracking_metric(&self) -> TrackingMetric {
+        TrackingMetric::State
     }
 }

@@ -9,6 +9,7 @@ use crate::obstacle::{Diffeomorphism, Obstacle};
 use crate::perturbation::Perturbation;
 use crate::scene::SceneItem;
 use crate::synergy::{CircleFamily, CylinderFamily};
+use crate::uncertainty::Rng;
 
 /// Vertices of the polygon that draws a disk's outline.
 const DISK_VERTICES: usize = 128;
@@ -16,6 +17,7 @@ const DISK_VERTICES: usize = 128;
 /// A vehicle in the plane around one obstacle, from z(0) to z*.
 #[derive(Debug, Clone)]
 pub struct Vehicle {
+    /// The obstacle's true shape (parry) and the vehicle's radius.
     pub obstacle: Obstacle,
     /// φ for the bounding ball z_O + d0 B.
     pub chart: Diffeomorphism,
@@ -70,6 +72,23 @@ impl Vehicle {
         let toward = self.chart.phi_inv(&self.bad_mu());
         let dz = Perturbation { amplitude, radius, toward }.ambient(&z);
         self.chart.jacobian_at(&Vector3::new(p[0], p[1], p[2])) * dz
+    }
+
+    /// A start for Monte Carlo studies: uniform (by area) on the annulus between the obstacle's
+    /// bounding ball (plus the vehicle's radius and a margin of 5%) and twice the target's
+    /// distance from its centre, rejecting points where the vehicle would touch the true shape.
+    pub fn draw_position(&self, rng: &mut Rng) -> Vec<f64> {
+        let o = &self.obstacle;
+        let inner = (o.radius + o.vehicle_radius) * 1.05;
+        let outer = (2.0 * (self.target - o.center).norm()).max(inner + 1.0);
+        loop {
+            let r = (rng.uniform() * (outer * outer - inner * inner) + inner * inner).sqrt();
+            let a = 2.0 * std::f64::consts::PI * rng.uniform();
+            let z = o.center + Vector2::new(r * a.cos(), r * a.sin());
+            if o.clearance(&z) > 0.0 {
+                return vec![z[0], z[1]];
+            }
+        }
     }
 
     /// [x, y, 0] for the point z = φ^-1(μ).

@@ -20,7 +20,9 @@ use nalgebra::SVector;
 /// Hybrid time (t, j): continuous time and number of jumps so far.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HybridTime {
+    /// Continuous time.
     pub t: f64,
+    /// Jumps so far.
     pub j: u64,
 }
 
@@ -28,7 +30,9 @@ pub struct HybridTime {
 /// discrete part `d` (logic modes, schedule indices) that only jumps change.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct State<const N: usize, Dsc> {
+    /// The continuous part.
     pub x: SVector<f64, N>,
+    /// The discrete part.
     pub d: Dsc,
 }
 

@@ -32,9 +32,11 @@ pub struct SolverOptions {
     pub t_end: f64,
     /// Stop before the jump that would exceed this count.
     pub j_max: u64,
+    /// What to do on C ∩ D.
     pub priority: Priority,
     /// Zeno guard: stop if more than `zeno_jumps` jumps happen within `zeno_window` seconds.
     pub zeno_jumps: usize,
+    /// The window (seconds) of the Zeno guard.
     pub zeno_window: f64,
     /// Width of the time bracket at which jump location stops (seconds).
     pub event_tolerance: f64,
@@ -60,8 +62,11 @@ impl Default for SolverOptions {
 /// The end of a simulated solution.
 #[derive(Debug, Clone)]
 pub struct Solution<const N: usize, Dsc> {
+    /// The hybrid time (t, j) at the end.
     pub time: HybridTime,
+    /// The state at the end.
     pub state: State<N, Dsc>,
+    /// Why the solution stopped.
     pub termination: Termination,
     /// Flow steps taken (including the shortened ones and not counting root-finding trials).
     pub steps: u64,

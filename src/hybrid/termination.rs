@@ -12,13 +12,29 @@ pub enum Termination {
     /// j reached `j_max`.
     JumpsReached,
     /// The state left C ∪ D: neither flow nor jump is possible (a maximal, non-complete solution).
-    LeftDomain { t: f64 },
+    LeftDomain {
+        /// When.
+        t: f64,
+    },
     /// A component of the state became NaN or infinite, or exceeded the divergence bound.
-    NonFinite { t: f64 },
+    NonFinite {
+        /// When.
+        t: f64,
+    },
     /// More than `zeno_jumps` jumps within `zeno_window` seconds of t: the jumps accumulate.
-    Zeno { t: f64, jumps: usize, window: f64 },
+    Zeno {
+        /// When.
+        t: f64,
+        /// The guard's jump count.
+        jumps: usize,
+        /// The guard's window (s).
+        window: f64,
+    },
     /// The user interrupted the run (SIGINT/SIGTERM); what was computed is kept.
-    Interrupted { t: f64 },
+    Interrupted {
+        /// When.
+        t: f64,
+    },
 }
 
 impl Termination {

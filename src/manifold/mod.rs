@@ -5,6 +5,7 @@
 
 mod cylinder;
 pub mod rotation;
+pub mod sampler;
 mod sphere;
 
 pub use cylinder::Cylinder;

@@ -15,26 +15,42 @@ use super::convert::{from_parry, pose, to_parry};
 #[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ShapeConfig {
     /// The disk {z : |z - center| <= radius} (the paper's obstacle).
-    Disk { center: [f64; 2], radius: f64 },
+    Disk {
+        /// Its centre.
+        center: [f64; 2],
+        /// Its radius (> 0).
+        radius: f64,
+    },
     /// A rectangle with half extents (h_1, h_2) along its own axes, turned counter-clockwise by
     /// `rotation` radians about its centre.
     Box {
+        /// Its centre.
         center: [f64; 2],
+        /// (h_1, h_2), both > 0.
         half_extents: [f64; 2],
+        /// Radians, counter-clockwise (default 0).
         #[serde(default)]
         rotation: f64,
     },
     /// The convex polygon with these vertices (at least 3, in any order, none inside the others'
     /// hull).
-    ConvexPolygon { points: Vec<[f64; 2]> },
+    ConvexPolygon {
+        /// The vertices.
+        points: Vec<[f64; 2]>,
+    },
     /// The union of the parts (disks, boxes, convex polygons; not compounds), e.g. an L shape.
-    Compound { parts: Vec<ShapeConfig> },
+    Compound {
+        /// The parts.
+        parts: Vec<ShapeConfig>,
+    },
 }
 
 /// A refused shape: the field (relative to the `[obstacle]` table) and why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ShapeError {
+    /// The field refused (e.g. `radius`, `parts[1].points`).
     pub field: String,
+    /// Why, and what is allowed.
     pub message: String,
 }
 

@@ -9,7 +9,8 @@ use rerun::blueprint::{
     Spatial3DView, TimePanel, TimeSeriesView, Vertical,
 };
 
-use super::run::{CLEARANCE, DISTANCE, Q, THETA, THETA_SWITCH, V, entity};
+use super::run::entity;
+use super::series::{CLEARANCE, DISTANCE, Q, THETA, THETA_SWITCH, V};
 use crate::scene::{Scene, SceneDim};
 use crate::trace::Trace;
 

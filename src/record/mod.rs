@@ -6,9 +6,12 @@ mod blueprint;
 #[cfg(test)]
 mod fixtures;
 mod live;
+mod markers;
+mod motion;
 mod readback;
 mod recording;
 mod run;
+mod series;
 mod study;
 mod world;
 

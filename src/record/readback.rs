@@ -12,7 +12,9 @@ use rerun::{ChunkStore, ChunkStoreConfig, TimelineName};
 /// What a `.rrd` file holds, as the rerun crate decodes it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RecordingInfo {
+    /// The Rerun application id.
     pub application_id: String,
+    /// The Rerun recording id.
     pub recording_id: String,
     /// Number of recording stores in the file (one for synseek's files).
     pub recordings: usize,
@@ -46,6 +48,7 @@ pub struct EntityInfo {
 /// The blueprint store of the file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BlueprintInfo {
+    /// Entities in the blueprint store.
     pub entity_count: usize,
     /// Its entity paths (`/viewport`, `/time_panel`, `/view/<id>`, `/container/<id>`, ...), sorted.
     pub entities: Vec<String>,

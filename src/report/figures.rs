@@ -12,8 +12,7 @@ use std::path::Path;
 use anyhow::{Result, anyhow};
 use plotters::prelude::*;
 
-use crate::scenario::ExampleKind;
-use crate::scene::{Scene, SceneItem, controller_color};
+use crate::scene::{Projection, Scene, SceneItem, controller_color};
 use crate::trace::Trace;
 
 fn rgb(c: [u8; 4]) -> RGBColor {
@@ -21,16 +20,16 @@ fn rgb(c: [u8; 4]) -> RGBColor {
 }
 
 /// Where a displayed point goes in the figure.
-fn project(kind: ExampleKind, p: &[f32; 3]) -> (f64, f64) {
+fn project(kind: Projection, p: &[f32; 3]) -> (f64, f64) {
     match kind {
-        ExampleKind::Sphere | ExampleKind::So3 => (p[0] as f64, p[2] as f64),
-        _ => (p[0] as f64, p[1] as f64),
+        Projection::SphereSide => (p[0] as f64, p[2] as f64),
+        Projection::Plane => (p[0] as f64, p[1] as f64),
     }
 }
 
 /// The figure's square window: the sphere projection's disk, or the scene's extent in the plane.
-fn window(kind: ExampleKind, scene: &Scene, traces: &[Trace]) -> (f64, f64, f64, f64) {
-    if matches!(kind, ExampleKind::Sphere | ExampleKind::So3) {
+fn window(kind: Projection, scene: &Scene, traces: &[Trace]) -> (f64, f64, f64, f64) {
+    if kind == Projection::SphereSide {
         return (-1.15, 1.15, -1.15, 1.15);
     }
     let mut pts: Vec<(f64, f64)> = traces.iter().flat_map(|t| t.position.iter().map(|p| (p[0] as f64, p[1] as f64))).collect();
@@ -55,7 +54,7 @@ fn window(kind: ExampleKind, scene: &Scene, traces: &[Trace]) -> (f64, f64, f64,
 }
 
 /// Writes the figure of one example's runs to `path`.
-pub fn render(path: &Path, title: &str, kind: ExampleKind, scene: &Scene, traces: &[Trace]) -> Result<()> {
+pub fn render(path: &Path, title: &str, kind: Projection, scene: &Scene, traces: &[Trace]) -> Result<()> {
     let n = traces.len().max(1);
     let (w, h) = (380 * n as u32 + 40, 760);
     let root = SVGBackend::new(path, (w, h)).into_drawing_area();
@@ -115,9 +114,9 @@ fn time_panel(area: &Area, name: &str, t_end: f64, (lo, hi): (f64, f64), series:
     Ok(())
 }
 
-fn draw_scene<DB: DrawingBackend>(chart: &mut ChartContext<DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>, kind: ExampleKind, scene: &Scene) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+fn draw_scene<DB: DrawingBackend>(chart: &mut ChartContext<DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>, kind: Projection, scene: &Scene) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let grey = RGBColor(150, 150, 150);
-    if matches!(kind, ExampleKind::Sphere | ExampleKind::So3) {
+    if kind == Projection::SphereSide {
         let circle = |r: f64| (0..=200).map(move |k| {
             let a = 2.0 * std::f64::consts::PI * k as f64 / 200.0;
             (r * a.cos(), r * a.sin())

@@ -11,33 +11,14 @@ use std::path::Path;
 use anyhow::Context;
 use rayon::prelude::*;
 
-use crate::app::write_atomically;
+use crate::files::write_atomically;
 use crate::error::InputError;
-use crate::scenario::{self, ExampleKind};
+use crate::scenario::{self, registry};
 use crate::summary::{RunSummary, summarize};
 use crate::sweep::eps::{EpsSweep, eps_sweep};
 
 /// The ε factors of the report's sweeps.
 pub const FACTORS: [f64; 3] = [1.0, 0.5, 0.25];
-
-/// What the paper claims for each example.
-fn claim(kind: ExampleKind) -> &'static str {
-    match kind {
-        ExampleKind::Circle => "Sec. 4.1, Fig. 1: from p# = (0, -1) the hybrid law reaches p* = (0, 1) despite the adversarial pull; the non-hybrid ES law is trapped near p#.",
-        ExampleKind::Sphere => "Sec. 4.3, Fig. 3: from p# = (0, 0, -1) the hybrid law reaches p* = (0, 0, 1); the non-hybrid ES law is trapped near p#.",
-        ExampleKind::So3 => "Sec. 4.4, Fig. 4: from R# = diag(-1, 1, -1) the hybrid law reaches R* = I; the non-hybrid ES law is trapped near R#.",
-        #[allow(unreachable_patterns)]
-        _ => vehicle_claim(kind),
-    }
-}
-
-fn vehicle_claim(kind: ExampleKind) -> &'static str {
-    match format!("{kind:?}").as_str() {
-        "Holonomic" => "Sec. 4.2, Fig. 2: the hybrid law reaches z* = (0, 2) around the obstacle under switching and vanishing theta_1; the vanilla synergistic feedback (designed for theta = 1) fails.",
-        "Nonholonomic" => "Sec. 4.5, Fig. 5: the hybrid law steers the unicycle to z* = (0, 2); the non-hybrid ES law is trapped behind the obstacle by the adversarial pull.",
-        _ => "",
-    }
-}
 
 /// Per (scenario, controller): the runs of every seed.
 struct Row {
@@ -94,7 +75,7 @@ pub fn report(out: &Path, seeds: &[u64], readme: Option<&Path>) -> anyhow::Resul
         if *seed == seeds[0] {
             let traces: Vec<_> = outs.iter().map(|o| o.trace.clone()).collect();
             let title = format!("{} (seed {seed}): {}", p.name(), p.config.description);
-            figures::render(&figures.join(format!("{}.svg", p.name())), &title, p.config.example, &p.scene(), &traces)?;
+            figures::render(&figures.join(format!("{}.svg", p.name())), &title, p.example.projection(), &p.scene(), &traces)?;
         }
         for o in outs {
             let s = summarize(&o.trace, p.config.t_end, p.config.tolerance, o.wall_seconds);
@@ -111,7 +92,8 @@ pub fn report(out: &Path, seeds: &[u64], readme: Option<&Path>) -> anyhow::Resul
     writeln!(md, "## Summary\n\n{table}")?;
     for (s, sweep) in sources.iter().zip(&sweeps) {
         let c = &s.config;
-        writeln!(md, "## {}\n\n**Claim.** {}\n", c.name, claim(c.example))?;
+        let claim = registry::find(&c.example).map(|r| r.claim).unwrap_or("(the example is not registered)");
+        writeln!(md, "## {}\n\n**Claim.** {}\n", c.name, claim)?;
         writeln!(md, "Per-seed verdicts (`synseek run {} --seed S`; tolerance {}, horizon {} s):\n", c.name, c.tolerance, c.t_end)?;
         writeln!(md, "| controller | seed | final distance | time to target | success | q jumps | theta switches | min clearance |\n|---|---|---|---|---|---|---|---|")?;
         for r in rows.iter().filter(|r| r.scenario == c.name) {

@@ -1,157 +1,69 @@
 //! From a parsed scenario to something that runs: the example-specific checks (initial state on
 //! the manifold, target, family data) and the common ones, then the example and run settings.
 
-use nalgebra::{Matrix3, SVector, Vector2, Vector3};
+use std::sync::Arc;
 
-use super::validate::{MAX_STEPS, Shape, num};
-use super::{Checker, ExampleKind, ScenarioConfig, Source, validate_common};
+use nalgebra::Vector2;
+
+use super::registry;
+use super::validate::{MAX_STEPS, num};
+use super::{Checker, ScenarioConfig, Source, validate_common};
 use crate::controller::{Law, MinimumSeeking, Oscillator};
 use crate::error::{InputError, refuse};
-use crate::controller::EsInput;
-use crate::example::{Circle, Example, Holonomic, Nonholonomic, RigidBody, Sphere2, Vehicle};
 use crate::hybrid::{Priority, SolverOptions};
-use crate::manifold::{Manifold, Rotations, Sphere};
-use crate::obstacle::Obstacle;
 use crate::scene::Scene;
-use crate::simulation::{RunOutput, RunSettings, run_watched};
-use crate::synergy::{CircleFamily, CylinderFamily, PotentialFamily, RotationFamily, SphereFamily};
-
-/// One of the examples, concretely.
-#[derive(Debug, Clone)]
-pub enum AnyExample {
-    Circle(Circle),
-    Sphere(Sphere2),
-    So3(RigidBody),
-    Holonomic(Holonomic),
-    Nonholonomic(Nonholonomic),
-}
+use crate::simulation::{RunOutput, RunSettings, Runnable};
 
 /// A scenario ready to run.
 #[derive(Debug, Clone)]
 pub struct Prepared {
+    /// The scenario as checked.
     pub config: ScenarioConfig,
+    /// Where it came from, for messages ("built-in scenario circle" or the file's path).
     pub origin: String,
-    pub example: AnyExample,
+    /// The example it instantiates, of whatever dimension.
+    pub example: Arc<dyn Runnable>,
+    /// The validated run parameters.
     pub settings: RunSettings,
 }
 
 impl Prepared {
+    /// The scenario's name (the outputs' file name).
     pub fn name(&self) -> &str {
         &self.config.name
     }
 
+    /// Runs `law`.
     pub fn run(&self, law: Law) -> RunOutput {
         self.run_watched(law, None)
     }
 
     /// Runs `law`, showing the trace so far to `watch` as it grows (see `simulation::run_watched`).
     pub fn run_watched(&self, law: Law, watch: Option<&mut dyn FnMut(&crate::trace::Trace)>) -> RunOutput {
-        match &self.example {
-            AnyExample::Circle(e) => run_watched(e, law, &self.settings, watch),
-            AnyExample::Sphere(e) => run_watched(e, law, &self.settings, watch),
-            AnyExample::So3(e) => run_watched(e, law, &self.settings, watch),
-            AnyExample::Holonomic(e) => run_watched(e, law, &self.settings, watch),
-            AnyExample::Nonholonomic(e) => run_watched(e, law, &self.settings, watch),
-        }
+        self.example.run_watched(law, &self.settings, watch)
     }
 
     /// Whether this scenario's runs measure a clearance to an obstacle (the vehicles).
     pub fn has_obstacle(&self) -> bool {
-        matches!(self.example, AnyExample::Holonomic(_) | AnyExample::Nonholonomic(_))
+        self.example.has_obstacle()
     }
 
+    /// The static picture the runs are drawn on.
     pub fn scene(&self) -> Scene {
-        match &self.example {
-            AnyExample::Circle(e) => e.scene(),
-            AnyExample::Sphere(e) => e.scene(),
-            AnyExample::So3(e) => e.scene(),
-            AnyExample::Holonomic(e) => e.scene(),
-            AnyExample::Nonholonomic(e) => e.scene(),
-        }
+        self.example.scene()
     }
 }
 
-impl AnyExample {
-    /// How the law (11) drives each input of this example.
-    fn es_inputs(&self) -> Vec<EsInput> {
-        match self {
-            AnyExample::Circle(e) => e.es_inputs(),
-            AnyExample::Sphere(e) => e.es_inputs(),
-            AnyExample::So3(e) => e.es_inputs(),
-            AnyExample::Holonomic(e) => e.es_inputs(),
-            AnyExample::Nonholonomic(e) => e.es_inputs(),
-        }
-    }
-}
-
-/// Checks a parsed scenario and builds it.
+/// Checks a parsed scenario and builds it: the example's own checks (its registered builder),
+/// then the checks every example shares.
 pub fn prepare(source: Source) -> Result<Prepared, InputError> {
     let c = &source.config;
     let ck = Checker { origin: &source.origin };
     if c.name.is_empty() || !c.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_') {
         return refuse(&source.origin, "name", format!("must be a non-empty file name of letters, digits, '-' and '_', got {:?}", c.name));
     }
-    let (example, shape) = match c.example {
-        ExampleKind::Circle => {
-            let p0 = unit::<2>(&ck, "p0", &c.p0)?;
-            let target = unit::<2>(&ck, "target", &c.target)?;
-            let family = CircleFamily { target };
-            (AnyExample::Circle(Circle { family, p0 }), shape(1, 1, &family, "the circle S1"))
-        }
-        ExampleKind::Sphere => {
-            let p0 = unit::<3>(&ck, "p0", &c.p0)?;
-            let target = unit::<3>(&ck, "target", &c.target)?;
-            let Some(perp) = &c.target_perp else {
-                return refuse(&source.origin, "target_perp", "the sphere family needs p*_perp, a unit vector orthogonal to the target");
-            };
-            let perp = unit::<3>(&ck, "target_perp", perp)?;
-            if perp.dot(&target).abs() > 1e-6 {
-                return refuse(&source.origin, "target_perp", format!("must be orthogonal to the target; <p*_perp, p*> = {:.3e}", perp.dot(&target)));
-            }
-            let family = SphereFamily { target, perp };
-            (AnyExample::Sphere(Sphere2 { family, p0 }), shape(3, 3, &family, "the sphere S2"))
-        }
-        ExampleKind::So3 => {
-            let r0 = rotation(&ck, "p0", &c.p0)?;
-            let target = rotation(&ck, "target", &c.target)?;
-            if (target - Matrix3::identity()).norm() > 1e-9 {
-                return refuse(&source.origin, "target", "the SO(3) family targets R* = I (rows [1,0,0, 0,1,0, 0,0,1]); rotate the problem to the identity");
-            }
-            let w = c.weights.clone().unwrap_or_else(|| vec![11.0, 12.0, 13.0]);
-            let w = ck.vector("weights", &w, 3)?;
-            if w.iter().any(|x| *x <= 0.0) {
-                return refuse(&source.origin, "weights", format!("w~ must have positive entries, got {w:?}"));
-            }
-            let family = RotationFamily::from_weights(Vector3::from_column_slice(&w));
-            (AnyExample::So3(RigidBody { family, r0 }), shape(3, 3, &family, "SO(3)"))
-        }
-        ExampleKind::Holonomic => {
-            if c.psi0.is_some() {
-                return refuse(&source.origin, "psi0", "the holonomic vehicle has no heading; psi0 is for example = \"nonholonomic\"");
-            }
-            if c.theta0.as_ref().is_some_and(|t| t.get(1) != Some(&1)) {
-                return refuse(&source.origin, "theta0", "theta_2 = 1 in the holonomic example (Section 4.2); only theta_1 switches: give [theta_1, 1]");
-            }
-            let v = vehicle(&ck, c)?;
-            let mut sh = shape::<3, CylinderFamily>(2, 1, &v.family, "R x S1 (the plane outside the obstacle's bounding ball)");
-            sh.switching = vec![true, false];
-            (AnyExample::Holonomic(Holonomic::new(v)), sh)
-        }
-        ExampleKind::Nonholonomic => {
-            let psi0 = c.psi0.clone().unwrap_or_else(|| vec![1.0, 0.0]);
-            let psi0 = unit::<2>(&ck, "psi0", &psi0)?;
-            let v = vehicle(&ck, c)?;
-            let sh = shape::<5, CylinderFamily>(1, 1, &v.family, "R x S1 x S1 (position outside the obstacle's bounding ball, heading)");
-            (AnyExample::Nonholonomic(Nonholonomic::new(v, psi0, c.epsilon)), sh)
-        }
-    };
-    if !matches!(c.example, ExampleKind::Holonomic | ExampleKind::Nonholonomic) {
-        for (field, given) in [("obstacle", c.obstacle.is_some()), ("vehicle_radius", c.vehicle_radius.is_some()), ("psi0", c.psi0.is_some())] {
-            if given {
-                return refuse(&source.origin, field, "only the vehicle examples (holonomic, nonholonomic) have an obstacle, a vehicle radius and a heading");
-            }
-        }
-    }
+    let registration = registry::find(&c.example).map_err(|why| InputError::new(format!("{}: example", source.origin), why))?;
+    let registry::Built { example, shape } = (registration.build)(c, &ck)?;
     let schedule = validate_common(c, &source.origin, &shape)?;
     let eta0 = c.eta0.clone().unwrap_or_else(|| vec![[1.0, 0.0]; c.periods.len()]);
     let oscillators: Vec<Oscillator> = c
@@ -231,56 +143,3 @@ fn dividing(sample: f64, h: f64) -> f64 {
     sample / (sample / h).ceil()
 }
 
-fn shape<const N: usize, F: PotentialFamily<N>>(r: usize, osc: usize, f: &F, manifold: &'static str) -> Shape {
-    Shape { directions: r, switching: vec![true; r], oscillators: osc, delta_range: f.delta_range(), modes: f.modes(), manifold }
-}
-
-/// The vehicles' plane: the obstacle (its shape checked), the start z(0) and the target z*, both
-/// outside the ball z_O + d0 B that bounds the obstacle (where φ of eq. (24) is defined; for the
-/// target this is Assumption 6) and with the vehicle's disk clear of the true shape.
-fn vehicle(ck: &Checker, c: &ScenarioConfig) -> Result<Vehicle, InputError> {
-    let Some(shape) = &c.obstacle else {
-        return refuse(
-            ck.origin,
-            "obstacle",
-            "the vehicle examples need an [obstacle] table: shape = \"disk\" (center, radius), \"box\" (center, half_extents, rotation), \"convex_polygon\" (points) or \"compound\" (parts)",
-        );
-    };
-    shape.validate().map_err(|e| InputError::new(format!("{}: obstacle.{}", ck.origin, e.field), e.message))?;
-    let rv = ck.non_negative("vehicle_radius", c.vehicle_radius.unwrap_or(0.05))?;
-    let obstacle = Obstacle::new(shape.clone(), rv);
-    let (zo, d0) = (obstacle.center, obstacle.radius);
-    let f = |v: f64| if v.abs() < 1e7 { format!("{v:.4}") } else { num(v) };
-    let ball = format!("the ball that bounds the obstacle (z_O = ({}, {}), d0 = {})", f(zo[0]), f(zo[1]), f(d0));
-    let z0 = Vector2::from_column_slice(&ck.vector("p0", &c.p0, 2)?);
-    let target = Vector2::from_column_slice(&ck.vector("target", &c.target, 2)?);
-    let target_r = (target - zo).norm();
-    if !(target_r > d0) {
-        return refuse(ck.origin, "target", format!("violates Assumption 6: z* must lie outside {ball}, i.e. |z* - z_O| > d0; here |z* - z_O| = {target_r:.4}"));
-    }
-    let start_r = (z0 - zo).norm();
-    if !(start_r > d0) {
-        return refuse(ck.origin, "p0", format!("the start z(0) must lie outside {ball}, where φ of eq. (24) is defined, i.e. |z(0) - z_O| > d0; here |z(0) - z_O| = {start_r:.4}"));
-    }
-    for (field, z, what) in [("target", target, "the target"), ("p0", z0, "the start")] {
-        if obstacle.penetrates(&z) {
-            return refuse(ck.origin, field, format!("the vehicle (radius vehicle_radius = {rv}) at {what} overlaps the obstacle: clearance {:.4} must be > 0", obstacle.clearance(&z)));
-        }
-    }
-    Ok(Vehicle::new(obstacle, z0, target))
-}
-
-/// A point of S^{N-1} given in R^N, within 1e-6 of the sphere, then normalised.
-fn unit<const N: usize>(ck: &Checker, field: &str, v: &[f64]) -> Result<SVector<f64, N>, InputError> {
-    let p = SVector::<f64, N>::from_column_slice(&ck.vector(field, v, N)?);
-    ck.on_manifold(field, Manifold::<N>::distance_to(&Sphere, &p), "the unit sphere")?;
-    Ok(Manifold::<N>::retract(&Sphere, &p))
-}
-
-/// A rotation given as 9 numbers, row by row, within 1e-6 of SO(3), then projected onto it.
-fn rotation(ck: &Checker, field: &str, v: &[f64]) -> Result<Matrix3<f64>, InputError> {
-    let r = Matrix3::from_row_slice(&ck.vector(field, v, 9)?);
-    let p = crate::manifold::rotation::vec(&r);
-    ck.on_manifold(field, Rotations.distance_to(&p), "SO(3) (R^T R = I, det R = 1)")?;
-    Ok(crate::manifold::rotation::unvec(&Rotations.retract(&p)))
-}

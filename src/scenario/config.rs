@@ -7,22 +7,6 @@ use serde::{Deserialize, Serialize};
 use crate::controller::Law;
 use crate::obstacle::ShapeConfig;
 
-/// Which of the paper's examples a scenario instantiates.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ExampleKind {
-    /// Section 4.1: S1.
-    Circle,
-    /// Section 4.3: S2.
-    Sphere,
-    /// Section 4.4: SO(3).
-    So3,
-    /// Section 4.2: the holonomic vehicle around an obstacle.
-    Holonomic,
-    /// Section 4.5: the nonholonomic vehicle around an obstacle.
-    Nonholonomic,
-}
-
 /// Everything a scenario file may say. Unknown keys are refused.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -31,7 +15,9 @@ pub struct ScenarioConfig {
     pub name: String,
     /// One line shown by `synseek list`.
     pub description: String,
-    pub example: ExampleKind,
+    /// The example it instantiates: a registered name (`circle`, `sphere`, `so3`, `holonomic`,
+    /// `nonholonomic`; see `scenario::registry`).
+    pub example: String,
     /// Controllers run side by side, in this order.
     pub controllers: Vec<Law>,
     /// γ of (11), the gain of the averaged flow.
@@ -89,8 +75,10 @@ pub struct ScenarioConfig {
     /// The nonholonomic vehicle's initial heading ψ(0), a unit vector (default (1, 0)).
     #[serde(default)]
     pub psi0: Option<Vec<f64>>,
+    /// The adversarial pull towards p#.
     pub perturbation: PerturbationConfig,
     #[serde(default)]
+    /// Numerical settings (defaults if absent).
     pub solver: SolverConfig,
 }
 
@@ -122,6 +110,7 @@ pub struct SolverConfig {
     pub j_max: u64,
     /// Zeno guard: stop after more than `zeno_jumps` jumps within `zeno_window` seconds.
     pub zeno_jumps: usize,
+    /// The window (seconds) of the Zeno guard.
     pub zeno_window: f64,
     /// "jump" (default) or "flow": what happens on C ∩ D.
     pub priority: String,

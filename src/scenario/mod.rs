@@ -2,12 +2,17 @@
 //! the checks that refuse bad values before anything runs.
 
 mod build;
+mod builders;
 mod config;
 mod overrides;
+pub mod registry;
+mod selection;
 mod validate;
 
-pub use build::{AnyExample, Prepared, prepare};
-pub use config::{BUILTIN, ExampleKind, PerturbationConfig, ScenarioConfig, SolverConfig};
+pub use build::{Prepared, prepare};
+pub use config::{BUILTIN, PerturbationConfig, ScenarioConfig, SolverConfig};
+pub use registry::{Built, EXAMPLES, Registration};
+pub use selection::Selection;
 pub use overrides::apply_overrides;
 pub use validate::{Checker, Shape, validate_common};
 
@@ -18,6 +23,7 @@ use crate::error::InputError;
 /// A scenario's parsed configuration and where it came from (for messages).
 #[derive(Debug, Clone)]
 pub struct Source {
+    /// The parsed configuration.
     pub config: ScenarioConfig,
     /// "built-in scenario circle" or the file's path.
     pub origin: String,

@@ -25,10 +25,12 @@ pub fn num(v: f64) -> String {
 
 /// Checks fields of one scenario, naming `origin` in every message.
 pub struct Checker<'a> {
+    /// The file or built-in scenario named in every message.
     pub origin: &'a str,
 }
 
 impl Checker<'_> {
+    /// v finite.
     pub fn finite(&self, field: &str, v: f64) -> Result<f64, InputError> {
         if v.is_finite() { Ok(v) } else { refuse(self.origin, field, format!("must be a finite number, got {}", num(v))) }
     }
@@ -77,6 +79,7 @@ impl Checker<'_> {
 }
 
 /// What an example needs the common checks to know.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Shape {
     /// Number of unknown directions r.
     pub directions: usize,
@@ -88,6 +91,7 @@ pub struct Shape {
     pub delta_range: (f64, f64),
     /// |Q|.
     pub modes: usize,
+    /// The manifold's name, for messages.
     pub manifold: &'static str,
 }
 

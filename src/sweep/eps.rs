@@ -12,31 +12,41 @@ use super::stats::slope;
 use super::variant;
 use crate::controller::Law;
 use crate::error::InputError;
-use crate::scenario::{ExampleKind, Source};
+use crate::example::TrackingMetric;
+use crate::scenario::Source;
 use crate::trace::{EventKind, Trace};
 
 /// One factor's result.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct EpsRow {
+    /// f of ε = f ε_paper.
     pub factor: f64,
+    /// ε.
     pub epsilon: f64,
     /// max_t |x_ES(t) - x_avg(t)| over the common-q interval.
     pub error: f64,
     /// Length of the interval on which both runs had the same q sequence (seconds).
     pub interval: f64,
+    /// Solver steps of the ES run.
     pub hybrid_steps: u64,
+    /// Wall-clock seconds of both runs.
     pub wall_seconds: f64,
 }
 
 /// The sweep's result, `<out>/<scenario>.eps-sweep.json`.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct EpsSweep {
+    /// The scenario's name.
     pub scenario: String,
+    /// The seed of the θ schedule.
     pub seed: u64,
+    /// The horizon (s).
     pub t_end: f64,
+    /// The scenario's ε (factor 1).
     pub epsilon_paper: f64,
     /// What the error measures.
     pub metric: String,
+    /// One row per factor.
     pub rows: Vec<EpsRow>,
     /// Least-squares slope of log e against log ε (about 1 for first-order tracking).
     pub slope: f64,
@@ -45,8 +55,11 @@ pub struct EpsSweep {
 /// The error over time for one factor, for the recording.
 #[derive(Debug, Clone)]
 pub struct ErrorCurve {
+    /// The factor f.
     pub factor: f64,
+    /// Sample times.
     pub t: Vec<f64>,
+    /// |x_ES(t) - x_avg(t)| at those times.
     pub error: Vec<f64>,
 }
 
@@ -58,7 +71,6 @@ pub fn eps_sweep(source: &Source, factors: &[f64]) -> Result<(EpsSweep, Vec<Erro
             return Err(InputError::new("--factors", format!("factors must be finite and > 0, got {f}")));
         }
     }
-    let planar = !matches!(source.config.example, ExampleKind::Circle | ExampleKind::Sphere | ExampleKind::So3);
     let prepared: Vec<_> = factors
         .iter()
         .map(|f| variant(source, |c| {
@@ -66,6 +78,11 @@ pub fn eps_sweep(source: &Source, factors: &[f64]) -> Result<(EpsSweep, Vec<Erro
             c.controllers = vec![Law::Hybrid, Law::Averaged];
         }))
         .collect::<Result<_, _>>()?;
+    let metric = match prepared.first() {
+        Some(p) => p.example.tracking_metric(),
+        None => crate::scenario::prepare(source.clone())?.example.tracking_metric(),
+    };
+    let planar = metric == TrackingMetric::Display;
     let results: Vec<(EpsRow, ErrorCurve)> = prepared
         .par_iter()
         .zip(factors.par_iter())
@@ -92,7 +109,7 @@ pub fn eps_sweep(source: &Source, factors: &[f64]) -> Result<(EpsSweep, Vec<Erro
         seed: source.config.seed,
         t_end: source.config.t_end,
         epsilon_paper: eps0,
-        metric: if planar { "Euclidean distance of the vehicle positions in the plane" } else { "ambient distance of the states (chord, Frobenius)" }.into(),
+        metric: metric.describe().into(),
         slope: if rows.len() >= 2 { slope(&x, &y) } else { f64::NAN },
         rows,
     };

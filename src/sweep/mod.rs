@@ -4,7 +4,6 @@
 
 pub mod eps;
 pub mod monte_carlo;
-pub mod sampler;
 pub mod stats;
 
 use crate::error::InputError;

@@ -11,9 +11,10 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::stats::{quantile, wilson};
-use super::{sampler, variant};
+use super::variant;
 use crate::error::InputError;
-use crate::scenario::{AnyExample, Prepared, Source};
+use crate::example::Initial;
+use crate::scenario::{Prepared, Source};
 use crate::summary::summarize;
 use crate::uncertainty::Rng;
 
@@ -24,30 +25,44 @@ pub struct McRun {
     pub index: usize,
     /// Seed of this initial state's θ schedule and draw.
     pub seed: u64,
+    /// q(0).
     pub q0: usize,
     /// p(0) as the scenario file writes it.
     pub p0: Vec<f64>,
+    /// The controller's name.
     pub controller: String,
+    /// The run's verdict (see `summary`).
     pub success: bool,
+    /// Mean distance over the last 10% of the horizon.
     pub final_distance: f64,
+    /// The first time after which the run stays within the tolerance.
     pub time_to_target: Option<f64>,
+    /// The smallest clearance (vehicles).
     pub min_clearance: Option<f64>,
+    /// Why the run stopped.
     pub termination: String,
+    /// Solver steps.
     pub steps: u64,
 }
 
 /// Per-controller statistics.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct McController {
+    /// The controller's name.
     pub controller: String,
+    /// Its runs.
     pub runs: usize,
+    /// Its successful runs.
     pub successes: usize,
+    /// successes / runs.
     pub success_rate: f64,
     /// 95% Wilson score interval of the success rate.
     pub wilson_95: (f64, f64),
     /// Median and 90th percentile of time_to_target over the runs that reach the target.
     pub median_time_to_target: Option<f64>,
+    /// 90th percentile of time_to_target over the successful runs.
     pub p90_time_to_target: Option<f64>,
+    /// The smallest clearance over all runs (vehicles).
     pub worst_min_clearance: Option<f64>,
     /// Terminations other than "time reached", with their counts.
     pub abnormal: BTreeMap<String, usize>,
@@ -56,22 +71,29 @@ pub struct McController {
 /// The study, `<out>/<scenario>.monte-carlo.json`; `runs` holds every run so shards can merge.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct MonteCarlo {
+    /// The scenario's name.
     pub scenario: String,
+    /// The study's seed.
     pub seed: u64,
     /// The total number of initial states of the study (all shards).
     pub initial_states: usize,
+    /// Statistics per controller.
     pub controllers: Vec<McController>,
+    /// Every run, by initial state and controller.
     pub runs: Vec<McRun>,
 }
 
 /// Which part of a study to run: initial states i with i mod count == index - 1.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
+    /// K, 1-based.
     pub index: usize,
+    /// N, the number of parts.
     pub count: usize,
 }
 
 impl Shard {
+    /// The whole study (1/1).
     pub const WHOLE: Shard = Shard { index: 1, count: 1 };
 
     /// Parses `K/N` with 1 <= K <= N.
@@ -96,42 +118,11 @@ pub fn run_seed(seed: u64, i: usize) -> u64 {
     seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(i as u64).wrapping_add(1)
 }
 
-/// A drawn initial state, as scenario values.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Initial {
-    pub p0: Vec<f64>,
-    pub q0: usize,
-    /// A heading ψ(0) for the nonholonomic vehicle.
-    pub psi0: Option<Vec<f64>>,
-}
-
-/// A uniform initial state for the scenario's example: Haar on S1, S2 and SO(3); for the vehicles,
-/// uniform (by area) on the annulus between the obstacle's bounding ball (plus the vehicle's
-/// radius and a margin of 5%) and twice the target's distance from its centre, with a uniform
-/// heading. q(0) is uniform on {1, 2}.
-pub fn draw_initial(base: &Prepared, rng: &mut Rng) -> Initial {
-    let (p0, psi0) = match &base.example {
-        AnyExample::Circle(_) => (sampler::sphere(rng, 2), None),
-        AnyExample::Sphere(_) => (sampler::sphere(rng, 3), None),
-        AnyExample::So3(_) => (sampler::rotation(rng), None),
-        AnyExample::Holonomic(e) => (annulus(&e.vehicle, rng), None),
-        AnyExample::Nonholonomic(e) => (annulus(&e.vehicle, rng), Some(sampler::sphere(rng, 2))),
-    };
-    Initial { p0, q0: 1 + rng.below(2), psi0 }
-}
-
-fn annulus(v: &crate::example::Vehicle, rng: &mut Rng) -> Vec<f64> {
-    let o = &v.obstacle;
-    let inner = (o.radius + o.vehicle_radius) * 1.05;
-    let outer = (2.0 * (v.target - o.center).norm()).max(inner + 1.0);
-    loop {
-        let r = (rng.uniform() * (outer * outer - inner * inner) + inner * inner).sqrt();
-        let a = 2.0 * std::f64::consts::PI * rng.uniform();
-        let z = o.center + nalgebra::Vector2::new(r * a.cos(), r * a.sin());
-        if o.clearance(&z) > 0.0 {
-            return vec![z[0], z[1]];
-        }
-    }
+/// A uniform initial state for the scenario's example (its own sampler, see
+/// `StudyExample::draw_initial`), then q(0) uniform on {1, ..., |Q|} of the paper's two modes.
+pub fn draw_initial(base: &Prepared, rng: &mut Rng) -> (Initial, usize) {
+    let init = base.example.draw_initial(rng);
+    (init, 1 + rng.below(2))
 }
 
 /// Runs `runs` initial states (those of `shard`), every controller from each; `progress` is called
@@ -148,16 +139,16 @@ pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn F
         .iter()
         .map(|&i| {
             let s = run_seed(seed, i);
-            let init = draw_initial(&base, &mut Rng::new(s));
+            let (init, q0) = draw_initial(&base, &mut Rng::new(s));
             let p = variant(source, |c| {
                 c.p0 = init.p0.clone();
-                c.q0 = init.q0;
+                c.q0 = q0;
                 c.seed = s;
                 if init.psi0.is_some() {
                     c.psi0 = init.psi0.clone();
                 }
             })?;
-            Ok((i, s, init.p0, init.q0, p))
+            Ok((i, s, init.p0, q0, p))
         })
         .collect::<Result<_, InputError>>()?;
     let rows: Vec<Vec<McRun>> = variants

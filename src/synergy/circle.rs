@@ -9,6 +9,7 @@ use super::{PotentialFamily, c};
 /// {V_1, V_2} on S1 with target p*.
 #[derive(Debug, Clone, Copy)]
 pub struct CircleFamily {
+    /// p*, a unit vector.
     pub target: Vector2<f64>,
 }
 

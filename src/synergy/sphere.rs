@@ -9,7 +9,9 @@ use super::{PotentialFamily, c};
 /// {V_1, V_2} on S2 with target p* and rotation axis p*_⊥.
 #[derive(Debug, Clone, Copy)]
 pub struct SphereFamily {
+    /// p*, a unit vector.
     pub target: Vector3<f64>,
+    /// p*_⊥, a unit vector orthogonal to p*.
     pub perp: Vector3<f64>,
 }
 

@@ -14,8 +14,11 @@ use super::{Rng, Schedule};
 /// The constants of (14) and which directions may switch.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AutomatonParams {
+    /// χ1 of (14)-(15a).
     pub chi_1: f64,
+    /// χ2 of (14)-(15b).
     pub chi_2: f64,
+    /// T_0 of (14)-(15b).
     pub t_0: f64,
     /// θ(0).
     pub theta0: Vec<i8>,

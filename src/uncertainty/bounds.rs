@@ -11,17 +11,43 @@ const ROUNDING: f64 = 1e-9;
 /// A window in which a schedule breaks (15a) or (15b).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BoundViolation {
+    /// Too many switches in a window: (15a) fails.
     #[error(
         "the schedule breaks the dwell-time bound (15a) N(t1, t2) <= chi_1 (t2 - t1) + 1 on the window \
          [{t1}, {t2}]: {switches} switches, but chi_1 = {chi_1} allows at most {allowed:.3}"
     )]
-    DwellTime { t1: f64, t2: f64, switches: usize, chi_1: f64, allowed: f64 },
+    DwellTime {
+        /// The window's start.
+        t1: f64,
+        /// The window's end.
+        t2: f64,
+        /// N(t1, t2), the switches in it.
+        switches: usize,
+        /// χ1.
+        chi_1: f64,
+        /// χ1 (t2 - t1) + 1.
+        allowed: f64,
+    },
+    /// Too long with a zero entry in a window: (15b) fails.
     #[error(
         "the schedule breaks the activation-time bound (15b) T(t1, t2) <= chi_2 (t2 - t1) + t_0 on the \
          window [{t1}, {t2}]: theta has a zero entry for {zero_time:.4} s, but chi_2 = {chi_2}, t_0 = {t_0} \
          allow at most {allowed:.4} s"
     )]
-    ActivationTime { t1: f64, t2: f64, zero_time: f64, chi_2: f64, t_0: f64, allowed: f64 },
+    ActivationTime {
+        /// The window's start.
+        t1: f64,
+        /// The window's end.
+        t2: f64,
+        /// T(t1, t2), the time θ has a zero entry in it.
+        zero_time: f64,
+        /// χ2.
+        chi_2: f64,
+        /// T_0.
+        t_0: f64,
+        /// χ2 (t2 - t1) + T_0.
+        allowed: f64,
+    },
 }
 
 /// Checks (15a) and (15b) on [0, t_end]; the worst window is named in the error.

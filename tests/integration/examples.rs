@@ -9,7 +9,8 @@ use synseek::example::Example;
 use synseek::hybrid::{HybridTime, Observer, State, simulate};
 use synseek::manifold::Manifold;
 use synseek::plant::Plant;
-use synseek::scenario::AnyExample;
+use synseek::example::{Circle, RigidBody, Sphere2};
+use synseek::simulation::Typed;
 use synseek::summary::{RunSummary, summarize};
 
 use crate::prepared;
@@ -98,12 +99,15 @@ fn watch<const N: usize, E: Example<N>>(e: &E, p: &synseek::scenario::Prepared, 
 
 fn watch_any(name: &str, law: Law) -> (f64, f64) {
     let p = prepared(name, &[]);
-    match &p.example {
-        AnyExample::Circle(e) => watch(e, &p, law),
-        AnyExample::Sphere(e) => watch(e, &p, law),
-        AnyExample::So3(e) => watch(e, &p, law),
-        #[allow(unreachable_patterns)]
-        _ => unreachable!(),
+    let any = p.example.as_any();
+    if let Some(Typed(e)) = any.downcast_ref::<Typed<2, Circle>>() {
+        watch(e, &p, law)
+    } else if let Some(Typed(e)) = any.downcast_ref::<Typed<3, Sphere2>>() {
+        watch(e, &p, law)
+    } else if let Some(Typed(e)) = any.downcast_ref::<Typed<9, RigidBody>>() {
+        watch(e, &p, law)
+    } else {
+        panic!("{name} is not one of the three manifold examples")
     }
 }
 

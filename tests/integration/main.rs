@@ -3,9 +3,11 @@
 mod cli;
 mod examples;
 mod faults;
+mod golden;
 mod live;
 mod properties;
 mod recording;
+mod registry;
 mod studies;
 mod vehicles;
 

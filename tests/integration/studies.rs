@@ -63,20 +63,11 @@ fn monte_carlo_is_identical_for_one_and_two_threads_and_shards_merge_to_the_whol
 /// a repeated run.
 #[test]
 fn runs_are_deterministic_across_thread_counts_and_repeats() {
-    let args = synseek::cli::RunArgs {
-        scenarios: vec!["all".into()],
-        controllers: None,
-        seed: Some(3),
-        t_end: Some(6.0),
-        config: None,
-        sets: vec![],
-        out: "unused".into(),
-        no_record: true,
-    };
-    let prepared = synseek::app::prepare_all(&args).unwrap();
+    let selection = synseek::scenario::Selection { seed: Some(3), t_end: Some(6.0), ..synseek::scenario::Selection::builtin("all") };
+    let prepared = synseek::run::prepare_all(&selection).unwrap();
     let traces = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| synseek::app::simulate_all(&prepared))
+        pool.install(|| synseek::run::simulate_all(&prepared))
             .into_iter()
             .map(|runs| runs.into_iter().map(|o| o.trace).collect::<Vec<_>>())
             .collect::<Vec<_>>()

@@ -1,19 +1,39 @@
-//! What the commands do: load and check every scenario first (so bad input writes nothing), run
-//! every (scenario, controller) pair in parallel, then write recordings and summaries in a fixed
-//! order and print one table per scenario.
+//! Running scenarios, the library form of `synseek run`: load and check every scenario first (so
+//! bad input writes nothing), run every (scenario, controller) pair in parallel, write each
+//! scenario's recording and summary, and return one table per scenario.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Context;
 use rayon::prelude::*;
 
-use crate::cli::RunArgs;
 use crate::controller::Law;
 use crate::error::InputError;
+use crate::files::{create_dir, write_json};
 use crate::record::{RecordOptions, write_recording};
-use crate::scenario::{self, Prepared};
+use crate::scenario::{self, Prepared, Selection};
 use crate::simulation::RunOutput;
 use crate::summary::{ScenarioSummary, summarize, table};
+
+/// What `run` is asked to do.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunRequest {
+    /// The scenarios and their overrides.
+    pub selection: Selection,
+    /// The folder for recordings and summaries (created if missing).
+    pub out: PathBuf,
+    /// Whether to write `.rrd` recordings (summaries are always written).
+    pub record: bool,
+    /// Also stream every run, while it proceeds, to the Rerun viewer at this URL.
+    pub connect: Option<String>,
+}
+
+impl RunRequest {
+    /// The given scenarios with their defaults, recorded into `out`, not streamed.
+    pub fn new(selection: Selection, out: impl Into<PathBuf>) -> Self {
+        RunRequest { selection, out: out.into(), record: true, connect: None }
+    }
+}
 
 /// How a `run` ended, for the exit code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -34,34 +54,9 @@ pub fn list() -> Result<String, InputError> {
     Ok(out)
 }
 
-/// Loads and checks the scenarios a `run` names.
-pub fn prepare_all(args: &RunArgs) -> Result<Vec<Prepared>, InputError> {
-    let mut sets = args.sets.clone();
-    if let Some(seed) = args.seed {
-        sets.push(format!("seed={seed}"));
-    }
-    if let Some(t) = args.t_end {
-        sets.push(format!("t_end={}", toml::Value::Float(t))); // TOML spells NaN `nan`
-    }
-    if let Some(list) = &args.controllers {
-        for name in list {
-            if Law::parse(name).is_none() {
-                return Err(InputError::new("--controllers", format!("unknown controller `{name}`; choose from hybrid, nonhybrid, averaged, synergistic")));
-            }
-        }
-        let quoted: Vec<String> = list.iter().map(|n| format!("\"{n}\"")).collect();
-        sets.push(format!("controllers=[{}]", quoted.join(", ")));
-    }
-    let sources = match (&args.config, args.scenarios.as_slice()) {
-        (Some(path), []) => vec![scenario::load(None, Some(path), &sets)?],
-        (Some(_), _) => return Err(InputError::new("--config", "give either scenario names or --config FILE, not both")),
-        (None, []) => return Err(InputError::new("run", "name scenarios to run (see `synseek list`) or `all`")),
-        (None, names) => {
-            let names: Vec<&str> = if names.iter().any(|n| n == "all") { scenario::builtin_names() } else { names.iter().map(String::as_str).collect() };
-            names.iter().map(|n| scenario::load(Some(n), None, &sets)).collect::<Result<_, _>>()?
-        }
-    };
-    sources.into_iter().map(scenario::prepare).collect()
+/// Loads and checks every scenario of `selection`.
+pub fn prepare_all(selection: &Selection) -> Result<Vec<Prepared>, InputError> {
+    selection.load_all()?.into_iter().map(scenario::prepare).collect()
 }
 
 /// Runs every controller of every scenario (in parallel) and returns the outputs in order.
@@ -78,23 +73,20 @@ pub fn simulate_all(prepared: &[Prepared]) -> Vec<Vec<RunOutput>> {
 
 /// `synseek run`: returns the printed tables and the outcome. Scenarios run in parallel, each
 /// writing its recording as soon as its own runs are done (so writing overlaps simulating); the
-/// tables are printed in the scenarios' order.
-pub fn run(args: &RunArgs) -> anyhow::Result<(String, Outcome)> {
-    run_with(args, None)
-}
-
-/// `synseek run --connect URL`: as [`run`], and every run is also streamed to the viewer at `connect`
-/// while it proceeds (see `live`). A failed stream is an error once the files are written.
-pub fn run_with(args: &RunArgs, connect: Option<&str>) -> anyhow::Result<(String, Outcome)> {
+/// tables are in the scenarios' order. With `connect`, every run is also streamed to the viewer
+/// while it proceeds (see `live`); a failed stream is an error once the files are written.
+pub fn run(request: &RunRequest) -> anyhow::Result<(String, Outcome)> {
+    let connect = request.connect.as_deref();
+    let args = request;
     if let Some(url) = connect {
         // First: `--connect circle` takes the scenario for the URL, which the message explains.
         crate::live::proxy_address(url)?;
     }
-    let prepared = prepare_all(args)?;
+    let prepared = prepare_all(&args.selection)?;
     if let Some(url) = connect {
         crate::live::check_viewer(url)?;
     }
-    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
+    create_dir(&args.out)?;
     let sink = connect.map(|url| crate::live::Sink::Viewer(url.to_string()));
     let lives: Vec<Option<crate::record::LiveRecording>> =
         prepared.iter().map(|p| sink.as_ref().map(|s| crate::live::open(s, p)).transpose()).collect::<anyhow::Result<_>>()?;
@@ -112,7 +104,7 @@ pub fn run_with(args: &RunArgs, connect: Option<&str>) -> anyhow::Result<(String
                 }
             }
             let summary = scenario_summary(p, &outputs);
-            if !args.no_record {
+            if args.record {
                 let traces: Vec<_> = outputs.into_iter().map(|o| o.trace).collect();
                 let path = args.out.join(format!("{}.rrd", p.name()));
                 write_recording(&path, p.name(), &p.scene(), &traces, &RecordOptions { seed: p.config.seed, ..RecordOptions::default() })
@@ -145,22 +137,4 @@ pub fn scenario_summary(p: &Prepared, outputs: &[RunOutput]) -> ScenarioSummary 
         tolerance: p.config.tolerance,
         runs: outputs.iter().map(|o| summarize(&o.trace, p.config.t_end, p.config.tolerance, o.wall_seconds)).collect(),
     }
-}
-
-/// Writes JSON to a temporary name and renames it, so a reader never sees half a file.
-pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> anyhow::Result<()> {
-    let text = serde_json::to_string_pretty(value)?;
-    write_atomically(path, text.as_bytes())
-}
-
-/// Writes `bytes` to `path` through a temporary file in the same folder.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let tmp = crate::interrupt::TemporaryFile::new(temporary_name(path));
-    std::fs::write(tmp.path(), bytes).and_then(|_| std::fs::rename(tmp.path(), path)).with_context(|| format!("cannot write {}", path.display()))
-}
-
-/// `.<name>.tmp-<pid>` beside `path`.
-pub fn temporary_name(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
 }

@@ -2,6 +2,11 @@
 //! display. The sampler is an observer of the solver, so the same code runs with or without a
 //! recording.
 
+mod erased;
+pub mod reference;
+
+pub use erased::{Runnable, Typed};
+
 use std::time::Instant;
 
 use crate::closed_loop::{ClosedLoop, Mode};
@@ -15,23 +20,32 @@ use crate::uncertainty::Schedule;
 /// The validated parameters a run needs besides the example.
 #[derive(Debug, Clone)]
 pub struct RunSettings {
+    /// The parameters of the law (11).
     pub es: MinimumSeeking,
+    /// δ of the q-logic (19).
     pub delta: f64,
+    /// The θ schedule.
     pub schedule: Schedule,
     /// Amplitude a and radius r of the pull towards the example's p# (or `toward`).
     pub perturbation: Option<(f64, f64)>,
+    /// q(0).
     pub q0: usize,
+    /// The solver's settings (the dither's step).
     pub solver: SolverOptions,
     /// Step of the non-oscillatory laws.
     pub smooth_step: f64,
+    /// Samples per second of simulated time in the trace.
     pub samples_per_second: f64,
+    /// A flag the run polls between steps to stop early (the process's signal flag).
     pub interrupt: Option<&'static std::sync::atomic::AtomicBool>,
 }
 
 /// The result of one run: its samples and events, and its cost.
 #[derive(Debug, Clone)]
 pub struct RunOutput {
+    /// The samples and events.
     pub trace: Trace,
+    /// Wall-clock seconds the run took.
     pub wall_seconds: f64,
 }
 

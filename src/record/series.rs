@@ -1,0 +1,111 @@
+//! The scalar signals of a run over hybrid time (t, j), each a plotted series under
+//! `/<controller>/<leaf>`: [`columns`] is the one list of them, so that a new signal is one entry
+//! there (and its field in `Trace`).
+
+use anyhow::Result;
+use rerun::components::InterpolationMode;
+use rerun::{RecordingStream, Scalars, SeriesLines, TimeColumn};
+
+use super::run::entity;
+use super::world::color;
+use crate::scene::Rgba;
+use crate::trace::Trace;
+
+/// Series leaf names, shared with the blueprint that plots them.
+pub(super) const V: &str = "V";
+pub(super) const Q: &str = "q";
+pub(super) const DISTANCE: &str = "distance";
+pub(super) const CLEARANCE: &str = "clearance";
+pub(super) const THETA: &str = "theta";
+pub(super) const THETA_SWITCH: &str = "theta_switch";
+
+/// Colours of the components theta_i and u_i, by index.
+pub(super) const INDEXED: [Rgba; 6] = [
+    [211, 54, 130, 255],
+    [42, 161, 152, 255],
+    [181, 137, 0, 255],
+    [108, 113, 196, 255],
+    [203, 75, 22, 255],
+    [88, 110, 117, 255],
+];
+
+/// One plotted signal of a trace.
+pub(super) struct Column<'a> {
+    /// The entity's leaf under `/<controller>/`.
+    pub leaf: String,
+    /// The legend's label after the controller's name.
+    pub label: String,
+    /// One value per sample.
+    pub values: &'a [f64],
+    /// `None`: the controller's colour.
+    pub tint: Option<Rgba>,
+    /// Lines between samples, or steps for piecewise-constant signals (q, θ).
+    pub mode: InterpolationMode,
+}
+
+/// Every scalar signal the recording plots, in order.
+pub(super) fn columns(trace: &Trace) -> Vec<Column<'_>> {
+    use InterpolationMode::{Linear, StepAfter};
+    let own = |leaf: &str, label: &str, values, mode| Column { leaf: leaf.into(), label: label.into(), values, tint: None, mode };
+    let mut out = vec![
+        own(V, "V", &trace.v[..], Linear),
+        own(Q, "q", &trace.q[..], StepAfter),
+        own("mu", "μ", &trace.mu[..], Linear),
+        own(DISTANCE, "distance", &trace.distance[..], Linear),
+        own("perturbation", "|d|", &trace.perturbation[..], Linear),
+    ];
+    for (i, theta) in trace.theta.iter().enumerate() {
+        out.push(Column { leaf: format!("{THETA}/{}", i + 1), label: format!("θ{}", i + 1), values: theta, tint: Some(INDEXED[i % INDEXED.len()]), mode: StepAfter });
+    }
+    for (i, u) in trace.u.iter().enumerate() {
+        out.push(Column { leaf: format!("u/{}", i + 1), label: format!("u{}", i + 1), values: u, tint: Some(INDEXED[i % INDEXED.len()]), mode: Linear });
+    }
+    if let Some(clearance) = &trace.clearance {
+        out.push(own(CLEARANCE, "clearance", &clearance[..], Linear));
+    }
+    out
+}
+
+/// Logs every column of `trace` on both timelines, each with its static style.
+pub(super) fn log_series(rec: &RecordingStream, trace: &Trace, tint: Rgba) -> Result<()> {
+    let c = trace.controller.as_str();
+    let times = time_columns(&trace.t, &trace.j);
+    for col in columns(trace) {
+        let style = SeriesLines::new()
+            .with_colors([color(col.tint.unwrap_or(tint))])
+            .with_names([format!("{c} {}", col.label)])
+            .with_widths([2.0])
+            .with_interpolation_mode(col.mode);
+        send_series(rec, &entity(c, &col.leaf), &times, col.values, &style)?;
+    }
+    Ok(())
+}
+
+/// The two timelines of the hybrid time domain: `t` (a duration) and `j` (a sequence).
+pub(super) fn time_columns(t: &[f64], j: &[i64]) -> [TimeColumn; 2] {
+    [
+        TimeColumn::new_duration_secs("t", t.iter().copied()),
+        TimeColumn::new_sequence("j", j.iter().copied()),
+    ]
+}
+
+/// A scalar series with its static style; non-finite values become NaN, which breaks the line
+/// instead of wrecking the plot's range.
+pub(super) fn send_series(
+    rec: &RecordingStream,
+    path: &str,
+    times: &[TimeColumn; 2],
+    values: &[f64],
+    style: &dyn rerun::AsComponents,
+) -> Result<()> {
+    rec.log_static(path, style)?;
+    let values = values
+        .iter()
+        .map(|v| if v.is_finite() { *v } else { f64::NAN });
+    rec.send_columns(
+        path,
+        times.clone(),
+        Scalars::new(values).columns_of_unit_batches()?,
+    )?;
+    Ok(())
+}

@@ -1,0 +1,78 @@
+//! An example of any dimension N behind one object-safe trait, so that scenarios, studies, the
+//! report and the benchmarks hold "a built example" without matching on which one it is. The
+//! blanket implementation for [`Typed`] is the only place the const generic N is erased.
+
+use std::any::Any;
+use std::fmt::Debug;
+
+use super::reference::{Overhead, overhead};
+use super::{RunOutput, RunSettings, run_watched};
+use crate::controller::{EsInput, Law};
+use crate::example::{Initial, StudyExample, TrackingMetric};
+use crate::scene::{Projection, Scene};
+use crate::trace::Trace;
+use crate::uncertainty::Rng;
+
+/// A built example, whatever its dimension.
+pub trait Runnable: Send + Sync + Debug {
+    /// Runs `law` (see [`run_watched`]).
+    fn run_watched(&self, law: Law, settings: &RunSettings, watch: Option<&mut dyn FnMut(&Trace)>) -> RunOutput;
+    /// The static picture (see [`Example::scene`]).
+    fn scene(&self) -> Scene;
+    /// How the law (11) drives each input (see [`Example::es_inputs`]).
+    fn es_inputs(&self) -> Vec<EsInput>;
+    /// A Monte Carlo start (see [`StudyExample::draw_initial`]).
+    fn draw_initial(&self, rng: &mut Rng) -> Initial;
+    /// The figure's projection (see [`StudyExample::projection`]).
+    fn projection(&self) -> Projection;
+    /// The eps-sweep's distance (see [`StudyExample::tracking_metric`]).
+    fn tracking_metric(&self) -> TrackingMetric;
+    /// Whether runs measure a clearance to an obstacle: the example reports one at its start.
+    fn has_obstacle(&self) -> bool;
+    /// Whether runs draw a rigid body: the example reports an attitude at its start.
+    fn has_rigid_body(&self) -> bool;
+    /// The solver against a plain RK4 loop over the same closed loop (the benchmark).
+    fn solver_overhead(&self, law: Law, settings: &RunSettings, repeats: usize) -> Overhead;
+    /// The typed example, for code that knows which it is (`downcast_ref::<Typed<N, E>>()`).
+    fn as_any(&self) -> &dyn Any;
+}
+
+/// An example `E` on R^N, erased to [`Runnable`].
+#[derive(Debug, Clone)]
+pub struct Typed<const N: usize, E>(pub E);
+
+impl<const N: usize, E> Runnable for Typed<N, E>
+where
+    E: StudyExample<N> + Debug + Send + Sync + 'static,
+{
+    fn run_watched(&self, law: Law, settings: &RunSettings, watch: Option<&mut dyn FnMut(&Trace)>) -> RunOutput {
+        run_watched(&self.0, law, settings, watch)
+    }
+    fn scene(&self) -> Scene {
+        self.0.scene()
+    }
+    fn es_inputs(&self) -> Vec<EsInput> {
+        self.0.es_inputs()
+    }
+    fn draw_initial(&self, rng: &mut Rng) -> Initial {
+        self.0.draw_initial(rng)
+    }
+    fn projection(&self) -> Projection {
+        self.0.projection()
+    }
+    fn tracking_metric(&self) -> TrackingMetric {
+        self.0.tracking_metric()
+    }
+    fn has_obstacle(&self) -> bool {
+        self.0.clearance(&self.0.initial()).is_some()
+    }
+    fn has_rigid_body(&self) -> bool {
+        self.0.attitude(&self.0.initial()).is_some()
+    }
+    fn solver_overhead(&self, law: Law, settings: &RunSettings, repeats: usize) -> Overhead {
+        overhead(&self.0, law, settings, repeats)
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}
