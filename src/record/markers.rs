@@ -6,8 +6,7 @@ use anyhow::Result;
 use rerun::components::{MarkerShape, Radius};
 use rerun::{RecordingStream, SeriesPoints, TextLog};
 
-use super::run::entity;
-use super::series::{THETA_SWITCH, send_series, time_columns};
+use super::series::{THETA_SWITCH, entity, send_series, time_columns};
 use super::world::{color, log_points};
 use crate::scene::{Rgba, SceneDim};
 use crate::trace::{EventKind, Trace};

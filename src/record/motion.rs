@@ -5,8 +5,7 @@ use anyhow::Result;
 use rerun::components::Radius;
 use rerun::{Arrows2D, Arrows3D, Boxes3D, Color, FillMode, Points2D, Points3D, RecordingStream, TimeColumn, Transform3D};
 
-use super::run::entity;
-use super::series::time_columns;
+use super::series::{entity, time_columns};
 use super::world::{ORDER_PATH, ORDER_POINT, color, log_strips};
 use crate::scene::{Rgba, SceneDim};
 use crate::trace::Trace;

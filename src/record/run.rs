@@ -21,14 +21,10 @@ use super::markers::{log_events, log_markers};
 pub(super) use super::markers::log_termination;
 use super::motion::{log_body, log_heading, log_path, log_point};
 use super::series::{log_series, time_columns};
+pub(super) use super::series::entity;
 use super::world::flip_y;
 use crate::scene::{Rgba, Scene, SceneDim, controller_color};
 use crate::trace::Trace;
-
-/// The entity path of `leaf` of a controller's run.
-pub(super) fn entity(controller: &str, leaf: &str) -> String {
-    format!("/{controller}/{leaf}")
-}
 
 /// How much of a run has been logged: its first `samples` samples and `events` events.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]

@@ -6,7 +6,6 @@ use anyhow::Result;
 use rerun::components::InterpolationMode;
 use rerun::{RecordingStream, Scalars, SeriesLines, TimeColumn};
 
-use super::run::entity;
 use super::world::color;
 use crate::scene::Rgba;
 use crate::trace::Trace;
@@ -28,6 +27,11 @@ pub(super) const INDEXED: [Rgba; 6] = [
     [203, 75, 22, 255],
     [88, 110, 117, 255],
 ];
+
+/// The entity path of `leaf` of a controller's run.
+pub(super) fn entity(controller: &str, leaf: &str) -> String {
+    format!("/{controller}/{leaf}")
+}
 
 /// One plotted signal of a trace.
 pub(super) struct Column<'a> {

@@ -5,6 +5,7 @@ mod build;
 mod builders;
 mod config;
 mod overrides;
+mod registration;
 pub mod registry;
 mod selection;
 mod validate;

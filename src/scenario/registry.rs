@@ -3,44 +3,8 @@
 //! runnable example. Adding an example is its own files (`example/<name>.rs` for the mathematics,
 //! `scenario/builders/<name>.rs` for its checks and registration) and one line in [`EXAMPLES`].
 
-use std::sync::Arc;
-
 use super::builders;
-use super::{Checker, ScenarioConfig, Shape};
-use crate::error::InputError;
-use crate::example::StudyExample;
-use crate::simulation::{Runnable, Typed};
-
-/// A built-in example: every field is required, so a registration cannot forget one.
-#[derive(Debug, Clone, Copy)]
-pub struct Registration {
-    /// The value of `example = "..."` in scenario files.
-    pub name: &'static str,
-    /// The paper's claim for this example (its section and figure), as the report states it.
-    pub claim: &'static str,
-    /// Checks the example-specific fields of a scenario and builds the example.
-    pub build: fn(&ScenarioConfig, &Checker) -> Result<Built, InputError>,
-}
-
-/// A built example and the shape its generic fields are checked against.
-#[derive(Debug, Clone)]
-pub struct Built {
-    /// The example, of whatever dimension.
-    pub example: Arc<dyn Runnable>,
-    /// Its numbers of directions, oscillators and modes, and the family's δ range.
-    pub shape: Shape,
-}
-
-impl Built {
-    /// Erases a typed example; only examples with what the studies need ([`StudyExample`]) can be
-    /// built-ins.
-    pub fn new<const N: usize, E>(example: E, shape: Shape) -> Built
-    where
-        E: StudyExample<N> + std::fmt::Debug + Send + Sync + 'static,
-    {
-        Built { example: Arc::new(Typed::<N, E>(example)), shape }
-    }
-}
+pub use super::registration::{Built, Registration};
 
 /// Every built-in example, in the order `synseek list` shows them.
 pub const EXAMPLES: &[Registration] = &[

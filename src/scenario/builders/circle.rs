@@ -3,7 +3,7 @@
 use super::{no_vehicle_fields, shape, unit};
 use crate::error::InputError;
 use crate::example::Circle;
-use crate::scenario::registry::{Built, Registration};
+use crate::scenario::registration::{Built, Registration};
 use crate::scenario::{Checker, ScenarioConfig};
 use crate::synergy::CircleFamily;
 

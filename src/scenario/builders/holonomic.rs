@@ -4,7 +4,7 @@
 use super::{shape, vehicle};
 use crate::error::{InputError, refuse};
 use crate::example::Holonomic;
-use crate::scenario::registry::{Built, Registration};
+use crate::scenario::registration::{Built, Registration};
 use crate::scenario::{Checker, ScenarioConfig};
 use crate::synergy::CylinderFamily;
 

@@ -4,7 +4,7 @@
 use super::{shape, unit, vehicle};
 use crate::error::InputError;
 use crate::example::Nonholonomic;
-use crate::scenario::registry::{Built, Registration};
+use crate::scenario::registration::{Built, Registration};
 use crate::scenario::{Checker, ScenarioConfig};
 use crate::synergy::CylinderFamily;
 

@@ -5,7 +5,7 @@ use nalgebra::{Matrix3, Vector3};
 use super::{no_vehicle_fields, rotation, shape};
 use crate::error::{InputError, refuse};
 use crate::example::RigidBody;
-use crate::scenario::registry::{Built, Registration};
+use crate::scenario::registration::{Built, Registration};
 use crate::scenario::{Checker, ScenarioConfig};
 use crate::synergy::RotationFamily;
 

@@ -3,7 +3,7 @@
 use super::{no_vehicle_fields, shape, unit};
 use crate::error::{InputError, refuse};
 use crate::example::Sphere2;
-use crate::scenario::registry::{Built, Registration};
+use crate::scenario::registration::{Built, Registration};
 use crate::scenario::{Checker, ScenarioConfig};
 use crate::synergy::SphereFamily;
 
