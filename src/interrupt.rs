@@ -22,7 +22,8 @@ pub const EXIT_CODE: u8 = 130;
 /// Temporary files being written, so that a second signal can remove them before exiting.
 static TEMPORARY: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
-/// Installs the signal handler (once per process).
+/// Installs the signal handler (once per process; the binary does, a library user may).
+#[cfg(feature = "cli")]
 pub fn install() -> Result<(), ctrlc::Error> {
     ctrlc::set_handler(|| {
         if INTERRUPTED.swap(true, Ordering::SeqCst) {

@@ -67,6 +67,7 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod checks;
 pub mod closed_loop;
 pub mod controller;
 pub mod error;
@@ -80,10 +81,12 @@ pub mod obstacle;
 pub mod perturbation;
 pub mod plant;
 pub mod record;
+#[cfg(feature = "cli")]
 pub mod report;
 pub mod run;
 pub mod scenario;
 pub mod scene;
+#[cfg(feature = "cli")]
 pub mod serve;
 pub mod simulation;
 pub mod study;

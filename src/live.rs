@@ -7,12 +7,15 @@
 //! proceeds. The `serve` command itself is `serve`.
 
 use std::net::{SocketAddr, TcpStream, ToSocketAddrs};
+#[cfg(feature = "cli")]
 use std::sync::Arc;
 use std::time::Duration;
 
 use anyhow::{Context, Result};
 use rayon::prelude::*;
+#[cfg(feature = "cli")]
 use rerun::grpc_server::GrpcServerSink;
+#[cfg(feature = "cli")]
 use rerun::sink::{LogSink, SinkFlushError};
 
 use crate::error::InputError;
@@ -32,6 +35,7 @@ pub enum Sink {
     /// A viewer's (or any Rerun server's) gRPC proxy, as a URL.
     Viewer(String),
     /// Our own gRPC server, shared by every scenario's recording.
+    #[cfg(feature = "cli")]
     Server(Arc<GrpcServerSink>),
 }
 
@@ -65,6 +69,7 @@ pub fn open(sink: &Sink, p: &Prepared) -> Result<LiveRecording> {
     let builder = live_builder(p.name(), &p.scene(), &names, p.has_obstacle(), &options)?;
     let rec = match sink {
         Sink::Viewer(url) => builder.connect_grpc_opts(url.as_str()).with_context(|| format!("cannot stream to {url}"))?,
+        #[cfg(feature = "cli")]
         Sink::Server(server) => {
             // Buffered until the shared sink is set: the layout and the stream's header go first.
             let rec = builder.buffered()?;
@@ -99,8 +104,10 @@ pub fn run_scenario(p: &Prepared, live: Option<&LiveRecording>) -> (Vec<RunOutpu
 
 /// One gRPC server shared by the recordings of several scenarios: each recording stream owns its
 /// sink, so they get a handle each, and the server stops when the last handle goes.
+#[cfg(feature = "cli")]
 struct Shared(Arc<GrpcServerSink>);
 
+#[cfg(feature = "cli")]
 impl LogSink for Shared {
     fn send(&self, msg: rerun::log::LogMsg) {
         self.0.send(msg);

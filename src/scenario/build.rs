@@ -6,7 +6,8 @@ use std::sync::Arc;
 use nalgebra::Vector2;
 
 use super::registry;
-use super::validate::{MAX_STEPS, num};
+use super::validate::num;
+use crate::checks::check_steps;
 use super::{Checker, ScenarioConfig, Source, validate_common};
 use crate::controller::{Law, MinimumSeeking, Oscillator};
 use crate::error::{InputError, refuse};
@@ -118,23 +119,6 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
         interrupt: Some(&crate::interrupt::INTERRUPTED),
     };
     Ok(Prepared { config: source.config.clone(), origin: source.origin.clone(), example, settings })
-}
-
-/// Refuses a solver step that is not a finite positive number or that would take more than
-/// [`MAX_STEPS`] steps to reach t_end.
-fn check_steps(origin: &str, field: &str, step: f64, t_end: f64, what: &str) -> Result<(), InputError> {
-    let steps = t_end / step;
-    if !(step.is_finite() && step > 0.0) {
-        return refuse(origin, field, format!("gives a solver step of {} s for {what}; it must be a finite number > 0", num(step)));
-    }
-    if steps > MAX_STEPS {
-        return refuse(
-            origin,
-            field,
-            format!("gives a solver step of {} s for {what}, so t_end = {} s takes {} steps; at most {MAX_STEPS:e} are allowed (a larger step or a shorter t_end)", num(step), num(t_end), num(steps)),
-        );
-    }
-    Ok(())
 }
 
 /// The largest step <= `h` that divides the sample period, so that every run's samples fall on

@@ -2,81 +2,9 @@
 //! and the allowed range (issue: bad input gets a clear error and loses nothing).
 
 use super::ScenarioConfig;
+pub use crate::checks::{Checker, MAX_SAMPLES, MAX_SWITCHES, MAX_ZENO_JUMPS, num};
 use crate::error::{InputError, refuse};
 use crate::uncertainty::{AutomatonParams, Schedule, check_bounds, generate};
-
-/// Most samples one run may record (t_end × samples_per_second): each sample holds the state and
-/// every signal, so 10^7 of them already take gigabytes per run.
-pub const MAX_SAMPLES: f64 = 1e7;
-/// Most switches a generated θ schedule may have (about χ1 t_end): the schedule is drawn and
-/// checked before the runs start.
-pub const MAX_SWITCHES: f64 = 1e6;
-/// Most solver steps one run may take (t_end / step): beyond this a run takes days, and its step
-/// is so small next to t that time would stop advancing in floating point.
-pub const MAX_STEPS: f64 = 1e9;
-/// Largest Zeno guard: the solver keeps this many recent jump times.
-pub const MAX_ZENO_JUMPS: usize = 1_000_000;
-
-/// A number as a message shows it: plain when of moderate size, in exponent form otherwise (Rust's
-/// `{}` writes 1e-200 with two hundred zeros).
-pub fn num(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() || (1e-4..1e7).contains(&v.abs()) { format!("{v}") } else { format!("{v:e}") }
-}
-
-/// Checks fields of one scenario, naming `origin` in every message.
-pub struct Checker<'a> {
-    /// The file or built-in scenario named in every message.
-    pub origin: &'a str,
-}
-
-impl Checker<'_> {
-    /// v finite.
-    pub fn finite(&self, field: &str, v: f64) -> Result<f64, InputError> {
-        if v.is_finite() { Ok(v) } else { refuse(self.origin, field, format!("must be a finite number, got {}", num(v))) }
-    }
-
-    /// v in (0, ∞).
-    pub fn positive(&self, field: &str, v: f64) -> Result<f64, InputError> {
-        self.finite(field, v)?;
-        if v > 0.0 { Ok(v) } else { refuse(self.origin, field, format!("must be > 0, got {}", num(v))) }
-    }
-
-    /// v in [0, ∞).
-    pub fn non_negative(&self, field: &str, v: f64) -> Result<f64, InputError> {
-        self.finite(field, v)?;
-        if v >= 0.0 { Ok(v) } else { refuse(self.origin, field, format!("must be >= 0, got {}", num(v))) }
-    }
-
-    /// v in the open interval (lo, hi).
-    pub fn open(&self, field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, InputError> {
-        self.finite(field, v)?;
-        if v > lo && v < hi {
-            Ok(v)
-        } else {
-            refuse(self.origin, field, format!("must be in the open interval ({lo}, {hi}), got {}", num(v)))
-        }
-    }
-
-    /// A vector of exactly `n` finite entries.
-    pub fn vector(&self, field: &str, v: &[f64], n: usize) -> Result<Vec<f64>, InputError> {
-        if v.len() != n {
-            return refuse(self.origin, field, format!("must have {n} entries, got {}", v.len()));
-        }
-        for (i, x) in v.iter().enumerate() {
-            self.finite(&format!("{field}[{i}]"), *x)?;
-        }
-        Ok(v.to_vec())
-    }
-
-    /// A distance from the manifold at most 1e-6.
-    pub fn on_manifold(&self, field: &str, off: f64, manifold: &str) -> Result<(), InputError> {
-        if off <= 1e-6 {
-            Ok(())
-        } else {
-            refuse(self.origin, field, format!("must lie on {manifold} (within 1e-6); it is {off:.3e} away"))
-        }
-    }
-}
 
 /// What an example needs the common checks to know.
 #[derive(Debug, Clone, PartialEq)]

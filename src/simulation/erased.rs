@@ -8,6 +8,7 @@ use std::fmt::Debug;
 use super::reference::{Overhead, overhead};
 use super::{RunOutput, RunSettings, run_watched};
 use crate::controller::{EsInput, Law};
+use crate::error::InputError;
 use crate::example::{Initial, StudyExample, TrackingMetric};
 use crate::scene::{Projection, Scene};
 use crate::trace::Trace;
@@ -31,6 +32,8 @@ pub trait Runnable: Send + Sync + Debug {
     fn has_obstacle(&self) -> bool;
     /// Whether runs draw a rigid body: the example reports an attitude at its start.
     fn has_rigid_body(&self) -> bool;
+    /// Checks `settings` for `law` as [`super::run`] does (see [`super::validate::validate`]).
+    fn validate(&self, law: Law, settings: &RunSettings) -> Result<(), InputError>;
     /// The solver against a plain RK4 loop over the same closed loop (the benchmark).
     fn solver_overhead(&self, law: Law, settings: &RunSettings, repeats: usize) -> Overhead;
     /// The typed example, for code that knows which it is (`downcast_ref::<Typed<N, E>>()`).
@@ -68,6 +71,9 @@ where
     }
     fn has_rigid_body(&self) -> bool {
         self.0.attitude(&self.0.initial()).is_some()
+    }
+    fn validate(&self, law: Law, settings: &RunSettings) -> Result<(), InputError> {
+        super::validate::validate(&self.0, law, settings)
     }
     fn solver_overhead(&self, law: Law, settings: &RunSettings, repeats: usize) -> Overhead {
         overhead(&self.0, law, settings, repeats)

@@ -4,6 +4,7 @@
 
 mod erased;
 pub mod reference;
+pub mod validate;
 
 pub use erased::{Runnable, Typed};
 
@@ -52,9 +53,11 @@ pub struct RunOutput {
 /// How often a watched run shows its trace so far (wall-clock time).
 pub const WATCH_PERIOD: std::time::Duration = std::time::Duration::from_millis(250);
 
-/// Runs `law` on `example`.
-pub fn run<const N: usize, E: Example<N>>(example: &E, law: Law, settings: &RunSettings) -> RunOutput {
-    run_watched(example, law, settings, None)
+/// Runs `law` on `example`, after checking `settings` as a scenario file's values are checked
+/// (see [`validate::validate`]): the entry point for systems built in code.
+pub fn run<const N: usize, E: Example<N>>(example: &E, law: Law, settings: &RunSettings) -> Result<RunOutput, crate::error::InputError> {
+    validate::validate(example, law, settings)?;
+    Ok(run_watched(example, law, settings, None))
 }
 
 /// Runs `law` on `example`, calling `watch` with the trace so far at most every [`WATCH_PERIOD`]

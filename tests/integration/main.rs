@@ -8,6 +8,7 @@ mod live;
 mod properties;
 mod recording;
 mod registry;
+mod settings;
 mod studies;
 mod vehicles;
 
