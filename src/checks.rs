@@ -94,3 +94,21 @@ pub fn check_steps(origin: &str, field: &str, step: f64, t_end: f64, what: &str)
     Ok(())
 }
 
+
+/// The Zeno guard's jump count: in 2..=[`MAX_ZENO_JUMPS`] (the solver keeps that many jump times).
+pub fn zeno_jumps(origin: &str, field: &str, jumps: usize) -> Result<(), InputError> {
+    if (2..=MAX_ZENO_JUMPS).contains(&jumps) { Ok(()) } else { refuse(origin, field, format!("must be in 2..={MAX_ZENO_JUMPS}, got {jumps}")) }
+}
+
+/// At most [`MAX_SAMPLES`] samples per run at `rate` samples per second up to `t_end`.
+pub fn samples(origin: &str, field: &str, t_end: f64, rate: f64) -> Result<(), InputError> {
+    let samples = t_end * rate;
+    if samples > MAX_SAMPLES {
+        return refuse(
+            origin,
+            field,
+            format!("t_end × samples_per_second = {} × {} = {} samples per run; at most {MAX_SAMPLES:e} are allowed (lower one of them)", num(t_end), num(rate), num(samples)),
+        );
+    }
+    Ok(())
+}

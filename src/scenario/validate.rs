@@ -2,7 +2,8 @@
 //! and the allowed range (issue: bad input gets a clear error and loses nothing).
 
 use super::ScenarioConfig;
-pub use crate::checks::{Checker, MAX_SAMPLES, MAX_SWITCHES, MAX_ZENO_JUMPS, num};
+use crate::checks;
+pub use crate::checks::{Checker, MAX_SWITCHES, num};
 use crate::error::{InputError, refuse};
 use crate::uncertainty::{AutomatonParams, Schedule, check_bounds, generate};
 
@@ -77,18 +78,9 @@ pub fn validate_common(c: &ScenarioConfig, origin: &str, shape: &Shape) -> Resul
     if !(1.0 / s.samples_per_second).is_finite() {
         return refuse(origin, "solver.samples_per_second", format!("is too small: its sample period 1 / {} s is not a finite number", num(s.samples_per_second)));
     }
-    let samples = c.t_end * s.samples_per_second;
-    if samples > MAX_SAMPLES {
-        return refuse(
-            origin,
-            "solver.samples_per_second",
-            format!("t_end × samples_per_second = {} × {} = {} samples per run; at most {MAX_SAMPLES:e} are allowed (lower one of them)", num(c.t_end), num(s.samples_per_second), num(samples)),
-        );
-    }
+    checks::samples(origin, "solver.samples_per_second", c.t_end, s.samples_per_second)?;
     ck.positive("solver.zeno_window", s.zeno_window)?;
-    if !(2..=MAX_ZENO_JUMPS).contains(&s.zeno_jumps) {
-        return refuse(origin, "solver.zeno_jumps", format!("must be in 2..={MAX_ZENO_JUMPS}, got {}", s.zeno_jumps));
-    }
+    checks::zeno_jumps(origin, "solver.zeno_jumps", s.zeno_jumps)?;
     if s.priority != "jump" && s.priority != "flow" {
         return refuse(origin, "solver.priority", format!("must be \"jump\" or \"flow\", got {:?}", s.priority));
     }

@@ -8,7 +8,7 @@
 //! entries in {-1, 0, 1}, one per direction); `uncertainty::check_bounds` checks the bounds.
 
 use super::RunSettings;
-use crate::checks::{Checker, MAX_SAMPLES, MAX_ZENO_JUMPS, check_steps, num};
+use crate::checks::{self, Checker, check_steps, num};
 use crate::controller::{EsInput, Law};
 use crate::error::{InputError, refuse};
 use crate::example::Example;
@@ -81,14 +81,9 @@ pub fn validate<const N: usize, E: Example<N>>(example: &E, law: Law, settings: 
         check_steps(ORIGIN, "smooth_step", settings.smooth_step, s.t_end, "smooth_step")?;
     }
     ck.positive("solver.zeno_window", s.zeno_window)?;
-    if !(2..=MAX_ZENO_JUMPS).contains(&s.zeno_jumps) {
-        return refuse(ORIGIN, "solver.zeno_jumps", format!("must be in 2..={MAX_ZENO_JUMPS}, got {}", s.zeno_jumps));
-    }
+    checks::zeno_jumps(ORIGIN, "solver.zeno_jumps", s.zeno_jumps)?;
     ck.positive("samples_per_second", settings.samples_per_second)?;
-    let samples = s.t_end * settings.samples_per_second;
-    if samples > MAX_SAMPLES {
-        return refuse(ORIGIN, "samples_per_second", format!("t_end × samples_per_second = {} samples per run; at most {MAX_SAMPLES:e} are allowed", num(samples)));
-    }
+    checks::samples(ORIGIN, "samples_per_second", s.t_end, settings.samples_per_second)?;
     if let Some((a, radius)) = settings.perturbation {
         ck.non_negative("perturbation.amplitude", a)?;
         ck.positive("perturbation.radius", radius)?;
