@@ -1,12 +1,15 @@
 //! `synseek bench`: the speed figures of the README, each a ratio or rate measured in one run.
 //!
 //! - solver overhead: `hybrid::simulate` on a closed loop against a plain fixed-step RK4 loop over
-//!   the same vector field, step and horizon, written here (no guards, no event location, no
-//!   observer); the θ index is advanced at the switch times, as the solver does.
+//!   the same vector field, step and horizon (`simulation::reference`: no guards, no event
+//!   location, no observer); the θ index is advanced at the switch times, as the solver does.
 //! - recording overhead: `run all` writing recordings against `--no-record`.
 //! - throughput: solver steps per second for each scenario and controller, one thread.
 //! - the goals: `run all` wall time, a Monte Carlo study of 1000 circle states (hybrid and
 //!   nonhybrid), the circle eps-sweep down to 1/8, and the peak memory of `run all`.
+//! - how cost grows: one run against its horizon, Monte Carlo against runs and threads, the
+//!   eps-sweep against the factor (the step shrinks as ε², so the work grows as 1/f²), and the
+//!   peak memory of Monte Carlo against the number of runs; each as a ratio to proportional.
 //!
 //! Every figure is the minimum over `repeats` runs (the least disturbed by the rest of the
 //! machine).
@@ -20,21 +23,67 @@ use crate::run::RunRequest;
 use crate::scenario::{self, Prepared, Selection};
 use crate::simulation::reference::{Overhead, fastest};
 
+/// The solver against the plain loop for `law` on a prepared scenario.
 fn overhead(p: &Prepared, law: Law, repeats: usize) -> Overhead {
     p.example.solver_overhead(law, &p.settings, repeats)
 }
 
-/// The peak resident memory of a child process running `synseek run all` (kilobytes).
-fn peak_memory_of_run_all(out: &std::path::Path) -> Result<(f64, i64)> {
+/// Runs this binary with `args` as a child process; returns its wall time (s) and its own peak
+/// resident memory (kilobytes, from `wait4`, so that each child is measured alone).
+fn child(args: &[&str]) -> Result<(f64, i64)> {
     let exe = std::env::current_exe()?;
     let start = Instant::now();
-    let status = std::process::Command::new(exe).args(["run", "all", "--out"]).arg(out).stdout(std::process::Stdio::null()).status()?;
-    let secs = start.elapsed().as_secs_f64();
-    anyhow::ensure!(status.success(), "run all failed: {status}");
-    // SAFETY: getrusage only writes into the struct we pass.
+    let child = std::process::Command::new(exe).args(args).stdout(std::process::Stdio::null()).stderr(std::process::Stdio::null()).spawn()?;
+    let mut status = 0;
+    // SAFETY: wait4 only writes into the status and the struct we pass, for our own child.
     let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage) };
+    let pid = unsafe { libc::wait4(child.id() as libc::pid_t, &mut status, 0, &mut usage) };
+    let secs = start.elapsed().as_secs_f64();
+    anyhow::ensure!(pid > 0 && libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0, "synseek {} failed (status {status})", args.join(" "));
     Ok((secs, usage.ru_maxrss))
+}
+
+/// How cost grows with the work: one run against its horizon, Monte Carlo against the number of
+/// runs and threads, the eps-sweep against the factor, and the peak memory of Monte Carlo against
+/// the number of runs; each with the ratio to the proportional prediction.
+fn growth(repeats: usize, dir: &std::path::Path) -> Result<String> {
+    let repeats = repeats.min(3);
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    let mut md = String::from("\nHow cost grows (the fastest of each; ratio = measured / (the first row's time × the work's factor)):\n\n| what | work | factor | seconds | ratio to proportional |\n|---|---|---|---|---|\n");
+    let mut rows = |what: &str, work: &str, factor: f64, secs: f64, base: &mut Option<f64>| {
+        let b = *base.get_or_insert(secs / factor);
+        md += &format!("| {what} | {work} | {factor} | {secs:.3} | {:.2} |\n", secs / (b * factor));
+    };
+    let mut base = None;
+    for k in [1.0, 2.0, 4.0] {
+        let p = scenario::prepare(scenario::load(Some("circle"), None, &[format!("t_end={}", 25.0 * k)])?)?;
+        let (secs, _) = one.install(|| fastest(repeats, || p.run(Law::Hybrid)));
+        rows("one circle run (hybrid, 1 thread)", &format!("t_end = {} s", 25.0 * k), k, secs, &mut base);
+    }
+    let circle = scenario::load(Some("circle"), None, &["controllers=[\"hybrid\", \"nonhybrid\"]".to_string()])?;
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+        let mut base = None;
+        for n in [250, 500, 1000, 2000] {
+            let (secs, _) = pool.install(|| fastest(repeats, || crate::sweep::monte_carlo::monte_carlo(&circle, n, crate::sweep::monte_carlo::Shard::WHOLE, &|| ())));
+            rows(&format!("Monte Carlo, circle, hybrid + nonhybrid, {threads} thread(s)"), &format!("{n} runs"), n as f64 / 250.0, secs, &mut base);
+        }
+    }
+    let circle_all = scenario::load(Some("circle"), None, &["controllers=[\"hybrid\", \"averaged\"]".to_string()])?;
+    let mut base = None;
+    for f in [1.0, 0.5, 0.25, 0.125] {
+        let (secs, _) = one.install(|| fastest(repeats, || crate::sweep::eps::eps_sweep(&circle_all, &[f])));
+        rows("eps-sweep, circle, one factor (1 thread)", &format!("f = {f}"), 1.0 / (f * f), secs, &mut base);
+    }
+    let mut base = None;
+    let out = dir.to_string_lossy().to_string();
+    md += "\nPeak resident memory of Monte Carlo as a child process (circle, hybrid + nonhybrid, no recording):\n\n| runs | seconds | peak MB | ratio to the first |\n|---|---|---|---|\n";
+    for n in [250, 1000, 4000] {
+        let (secs, kb) = child(&["sweep", "monte-carlo", "circle", "--runs", &n.to_string(), "--controllers", "hybrid,nonhybrid", "--no-record", "--out", &out])?;
+        let b = *base.get_or_insert(kb as f64);
+        md += &format!("| {n} | {secs:.2} | {:.0} | {:.2} |\n", kb as f64 / 1024.0, kb as f64 / b);
+    }
+    Ok(md)
 }
 
 /// Runs the benchmarks; returns the Markdown the README's "Performance" section shows.
@@ -44,7 +93,7 @@ pub fn bench(repeats: usize) -> Result<String> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     md += &format!("Measured by `synseek bench --readme README.md` (release build, {cores} cores, {machine}); each figure is the fastest of {repeats} runs.\n\n");
 
-    md += "Solver overhead: `hybrid::simulate` (guards, jump location, scheduled switches) against a plain fixed-step RK4 loop over the same vector field and step, hybrid law, one thread:\n\n| scenario | solver steps | plain steps | solver ms | plain ms | ratio (goal <= 1.3) |\n|---|---|---|---|---|---|\n";
+    md += "Solver overhead: `hybrid::simulate` (guards, jump location, scheduled switches) against a plain fixed-step RK4 loop over the same vector field and step, hybrid law, one thread:\n\n| scenario | solver steps | plain steps | solver ms | plain ms | ratio (goal <= 1.15) |\n|---|---|---|---|---|---|\n";
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     for name in ["circle", "so3"] {
         let p = scenario::prepare(scenario::load(Some(name), None, &[])?)?;
@@ -67,15 +116,16 @@ pub fn bench(repeats: usize) -> Result<String> {
     let (without, _) = fastest(repeats, || crate::run::run(&args(false)).map(|_| ()));
     md += &format!("\nRecording overhead: `run all` in-process with recordings {:.1} ms, with `--no-record` {:.1} ms: ratio {:.2} (goal <= 1.25).\n", with * 1e3, without * 1e3, with / without);
 
-    let (child_secs, peak_kb) = peak_memory_of_run_all(&dir)?;
+    let (child_secs, peak_kb) = child(&["run", "all", "--out", &dir.to_string_lossy()])?;
     let circle = scenario::load(Some("circle"), None, &["controllers=[\"hybrid\", \"nonhybrid\"]".to_string()])?;
     let (mc, _) = fastest(repeats, || crate::sweep::monte_carlo::monte_carlo(&circle, 1000, crate::sweep::monte_carlo::Shard::WHOLE, &|| ()));
     let circle_all = scenario::load(Some("circle"), None, &[])?;
     let (eps, _) = fastest(repeats, || crate::sweep::eps::eps_sweep(&circle_all, &[1.0, 0.5, 0.25, 0.125]));
     md += &format!(
-        "\nGoals ({cores} cores):\n\n| task | measured | goal |\n|---|---|---|\n| `synseek run all` (five scenarios, recordings written; a fresh process) | {child_secs:.2} s | <= 1 s |\n| Monte Carlo, 1000 circle states, hybrid and nonhybrid | {mc:.2} s | <= 5 s |\n| circle eps-sweep, factors 1 to 1/8 | {eps:.2} s | <= 3 s |\n| peak memory of `run all` | {:.0} MB | <= 200 MB |\n",
+        "\nGoals ({cores} cores):\n\n| task | measured | goal |\n|---|---|---|\n| `synseek run all` (five scenarios, recordings written; a fresh process) | {child_secs:.2} s | <= 1 s |\n| Monte Carlo, 1000 circle states, hybrid and nonhybrid | {mc:.2} s | <= 2.5 s |\n| circle eps-sweep, factors 1 to 1/8 | {eps:.2} s | <= 3 s |\n| peak memory of `run all` | {:.0} MB | <= 200 MB |\n",
         peak_kb as f64 / 1024.0
     );
+    md += &growth(repeats, &dir)?;
     let _ = std::fs::remove_dir_all(&dir);
     Ok(md)
 }
