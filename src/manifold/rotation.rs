@@ -19,7 +19,7 @@ pub fn vec(r: &Matrix3<f64>) -> SVector<f64, 9> {
     SVector::<f64, 9>::from_column_slice(r.as_slice())
 }
 
-/// The skew matrix [w]x with [w]x y = w × y.
+/// The skew matrix `[w]x` with `[w]x y = w × y`.
 pub fn hat(w: &nalgebra::Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -w[2], w[1], w[2], 0.0, -w[0], -w[1], w[0], 0.0)
 }

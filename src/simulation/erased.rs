@@ -18,9 +18,9 @@ use crate::uncertainty::Rng;
 pub trait Runnable: Send + Sync + Debug {
     /// Runs `law` (see [`run_watched`]).
     fn run_watched(&self, law: Law, settings: &RunSettings, watch: Option<&mut dyn FnMut(&Trace)>) -> RunOutput;
-    /// The static picture (see [`Example::scene`]).
+    /// The static picture (see [`crate::example::Example::scene`]).
     fn scene(&self) -> Scene;
-    /// How the law (11) drives each input (see [`Example::es_inputs`]).
+    /// How the law (11) drives each input (see [`crate::example::Example::es_inputs`]).
     fn es_inputs(&self) -> Vec<EsInput>;
     /// A Monte Carlo start (see [`StudyExample::draw_initial`]).
     fn draw_initial(&self, rng: &mut Rng) -> Initial;
