@@ -5,12 +5,13 @@
 //! locate the instant a guard crosses zero. Solutions live on hybrid time domains, indexed by
 //! `(t, j)`: t grows during flows, j by one at every jump.
 
+mod arc;
 mod observer;
 mod solver;
 mod termination;
-#[cfg(test)]
-pub(crate) mod test_models;
+pub mod test_models;
 
+pub use arc::{ArcRow, HybridArc};
 pub use observer::{NoObserver, Observer};
 pub use solver::{Priority, Solution, SolverOptions, simulate};
 pub use termination::Termination;
@@ -38,6 +39,46 @@ pub struct State<const N: usize, Dsc> {
 
 /// The data (C, F, D, G) of a hybrid system, possibly time-varying through exogenous signals
 /// whose discontinuities the system announces in advance (`next_scheduled`).
+///
+/// The sets are closed sets given by guards, `x ∈ C ⇔ flow_guard(x) >= 0` and
+/// `x ∈ D ⇔ jump_guard(x) >= 0`, so that the solver can locate where a flow enters D. Such a
+/// located point is only known to within the solver's event tolerance: the jump map is applied to
+/// the first located point in D, unless G would map it out of C ∪ D, in which case the solver
+/// moves the jump to a located point of C ∩ D, or to the last one before D (the jump-location
+/// contract, stated on [`simulate`]). A user's G may therefore keep a state's coordinates as the
+/// textbook writes them, e.g. the bouncing ball's G(h, v) = (h, -e v) with C = {h >= 0}.
+///
+/// # Example
+///
+/// A clock that counts to one and resets: x' = 1 on C = {x <= 1}, x⁺ = 0 on D = {x >= 1}, with the
+/// number of resets as its discrete state.
+///
+/// ```
+/// use nalgebra::Vector1;
+/// use synseek::hybrid::{HybridSystem, NoObserver, SolverOptions, State, simulate};
+///
+/// struct Clock;
+/// impl HybridSystem<1> for Clock {
+///     type Discrete = u32;
+///     fn flow_map(&self, _t: f64, _x: &Vector1<f64>, _d: &u32) -> Vector1<f64> {
+///         Vector1::new(1.0)
+///     }
+///     fn jump_map(&self, _t: f64, s: &State<1, u32>) -> State<1, u32> {
+///         State { x: Vector1::new(0.0), d: s.d + 1 }
+///     }
+///     fn flow_guard(&self, _t: f64, s: &State<1, u32>) -> f64 {
+///         1.0 - s.x[0]
+///     }
+///     fn jump_guard(&self, _t: f64, s: &State<1, u32>) -> f64 {
+///         s.x[0] - 1.0
+///     }
+/// }
+///
+/// let opts = SolverOptions { step: 0.03, t_end: 3.5, ..Default::default() };
+/// let end = simulate(&Clock, State { x: Vector1::new(0.0), d: 0 }, &opts, &mut NoObserver);
+/// assert_eq!(end.state.d, 3);
+/// assert!((end.state.x[0] - 0.5).abs() < 1e-9);
+/// ```
 pub trait HybridSystem<const N: usize> {
     /// The discrete part of the state, constant during flows.
     type Discrete: Copy + PartialEq + std::fmt::Debug;

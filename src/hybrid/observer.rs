@@ -4,6 +4,29 @@
 use super::{HybridTime, State, Termination};
 
 /// Hooks called by the solver; all default to doing nothing.
+///
+/// [`HybridArc`](super::HybridArc) keeps every row; an observer of one's own keeps what it needs:
+///
+/// ```
+/// use nalgebra::Vector1;
+/// use synseek::hybrid::{HybridTime, Observer, SolverOptions, State, simulate};
+/// use synseek::hybrid::test_models::DecayTimer;
+///
+/// /// The times of the jumps, nothing else.
+/// #[derive(Default)]
+/// struct JumpTimes(Vec<f64>);
+/// impl<const N: usize, D> Observer<N, D> for JumpTimes {
+///     fn jump(&mut self, time: HybridTime, _before: &State<N, D>, _after: &State<N, D>) {
+///         self.0.push(time.t);
+///     }
+/// }
+///
+/// let mut times = JumpTimes::default();
+/// let opts = SolverOptions { step: 0.01, t_end: 1.0, ..Default::default() };
+/// simulate(&DecayTimer { level: 0.5 }, State { x: Vector1::new(1.0), d: 0 }, &opts, &mut times);
+/// assert_eq!(times.0.len(), 1);
+/// assert!((times.0[0] - 2f64.ln()).abs() < 1e-9);
+/// ```
 pub trait Observer<const N: usize, Dsc> {
     /// The initial state at (0, 0).
     fn start(&mut self, _time: HybridTime, _s: &State<N, Dsc>) {}

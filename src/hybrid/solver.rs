@@ -88,6 +88,50 @@ pub fn rk4_step<const N: usize, H: HybridSystem<N>>(
 }
 
 /// Simulates `sys` from `s0` at (0, 0) until a termination cause, reporting to `observer`.
+///
+/// Each pass either jumps or flows one step, as HyEQ's solver does: from a state in D it jumps
+/// (with [`Priority::Jump`]; with [`Priority::Flow`] only from D \ C), from a state in C it flows,
+/// and from a state in neither the solution ends with [`Termination::LeftDomain`].
+///
+/// # Where a located jump happens (the jump-location contract)
+///
+/// When a flow step ends inside D but started outside it, the solver locates the crossing time
+/// t* to within [`SolverOptions::event_tolerance`] on the integrator's own one-step solution, and
+/// the jump map G is applied at t* to one of these points, the first whose image G(x) lies in
+/// C ∪ D (so that the solution can go on):
+///
+/// 1. x_b, the first located point in D (`jump_guard >= 0`): what the jump map sees normally;
+/// 2. a point of the crossing that both guards allow (in C ∩ D), found by bisecting the bracket
+///    down to adjacent floating-point times, the latest such point;
+/// 3. x_a, the last located point before D (at most `event_tolerance` earlier, on C's side), as
+///    DifferentialEquations.jl's default `LeftRootFind` does; G then sees a point that is in D
+///    only up to the event tolerance.
+///
+/// If no image lies in C ∪ D, the jump is taken from x_b and the solution ends after it. The
+/// second and third points matter for sets whose boundaries meet where the flow crosses them, as
+/// in the textbook bouncing ball, C = {h >= 0}, D = {h <= 0, v <= 0}, G(h, v) = (h, -e v): x_b has
+/// h ≈ -1e-12 < 0, so G(x_b) is in neither set, while G of a point with h = 0 (or of x_a, h > 0) is
+/// in C. Systems whose jump map moves the state into C (the q-logic, which resets μ to 0) always
+/// jump from x_b.
+///
+/// # Example
+///
+/// The textbook bouncing ball with its textbook sets, dropped from 1 m: its first impact is at
+/// sqrt(2 h0 / g), and it goes on bouncing.
+///
+/// ```
+/// use nalgebra::Vector2;
+/// use synseek::hybrid::{HybridArc, SolverOptions, State, Termination, simulate};
+/// use synseek::hybrid::test_models::TextbookBall;
+///
+/// let ball = TextbookBall { gravity: 9.81, restitution: 0.8 };
+/// let opts = SolverOptions { step: 1e-3, t_end: 10.0, j_max: 5, ..Default::default() };
+/// let mut arc = HybridArc::new();
+/// let end = simulate(&ball, State { x: Vector2::new(1.0, 0.0), d: () }, &opts, &mut arc);
+/// assert_eq!(end.termination, Termination::JumpsReached);
+/// let first = arc.jumps().next().unwrap();
+/// assert!((first.0.time.t - (2.0f64 / 9.81).sqrt()).abs() < 1e-10);
+/// ```
 pub fn simulate<const N: usize, H, O>(
     sys: &H,
     s0: State<N, H::Discrete>,
@@ -103,6 +147,9 @@ where
     let mut steps = 0u64;
     let mut recent_jumps: VecDeque<f64> = VecDeque::with_capacity(opts.zeno_jumps + 1);
     let mut cached: Option<(f64, f64)> = None;
+    // The jump decided at the end of the last flow step (a located crossing): its image and the
+    // image's guards, so that neither is computed twice.
+    let mut located: Option<(State<N, H::Discrete>, (f64, f64))> = None;
     observer.start(time, &s);
 
     let termination = loop {
@@ -112,17 +159,22 @@ where
         if !is_finite(&s.x, opts.divergence_bound) {
             break Termination::NonFinite { t: time.t };
         }
+        let pending = located.take();
         // The guards at the end of the last flow step are those of this state: reuse them.
         let (g_c, g_d) = cached.take().unwrap_or_else(|| sys.guards(time.t, &s));
         let (in_c, in_d) = (g_c >= 0.0, g_d >= 0.0);
-        if in_d && (opts.priority == Priority::Jump || !in_c) {
+        if pending.is_some() || (in_d && (opts.priority == Priority::Jump || !in_c)) {
             if time.j >= opts.j_max {
                 break Termination::JumpsReached;
             }
-            let after = sys.jump_map(time.t, &s);
+            let (after, after_guards) = match pending {
+                Some((after, g)) => (after, Some(g)),
+                None => (sys.jump_map(time.t, &s), None),
+            };
             observer.jump(time, &s, &after);
             s = after;
             time.j += 1;
+            cached = after_guards;
             recent_jumps.push_back(time.t);
             if recent_jumps.len() > opts.zeno_jumps {
                 let oldest = recent_jumps.pop_front().unwrap_or(time.t);
@@ -160,11 +212,21 @@ where
         cached = Some(end);
         if end.1 >= 0.0 && !in_d {
             // The flow entered D inside this step: move to the crossing.
-            let sigma = locate_crossing(sys, time.t, &s, h, opts.event_tolerance);
-            if sigma < h {
-                t_next = time.t + sigma;
-                x_next = rk4_step(sys, time.t, &s.x, &s.d, sigma);
+            let (sigma_a, sigma_b) = locate_crossing(sys, time.t, &s, h, opts.event_tolerance);
+            if sigma_b < h {
+                t_next = time.t + sigma_b;
+                x_next = rk4_step(sys, time.t, &s.x, &s.d, sigma_b);
                 cached = None;
+            }
+            let b = State { x: x_next, d: s.d };
+            let guards_b = cached.unwrap_or_else(|| sys.guards(t_next, &b));
+            cached = Some(guards_b);
+            if opts.priority == Priority::Jump || guards_b.0 < 0.0 {
+                let jump = place_jump(sys, time.t, &s, (sigma_a, sigma_b), (t_next, b, guards_b));
+                t_next = jump.t;
+                x_next = jump.before.x;
+                cached = Some(jump.before_guards);
+                located = Some((jump.after, jump.after_guards));
             }
         }
         time.t = t_next;
@@ -175,15 +237,84 @@ where
     Solution { time, state: s, termination, steps }
 }
 
+/// Whether guards (flow, jump) put a state in C ∪ D.
+fn in_c_or_d((c, d): (f64, f64)) -> bool {
+    c >= 0.0 || d >= 0.0
+}
+
+/// A located jump: the point it is taken from (at time `t`), G's image of it, and both guards.
+struct PlacedJump<const N: usize, Dsc> {
+    t: f64,
+    before: State<N, Dsc>,
+    before_guards: (f64, f64),
+    after: State<N, Dsc>,
+    after_guards: (f64, f64),
+}
+
+/// Chooses the point of a located crossing that G is applied to (the contract on [`simulate`]):
+/// x_b if G(x_b) ∈ C ∪ D, else the latest point of C ∩ D in the bracket whose image is, else x_a
+/// if its image is, else x_b. `bracket` holds the step lengths (σ_a, σ_b) from `s` at `t`.
+fn place_jump<const N: usize, H: HybridSystem<N>>(
+    sys: &H,
+    t: f64,
+    s: &State<N, H::Discrete>,
+    (sigma_a, sigma_b): (f64, f64),
+    (t_b, b, guards_b): (f64, State<N, H::Discrete>, (f64, f64)),
+) -> PlacedJump<N, H::Discrete> {
+    let jump_from = |tp: f64, p: State<N, H::Discrete>, gp: (f64, f64)| {
+        let after = sys.jump_map(tp, &p);
+        let after_guards = sys.guards(tp, &after);
+        PlacedJump { t: tp, before: p, before_guards: gp, after, after_guards }
+    };
+    let at_b = jump_from(t_b, b, guards_b);
+    if in_c_or_d(at_b.after_guards) {
+        return at_b;
+    }
+    let point = |sigma: f64| {
+        let p = State { x: rk4_step(sys, t, &s.x, &s.d, sigma), d: s.d };
+        let g = sys.guards(t + sigma, &p);
+        (p, g)
+    };
+    // Bisect on the jump guard down to adjacent floating-point step lengths, keeping the latest
+    // trial point that both guards allow.
+    let (mut lo, mut hi) = (sigma_a, sigma_b);
+    let mut both: Option<(f64, State<N, H::Discrete>, (f64, f64))> = None;
+    for _ in 0..128 {
+        let mid = 0.5 * (lo + hi);
+        if !(mid > lo && mid < hi) {
+            break;
+        }
+        let (p, g) = point(mid);
+        if g.0 >= 0.0 && g.1 >= 0.0 && both.as_ref().is_none_or(|(sb, _, _)| mid > *sb) {
+            both = Some((mid, p, g));
+        }
+        if g.1 >= 0.0 { hi = mid } else { lo = mid }
+    }
+    if let Some((sigma, p, g)) = both {
+        let jump = jump_from(t + sigma, p, g);
+        if in_c_or_d(jump.after_guards) {
+            return jump;
+        }
+    }
+    let (a, guards_a) = point(sigma_a);
+    let at_a = jump_from(t + sigma_a, a, guards_a);
+    if in_c_or_d(at_a.after_guards) {
+        return at_a;
+    }
+    at_b
+}
+
 /// The smallest step length `sigma` in (0, h] (to within `tol`) at which the one-step solution
-/// from `s` enters D, given that it is outside D at 0 and inside at h. Returns a point inside D.
+/// from `s` enters D, given that it is outside D at 0 and inside at h, as the bracket (σ_a, σ_b):
+/// the state at σ_a is outside D, the state at σ_b inside, and σ_b - σ_a <= tol (or the bracket
+/// could not shrink further).
 fn locate_crossing<const N: usize, H: HybridSystem<N>>(
     sys: &H,
     t: f64,
     s: &State<N, H::Discrete>,
     h: f64,
     tol: f64,
-) -> f64 {
+) -> (f64, f64) {
     let guard = |sigma: f64| {
         let x = rk4_step(sys, t, &s.x, &s.d, sigma);
         sys.jump_guard(t + sigma, &State { x, d: s.d })
@@ -221,7 +352,7 @@ fn locate_crossing<const N: usize, H: HybridSystem<N>>(
             side = -1;
         }
     }
-    b
+    (a, b)
 }
 
 /// The first grid point k·h after t (by more than a rounding error).
@@ -240,7 +371,8 @@ mod tests {
 
     use super::*;
     use crate::hybrid::NoObserver;
-    use crate::hybrid::test_models::{BouncingBall, DecayTimer, Harmonic, Switched};
+    use crate::hybrid::test_models::{BouncingBall, DecayTimer, Harmonic, Switched, TextbookBall};
+    use crate::hybrid::HybridArc;
 
     /// Records jump times.
     #[derive(Default)]
@@ -309,6 +441,36 @@ mod tests {
         let t_zeno = 2.0 * v0 / g / (1.0 - e);
         assert!(matches!(sol.termination, Termination::Zeno { .. }), "{:?}", sol.termination);
         assert!((sol.time.t - t_zeno).abs() < 1e-3, "stopped at {} vs t_Z = {t_zeno}", sol.time.t);
+    }
+
+    /// The textbook ball (C = {h >= 0}, D = {h <= 0, v <= 0}, G(h, v) = (h, -e v)) bounces 20 times
+    /// at the closed-form impact times. Each located time is within the event tolerance τ of the
+    /// numerical flow's crossing, and RK4 is exact on this quadratic flow, so the k-th impact time is
+    /// off by at most its own τ plus what earlier errors did: an error δ in an impact time changes the
+    /// rebound speed by g δ (times e), hence every later flight by 2 e δ e^i; summed, each located
+    /// time adds at most τ (1 + 2 e / (1 - e)) to all later impacts, k τ (1 + 2 e / (1 - e)) in all.
+    #[test]
+    fn textbook_ball_bounces_twenty_times_at_the_closed_form_impact_times() {
+        let ball = TextbookBall { gravity: 9.81, restitution: 0.8 };
+        let opts = SolverOptions { step: 1e-3, t_end: 10.0, j_max: 20, ..Default::default() };
+        let mut arc = HybridArc::new();
+        let sol = simulate(&ball, State { x: Vector2::new(1.0, 0.0), d: () }, &opts, &mut arc);
+        assert_eq!(sol.termination, Termination::JumpsReached, "it must not leave C ∪ D");
+        let exact = ball.impact_times(1.0, 20);
+        let jumps: Vec<_> = arc.jumps().collect();
+        assert_eq!(jumps.len(), 20);
+        let e = ball.restitution;
+        let mut worst = 0.0f64;
+        for (k, ((before, after), t)) in jumps.iter().zip(&exact).enumerate() {
+            let err = (before.time.t - t).abs();
+            worst = worst.max(err);
+            let bound = (k + 1) as f64 * opts.event_tolerance * (1.0 + 2.0 * e / (1.0 - e));
+            assert!(err <= bound, "impact {}: t = {} vs {t}, error {err:e} > {bound:e}", k + 1, before.time.t);
+            assert!(after.state.x[0] >= 0.0 && after.state.x[1] > 0.0, "after impact {}: {:?}", k + 1, after.state.x);
+            assert_eq!(after.state.x[1], -e * before.state.x[1], "G is applied to the pre-jump row");
+        }
+        let on_both = jumps.iter().filter(|(b, _)| b.state.x[0] == 0.0).count();
+        eprintln!("textbook ball: largest impact-time error over 20 bounces {worst:e}; {on_both} jumps from h = 0 (C ∩ D), {} from h > 0 (before D)", 20 - on_both);
     }
 
     /// D everywhere and G the identity: a jump map that chatters, with no flow in between.

@@ -1,4 +1,6 @@
-//! Small hybrid systems with known answers, shared by the solver's tests (diffsol's `test_models`).
+//! Small hybrid systems with known answers (closed forms), for testing and benchmarking a solver
+//! or an observer: the solver's own tests, the integration tests and the benchmarks share them
+//! (as diffsol's `test_models` do). Each says what its exact solution is.
 
 use nalgebra::{SVector, Vector1, Vector2};
 
@@ -7,6 +9,7 @@ use super::{HybridSystem, State};
 /// x' = -x (so x(t) = x0 e^-t), jump when x falls to `level`, reset to 1: the first crossing time
 /// is ln(x0 / level), a closed form the located jump must match.
 pub struct DecayTimer {
+    /// The level in (0, x0) at which x jumps back to 1.
     pub level: f64,
 }
 
@@ -48,6 +51,7 @@ impl HybridSystem<2> for Harmonic {
 /// A flow map that switches at given times (x' = k-th rate on [t_k, t_{k+1})), announced through
 /// `next_scheduled`, with a jump at each switch that advances the index.
 pub struct Switched {
+    /// The switch times, strictly increasing.
     pub times: Vec<f64>,
 }
 
@@ -71,9 +75,12 @@ impl HybridSystem<1> for Switched {
 }
 
 /// The bouncing ball (height, velocity) with restitution `e < 1`: its jump times accumulate at
-/// t_Z = (v0 / g) (1 + e) / (1 - e) from height 0, the textbook Zeno solution.
+/// t_Z = (v0 / g) (1 + e) / (1 - e) from height 0, the textbook Zeno solution. Its jump map sets the
+/// height to 0 (see [`TextbookBall`] for the map that keeps it).
 pub struct BouncingBall {
+    /// g > 0 (m/s²).
     pub gravity: f64,
+    /// e in (0, 1).
     pub restitution: f64,
 }
 
@@ -88,6 +95,54 @@ impl HybridSystem<2> for BouncingBall {
     fn flow_guard(&self, _t: f64, s: &State<2, ()>) -> f64 {
         s.x[0]
     }
+    fn jump_guard(&self, _t: f64, s: &State<2, ()>) -> f64 {
+        (-s.x[0]).min(-s.x[1])
+    }
+}
+
+/// The textbook bouncing ball, with the sets and jump map a HyEQ user writes: x = (h, v),
+/// F(h, v) = (v, -g) on C = {h >= 0}, G(h, v) = (h, -e v) on D = {h <= 0, v <= 0}. The jump map
+/// keeps the height, so the solver must jump from a point that G maps into C ∪ D (the
+/// jump-location contract of [`simulate`](super::simulate)). Its impact times have a closed form,
+/// [`TextbookBall::impact_times`].
+#[derive(Debug, Clone, Copy)]
+pub struct TextbookBall {
+    /// g > 0 (m/s²).
+    pub gravity: f64,
+    /// e in (0, 1).
+    pub restitution: f64,
+}
+
+impl TextbookBall {
+    /// The first `n` impact times from rest at height `h0 > 0`: t_1 = sqrt(2 h0 / g) with impact
+    /// speed v_1 = g t_1; the k-th impact sends it up at e^k v_1 for a flight of 2 e^k v_1 / g, so
+    /// t_(k+1) = t_k + 2 e^k v_1 / g.
+    pub fn impact_times(&self, h0: f64, n: usize) -> Vec<f64> {
+        let t1 = (2.0 * h0 / self.gravity).sqrt();
+        let v1 = self.gravity * t1;
+        let mut times = Vec::with_capacity(n);
+        let mut t = t1;
+        for k in 0..n {
+            times.push(t);
+            t += 2.0 * self.restitution.powi(k as i32 + 1) * v1 / self.gravity;
+        }
+        times
+    }
+}
+
+impl HybridSystem<2> for TextbookBall {
+    type Discrete = ();
+    fn flow_map(&self, _t: f64, x: &Vector2<f64>, _d: &()) -> Vector2<f64> {
+        Vector2::new(x[1], -self.gravity)
+    }
+    fn jump_map(&self, _t: f64, s: &State<2, ()>) -> State<2, ()> {
+        State { x: Vector2::new(s.x[0], -self.restitution * s.x[1]), d: () }
+    }
+    /// C = {h >= 0}.
+    fn flow_guard(&self, _t: f64, s: &State<2, ()>) -> f64 {
+        s.x[0]
+    }
+    /// D = {h <= 0, v <= 0}.
     fn jump_guard(&self, _t: f64, s: &State<2, ()>) -> f64 {
         (-s.x[0]).min(-s.x[1])
     }
