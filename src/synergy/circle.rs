@@ -46,7 +46,7 @@ mod tests {
 
     use super::*;
     use crate::manifold::{Manifold, Sphere};
-    use crate::synergy::{checks::gradient_error, grad_v_q, mu};
+    use crate::synergy::{grad_v_q, mu, verify::gradient_error};
 
     fn family() -> CircleFamily {
         CircleFamily { target: Vector2::new(0.0, 1.0) }

@@ -50,7 +50,7 @@ mod tests {
 
     use super::*;
     use crate::manifold::{Cylinder, Manifold};
-    use crate::synergy::checks::{gradient_error, synergy_gap};
+    use crate::synergy::verify::{gradient_error, synergy_gap};
     use crate::synergy::grad_v_q;
 
     /// The paper's vehicles: z* = (0, 2) around the unit disk at 0, so ρ* = 0 and ϑ* = (0, 1).
@@ -115,7 +115,8 @@ mod tests {
         let retract = |p: &Vector3<f64>| Manifold::<3>::retract(&Cylinder, p);
         let starts: Vec<Vector3<f64>> = (0..200).map(|k| at(-2.0 + 0.02 * k as f64, 0.1 + 0.631 * k as f64)).collect();
         let target = at(0.0, std::f64::consts::FRAC_PI_2);
-        let (gap, found) = synergy_gap(&f, &target, &starts, &basis, &retract);
+        let found = synergy_gap(&f, &target, &starts, &basis, &retract);
+        let (gap, found) = (found.delta_star, found.points.len());
         assert!(found >= 2, "each V_q has a critical point besides p*: found {found}");
         assert!(gap > 0.25, "Δ* = {gap} must exceed δ = 1/4");
     }

@@ -10,6 +10,7 @@ mod circle;
 mod cylinder;
 mod rotation;
 mod sphere;
+pub mod verify;
 
 pub use circle::CircleFamily;
 pub use cylinder::CylinderFamily;
@@ -21,6 +22,46 @@ use num_dual::DualSVec64;
 
 /// A synergistic family {V_q} on a manifold in R^N, together with the single potential W it is
 /// built from (used by the non-hybrid baseline). Modes are numbered 1..=modes, as in the paper.
+///
+/// The potentials are written once over a generic real scalar `T`, so that the same formula
+/// gives values (`f64`) and exact gradients ([`grad_v_q`], forward-mode dual numbers).
+///
+/// # Example
+///
+/// A family of one's own on S1 with target p* = (1, 0): W(p) = 1 - p_1, tilted both ways,
+/// V_q(p) = W(p) (1 ± k p_2). The maximum of W at (-1, 0) is not critical for either V_q, and each
+/// V_q's own maximum is where the other is lower: the q-logic can leave it. [`verify`] finds Δ*.
+///
+/// ```
+/// use nalgebra::{RealField, SVector, Vector2};
+/// use synseek::manifold::Sphere;
+/// use synseek::synergy::{PotentialFamily, best_mode, grad_v_q, mu, verify};
+///
+/// struct Tilted { k: f64 }
+/// impl PotentialFamily<2> for Tilted {
+///     fn v_q<T: RealField + Copy>(&self, p: &SVector<T, 2>, q: usize) -> T {
+///         let k: T = nalgebra::convert(if q == 1 { self.k } else { -self.k });
+///         self.w(p) * (T::one() + k * p[1])
+///     }
+///     fn w<T: RealField + Copy>(&self, p: &SVector<T, 2>) -> T {
+///         T::one() - p[0]
+///     }
+///     fn delta_range(&self) -> (f64, f64) {
+///         (0.0, 0.4) // below the Δ* that `verify` finds
+///     }
+/// }
+///
+/// let f = Tilted { k: 0.5 };
+/// let p = Vector2::new(-0.6, 0.8);
+/// assert!((f.v_q(&p, 1) - 1.6 * 1.4).abs() < 1e-15);
+/// assert_eq!(best_mode(&f, &p), 2);
+/// assert!((mu(&f, &p, 1) - (1.6 * 1.4 - 1.6 * 0.6)).abs() < 1e-15);
+/// // ∇V_2 = (-(1 - k p_2), -k W(p)).
+/// assert!((grad_v_q(&f, &p, 2) - Vector2::new(-0.6, -0.8)).norm() < 1e-15);
+/// let starts: Vec<_> = (0..32).map(|i| { let a = 0.1 + 0.196 * i as f64; Vector2::new(a.cos(), a.sin()) }).collect();
+/// let gap = verify::synergy_gap_on(&f, &Sphere, &Vector2::new(1.0, 0.0), &starts);
+/// assert!(gap.allows(f.delta_range().1), "Δ* = {}", gap.delta_star);
+/// ```
 pub trait PotentialFamily<const N: usize>: Sync {
     /// |Q|, the number of logic modes.
     fn modes(&self) -> usize {
@@ -85,100 +126,4 @@ pub fn grad_v_q<const N: usize, F: PotentialFamily<N>>(
 /// The ambient gradient ∇W(p).
 pub fn grad_w<const N: usize, F: PotentialFamily<N>>(f: &F, p: &SVector<f64, N>) -> SVector<f64, N> {
     num_dual::gradient(|x: SVector<DualSVec64<N>, N>| f.w(&x), p).1
-}
-
-#[cfg(test)]
-pub(crate) mod checks {
-    //! Checks shared by every family's tests: gradients against central differences.
-    use super::*;
-
-    /// Largest difference between the AD gradient and a central difference of V_q, along the
-    /// tangent directions given, at `p`.
-    pub fn gradient_error<const N: usize, F: PotentialFamily<N>>(
-        f: &F,
-        p: &SVector<f64, N>,
-        q: usize,
-        directions: &[SVector<f64, N>],
-    ) -> f64 {
-        let g = grad_v_q(f, p, q);
-        let h = 1e-6;
-        directions
-            .iter()
-            .map(|d| {
-                let fd = (f.v_q(&(p + d * h), q) - f.v_q(&(p - d * h), q)) / (2.0 * h);
-                (fd - g.dot(d)).abs()
-            })
-            .fold(0.0, f64::max)
-    }
-
-    /// Finds a critical point of V_q on M by Newton's method on the tangential gradient, from `p0`.
-    /// `basis(p)` gives an orthonormal basis of T_pM and `retract` maps back onto M. Newton's
-    /// method converges to minima, saddles and maxima alike, which is what Definition 6 needs.
-    pub fn newton_critical<const N: usize, F: PotentialFamily<N>>(
-        f: &F,
-        q: usize,
-        p0: &SVector<f64, N>,
-        basis: &dyn Fn(&SVector<f64, N>) -> Vec<SVector<f64, N>>,
-        retract: &dyn Fn(&SVector<f64, N>) -> SVector<f64, N>,
-    ) -> Option<SVector<f64, N>> {
-        let mut p = *p0;
-        for _ in 0..60 {
-            let e = basis(&p);
-            let m = e.len();
-            let at = |c: &nalgebra::DVector<f64>| {
-                let x = retract(&(p + e.iter().zip(c.iter()).fold(SVector::zeros(), |a, (ek, ck)| a + ek * *ck)));
-                let g = grad_v_q(f, &x, q);
-                // The tangential gradient at x, in the basis at p (close to T_x near p).
-                let ex = basis(&x);
-                let gt = ex.iter().fold(SVector::<f64, N>::zeros(), |a, ek| a + ek * g.dot(ek));
-                nalgebra::DVector::from_iterator(m, e.iter().map(|ek| gt.dot(ek)))
-            };
-            let zero = nalgebra::DVector::zeros(m);
-            let g0 = at(&zero);
-            if g0.norm() < 1e-11 {
-                return Some(p);
-            }
-            let h = 1e-6;
-            let mut jac = nalgebra::DMatrix::zeros(m, m);
-            for k in 0..m {
-                let mut c = zero.clone();
-                c[k] = h;
-                let plus = at(&c);
-                c[k] = -h;
-                let minus = at(&c);
-                jac.set_column(k, &((plus - minus) / (2.0 * h)));
-            }
-            let step = jac.lu().solve(&(-g0))?;
-            let scale = (0.3 / step.norm()).min(1.0);
-            let step = step * scale;
-            p = retract(&(p + e.iter().zip(step.iter()).fold(SVector::zeros(), |a, (ek, ck)| a + ek * *ck)));
-        }
-        None
-    }
-
-    /// Δ* of Definition 6 (item 4): the smallest μ(p, q) over the critical points p ≠ p* of each
-    /// V_q found by Newton from `starts`. (The paper's display writes max over q̃; Mayhew's
-    /// definition and μ of eq. (19) use min_q̃, which is what is computed.) Returns (Δ*, how many
-    /// distinct critical points other than p* were found).
-    pub fn synergy_gap<const N: usize, F: PotentialFamily<N>>(
-        f: &F,
-        target: &SVector<f64, N>,
-        starts: &[SVector<f64, N>],
-        basis: &dyn Fn(&SVector<f64, N>) -> Vec<SVector<f64, N>>,
-        retract: &dyn Fn(&SVector<f64, N>) -> SVector<f64, N>,
-    ) -> (f64, usize) {
-        let mut found: Vec<(usize, SVector<f64, N>)> = Vec::new();
-        let mut gap = f64::INFINITY;
-        for q in 1..=f.modes() {
-            for s in starts {
-                let Some(p) = newton_critical(f, q, s, basis, retract) else { continue };
-                if (p - target).norm() < 1e-6 || found.iter().any(|(qq, x)| *qq == q && (x - p).norm() < 1e-6) {
-                    continue;
-                }
-                gap = gap.min(mu(f, &p, q));
-                found.push((q, p));
-            }
-        }
-        (gap, found.len())
-    }
 }

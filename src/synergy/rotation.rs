@@ -62,7 +62,7 @@ mod tests {
     use super::*;
     use crate::manifold::rotation::{hat, unvec, vec};
     use crate::manifold::{Manifold, Rotations};
-    use crate::synergy::checks::{gradient_error, synergy_gap};
+    use crate::synergy::verify::{gradient_error, synergy_gap};
     use crate::uncertainty::Rng;
 
     fn family() -> RotationFamily {
@@ -118,7 +118,8 @@ mod tests {
             starts.push(vec(Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), std::f64::consts::PI).matrix()));
         }
         let target = vec(&Matrix3::identity());
-        let (gap, found) = synergy_gap(&f, &target, &starts, &basis, &retract);
+        let found = synergy_gap(&f, &target, &starts, &basis, &retract);
+        let (gap, found) = (found.delta_star, found.points.len());
         assert!(found >= 6, "each V_q has at least three critical points besides I: found {found}");
         assert!(gap > 0.2, "Δ* = {gap} must exceed δ = 1/5");
     }

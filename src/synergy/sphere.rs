@@ -47,7 +47,7 @@ impl PotentialFamily<3> for SphereFamily {
 mod tests {
     use super::*;
     use crate::manifold::{Manifold, Sphere};
-    use crate::synergy::checks::{gradient_error, synergy_gap};
+    use crate::synergy::verify::{gradient_error, synergy_gap};
 
     fn family() -> SphereFamily {
         SphereFamily { target: Vector3::z(), perp: Vector3::y() }
@@ -89,7 +89,8 @@ mod tests {
     fn synergy_gap_exceeds_delta() {
         let f = family();
         let retract = |p: &Vector3<f64>| Manifold::<3>::retract(&Sphere, p);
-        let (gap, found) = synergy_gap(&f, &f.target, &fibonacci(400), &basis, &retract);
+        let found = synergy_gap(&f, &f.target, &fibonacci(400), &basis, &retract);
+        let (gap, found) = (found.delta_star, found.points.len());
         assert!(found >= 2, "each V_q has critical points besides p*: found {found}");
         assert!(gap > 0.2, "Δ* = {gap} must exceed δ = 1/5");
     }
