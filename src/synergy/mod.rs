@@ -8,12 +8,14 @@
 
 mod circle;
 mod cylinder;
+mod product;
 mod rotation;
 mod sphere;
 pub mod verify;
 
 pub use circle::CircleFamily;
 pub use cylinder::CylinderFamily;
+pub use product::ProductFamily;
 pub use rotation::RotationFamily;
 pub use sphere::SphereFamily;
 
