@@ -2,6 +2,7 @@
 //! scenario's static scene, with a layout that puts the runs side by side; and the way back, reading
 //! a recording with the rerun crate to say what it holds.
 
+mod arc;
 mod blueprint;
 #[cfg(test)]
 mod fixtures;
@@ -15,6 +16,7 @@ mod series;
 mod study;
 mod world;
 
+pub use arc::{arc_layout, log_arc, write_arc};
 pub use blueprint::layout;
 pub use live::{LiveRecording, LiveRun, live_builder};
 pub use readback::{BlueprintInfo, EntityInfo, RecordingInfo, inspect};
