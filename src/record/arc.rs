@@ -6,7 +6,8 @@
 use std::path::Path;
 
 use anyhow::{Result, bail};
-use rerun::blueprint::{Blueprint, Horizontal, Spatial2DView, TimeSeriesView, Vertical};
+use rerun::blueprint::components::{PanelState, PlayState};
+use rerun::blueprint::{Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView, TimePanel, TimeSeriesView, Vertical};
 use rerun::{LineStrips2D, Points2D, RecordingStream, Scalars, SeriesLines, TimeColumn};
 
 use crate::hybrid::HybridArc;
@@ -59,8 +60,12 @@ pub fn log_arc<const N: usize, D: Copy + PartialEq>(rec: &RecordingStream, name:
                 strips.push(Vec::new());
                 last_j = Some(r.time.j);
             }
-            strips.last_mut().map(|s| s.push([r.state.x[0] as f32, r.state.x[1] as f32]));
+            if let Some(s) = strips.last_mut() {
+                s.push([r.state.x[0] as f32, r.state.x[1] as f32]);
+            }
         }
+        // The second component upwards, as in a plot (the viewer's 2D y axis points down).
+        rec.log_static(format!("/{name}/phase"), &rerun::Transform3D::from_scale([1.0, -1.0, 1.0]))?;
         rec.log_static(format!("/{name}/phase/path"), &LineStrips2D::new(strips))?;
         let point = format!("/{name}/phase/point");
         rec.log_static(point.as_str(), &Points2D::update_fields().with_radii([0.03]))?;
@@ -82,6 +87,9 @@ pub fn arc_layout(name: &str, labels: &[&str]) -> Blueprint {
         top.push(Spatial2DView::new(format!("{} against {}", labels[1], labels[0])).with_origin(format!("/{name}/phase")).into());
     }
     Blueprint::new(Horizontal::new(top))
+        .with_time_panel(TimePanel::new().with_timeline("t").with_play_state(PlayState::Following).with_state(PanelState::Collapsed))
+        .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
+        .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
 }
 
 fn check_labels<const N: usize>(name: &str, labels: &[&str]) -> Result<()> {

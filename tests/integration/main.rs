@@ -1,5 +1,6 @@
 //! synseek's integration tests, one crate (one link of rerun) with a module per concern.
 
+mod arm;
 mod cli;
 mod examples;
 mod faults;
