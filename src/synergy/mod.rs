@@ -55,9 +55,9 @@ use num_dual::DualSVec64;
 ///
 /// let f = Tilted { k: 0.5 };
 /// let p = Vector2::new(-0.6, 0.8);
-/// assert!((f.v_q(&p, 1) - 1.6 * 1.4).abs() < 1e-15);
+/// assert!((f.v_q(&p, 1) - 1.6 * 1.4f64).abs() < 1e-15);
 /// assert_eq!(best_mode(&f, &p), 2);
-/// assert!((mu(&f, &p, 1) - (1.6 * 1.4 - 1.6 * 0.6)).abs() < 1e-15);
+/// assert!((mu(&f, &p, 1) - (1.6 * 1.4 - 1.6 * 0.6f64)).abs() < 1e-15);
 /// // ∇V_2 = (-(1 - k p_2), -k W(p)).
 /// assert!((grad_v_q(&f, &p, 2) - Vector2::new(-0.6, -0.8)).norm() < 1e-15);
 /// let starts: Vec<_> = (0..32).map(|i| { let a = 0.1 + 0.196 * i as f64; Vector2::new(a.cos(), a.sin()) }).collect();

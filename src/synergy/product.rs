@@ -151,6 +151,7 @@ mod tests {
             .collect();
         let g = synergy_gap_on(&product, &TORUS, &target, &starts);
         let expected = g1.delta_star.min(g2.delta_star);
+        eprintln!("Δ1* = {}, Δ2* = {}, product Δ* = {} from {} critical points", g1.delta_star, g2.delta_star, g.delta_star, g.points.len());
         assert!((g.delta_star - expected).abs() < 1e-9, "Δ* = {} vs min(Δ1*, Δ2*) = min({}, {})", g.delta_star, g1.delta_star, g2.delta_star);
 
         // The critical points of each V_(q1, q2) are the pairs of the factors' critical points
