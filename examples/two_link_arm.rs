@@ -13,7 +13,7 @@
 //! own critical points elsewhere. The recording draws the
 //! arm (links, end-effector path) beside the torus's square chart, with θ, q, V and the distance.
 //!
-//! cargo run --release --example two_link_arm [-- SEED [OUT.rrd]]
+//! cargo run --release --example two_link_arm [-- OUT.rrd [SEED]]
 
 use std::f64::consts::PI;
 
@@ -207,8 +207,11 @@ fn log_arm(rec: &rerun::RecordingStream, trace: &Trace) -> anyhow::Result<()> {
 #[allow(dead_code)] // the integration tests include this file for `runs`, not for `main`
 fn main() -> anyhow::Result<()> {
     let mut args = std::env::args().skip(1);
-    let seed: u64 = args.next().map_or(Ok(1), |s| s.parse()).map_err(|e| anyhow::anyhow!("SEED: {e}"))?;
     let out = args.next().unwrap_or_else(|| "recordings/two_link_arm.rrd".into());
+    let seed: u64 = match args.next() {
+        Some(s) => s.parse().map_err(|e| anyhow::anyhow!("SEED must be a whole number >= 0, got {s:?}: {e}"))?,
+        None => 1,
+    };
     let (arm, traces) = runs(seed);
     for tr in &traces {
         let (a1, a2) = angles(tr.state.last().map_or(&[1.0, 0.0, 1.0, 0.0][..], |p| p));
