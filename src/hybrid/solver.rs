@@ -107,7 +107,9 @@ pub fn rk4_step<const N: usize, H: HybridSystem<N>>(
 ///    DifferentialEquations.jl's default `LeftRootFind` does; G then sees a point that is in D
 ///    only up to the event tolerance.
 ///
-/// If no image lies in C ∪ D, the jump is taken from x_b and the solution ends after it. The
+/// If no image lies in C ∪ D, the jump is taken from x_b and the solution ends after it. (With
+/// [`Priority::Flow`] this applies only when x_b is outside C; from x_b ∈ C ∩ D the solution
+/// flows on.) The
 /// second and third points matter for sets whose boundaries meet where the flow crosses them, as
 /// in the textbook bouncing ball, C = {h >= 0}, D = {h <= 0, v <= 0}, G(h, v) = (h, -e v): x_b has
 /// h ≈ -1e-12 < 0, so G(x_b) is in neither set, while G of a point with h = 0 (or of x_a, h > 0) is
@@ -470,7 +472,44 @@ mod tests {
             assert_eq!(after.state.x[1], -e * before.state.x[1], "G is applied to the pre-jump row");
         }
         let on_both = jumps.iter().filter(|(b, _)| b.state.x[0] == 0.0).count();
+        for w in arc.rows().windows(2) {
+            assert!(w[1].time.t >= w[0].time.t && w[1].time.j >= w[0].time.j, "the arc runs forward in (t, j)");
+        }
         eprintln!("textbook ball: largest impact-time error over 20 bounces {worst:e}; {on_both} jumps from h = 0 (C ∩ D), {} from h > 0 (before D)", 20 - on_both);
+    }
+
+    /// x' = -x on C = {x >= 0.3}, D = {0.2 <= x <= 0.3}, G(x) = -10: no point of the crossing has
+    /// an image in C ∪ D, so the jump is taken from the first point in D (at ln(1/0.3)) and the
+    /// solution ends there, left C ∪ D.
+    struct JumpOut;
+    impl HybridSystem<1> for JumpOut {
+        type Discrete = ();
+        fn flow_map(&self, _t: f64, x: &Vector1<f64>, _d: &()) -> Vector1<f64> {
+            -x
+        }
+        fn jump_map(&self, _t: f64, _s: &State<1, ()>) -> State<1, ()> {
+            State { x: Vector1::new(-10.0), d: () }
+        }
+        fn flow_guard(&self, _t: f64, s: &State<1, ()>) -> f64 {
+            s.x[0] - 0.3
+        }
+        fn jump_guard(&self, _t: f64, s: &State<1, ()>) -> f64 {
+            (0.3 - s.x[0]).min(s.x[0] - 0.2)
+        }
+    }
+
+    #[test]
+    fn a_jump_whose_every_image_leaves_c_and_d_is_taken_from_the_first_point_in_d() {
+        let opts = SolverOptions { step: 0.01, t_end: 5.0, ..Default::default() };
+        let mut arc = HybridArc::new();
+        let sol = simulate(&JumpOut, State { x: Vector1::new(1.0), d: () }, &opts, &mut arc);
+        let exact = (1.0f64 / 0.3).ln();
+        let Termination::LeftDomain { t } = sol.termination else { panic!("{:?}", sol.termination) };
+        assert!((t - exact).abs() < 1e-9, "{t} vs {exact}");
+        let jumps: Vec<_> = arc.jumps().collect();
+        assert_eq!(jumps.len(), 1);
+        assert!(jumps[0].0.state.x[0] <= 0.3, "from a point of D: {}", jumps[0].0.state.x[0]);
+        assert_eq!(jumps[0].1.state.x[0], -10.0);
     }
 
     /// D everywhere and G the identity: a jump map that chatters, with no flow in between.
