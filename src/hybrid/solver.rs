@@ -223,7 +223,7 @@ where
             let b = State { x: x_next, d: s.d };
             let guards_b = cached.unwrap_or_else(|| sys.guards(t_next, &b));
             cached = Some(guards_b);
-            if opts.priority == Priority::Jump || guards_b.0 < 0.0 {
+            if guards_b.1 >= 0.0 && (opts.priority == Priority::Jump || guards_b.0 < 0.0) {
                 let jump = place_jump(sys, time.t, &s, (sigma_a, sigma_b), (t_next, b, guards_b));
                 t_next = jump.t;
                 x_next = jump.before.x;
