@@ -146,7 +146,7 @@ fn main() -> anyhow::Result<()> {
         samples_per_second: 50.0,
         interrupt: None,
     };
-    let traces: Vec<_> = [Law::Hybrid, Law::Nonhybrid, Law::Averaged].into_iter().map(|law| run(&example, law, &settings).trace).collect();
+    let traces: Vec<_> = [Law::Hybrid, Law::Nonhybrid, Law::Averaged].into_iter().map(|law| run(&example, law, &settings).map(|o| o.trace)).collect::<Result<_, _>>()?;
     for tr in &traces {
         println!("{:9}: final distance {:.3}, {}", tr.controller, tr.distance.last().copied().unwrap_or(f64::NAN), tr.termination);
     }

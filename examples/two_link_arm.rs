@@ -167,11 +167,11 @@ pub fn setup(seed: u64) -> (Arm, RunSettings) {
     (arm, settings)
 }
 
-/// Hybrid, non-hybrid and averaged runs of one seed.
-pub fn runs(seed: u64) -> (Arm, Vec<Trace>) {
+/// Hybrid, non-hybrid and averaged runs of one seed (the settings checked by `run`).
+pub fn runs(seed: u64) -> Result<(Arm, Vec<Trace>), synseek::error::InputError> {
     let (arm, settings) = setup(seed);
-    let traces = [Law::Hybrid, Law::Nonhybrid, Law::Averaged].into_iter().map(|law| run(&arm, law, &settings).trace).collect();
-    (arm, traces)
+    let traces = [Law::Hybrid, Law::Nonhybrid, Law::Averaged].into_iter().map(|law| run(&arm, law, &settings).map(|o| o.trace)).collect::<Result<_, _>>()?;
+    Ok((arm, traces))
 }
 
 /// The number of q-jumps of a run.
@@ -212,7 +212,7 @@ fn main() -> anyhow::Result<()> {
         Some(s) => s.parse().map_err(|e| anyhow::anyhow!("SEED must be a whole number >= 0, got {s:?}: {e}"))?,
         None => 1,
     };
-    let (arm, traces) = runs(seed);
+    let (arm, traces) = runs(seed)?;
     for tr in &traces {
         let (a1, a2) = angles(tr.state.last().map_or(&[1.0, 0.0, 1.0, 0.0][..], |p| p));
         println!(

@@ -11,7 +11,7 @@ use two_link_arm::{PULL, q_jumps, runs};
 #[test]
 fn hybrid_reaches_the_stretched_arm_and_nonhybrid_stays_folded_on_seeds_1_to_5() {
     for seed in 1..=5 {
-        let (arm, traces) = runs(seed);
+        let (arm, traces) = runs(seed).expect("valid settings");
         let (hybrid, nonhybrid, averaged) = (&traces[0], &traces[1], &traces[2]);
         let last = |tr: &synseek::trace::Trace| nalgebra::Vector4::from_column_slice(tr.state.last().unwrap());
         for tr in &traces {
@@ -48,7 +48,7 @@ fn from_the_maximum_of_v_1_1_the_hybrid_law_jumps_at_once_and_reaches_the_target
     let top = gap.points.iter().filter(|c| c.q == 1).max_by(|a, b| arm.family().v_q(&a.p, 1).total_cmp(&arm.family().v_q(&b.p, 1))).expect("V_(1,1) has critical points");
     assert!(top.mu > settings.delta, "μ = {} at V_(1,1)'s maximum", top.mu);
     arm.p0 = top.p;
-    let trace = synseek::simulation::run(&arm, synseek::controller::Law::Hybrid, &settings).trace;
+    let trace = synseek::simulation::run(&arm, synseek::controller::Law::Hybrid, &settings).expect("valid settings").trace;
     let first = trace.events.iter().find(|e| matches!(e.kind, EventKind::QJump { .. })).expect("a q-jump");
     assert_eq!(first.t, 0.0);
     assert!(matches!(first.kind, EventKind::QJump { from: 1, to } if to != 1));
