@@ -9,6 +9,8 @@ use synseek::run::RunRequest;
 use synseek::scenario::Selection;
 use synseek::serve::ServeRequest;
 use synseek::study::{EpsRequest, MonteCarloRequest, StudyOutput};
+use synseek::sweep::noise::NoiseRequest;
+use synseek::sweep::noise_cli::NoiseStudyRequest;
 use synseek::sweep::monte_carlo::Shard;
 
 /// Where `run --connect` streams unless given a URL (the Rerun viewer's default).
@@ -74,7 +76,7 @@ pub struct ScenarioArgs {
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
     /// Controllers to run side by side, comma-separated (hybrid, nonhybrid, averaged,
-    /// synergistic); default: the scenario's.
+    /// synergistic, fixed-mode); default: the scenario's.
     #[arg(long, value_delimiter = ',')]
     pub controllers: Option<Vec<String>>,
     /// Seed of the theta schedule generator (and of a study's draws).
@@ -184,6 +186,28 @@ pub enum SweepCommand {
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
     },
+    /// The q-logic's hysteresis under measurement noise: success and q-jumps per (delta, noise level).
+    Noise {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        #[command(flatten)]
+        output: OutputArgs,
+        /// Noise levels: the budget of the logic point and of the measured point.
+        #[arg(long, value_delimiter = ',', default_value = "0,0.02,0.05,0.1")]
+        levels: Vec<f64>,
+        /// Hysteresis widths delta of the q-logic (19).
+        #[arg(long, value_delimiter = ',', default_value = "0.25,0.05,0.001")]
+        deltas: Vec<f64>,
+        /// Runs per (delta, level), each with its own seed.
+        #[arg(long, default_value_t = 20)]
+        runs: usize,
+        /// `uniform` (random in the ball) or `adversarial` (the maximiser of mu over the ball).
+        #[arg(long, default_value = "uniform")]
+        kind: String,
+        /// Seconds each noise value is held (default: the scenario's, or one sample period).
+        #[arg(long)]
+        hold: Option<f64>,
+    },
     /// Merge Monte Carlo shards (their JSON files) into the study's result.
     Merge {
         /// The shards' `.monte-carlo*.json` files.
@@ -204,4 +228,12 @@ pub fn eps_request(scenario: &ScenarioArgs, output: &OutputArgs, factors: &[f64]
 pub fn monte_carlo_request(scenario: &ScenarioArgs, output: &OutputArgs, runs: usize, threads: Option<usize>, shard: Option<&str>) -> Result<MonteCarloRequest, InputError> {
     let shard = shard.map(Shard::parse).transpose()?.unwrap_or(Shard::WHOLE);
     Ok(MonteCarloRequest { selection: scenario.selection(), runs, threads, shard, output: output.study() })
+}
+
+/// The noise sweep's request (`--kind` parsed).
+#[allow(clippy::too_many_arguments)]
+pub fn noise_request(scenario: &ScenarioArgs, output: &OutputArgs, levels: &[f64], deltas: &[f64], runs: usize, kind: &str, hold: Option<f64>) -> Result<NoiseStudyRequest, InputError> {
+    let kind = synseek::sweep::noise_cli::parse_kind(kind)?;
+    let sweep = NoiseRequest { levels: levels.to_vec(), deltas: deltas.to_vec(), runs, kind, hold };
+    Ok(NoiseStudyRequest { selection: scenario.selection(), sweep, output: output.study() })
 }

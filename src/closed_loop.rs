@@ -4,6 +4,9 @@
 //! State: the continuous part is p ∈ M ⊂ R^N (the oscillators η_i are exact functions of t); the
 //! discrete part is the logic mode q and the index k of the current θ interval. Jumps are the
 //! q-logic's (μ >= δ, located by root finding) and θ's switches (at scheduled times, hit exactly).
+//!
+//! With `[noise]` (`uncertainty::noise`, the Corollary "Robustness"), the q-logic sees the logic
+//! point p̃_L (μ in C and D, argmin in G) and the law measures at p̃_M, each held per interval.
 
 use std::cell::Cell;
 
@@ -16,6 +19,7 @@ use crate::manifold::Manifold;
 use crate::plant::{MAX_INPUTS, Plant, drive};
 use crate::synergy::{PotentialFamily, best_mode, grad_v_q, mu};
 use crate::uncertainty::Schedule;
+use crate::uncertainty::noise::HeldNoise;
 
 /// The discrete state: logic mode q ∈ {1, ..., |Q|} and θ interval index k.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,6 +48,10 @@ pub struct ClosedLoop<'a, const N: usize, E: Example<N>> {
     pub schedule: &'a Schedule,
     /// Amplitude a and radius r of the adversarial pull (the example says towards where and how).
     pub perturbation: Option<(f64, f64)>,
+    /// Where the pull points instead of the example's p# (`perturbation.toward`).
+    pub toward: Option<SVector<f64, N>>,
+    /// Measurement noise, if any.
+    pub noise: Option<HeldNoise>,
     /// η_k(t) at the last t asked for: RK4's 2nd and 3rd stages share t, and a step's 1st stage is
     /// the previous step's 4th, so half of the oscillator evaluations are repeats.
     eta_memo: Cell<(f64, [Vector2<f64>; MAX_INPUTS])>,
@@ -78,6 +86,8 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
             delta,
             schedule,
             perturbation,
+            toward: None,
+            noise: None,
             eta_memo: Cell::new((f64::NAN, [Vector2::zeros(); MAX_INPUTS])),
             v_memo: Cell::new(None),
         }
@@ -85,13 +95,13 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
 
     /// The measured potential V(x): V_q(p) with q-logic, W(p) without (memoised for one state).
     pub fn potential(&self, p: &SVector<f64, N>, q: usize) -> f64 {
-        let key = if self.law.has_logic() { q } else { 0 };
+        let key = if self.law.uses_family() { q } else { 0 };
         if let Some((x, k, v)) = self.v_memo.get() {
             if k == key && x == *p {
                 return v;
             }
         }
-        let v = if self.law.has_logic() { self.family.v_q(p, q) } else { self.family.w(p) };
+        let v = if self.law.uses_family() { self.family.v_q(p, q) } else { self.family.w(p) };
         self.v_memo.set(Some((*p, key, v)));
         v
     }
@@ -110,9 +120,52 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
         e
     }
 
+    /// The noise's interval at time t (0 without noise).
+    fn interval(&self, t: f64) -> u64 {
+        self.noise.as_ref().map_or(0, |n| n.settings.interval(t))
+    }
+
+    /// The held displacements of interval k (computed from (p, q) if they are adversarial and new).
+    fn held(&self, k: u64, p: &SVector<f64, N>, q: usize) -> Option<crate::uncertainty::noise::Held> {
+        // The adversary maximises g = V_q - min_{q' != q} V_q' (μ = max(g, 0), `uncertainty::noise`).
+        let gap = |x: &SVector<f64, N>| {
+            let others = (1..=self.family.modes()).filter(|&m| m != q).map(|m| self.family.v_q(x, m)).fold(f64::INFINITY, f64::min);
+            self.family.v_q(x, q) - others
+        };
+        self.noise.as_ref().map(|n| n.held(k, p, &gap))
+    }
+
+    /// The noise's held displacements of interval k, if they were met (for observers and tests).
+    pub fn noise_held(&self, k: u64) -> Option<crate::uncertainty::noise::Held> {
+        self.noise.as_ref().and_then(|n| n.cached(k))
+    }
+
+    /// p̃_L, the point the q-logic sees at time t (p without noise).
+    pub fn logic_point(&self, t: f64, p: &SVector<f64, N>, q: usize) -> SVector<f64, N> {
+        match (&self.noise, self.held(self.interval(t), p, q)) {
+            (Some(n), Some(h)) if n.settings.logic > 0.0 => n.displacement.apply(p, &h.logic),
+            _ => *p,
+        }
+    }
+
+    /// p̃_M, the point the law measures at in noise interval k (p without noise).
+    fn measured_point(&self, k: u64, p: &SVector<f64, N>, q: usize) -> SVector<f64, N> {
+        match (&self.noise, self.held(k, p, q)) {
+            (Some(n), Some(h)) if n.settings.measurement > 0.0 => n.displacement.apply(p, &h.measurement),
+            _ => *p,
+        }
+    }
+
     /// The inputs u_i the controller applies at (t, p, q).
     /// (A fixed-size array, not a Vec: this runs at every integrator stage.)
     pub fn inputs(&self, t: f64, p: &SVector<f64, N>, d: &Mode) -> [f64; MAX_INPUTS] {
+        self.inputs_in(t, p, d, self.interval(t))
+    }
+
+    /// The inputs in noise interval k: the law measures at p̃_M.
+    fn inputs_in(&self, t: f64, x: &SVector<f64, N>, d: &Mode, k: u64) -> [f64; MAX_INPUTS] {
+        let pm = self.measured_point(k, x, d.q);
+        let p = &pm;
         let r = self.plant.inputs();
         let mut u = [0.0; MAX_INPUTS];
         let mut fill = |f: &dyn Fn(usize) -> f64| {
@@ -121,7 +174,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
             }
         };
         match self.law {
-            Law::Hybrid | Law::Nonhybrid => {
+            Law::Hybrid | Law::Nonhybrid | Law::FixedMode => {
                 let phase = self.es.phase(self.potential(p, d.q));
                 let etas = self.etas(t);
                 fill(&|i| self.es.input_with(i, phase, &etas));
@@ -133,13 +186,13 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
                 let theta = self.schedule.theta(d.k);
                 fill(&|i| {
                     let th = self.plant.direction_of(i).map_or(1.0, |k| theta[k] as f64);
-                    -self.es.gamma * th * g.dot(&self.plant.b(p, i))
+                    -self.es.gamma * th * g.dot(&self.plant.b(x, i))
                 });
             }
             Law::Synergistic => {
                 // Designed for θ = 1: u_i = -γ <∇V_q, b_i>.
                 let g = grad_v_q(self.family, p, d.q);
-                fill(&|i| -self.es.gamma * g.dot(&self.plant.b(p, i)));
+                fill(&|i| -self.es.gamma * g.dot(&self.plant.b(x, i)));
             }
         }
         u
@@ -150,34 +203,39 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
         let d = self.disturbance(&s.x);
         Measurement {
             v: self.potential(&s.x, s.d.q),
-            mu: if self.law.has_logic() { mu(self.family, &s.x, s.d.q) } else { 0.0 },
+            // μ is shown for fixed-mode too: where it exceeds δ the logic it lacks would jump.
+            mu: if self.law.uses_family() { mu(self.family, &s.x, s.d.q) } else { 0.0 },
             u: self.inputs(t, &s.x, &s.d)[..self.plant.inputs()].to_vec(),
             perturbation: d.norm(),
         }
     }
 
     fn disturbance(&self, p: &SVector<f64, N>) -> SVector<f64, N> {
-        self.perturbation.map_or(SVector::zeros(), |(a, r)| self.example.disturbance(p, a, r))
+        self.perturbation.map_or(SVector::zeros(), |(a, r)| match &self.toward {
+            Some(toward) => self.example.disturbance_toward(p, a, r, toward),
+            None => self.example.disturbance(p, a, r),
+        })
     }
 
     fn schedule_guard(&self, t: f64, k: usize) -> f64 {
         self.schedule.times.get(k).map_or(f64::NEG_INFINITY, |&ts| t - ts)
     }
 
-    /// μ(p, q) - δ, eq. (19): every V_q' once, keeping V_q for the next flow evaluation.
-    fn logic_guard(&self, s: &State<N, Mode>) -> f64 {
+    /// μ(p̃_L, q) - δ, eq. (19): every V_q' once, keeping V_q for the next flow evaluation.
+    fn logic_guard(&self, t: f64, s: &State<N, Mode>) -> f64 {
         if !self.law.has_logic() {
             return f64::NEG_INFINITY;
         }
+        let x = self.logic_point(t, &s.x, s.d.q);
         let (mut vq, mut min) = (f64::NAN, f64::INFINITY);
         for m in 1..=self.family.modes() {
-            let v = self.family.v_q(&s.x, m);
+            let v = self.family.v_q(&x, m);
             if m == s.d.q {
                 vq = v;
             }
             min = min.min(v);
         }
-        self.v_memo.set(Some((s.x, s.d.q, vq)));
+        self.v_memo.set(Some((x, s.d.q, vq)));
         vq - min - self.delta
     }
 }
@@ -187,41 +245,49 @@ impl<const N: usize, E: Example<N>> HybridSystem<N> for ClosedLoop<'_, N, E> {
 
     fn flow_map(&self, t: f64, p: &SVector<f64, N>, d: &Mode) -> SVector<f64, N> {
         let theta = self.schedule.theta(d.k);
+        let k = self.noise.as_ref().map_or(0, HeldNoise::step_interval);
         let flow = match self.law {
             Law::Averaged => {
-                let g = grad_v_q(self.family, p, d.q);
+                let g = grad_v_q(self.family, &self.measured_point(k, p, d.q), d.q);
                 self.plant.averaged_flow(p, &g, theta, self.es.gamma)
             }
-            _ => drive(self.plant, p, theta, &self.inputs(t, p, d)),
+            _ => drive(self.plant, p, theta, &self.inputs_in(t, p, d, k)),
         };
         flow + self.disturbance(p)
     }
 
-    /// G: a due θ switch first (k + 1), else the q-logic's reset q⁺ ∈ argmin V_q(p).
+    /// G: a due θ switch first (k + 1), else the q-logic's reset q⁺ ∈ argmin V_q(p̃_L).
     fn jump_map(&self, t: f64, s: &State<N, Mode>) -> State<N, Mode> {
         let mut d = s.d;
         if self.schedule_guard(t, d.k) >= 0.0 {
             d.k += 1;
         } else {
-            d.q = best_mode(self.family, &s.x);
+            d.q = best_mode(self.family, &self.logic_point(t, &s.x, s.d.q));
         }
         State { x: s.x, d }
     }
 
     /// C: μ <= δ (eq. (19)) and the dwell timer has not passed its switch time.
     fn flow_guard(&self, t: f64, s: &State<N, Mode>) -> f64 {
-        (-self.schedule_guard(t, s.d.k)).min(-self.logic_guard(s))
+        (-self.schedule_guard(t, s.d.k)).min(-self.logic_guard(t, s))
     }
 
     /// D: μ >= δ, or a θ switch is due.
     fn jump_guard(&self, t: f64, s: &State<N, Mode>) -> f64 {
-        self.schedule_guard(t, s.d.k).max(self.logic_guard(s))
+        self.schedule_guard(t, s.d.k).max(self.logic_guard(t, s))
     }
 
     /// μ is computed once for both guards.
     fn guards(&self, t: f64, s: &State<N, Mode>) -> (f64, f64) {
-        let (sched, logic) = (self.schedule_guard(t, s.d.k), self.logic_guard(s));
+        let (sched, logic) = (self.schedule_guard(t, s.d.k), self.logic_guard(t, s));
         ((-sched).min(-logic), sched.max(logic))
+    }
+
+    /// The held noise of a step is that of its start.
+    fn begin_step(&self, t: f64) {
+        if let Some(n) = &self.noise {
+            n.begin_step(t);
+        }
     }
 
     fn next_scheduled(&self, t: f64) -> Option<f64> {

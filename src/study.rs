@@ -104,7 +104,7 @@ pub fn sweep_merge(files: &[PathBuf], out: &Path) -> anyhow::Result<String> {
 }
 
 /// A study whose runs a signal cut short would report wrong rates and errors: write nothing.
-fn stopped_early() -> anyhow::Result<()> {
+pub(crate) fn stopped_early() -> anyhow::Result<()> {
     if crate::interrupt::requested() {
         return Err(crate::interrupt::Interrupted("the study's runs were stopped early, so nothing was written".into()).into());
     }

@@ -8,7 +8,10 @@
 //!   the reference the ES runs approach as ε -> 0 (Theorem 2).
 //! - `synergistic`: the vanilla model-based synergistic feedback u_i = -γ <∇V_q, b_i> with the same
 //!   q-logic, designed as if θ = 1 and applied to the true switching plant.
+//! - `fixed-mode`: the ablation of the q-logic (`fixed_mode`): the law (11) on the single warped
+//!   potential V_{q0}, q never jumps. It tells "the warp helps" from "the switching helps".
 
+mod fixed_mode;
 mod minimum_seeking;
 mod oscillator;
 
@@ -29,11 +32,13 @@ pub enum Law {
     Averaged,
     /// The model-based synergistic feedback designed for θ = 1.
     Synergistic,
+    #[serde(rename = "fixed-mode")]
+    FixedMode,
 }
 
 impl Law {
     /// Every law, in the order of the help texts.
-    pub const ALL: [Law; 4] = [Law::Hybrid, Law::Nonhybrid, Law::Averaged, Law::Synergistic];
+    pub const ALL: [Law; 5] = [Law::Hybrid, Law::Nonhybrid, Law::Averaged, Law::Synergistic, Law::FixedMode];
 
     /// The name scenario files and the command line use.
     pub fn name(self) -> &'static str {
@@ -42,6 +47,7 @@ impl Law {
             Law::Nonhybrid => "nonhybrid",
             Law::Averaged => "averaged",
             Law::Synergistic => "synergistic",
+            Law::FixedMode => fixed_mode::NAME,
         }
     }
 
@@ -50,14 +56,24 @@ impl Law {
         Law::ALL.into_iter().find(|l| l.name() == name)
     }
 
-    /// Whether the law runs the q-logic (19) on the family {V_q}; otherwise it uses W alone.
+    /// Whether the law runs the q-logic (19): jumps of q when μ >= δ.
     pub fn has_logic(self) -> bool {
+        !matches!(self, Law::Nonhybrid | Law::FixedMode)
+    }
+
+    /// Whether the law uses the family {V_q} (at its current q); otherwise it uses W alone.
+    pub fn uses_family(self) -> bool {
         !matches!(self, Law::Nonhybrid)
     }
 
     /// Whether the law is the oscillatory, model-free law (11) (needs the fine step).
     pub fn is_oscillatory(self) -> bool {
-        matches!(self, Law::Hybrid | Law::Nonhybrid)
+        matches!(self, Law::Hybrid | Law::Nonhybrid | Law::FixedMode)
+    }
+
+    /// The names of every law, for messages.
+    pub fn names() -> String {
+        Law::ALL.iter().map(|l| l.name()).collect::<Vec<_>>().join(", ")
     }
 }
 

@@ -41,6 +41,10 @@ impl Example<2> for Circle {
     type Plant = CirclePlant;
     type Family = CircleFamily;
 
+    /// Noise displaces the point as `uncertainty::noise` describes for this space.
+    fn displacement(&self) -> crate::uncertainty::noise::Displacement {
+        crate::uncertainty::noise::Displacement::Circle
+    }
     fn plant(&self) -> &CirclePlant {
         &CirclePlant
     }

@@ -57,6 +57,10 @@ impl Example<3> for Holonomic {
     type Plant = HolonomicPlant;
     type Family = CylinderFamily;
 
+    /// Noise displaces the point as `uncertainty::noise` describes for this space.
+    fn displacement(&self) -> crate::uncertainty::noise::Displacement {
+        crate::uncertainty::noise::Displacement::Plane(self.vehicle.chart)
+    }
     fn plant(&self) -> &HolonomicPlant {
         &self.plant
     }
@@ -84,9 +88,9 @@ impl Example<3> for Holonomic {
     fn scene(&self) -> Scene {
         Scene { dim: SceneDim::Two, items: self.vehicle.scene_items(), rigid_body: false }
     }
-    /// The pull of NOTES towards z# in the plane, pushed forward by Dφ.
-    fn disturbance(&self, p: &SVector<f64, 3>, amplitude: f64, radius: f64) -> SVector<f64, 3> {
-        self.vehicle.pull(p.as_slice(), amplitude, radius)
+    /// The pull of NOTES towards φ^-1(toward) (z# by default) in the plane, pushed forward by Dφ.
+    fn disturbance_toward(&self, p: &SVector<f64, 3>, amplitude: f64, radius: f64, toward: &SVector<f64, 3>) -> SVector<f64, 3> {
+        self.vehicle.pull(p.as_slice(), amplitude, radius, toward.as_slice())
     }
     fn clearance(&self, p: &SVector<f64, 3>) -> Option<f64> {
         Some(self.vehicle.clearance(p.as_slice()))

@@ -29,6 +29,7 @@ use crate::plant::Plant;
 use crate::scene::{Projection, Scene};
 use crate::uncertainty::Rng;
 use crate::synergy::PotentialFamily;
+use crate::uncertainty::noise::Displacement;
 
 /// One of the paper's examples, instantiated from a scenario.
 pub trait Example<const N: usize>: Sync {
@@ -71,11 +72,16 @@ pub trait Example<const N: usize>: Sync {
     /// The static picture.
     fn scene(&self) -> Scene;
 
-    /// The adversarial perturbation d(p) with amplitude a and radius r (NOTES): by default the
-    /// ambient pull towards p#, projected on T_pM. An example whose pull lives elsewhere (the
-    /// vehicles, in the plane) overrides it.
+    /// The adversarial perturbation d(p) with amplitude a and radius r (NOTES), towards p#.
     fn disturbance(&self, p: &SVector<f64, N>, amplitude: f64, radius: f64) -> SVector<f64, N> {
-        Perturbation { amplitude, radius, toward: self.bad_point() }.at(self.plant().manifold(), p)
+        self.disturbance_toward(p, amplitude, radius, &self.bad_point())
+    }
+
+    /// The same pull towards another point of M (`perturbation.toward`, e.g. a critical point of
+    /// V_q rather than of W): by default the ambient pull projected on T_pM. An example whose pull
+    /// lives elsewhere (the vehicles, in the plane) overrides it.
+    fn disturbance_toward(&self, p: &SVector<f64, N>, amplitude: f64, radius: f64, toward: &SVector<f64, N>) -> SVector<f64, N> {
+        Perturbation { amplitude, radius, toward: *toward }.at(self.plant().manifold(), p)
     }
 
     /// Clearance between the vehicle and the obstacle's true shape (negative when penetrating),
@@ -83,6 +89,9 @@ pub trait Example<const N: usize>: Sync {
     fn clearance(&self, _p: &SVector<f64, N>) -> Option<f64> {
         None
     }
+
+    /// How measurement noise displaces a point of this example's space (`uncertainty::noise`).
+    fn displacement(&self) -> Displacement;
 
     /// How the law (11) drives each input: by default input i by oscillator i.
     fn es_inputs(&self) -> Vec<EsInput> {

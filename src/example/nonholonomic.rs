@@ -103,6 +103,10 @@ impl Example<5> for Nonholonomic {
     type Plant = NonholonomicPlant;
     type Family = CylinderFamily;
 
+    /// Noise displaces the point as `uncertainty::noise` describes for this space.
+    fn displacement(&self) -> crate::uncertainty::noise::Displacement {
+        crate::uncertainty::noise::Displacement::Plane(self.vehicle.chart)
+    }
     fn plant(&self) -> &NonholonomicPlant {
         &self.plant
     }
@@ -138,9 +142,10 @@ impl Example<5> for Nonholonomic {
     fn scene(&self) -> Scene {
         Scene { dim: SceneDim::Two, items: self.vehicle.scene_items(), rigid_body: false }
     }
-    /// The pull of NOTES towards z# in the plane, pushed forward to μ; it does not turn the heading.
-    fn disturbance(&self, p: &SVector<f64, 5>, amplitude: f64, radius: f64) -> SVector<f64, 5> {
-        lift(&self.vehicle.pull(p.as_slice(), amplitude, radius))
+    /// The pull of NOTES towards φ^-1(toward) (z# by default) in the plane, pushed forward to μ; it
+    /// does not turn the heading.
+    fn disturbance_toward(&self, p: &SVector<f64, 5>, amplitude: f64, radius: f64, toward: &SVector<f64, 5>) -> SVector<f64, 5> {
+        lift(&self.vehicle.pull(p.as_slice(), amplitude, radius, toward.as_slice()))
     }
     fn clearance(&self, p: &SVector<f64, 5>) -> Option<f64> {
         Some(self.vehicle.clearance(p.as_slice()))

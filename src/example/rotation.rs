@@ -45,6 +45,10 @@ impl Example<9> for RigidBody {
     type Plant = AttitudePlant;
     type Family = RotationFamily;
 
+    /// Noise displaces the point as `uncertainty::noise` describes for this space.
+    fn displacement(&self) -> crate::uncertainty::noise::Displacement {
+        crate::uncertainty::noise::Displacement::Body
+    }
     fn plant(&self) -> &AttitudePlant {
         &AttitudePlant
     }

@@ -42,6 +42,10 @@ impl Example<3> for Sphere2 {
     type Plant = SpherePlant;
     type Family = SphereFamily;
 
+    /// Noise displaces the point as `uncertainty::noise` describes for this space.
+    fn displacement(&self) -> crate::uncertainty::noise::Displacement {
+        crate::uncertainty::noise::Displacement::Sphere
+    }
     fn plant(&self) -> &SpherePlant {
         &SpherePlant
     }

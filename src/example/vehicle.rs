@@ -66,10 +66,11 @@ impl Vehicle {
     }
 
     /// The pull of NOTES in the plane, d_z(z) = a β(|z - z#| / r) (z# - z), pushed forward to
-    /// μ = φ(z) by Dφ(z) (the same vector field in the chart, as b_i = Dφ e_i is).
-    pub fn pull(&self, p: &[f64], amplitude: f64, radius: f64) -> Vector3<f64> {
+    /// μ = φ(z) by Dφ(z) (the same vector field in the chart, as b_i = Dφ e_i is); z# = φ^-1 of
+    /// the first three coordinates of `toward` (the bad point (ρ*, -ϑ*) by default).
+    pub fn pull(&self, p: &[f64], amplitude: f64, radius: f64, toward: &[f64]) -> Vector3<f64> {
         let z = self.position(p);
-        let toward = self.chart.phi_inv(&self.bad_mu());
+        let toward = self.position(toward);
         let dz = Perturbation { amplitude, radius, toward }.ambient(&z);
         self.chart.jacobian_at(&Vector3::new(p[0], p[1], p[2])) * dz
     }
@@ -162,12 +163,13 @@ mod tests {
         let v = paper();
         let z = Vector2::new(0.2, -2.3);
         let mu = v.chart.phi(&z);
-        let d = v.pull(mu.as_slice(), 1.5, 0.5);
+        let bad = v.bad_mu();
+        let d = v.pull(mu.as_slice(), 1.5, 0.5, bad.as_slice());
         let dz = Perturbation { amplitude: 1.5, radius: 0.5, toward: Vector2::new(0.0, -2.0) }.ambient(&z);
         assert!(dz.norm() > 0.1, "inside the pull's radius");
         let h = 1e-6;
         let fd = (v.chart.phi(&(z + dz * h)) - v.chart.phi(&(z - dz * h))) / (2.0 * h);
         assert!((fd - d).norm() < 1e-7 * d.norm(), "{fd:?} vs {d:?}");
-        assert_eq!(v.pull(v.chart.phi(&Vector2::new(0.0, 3.0)).as_slice(), 1.5, 0.5), Vector3::zeros());
+        assert_eq!(v.pull(v.chart.phi(&Vector2::new(0.0, 3.0)).as_slice(), 1.5, 0.5, bad.as_slice()), Vector3::zeros());
     }
 }

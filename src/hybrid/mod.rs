@@ -108,6 +108,11 @@ pub trait HybridSystem<const N: usize> {
         None
     }
 
+    /// Called before every flow step from its start time t (its root-finding trials start there
+    /// too): a system whose inputs are sampled and held over intervals that end on step
+    /// boundaries uses it to hold them for the whole step, whose last stage lies on the boundary.
+    fn begin_step(&self, _t: f64) {}
+
     /// Maps `x` back onto the manifold the system evolves on (a retraction); identity in R^N.
     fn retract(&self, x: &SVector<f64, N>) -> SVector<f64, N> {
         *x

@@ -207,6 +207,7 @@ where
             }
         }
         let h = t_next - time.t;
+        sys.begin_step(time.t);
         let mut x_next = rk4_step(sys, time.t, &s.x, &s.d, h);
         steps += 1;
         let next = State { x: x_next, d: s.d };

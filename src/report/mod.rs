@@ -20,6 +20,9 @@ use crate::sweep::eps::{EpsSweep, eps_sweep};
 /// The ε factors of the report's sweeps.
 pub const FACTORS: [f64; 3] = [1.0, 0.5, 0.25];
 
+/// The claim of the escape scenarios (`*-escape`): the q-logic's part of the paper's argument.
+const ESCAPE_CLAIM: &str = "the synergy at work (Sec. 3, Definition 6): from a critical point of V_1 other than the target, held there by the pull, the hybrid law jumps to q = 2 at once and reaches the target; the same law on V_1 without the q-logic (fixed-mode) stays trapped.";
+
 /// Per (scenario, controller): the runs of every seed.
 struct Row {
     scenario: String,
@@ -92,7 +95,11 @@ pub fn report(out: &Path, seeds: &[u64], readme: Option<&Path>) -> anyhow::Resul
     writeln!(md, "## Summary\n\n{table}")?;
     for (s, sweep) in sources.iter().zip(&sweeps) {
         let c = &s.config;
-        let claim = registry::find(&c.example).map(|r| r.claim).unwrap_or("(the example is not registered)");
+        let claim = if c.name.ends_with("-escape") {
+            ESCAPE_CLAIM
+        } else {
+            registry::find(&c.example).map(|r| r.claim).unwrap_or("(the example is not registered)")
+        };
         writeln!(md, "## {}\n\n**Claim.** {}\n", c.name, claim)?;
         writeln!(md, "Per-seed verdicts (`synseek run {} --seed S`; tolerance {}, horizon {} s):\n", c.name, c.tolerance, c.t_end)?;
         writeln!(md, "| controller | seed | final distance | time to target | success | q jumps | theta switches | min clearance |\n|---|---|---|---|---|---|---|---|")?;

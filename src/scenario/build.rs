@@ -102,14 +102,19 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
         check_steps(&source.origin, "solver.smooth_step", smooth_step, c.t_end, "smooth_step")?;
     }
     let perturbation = (c.perturbation.amplitude > 0.0).then_some((c.perturbation.amplitude, c.perturbation.radius));
-    if c.perturbation.toward.is_some() {
-        return refuse(&source.origin, "perturbation.toward", "is not supported for this example yet; the pull is towards its bad point p#");
+    let toward = super::robustness::toward(&ck, c, registration)?;
+    let mut steps = vec![("the dither's step", solver.step)];
+    if c.controllers.iter().any(|l| !l.is_oscillatory()) {
+        steps.push(("solver.smooth_step", smooth_step));
     }
+    let noise = super::robustness::noise(&ck, c, &steps)?;
     let settings = RunSettings {
         es,
         delta: c.delta,
         schedule,
         perturbation,
+        toward,
+        noise,
         q0: c.q0,
         solver,
         smooth_step,

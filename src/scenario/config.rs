@@ -77,6 +77,9 @@ pub struct ScenarioConfig {
     pub psi0: Option<Vec<f64>>,
     /// The adversarial pull towards p#.
     pub perturbation: PerturbationConfig,
+    /// Measurement noise (`uncertainty::noise`); absent: none.
+    #[serde(default)]
+    pub noise: Option<crate::uncertainty::noise::NoiseConfig>,
     #[serde(default)]
     /// Numerical settings (defaults if absent).
     pub solver: SolverConfig,
@@ -137,4 +140,9 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("so3", include_str!("../../assets/scenarios/so3.toml")),
     ("holonomic", include_str!("../../assets/scenarios/holonomic.toml")),
     ("nonholonomic", include_str!("../../assets/scenarios/nonholonomic.toml")),
+    ("circle-escape", include_str!("../../assets/scenarios/circle-escape.toml")),
+    ("sphere-escape", include_str!("../../assets/scenarios/sphere-escape.toml")),
+    ("so3-escape", include_str!("../../assets/scenarios/so3-escape.toml")),
+    ("holonomic-escape", include_str!("../../assets/scenarios/holonomic-escape.toml")),
+    ("nonholonomic-escape", include_str!("../../assets/scenarios/nonholonomic-escape.toml")),
 ];

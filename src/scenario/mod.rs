@@ -8,6 +8,7 @@ mod overrides;
 mod registration;
 pub mod registry;
 mod selection;
+pub mod robustness;
 mod validate;
 
 pub use build::{Prepared, prepare};

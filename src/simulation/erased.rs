@@ -36,6 +36,10 @@ pub trait Runnable: Send + Sync + Debug {
     fn validate(&self, law: Law, settings: &RunSettings) -> Result<(), InputError>;
     /// The solver against a plain RK4 loop over the same closed loop (the benchmark).
     fn solver_overhead(&self, law: Law, settings: &RunSettings, repeats: usize) -> Overhead;
+    /// The initial state p(0) in the state's coordinates (`perturbation.toward` is built as one).
+    fn initial_state(&self) -> Vec<f64>;
+    /// An estimate of the Lipschitz constant of μ along `trace` (see `sweep::noise::lipschitz_along`).
+    fn mu_lipschitz(&self, trace: &Trace) -> f64;
     /// The typed example, for code that knows which it is (`downcast_ref::<Typed<N, E>>()`).
     fn as_any(&self) -> &dyn Any;
 }
@@ -77,6 +81,12 @@ where
     }
     fn solver_overhead(&self, law: Law, settings: &RunSettings, repeats: usize) -> Overhead {
         overhead(&self.0, law, settings, repeats)
+    }
+    fn initial_state(&self) -> Vec<f64> {
+        self.0.initial().as_slice().to_vec()
+    }
+    fn mu_lipschitz(&self, trace: &Trace) -> f64 {
+        crate::sweep::noise::lipschitz_along(&self.0, trace)
     }
     fn as_any(&self) -> &dyn Any {
         self

@@ -29,6 +29,10 @@ pub struct RunSettings {
     pub schedule: Schedule,
     /// Amplitude a and radius r of the pull towards the example's p# (or `toward`).
     pub perturbation: Option<(f64, f64)>,
+    /// The point the pull is towards, in the state's coordinates, if not the example's p#.
+    pub toward: Option<Vec<f64>>,
+    /// Measurement noise (`[noise]`), if any.
+    pub noise: Option<crate::uncertainty::noise::NoiseSettings>,
     /// q(0).
     pub q0: usize,
     /// The solver's settings (the dither's step).
@@ -70,7 +74,9 @@ pub fn run_watched<const N: usize, E: Example<N>>(
     watch: Option<&mut dyn FnMut(&Trace)>,
 ) -> RunOutput {
     let plant = example.plant();
-    let system = ClosedLoop::new(example, law, &settings.es, settings.delta, &settings.schedule, settings.perturbation);
+    let mut system = ClosedLoop::new(example, law, &settings.es, settings.delta, &settings.schedule, settings.perturbation);
+    system.toward = settings.toward.as_deref().map(nalgebra::SVector::<f64, N>::from_column_slice);
+    system.noise = settings.noise.clone().map(|n| crate::uncertainty::noise::HeldNoise::new(n, example.displacement()));
     let mut solver = settings.solver.clone();
     if !law.is_oscillatory() {
         // No dither to resolve: the averaged and model-based flows are smooth.

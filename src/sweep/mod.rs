@@ -4,6 +4,9 @@
 
 pub mod eps;
 pub mod monte_carlo;
+pub mod noise;
+pub mod noise_cli;
+pub mod noise_figure;
 pub mod stats;
 
 use crate::error::InputError;

@@ -3,9 +3,11 @@
 //! A simulation needs one solution of the set-valued automaton (14): `automaton` draws one from a
 //! seed, or the user gives the switch times and values. Either way the schedule is checked against
 //! the dwell-time bound (15a) and the activation-time bound (15b) over every window (`bounds`).
+//! `noise` is the other uncertainty of the Corollary "Robustness": perturbed measurements.
 
 mod automaton;
 mod bounds;
+pub mod noise;
 mod rng;
 
 pub use automaton::{AutomatonParams, generate};

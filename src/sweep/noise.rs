@@ -1,0 +1,273 @@
+//! `synseek sweep noise`: the hysteresis of the q-logic under measurement noise (the Corollary
+//! "Robustness", perturbations d_1, d_2, d_4; `uncertainty::noise`). For each δ and each noise
+//! level b (the budget of both the logic point and the measured point), N runs of the hybrid law
+//! from the scenario's initial state, run i with its own seed (θ schedule and noise), report the
+//! success rate with its 95% Wilson interval, the q-jumps per run and per second (median and 90th
+//! percentile) and the abnormal terminations (the Zeno guard among them).
+//!
+//! The hypothesis, from the theory of hysteresis: a jump needs μ(p̃_L, q) >= δ, and right after a
+//! jump μ(p̃_L, q⁺) = 0, so a second jump within one held interval is impossible and between
+//! intervals it needs μ to rise by δ, which noise alone can do only if its budget is of the order
+//! of δ / L, L a Lipschitz constant of μ (with respect to the example's distance). Noise well
+//! below δ / L should not make the logic chatter; as δ -> 0 the jump count should grow sharply
+//! with the noise. The sweep reports an estimate of L (the largest difference quotient of μ over
+//! pairs of nearby points along the runs of the first cell) so that b can be read against δ / L.
+//!
+//! Run (δ, b, i) is a pure function of the scenario, δ, b, the study's seed and i, so the result
+//! does not depend on the thread count.
+
+use std::collections::BTreeMap;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::monte_carlo::run_seed;
+use super::stats::{quantile, wilson};
+use super::variant;
+use crate::controller::Law;
+use crate::error::InputError;
+use crate::scenario::{Prepared, Source};
+use crate::summary::summarize;
+use crate::trace::{EventKind, Trace};
+use crate::uncertainty::noise::{NoiseConfig, NoiseKind};
+
+/// One run of the sweep.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct NoiseRun {
+    pub delta: f64,
+    pub level: f64,
+    pub index: usize,
+    pub seed: u64,
+    pub success: bool,
+    pub final_distance: f64,
+    pub q_jumps: usize,
+    /// q-jumps per second of the run's duration.
+    pub jumps_per_second: f64,
+    pub termination: String,
+}
+
+/// The statistics of one (δ, level) cell.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct NoiseCell {
+    pub delta: f64,
+    pub level: f64,
+    pub runs: usize,
+    pub successes: usize,
+    pub success_rate: f64,
+    pub wilson_95: (f64, f64),
+    pub jumps_median: f64,
+    pub jumps_p90: f64,
+    pub jumps_per_second_median: f64,
+    pub jumps_per_second_p90: f64,
+    /// Terminations other than "time reached", with their counts (the Zeno guard is "zeno").
+    pub abnormal: BTreeMap<String, usize>,
+}
+
+/// The study, `<out>/<scenario>.noise-sweep.json`.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct NoiseSweep {
+    pub scenario: String,
+    pub seed: u64,
+    pub controller: String,
+    pub kind: String,
+    /// Seconds each displacement is held.
+    pub hold: f64,
+    pub t_end: f64,
+    pub tolerance: f64,
+    pub deltas: Vec<f64>,
+    pub levels: Vec<f64>,
+    /// An estimate of the Lipschitz constant L of μ(·, q) along the runs (see the module doc).
+    pub lipschitz_estimate: f64,
+    pub cells: Vec<NoiseCell>,
+    pub runs: Vec<NoiseRun>,
+}
+
+/// What the sweep asks for.
+#[derive(Debug, Clone)]
+pub struct NoiseRequest {
+    pub levels: Vec<f64>,
+    pub deltas: Vec<f64>,
+    pub runs: usize,
+    pub kind: NoiseKind,
+    pub hold: Option<f64>,
+}
+
+/// The sweep's result, and the hybrid trace of run 0 at the largest level for each δ (for the
+/// recording).
+pub fn noise_sweep(source: &Source, req: &NoiseRequest) -> Result<(NoiseSweep, Vec<Trace>), InputError> {
+    if req.runs == 0 {
+        return Err(InputError::new("--runs", "must be at least 1"));
+    }
+    if req.levels.is_empty() || req.deltas.is_empty() {
+        return Err(InputError::new("--levels", "give at least one noise level and one delta"));
+    }
+    for l in &req.levels {
+        if !(l.is_finite() && *l >= 0.0) {
+            return Err(InputError::new("--levels", format!("noise levels must be finite and >= 0, got {l}")));
+        }
+    }
+    let seed = source.config.seed;
+    let top = req.levels.iter().copied().fold(f64::MIN, f64::max);
+    // Every variant checked first (δ in the family's range, the hold a multiple of the step).
+    let mut jobs: Vec<(f64, f64, usize, u64, Prepared)> = Vec::new();
+    for &delta in &req.deltas {
+        for &level in &req.levels {
+            for i in 0..req.runs {
+                let s = run_seed(seed, i);
+                let p = variant(source, |c| {
+                    c.delta = delta;
+                    c.seed = s;
+                    c.controllers = vec![Law::Hybrid];
+                    c.noise = Some(NoiseConfig { kind: req.kind, logic: level, measurement: level, hold: req.hold.or(c.noise.as_ref().and_then(|n| n.hold)) });
+                })
+                .map_err(|e| InputError::new(format!("--deltas {delta} / --levels {level}: {}", e.context), e.message))?;
+                jobs.push((delta, level, i, s, p));
+            }
+        }
+    }
+    let hold = jobs[0].4.settings.noise.as_ref().map_or(1.0 / source.config.solver.samples_per_second, |n| n.hold);
+    let outputs: Vec<(NoiseRun, Option<Trace>)> = jobs
+        .par_iter()
+        .map(|(delta, level, i, s, p)| {
+            let out = p.run(Law::Hybrid);
+            let r = summarize(&out.trace, p.config.t_end, p.config.tolerance, out.wall_seconds);
+            let duration = out.trace.t.last().copied().unwrap_or(0.0);
+            let q_jumps = out.trace.events.iter().filter(|e| matches!(e.kind, EventKind::QJump { .. })).count();
+            let run = NoiseRun {
+                delta: *delta,
+                level: *level,
+                index: *i,
+                seed: *s,
+                success: r.success,
+                final_distance: r.final_distance,
+                q_jumps,
+                jumps_per_second: if duration > 0.0 { q_jumps as f64 / duration } else { 0.0 },
+                termination: r.termination,
+            };
+            let keep = (*i == 0 && *level == top).then(|| {
+                let mut t = out.trace;
+                t.controller = format!("delta-{}", format!("{delta}").replace('.', "_"));
+                t
+            });
+            (run, keep)
+        })
+        .collect();
+    let lipschitz_estimate = lipschitz(&jobs[0].4);
+    let (runs, traces): (Vec<NoiseRun>, Vec<Option<Trace>>) = outputs.into_iter().unzip();
+    let cells = req
+        .deltas
+        .iter()
+        .flat_map(|&d| req.levels.iter().map(move |&l| (d, l)))
+        .map(|(delta, level)| cell(delta, level, &runs))
+        .collect();
+    let sweep = NoiseSweep {
+        scenario: source.config.name.clone(),
+        seed,
+        controller: Law::Hybrid.name().into(),
+        kind: req.kind.name().into(),
+        hold,
+        t_end: source.config.t_end,
+        tolerance: source.config.tolerance,
+        deltas: req.deltas.clone(),
+        levels: req.levels.clone(),
+        lipschitz_estimate,
+        cells,
+        runs,
+    };
+    Ok((sweep, traces.into_iter().flatten().collect()))
+}
+
+fn cell(delta: f64, level: f64, runs: &[NoiseRun]) -> NoiseCell {
+    let mine: Vec<&NoiseRun> = runs.iter().filter(|r| r.delta == delta && r.level == level).collect();
+    let successes = mine.iter().filter(|r| r.success).count();
+    let jumps: Vec<f64> = mine.iter().map(|r| r.q_jumps as f64).collect();
+    let rates: Vec<f64> = mine.iter().map(|r| r.jumps_per_second).collect();
+    let mut abnormal = BTreeMap::new();
+    for r in mine.iter().filter(|r| r.termination != "time reached") {
+        *abnormal.entry(r.termination.clone()).or_insert(0) += 1;
+    }
+    NoiseCell {
+        delta,
+        level,
+        runs: mine.len(),
+        successes,
+        success_rate: successes as f64 / mine.len().max(1) as f64,
+        wilson_95: wilson(successes, mine.len()),
+        jumps_median: quantile(&jumps, 0.5).unwrap_or(0.0),
+        jumps_p90: quantile(&jumps, 0.9).unwrap_or(0.0),
+        jumps_per_second_median: quantile(&rates, 0.5).unwrap_or(0.0),
+        jumps_per_second_p90: quantile(&rates, 0.9).unwrap_or(0.0),
+        abnormal,
+    }
+}
+
+/// L of μ(·, q), estimated along a noiseless hybrid run of `p`'s scenario: at each sample, the
+/// difference quotient |μ(D(p, w)) - μ(p)| / |D(p, w) - p| for displacements w of 10^-4 in each
+/// direction of the adversary's grid, the largest over the run.
+fn lipschitz(p: &Prepared) -> f64 {
+    use crate::example::Example;
+    use crate::scenario::AnyExample;
+    fn along<const N: usize, E: Example<N>>(e: &E, p: &Prepared) -> f64 {
+        let mut quiet = p.clone();
+        quiet.settings.noise = None;
+        let trace = crate::simulation::run(e, Law::Hybrid, &quiet.settings).trace;
+        let d = e.displacement();
+        let mut l: f64 = 0.0;
+        let dirs: Vec<[f64; 3]> = match d.dim() {
+            1 => vec![[1.0, 0.0, 0.0]],
+            2 => vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.7071, 0.7071, 0.0]],
+            _ => vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        };
+        for (x, q) in trace.state.iter().zip(&trace.q) {
+            let x = nalgebra::SVector::<f64, N>::from_column_slice(x);
+            let q = *q as usize;
+            let m0 = crate::synergy::mu(e.family(), &x, q);
+            for w in &dirs {
+                for sign in [1e-4, -1e-4] {
+                    let y = d.apply(&x, &[w[0] * sign, w[1] * sign, w[2] * sign]);
+                    let dist = d.distance(&x, &y);
+                    if dist > 0.0 {
+                        l = l.max((crate::synergy::mu(e.family(), &y, q) - m0).abs() / dist);
+                    }
+                }
+            }
+        }
+        l
+    }
+    match &p.example {
+        AnyExample::Circle(e) => along(e, p),
+        AnyExample::Sphere(e) => along(e, p),
+        AnyExample::So3(e) => along(e, p),
+        AnyExample::Holonomic(e) => along(e, p),
+        AnyExample::Nonholonomic(e) => along(e, p),
+    }
+}
+
+/// One CSV row per cell.
+pub fn csv(s: &NoiseSweep) -> String {
+    let mut out = String::from("delta,level,runs,successes,success_rate,wilson_low,wilson_high,jumps_median,jumps_p90,jumps_per_second_median,jumps_per_second_p90,abnormal\n");
+    for c in &s.cells {
+        let abnormal: Vec<String> = c.abnormal.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+        out += &format!(
+            "{},{},{},{},{:.4},{:.4},{:.4},{},{},{:.4},{:.4},\"{}\"\n",
+            c.delta, c.level, c.runs, c.successes, c.success_rate, c.wilson_95.0, c.wilson_95.1, c.jumps_median, c.jumps_p90, c.jumps_per_second_median, c.jumps_per_second_p90, abnormal.join("; ")
+        );
+    }
+    out
+}
+
+/// The table printed by `sweep noise` (Markdown, so that it can go into the README as it is).
+pub fn table(s: &NoiseSweep) -> String {
+    let mut out = format!(
+        "noise sweep {} ({} noise held {} s, {} runs per cell of the {} law, seeds from {}, t_end {} s; L of mu estimated {:.2})\n\n| delta | noise level | delta / L | success | 95% Wilson | q-jumps median | q-jumps p90 | jumps/s median | jumps/s p90 | abnormal |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        s.scenario, s.kind, s.hold, s.cells.first().map_or(0, |c| c.runs), s.controller, s.seed, s.t_end, s.lipschitz_estimate
+    );
+    for c in &s.cells {
+        let abnormal = if c.abnormal.is_empty() { "-".to_string() } else { c.abnormal.iter().map(|(k, v)| format!("{k}: {v}")).collect::<Vec<_>>().join(", ") };
+        out += &format!(
+            "| {} | {} | {:.4} | {}/{} | [{:.2}, {:.2}] | {} | {} | {:.3} | {:.3} | {} |\n",
+            c.delta, c.level, c.delta / s.lipschitz_estimate, c.successes, c.runs, c.wilson_95.0, c.wilson_95.1, c.jumps_median, c.jumps_p90, c.jumps_per_second_median, c.jumps_per_second_p90, abnormal
+        );
+    }
+    out
+}

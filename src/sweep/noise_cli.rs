@@ -1,0 +1,51 @@
+//! `sweep noise` as a library call: run the noise sweep, write its JSON, CSV, SVG figure and
+//! recording (each written whole, through a temporary file), and return its table.
+
+use super::noise::{self, NoiseRequest, noise_sweep};
+use crate::error::InputError;
+use crate::files::{create_dir, write_atomically, write_json};
+use crate::record::{RecordOptions, write_recording};
+use crate::scenario::{self, Selection};
+use crate::study::{StudyOutput, stopped_early};
+use crate::uncertainty::noise::NoiseKind;
+
+/// `sweep noise`: the q-logic's hysteresis under measurement noise.
+#[derive(Debug, Clone)]
+pub struct NoiseStudyRequest {
+    /// The one scenario and its overrides.
+    pub selection: Selection,
+    /// Levels, deltas, runs per cell, kind and hold.
+    pub sweep: NoiseRequest,
+    /// Where the results go.
+    pub output: StudyOutput,
+}
+
+/// `uniform` or `adversarial`, as `--kind` spells them.
+pub fn parse_kind(text: &str) -> Result<NoiseKind, InputError> {
+    match text {
+        "uniform" => Ok(NoiseKind::Uniform),
+        "adversarial" => Ok(NoiseKind::Adversarial),
+        other => Err(InputError::new("--kind", format!("must be `uniform` or `adversarial`, got `{other}`"))),
+    }
+}
+
+/// Runs a noise sweep, writes its outputs, and returns its table.
+pub fn sweep_noise(request: &NoiseStudyRequest) -> anyhow::Result<String> {
+    let source = request.selection.load_one("sweep noise")?;
+    let prepared = scenario::prepare(source.clone())?;
+    let start = std::time::Instant::now();
+    let (result, traces) = noise_sweep(&source, &request.sweep)?;
+    stopped_early()?;
+    let secs = start.elapsed().as_secs_f64();
+    let out = &request.output.out;
+    create_dir(out)?;
+    let stem = format!("{}.noise-sweep", result.scenario);
+    write_json(&out.join(format!("{stem}.json")), &result)?;
+    write_atomically(&out.join(format!("{stem}.csv")), noise::csv(&result).as_bytes())?;
+    super::noise_figure::render(&out.join(format!("{stem}.svg")), &result)?;
+    if request.output.record {
+        let name = format!("{}-noise-sweep", result.scenario);
+        write_recording(&out.join(format!("{stem}.rrd")), &name, &prepared.scene(), &traces, &RecordOptions { seed: result.seed, ..RecordOptions::default() })?;
+    }
+    Ok(format!("{}\ntook {secs:.2} s\n", noise::table(&result)))
+}

@@ -1,0 +1,515 @@
+//! Measurement noise: the perturbations d_1, d_2 and d_4 of the paper's Corollary "Robustness"
+//! (the sets C, D, the flow map's argument, the jump map's argument), as a scenario's `[noise]`.
+//!
+//! Two perturbed copies of the state p ∈ M are made, each within its own budget of p (in the
+//! example's distance: chord on S1 and S2, |R̃ - R|_F on SO(3), Euclidean in the plane for the
+//! vehicles):
+//!
+//! - the **logic point** p̃_L, |p̃_L - p| <= `logic`: what the q-logic sees, μ(p̃_L, q) in the flow
+//!   and jump sets of eq. (19) (d_1) and q⁺ ∈ argmin_q V_q(p̃_L) in the jump map (d_4);
+//! - the **measured point** p̃_M, |p̃_M - p| <= `measurement`: where the law measures, V(p̃_M) in
+//!   (11a) for the oscillatory laws, ∇V(p̃_M) for the averaged and model-based ones (d_2).
+//!
+//! **Held.** A perturbed point is p̃ = D(p, w) for a displacement w ∈ R^m (the example's
+//! [`Displacement`]: a rotation angle on S1, a rotation vector on S2, a body rotation vector on
+//! SO(3), a shift in the plane), and w is held for `hold` seconds: on [k·hold, (k+1)·hold) the
+//! same w_k. `hold` is a multiple of the solver's step, so the changes of w fall on step
+//! boundaries: a step never straddles two w's (the closed loop takes a step's w from its start,
+//! see `HybridSystem::begin_step`), and the guards of eq. (19) stay continuous within a step,
+//! where the solver locates their crossings. Each D keeps the budget whatever p is: |w| <= r(b),
+//! with r(b) = 2 asin(b/2) for a rotation of a unit sphere (chord 2 sin(α/2) <= 2 sin(|w|/2) for a
+//! rotation by |w| about any axis), r(b) = 2 asin(b / (2√2)) on SO(3)
+//! (|R exp([w]x) - R|_F = 2√2 sin(|w|/2), exactly), and r(b) = b in the plane.
+//!
+//! **Kinds.**
+//! - `uniform`: w_k uniform in the ball |w| <= r(b) of R^m (direction from m normals, radius
+//!   r U^{1/m}); the draw of interval k is a pure function of (the run's seed, k), so every
+//!   controller of a comparison, on any thread, sees the same realisation.
+//! - `adversarial`: the worst case for the hysteresis. The logic jumps at p̃_L iff μ(p̃_L, q) >= δ,
+//!   so the adversary that makes it jump whenever any point within the budget would is the
+//!   maximiser of μ(·, q) over the ball: w_k = argmax_{|w| <= r(b)} μ(D(p, w), q), taken at the
+//!   first instant of interval k from the state (p, q) there and held. Since μ = max(g, 0) with
+//!   the smooth g(x) = V_q(x) - min_{q' ≠ q} V_q'(x), a maximiser of g is one of μ (where μ > 0
+//!   somewhere in the ball; else every point is), and g has no flat plateau where a search would
+//!   stall, so g is what is maximised. It is found numerically: g on a grid of the ball (w = 0, and radii r/3, 2r/3, r in every direction of a fixed set:
+//!   ±1 on S1; 24 angles in the plane; the 26 directions of the cube's faces, edges and corners in
+//!   R^3), then a compass search from the best grid point (steps r/4 halved to r/1000, kept in the
+//!   ball). The measured point uses the same rule within its own budget (the adversary has one
+//!   strategy: favour the switch). It is deterministic, so it too is identical across threads.
+
+use nalgebra::{SVector, Vector2, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::Rng;
+use crate::manifold::rotation::{hat, unvec, vec};
+use crate::obstacle::Diffeomorphism;
+
+/// Which noise: random in the ball, or the maximiser of μ over it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum NoiseKind {
+    #[default]
+    Uniform,
+    Adversarial,
+}
+
+impl NoiseKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            NoiseKind::Uniform => "uniform",
+            NoiseKind::Adversarial => "adversarial",
+        }
+    }
+}
+
+/// A scenario's `[noise]` table (absent: no noise).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseConfig {
+    #[serde(default)]
+    pub kind: NoiseKind,
+    /// Budget of the logic point p̃_L (d_1, d_4), in the example's distance.
+    #[serde(default)]
+    pub logic: f64,
+    /// Budget of the measured point p̃_M (d_2).
+    #[serde(default)]
+    pub measurement: f64,
+    /// Seconds each displacement is held (a multiple of the solver step; default one sample
+    /// period, 1 / solver.samples_per_second).
+    #[serde(default)]
+    pub hold: Option<f64>,
+}
+
+/// How an example displaces a point of its manifold by a noise vector w ∈ R^m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Displacement {
+    /// S1 ⊂ R^2: p̃ = exp(w S) p, m = 1.
+    Circle,
+    /// S2 ⊂ R^3: p̃ = exp([w]x) p, m = 3.
+    Sphere,
+    /// SO(3) as vec(R) ∈ R^9: R̃ = R exp([w]x), m = 3.
+    Body,
+    /// The vehicles: z̃ = z + w in the plane (z = φ^-1 of the first three coordinates), p̃ = φ(z̃)
+    /// with the other coordinates (the heading) unchanged, m = 2. A z̃ inside the ball φ is not
+    /// defined on is pulled back along w to just outside it (closer, so within the budget).
+    Plane(Diffeomorphism),
+}
+
+impl Displacement {
+    /// m, the dimension of w.
+    pub fn dim(&self) -> usize {
+        match self {
+            Displacement::Circle => 1,
+            Displacement::Sphere | Displacement::Body => 3,
+            Displacement::Plane(_) => 2,
+        }
+    }
+
+    /// r(b): the largest |w| whose D(p, w) is within distance b of p for every p.
+    pub fn radius(&self, budget: f64) -> f64 {
+        match self {
+            Displacement::Circle | Displacement::Sphere => 2.0 * (budget / 2.0).min(1.0).asin(),
+            Displacement::Body => 2.0 * (budget / (2.0 * std::f64::consts::SQRT_2)).min(1.0).asin(),
+            Displacement::Plane(_) => budget,
+        }
+    }
+
+    /// D(p, w).
+    pub fn apply<const N: usize>(&self, p: &SVector<f64, N>, w: &[f64; 3]) -> SVector<f64, N> {
+        let mut out = *p;
+        match self {
+            Displacement::Circle => {
+                let (s, c) = w[0].sin_cos();
+                out[0] = c * p[0] + s * p[1];
+                out[1] = -s * p[0] + c * p[1];
+            }
+            Displacement::Sphere => {
+                let v = Vector3::new(w[0], w[1], w[2]);
+                let a = v.norm();
+                if a > 0.0 {
+                    // Rodrigues: x cos a + k × x sin a + k <k, x> (1 - cos a), k = w / |w|.
+                    let (k, x) = (v / a, Vector3::new(p[0], p[1], p[2]));
+                    let q = x * a.cos() + k.cross(&x) * a.sin() + k * (k.dot(&x) * (1.0 - a.cos()));
+                    out.as_mut_slice()[..3].copy_from_slice(q.as_slice());
+                }
+            }
+            Displacement::Body => {
+                let v = Vector3::new(w[0], w[1], w[2]);
+                let a = v.norm();
+                if a > 0.0 {
+                    let k = hat(&(v / a));
+                    let e = nalgebra::Matrix3::identity() + k * a.sin() + k * k * (1.0 - a.cos());
+                    let r = unvec(&SVector::<f64, 9>::from_column_slice(&p.as_slice()[..9])) * e;
+                    out.as_mut_slice()[..9].copy_from_slice(vec(&r).as_slice());
+                }
+            }
+            Displacement::Plane(chart) => {
+                let z = chart.phi_inv(&Vector3::new(p[0], p[1], p[2]));
+                let mut dz = Vector2::new(w[0], w[1]);
+                let outside = |d: &Vector2<f64>| (z + d - chart.center).norm() > chart.d0 * (1.0 + 1e-9);
+                if !outside(&dz) {
+                    // Shorten along w: s = 0 is outside (z is), s = 1 is not.
+                    let (mut lo, mut hi) = (0.0, 1.0);
+                    for _ in 0..60 {
+                        let mid = 0.5 * (lo + hi);
+                        if outside(&(dz * mid)) { lo = mid } else { hi = mid }
+                    }
+                    dz *= lo;
+                }
+                let m = chart.phi(&(z + dz));
+                out.as_mut_slice()[..3].copy_from_slice(m.as_slice());
+            }
+        }
+        out
+    }
+
+    /// The example's distance between p and q (what the budget bounds).
+    pub fn distance<const N: usize>(&self, p: &SVector<f64, N>, q: &SVector<f64, N>) -> f64 {
+        match self {
+            Displacement::Circle | Displacement::Sphere | Displacement::Body => (p - q).norm(),
+            Displacement::Plane(chart) => {
+                let z = |x: &SVector<f64, N>| chart.phi_inv(&Vector3::new(x[0], x[1], x[2]));
+                (z(p) - z(q)).norm()
+            }
+        }
+    }
+
+    /// A w uniform in the ball |w| <= r of R^m.
+    fn uniform(&self, rng: &mut Rng, r: f64) -> [f64; 3] {
+        let m = self.dim();
+        let mut w = [0.0; 3];
+        if r <= 0.0 {
+            return w;
+        }
+        if m == 1 {
+            w[0] = r * (2.0 * rng.uniform() - 1.0);
+            return w;
+        }
+        let dir = loop {
+            let v: Vec<f64> = (0..m).map(|_| rng.normal()).collect();
+            let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if n > 1e-9 {
+                break v.into_iter().map(|x| x / n).collect::<Vec<_>>();
+            }
+        };
+        let rad = r * rng.uniform().powf(1.0 / m as f64);
+        for (k, d) in dir.iter().enumerate() {
+            w[k] = rad * d;
+        }
+        w
+    }
+
+    /// The fixed directions of the adversary's grid (unit vectors of R^m).
+    fn directions(&self) -> Vec<[f64; 3]> {
+        match self.dim() {
+            1 => vec![[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]],
+            2 => (0..24).map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 24.0;
+                [a.cos(), a.sin(), 0.0]
+            }).collect(),
+            _ => {
+                let mut d = Vec::new();
+                for x in -1..=1 {
+                    for y in -1..=1 {
+                        for z in -1..=1 {
+                            if (x, y, z) != (0, 0, 0) {
+                                let v = Vector3::new(x as f64, y as f64, z as f64).normalize();
+                                d.push([v[0], v[1], v[2]]);
+                            }
+                        }
+                    }
+                }
+                d
+            }
+        }
+    }
+
+    /// argmax_{|w| <= r} f(w) by the grid and compass search described in the module doc.
+    pub fn maximise(&self, r: f64, f: &dyn Fn(&[f64; 3]) -> f64) -> [f64; 3] {
+        let mut best = ([0.0; 3], f(&[0.0; 3]));
+        if r <= 0.0 {
+            return best.0;
+        }
+        let m = self.dim();
+        for d in self.directions() {
+            for frac in [1.0 / 3.0, 2.0 / 3.0, 1.0] {
+                let w = [d[0] * r * frac, d[1] * r * frac, d[2] * r * frac];
+                let v = f(&w);
+                if v > best.1 {
+                    best = (w, v);
+                }
+            }
+        }
+        let clamp = |mut w: [f64; 3]| {
+            let n = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+            if n > r {
+                for x in w.iter_mut() {
+                    *x *= r / n;
+                }
+            }
+            w
+        };
+        let mut step = r / 4.0;
+        while step > r * 1e-3 {
+            let mut moved = false;
+            for k in 0..m {
+                for sign in [1.0, -1.0] {
+                    let mut w = best.0;
+                    w[k] += sign * step;
+                    let w = clamp(w);
+                    let v = f(&w);
+                    if v > best.1 {
+                        best = (w, v);
+                        moved = true;
+                    }
+                }
+            }
+            if !moved {
+                step /= 2.0;
+            }
+        }
+        best.0
+    }
+}
+
+/// The validated noise of a run: kind, budgets as displacement radii, hold, seed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NoiseSettings {
+    pub kind: NoiseKind,
+    pub logic: f64,
+    pub measurement: f64,
+    pub hold: f64,
+    /// The run's seed (the θ schedule's), from which the noise's own stream is derived.
+    pub seed: u64,
+}
+
+/// The pair of displacements held on one interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Held {
+    pub logic: [f64; 3],
+    pub measurement: [f64; 3],
+}
+
+/// The seed of interval k's uniform draw: SplitMix64 of the run's seed, a constant and k.
+fn interval_seed(seed: u64, k: u64) -> u64 {
+    let mut z = seed ^ 0x6e6f_6973_655f_7631; // "noise_v1"
+    z = z.wrapping_add(k.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+impl NoiseSettings {
+    /// The interval index of time t: k with k·hold <= t < (k+1)·hold (a rounding slack of 1e-9
+    /// hold, so that t on a step boundary that equals (k+1)·hold is in interval k+1).
+    pub fn interval(&self, t: f64) -> u64 {
+        (t / self.hold + 1e-9).floor().max(0.0) as u64
+    }
+
+    /// The uniform draw of interval k: a pure function of (seed, k).
+    pub fn uniform(&self, d: &Displacement, k: u64) -> Held {
+        let mut rng = Rng::new(interval_seed(self.seed, k));
+        let logic = d.uniform(&mut rng, d.radius(self.logic));
+        let measurement = d.uniform(&mut rng, d.radius(self.measurement));
+        Held { logic, measurement }
+    }
+
+    /// The adversarial pair at (p, q): the maximisers of `gap` = g(·) = V_q - min_{q' ≠ q} V_q' (see
+    /// the module doc) over each ball.
+    pub fn adversarial<const N: usize>(&self, d: &Displacement, p: &SVector<f64, N>, gap: &dyn Fn(&SVector<f64, N>) -> f64) -> Held {
+        let f = |w: &[f64; 3]| gap(&d.apply(p, w));
+        let logic = d.maximise(d.radius(self.logic), &f);
+        let measurement = if self.measurement == self.logic { logic } else { d.maximise(d.radius(self.measurement), &f) };
+        Held { logic, measurement }
+    }
+}
+
+/// The noise of one run as the closed loop uses it: the held displacements of the intervals met
+/// so far (the last few; a step and its root finding touch at most two) and the interval of the
+/// current flow step.
+#[derive(Debug)]
+pub struct HeldNoise {
+    pub settings: NoiseSettings,
+    pub displacement: Displacement,
+    cache: std::cell::RefCell<[(u64, Held); 4]>,
+    step: std::cell::Cell<u64>,
+}
+
+impl HeldNoise {
+    pub fn new(settings: NoiseSettings, displacement: Displacement) -> Self {
+        let empty = (u64::MAX, Held { logic: [0.0; 3], measurement: [0.0; 3] });
+        HeldNoise { settings, displacement, cache: std::cell::RefCell::new([empty; 4]), step: std::cell::Cell::new(0) }
+    }
+
+    /// A flow step starts at t: its stages all use the displacement of t's interval.
+    pub fn begin_step(&self, t: f64) {
+        self.step.set(self.settings.interval(t));
+    }
+
+    /// The interval of the current flow step.
+    pub fn step_interval(&self) -> u64 {
+        self.step.get()
+    }
+
+    /// The displacements of interval k if they were computed already.
+    pub fn cached(&self, k: u64) -> Option<Held> {
+        self.cache.borrow().iter().find(|(i, _)| *i == k).map(|(_, h)| *h)
+    }
+
+    /// The displacements of interval k; an adversarial pair is computed at the first request, from
+    /// the state p there and `gap` = g(·) of the module doc for the current q.
+    pub fn held<const N: usize>(&self, k: u64, p: &SVector<f64, N>, gap: &dyn Fn(&SVector<f64, N>) -> f64) -> Held {
+        if let Some(h) = self.cached(k) {
+            return h;
+        }
+        let h = match self.settings.kind {
+            NoiseKind::Uniform => self.settings.uniform(&self.displacement, k),
+            NoiseKind::Adversarial => self.settings.adversarial(&self.displacement, p, gap),
+        };
+        let mut cache = self.cache.borrow_mut();
+        // Replace the oldest interval (an empty slot has index u64::MAX, so it goes first).
+        let slot = (0..4).min_by_key(|&i| if cache[i].0 == u64::MAX { 0 } else { cache[i].0.wrapping_add(1) }).unwrap_or(0);
+        cache[slot] = (k, h);
+        h
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::manifold::{Manifold, Rotations, Sphere};
+    use crate::synergy::{CircleFamily, PotentialFamily, SphereFamily, mu};
+    use crate::sweep::sampler;
+
+    fn settings(kind: NoiseKind, b: f64) -> NoiseSettings {
+        NoiseSettings { kind, logic: b, measurement: b / 2.0, hold: 0.02, seed: 7 }
+    }
+
+    fn chart() -> Diffeomorphism {
+        Diffeomorphism { center: Vector2::zeros(), d0: 1.0 }
+    }
+
+    /// Random points of each example's space, as states.
+    fn points<const N: usize>(d: &Displacement, n: usize, rng: &mut Rng) -> Vec<SVector<f64, N>> {
+        (0..n)
+            .map(|_| match d {
+                Displacement::Circle | Displacement::Sphere => SVector::from_column_slice(&sampler::sphere(rng, N)),
+                Displacement::Body => {
+                    let r = sampler::rotation(rng);
+                    SVector::from_column_slice(&vec(&nalgebra::Matrix3::from_row_slice(&r)).as_slice()[..N])
+                }
+                Displacement::Plane(c) => {
+                    // Some close to the bounding ball, where D must shorten w.
+                    let rad = 1.0 + 0.002 + 3.0 * rng.uniform().powi(3);
+                    let a = std::f64::consts::TAU * rng.uniform();
+                    let m = c.phi(&Vector2::new(rad * a.cos(), rad * a.sin()));
+                    let mut p = SVector::<f64, N>::zeros();
+                    p.as_mut_slice()[..3].copy_from_slice(m.as_slice());
+                    if N == 5 {
+                        p[3] = 1.0;
+                    }
+                    p
+                }
+            })
+            .collect()
+    }
+
+    /// Whatever p and whichever kind, the perturbed point is within its budget of p (and on M);
+    /// uniform draws fill the ball (some come within 10% of its edge).
+    fn budget_is_never_exceeded<const N: usize>(d: Displacement, check_manifold: &dyn Fn(&SVector<f64, N>) -> f64) {
+        let mut rng = Rng::new(3);
+        for b in [0.0, 0.01, 0.1, 0.5] {
+            let s = settings(NoiseKind::Uniform, b);
+            let mut largest: f64 = 0.0;
+            for (i, p) in points::<N>(&d, 200, &mut rng).iter().enumerate() {
+                let h = s.uniform(&d, i as u64);
+                // An adversary with an arbitrary objective: the farthest point, which must still be
+                // within the budget.
+                let far = d.maximise(d.radius(b), &|w| d.distance(p, &d.apply(p, w)));
+                for w in [h.logic, far] {
+                    let q = d.apply(p, &w);
+                    let dist = d.distance(p, &q);
+                    assert!(dist <= b + 1e-12, "{d:?}: {dist} > budget {b}");
+                    assert!(check_manifold(&q) < 1e-12, "{d:?}: off M");
+                }
+                let dm = d.distance(p, &d.apply(p, &h.measurement));
+                assert!(dm <= b / 2.0 + 1e-12, "{d:?}: measurement {dm} > {}", b / 2.0);
+                largest = largest.max(d.distance(p, &d.apply(p, &h.logic)));
+            }
+            if b > 0.0 && !matches!(d, Displacement::Sphere) {
+                assert!(largest > 0.9 * b, "{d:?}: the draws reach the edge of the ball ({largest} vs {b})");
+            }
+        }
+    }
+
+    #[test]
+    fn the_budget_is_never_exceeded_on_every_space() {
+        budget_is_never_exceeded::<2>(Displacement::Circle, &|q| Manifold::<2>::distance_to(&Sphere, q));
+        budget_is_never_exceeded::<3>(Displacement::Sphere, &|q| Manifold::<3>::distance_to(&Sphere, q));
+        budget_is_never_exceeded::<9>(Displacement::Body, &|q| Rotations.distance_to(q));
+        budget_is_never_exceeded::<3>(Displacement::Plane(chart()), &|q| (q[1].hypot(q[2]) - 1.0).abs());
+        budget_is_never_exceeded::<5>(Displacement::Plane(chart()), &|q| (q[1].hypot(q[2]) - 1.0).abs() + (q[3] - 1.0).abs());
+    }
+
+    /// The adversary's μ against a brute-force search of the ball (a fine grid, 2000 points on S1
+    /// and 80 x 80 in the plane): never more than 1e-3 below the best the grid finds.
+    #[test]
+    fn the_adversary_finds_the_maximum_of_mu_over_the_ball() {
+        let circle = CircleFamily { target: Vector2::new(0.0, 1.0) };
+        let s = settings(NoiseKind::Adversarial, 0.2);
+        let mut rng = Rng::new(11);
+        let d = Displacement::Circle;
+        for p in points::<2>(&d, 100, &mut rng) {
+            for q in 1..=2 {
+                let m = |x: &SVector<f64, 2>| mu(&circle, x, q);
+                let g = |x: &SVector<f64, 2>| circle.v_q(x, q) - circle.v_q(x, 3 - q);
+                let h = s.adversarial(&d, &p, &g);
+                let r = d.radius(0.2);
+                let brute = (0..=2000).map(|k| m(&d.apply(&p, &[r * (2.0 * k as f64 / 2000.0 - 1.0), 0.0, 0.0]))).fold(f64::MIN, f64::max);
+                assert!(m(&d.apply(&p, &h.logic)) >= brute - 1e-3, "p = {p:?}, q = {q}");
+            }
+        }
+        let sphere = SphereFamily { target: Vector3::z(), perp: Vector3::y() };
+        let d = Displacement::Sphere;
+        for p in points::<3>(&d, 40, &mut rng) {
+            let m = |x: &SVector<f64, 3>| mu(&sphere, x, 1);
+            let g = |x: &SVector<f64, 3>| sphere.v_q(x, 1) - sphere.v_q(x, 2);
+            let h = s.adversarial(&d, &p, &g);
+            // The rotations about axes ⊥ p move p; brute force over that disk, 80 x 80.
+            let e1 = if p.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+            let e1 = (e1 - p * p.dot(&e1)).normalize();
+            let e2 = p.cross(&e1);
+            let r = d.radius(0.2);
+            let mut brute = f64::MIN;
+            for i in 0..=80 {
+                for j in 0..=80 {
+                    let (a, b) = (r * (2.0 * i as f64 / 80.0 - 1.0), r * (2.0 * j as f64 / 80.0 - 1.0));
+                    if a.hypot(b) <= r {
+                        let w = e1 * a + e2 * b;
+                        brute = brute.max(m(&d.apply(&p, &[w[0], w[1], w[2]])));
+                    }
+                }
+            }
+            assert!(m(&d.apply(&p, &h.logic)) >= brute - 1e-3, "p = {p:?}: {} vs {brute}", m(&d.apply(&p, &h.logic)));
+        }
+    }
+
+    /// The uniform draw of an interval is a function of (seed, k) alone: the same in any order of
+    /// asking, different for another seed or interval.
+    #[test]
+    fn uniform_draws_depend_on_seed_and_interval_only() {
+        let d = Displacement::Sphere;
+        let s = settings(NoiseKind::Uniform, 0.1);
+        let forward: Vec<Held> = (0..50).map(|k| s.uniform(&d, k)).collect();
+        let backward: Vec<Held> = (0..50).rev().map(|k| s.uniform(&d, k)).collect();
+        assert!(forward.iter().eq(backward.iter().rev()));
+        assert_ne!(forward[0], forward[1]);
+        let other = NoiseSettings { seed: 8, ..s.clone() };
+        assert_ne!(other.uniform(&d, 0), forward[0]);
+        // Interval boundaries: t = k hold belongs to interval k.
+        assert_eq!(s.interval(0.0), 0);
+        assert_eq!(s.interval(0.019999), 0);
+        assert_eq!(s.interval(3.0 * 0.02), 3);
+        assert_eq!(s.interval(0.1 + 0.2 - 0.1), 10);
+    }
+}
