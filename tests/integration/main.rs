@@ -2,10 +2,12 @@
 
 mod arm;
 mod cli;
+mod escape;
 mod examples;
 mod faults;
 mod golden;
 mod live;
+mod noise;
 mod properties;
 mod recording;
 mod registry;
