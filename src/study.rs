@@ -66,7 +66,7 @@ pub fn sweep_eps(request: &EpsRequest) -> anyhow::Result<String> {
 /// Runs a Monte Carlo study (or one shard of it), writes its JSON, CSV and recording, and returns
 /// its table.
 pub fn sweep_monte_carlo(request: &MonteCarloRequest) -> anyhow::Result<String> {
-    let source = request.selection.load_one("sweep monte-carlo")?;
+    let source = monte_carlo::with_ablation(&request.selection.load_one("sweep monte-carlo")?);
     let prepared = scenario::prepare(source.clone())?;
     let shard = request.shard;
     if request.threads == Some(0) {

@@ -2,6 +2,10 @@
 //! are drawn uniformly (Haar measure on the manifold; a random q(0)), each with its own seeded θ
 //! schedule, and every controller of the scenario runs from each with the perturbation on.
 //!
+//! The command adds `fixed-mode` (the law (11) on V_{q0} without the q-logic) to the scenario's
+//! controllers ([`with_ablation`]): the ablation that tells what the switching adds. Each
+//! controller's summary counts its q-jumps per run (median, 90th percentile, share that jumped).
+//!
 //! Run i is a pure function of (scenario, seed, i): runs are computed in parallel, collected in
 //! index order, and a study split into shards (`--shard K/N`) merges back to the same result.
 
@@ -12,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use super::stats::{quantile, wilson};
 use super::variant;
+use crate::controller::Law;
 use crate::error::InputError;
 use crate::example::Initial;
 use crate::scenario::{Prepared, Source};
@@ -43,6 +48,9 @@ pub struct McRun {
     pub termination: String,
     /// Solver steps.
     pub steps: u64,
+    /// Jumps of the logic mode q in this run.
+    #[serde(default)]
+    pub q_jumps: usize,
 }
 
 /// Per-controller statistics.
@@ -66,6 +74,13 @@ pub struct McController {
     pub worst_min_clearance: Option<f64>,
     /// Terminations other than "time reached", with their counts.
     pub abnormal: BTreeMap<String, usize>,
+    /// q-jumps per run: median, 90th percentile, and the share of runs with at least one.
+    #[serde(default)]
+    pub q_jumps_median: f64,
+    #[serde(default)]
+    pub q_jumps_p90: f64,
+    #[serde(default)]
+    pub share_jumped: f64,
 }
 
 /// The study, `<out>/<scenario>.monte-carlo.json`; `runs` holds every run so shards can merge.
@@ -125,6 +140,15 @@ pub fn draw_initial(base: &Prepared, rng: &mut Rng) -> (Initial, usize) {
     (init, 1 + rng.below(2))
 }
 
+/// The scenario with `fixed-mode` among its controllers (the command's default set).
+pub fn with_ablation(source: &Source) -> Source {
+    let mut s = source.clone();
+    if !s.config.controllers.contains(&Law::FixedMode) {
+        s.config.controllers.push(Law::FixedMode);
+    }
+    s
+}
+
 /// Runs `runs` initial states (those of `shard`), every controller from each; `progress` is called
 /// after each initial state.
 pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn Fn() + Sync)) -> Result<MonteCarlo, InputError> {
@@ -173,6 +197,7 @@ pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn F
                         min_clearance: r.min_clearance,
                         termination: r.termination,
                         steps: r.steps,
+                        q_jumps: r.q_jumps,
                     }
                 })
                 .collect();
@@ -197,6 +222,7 @@ pub fn summarise(scenario: &str, seed: u64, initial_states: usize, controllers: 
             for r in mine.iter().filter(|r| r.termination != "time reached") {
                 *abnormal.entry(r.termination.clone()).or_insert(0) += 1;
             }
+            let jumps: Vec<f64> = mine.iter().map(|r| r.q_jumps as f64).collect();
             McController {
                 controller: c.clone(),
                 runs: mine.len(),
@@ -207,6 +233,9 @@ pub fn summarise(scenario: &str, seed: u64, initial_states: usize, controllers: 
                 p90_time_to_target: quantile(&times, 0.9),
                 worst_min_clearance: mine.iter().filter_map(|r| r.min_clearance).reduce(f64::min),
                 abnormal,
+                q_jumps_median: quantile(&jumps, 0.5).unwrap_or(0.0),
+                q_jumps_p90: quantile(&jumps, 0.9).unwrap_or(0.0),
+                share_jumped: if mine.is_empty() { 0.0 } else { mine.iter().filter(|r| r.q_jumps > 0).count() as f64 / mine.len() as f64 },
             }
         })
         .collect();
@@ -238,15 +267,15 @@ pub fn merge(parts: &[MonteCarlo]) -> Result<MonteCarlo, InputError> {
 
 /// One CSV row per run.
 pub fn csv(mc: &MonteCarlo) -> String {
-    let mut out = String::from("index,seed,q0,p0,controller,success,final_distance,time_to_target,min_clearance,termination,steps\n");
+    let mut out = String::from("index,seed,q0,p0,controller,success,final_distance,time_to_target,min_clearance,termination,steps,q_jumps\n");
     for r in &mc.runs {
         let p0: Vec<String> = r.p0.iter().map(|x| format!("{x:.9}")).collect();
         out += &format!(
-            "{},{},{},\"{}\",{},{},{:.6},{},{},{},{}\n",
+            "{},{},{},\"{}\",{},{},{:.6},{},{},{},{},{}\n",
             r.index, r.seed, r.q0, p0.join(" "), r.controller, r.success, r.final_distance,
             r.time_to_target.map_or(String::new(), |t| format!("{t:.4}")),
             r.min_clearance.map_or(String::new(), |c| format!("{c:.6}")),
-            r.termination, r.steps
+            r.termination, r.steps, r.q_jumps
         );
     }
     out
@@ -255,15 +284,16 @@ pub fn csv(mc: &MonteCarlo) -> String {
 /// The table printed by `sweep monte-carlo`.
 pub fn table(mc: &MonteCarlo) -> String {
     let mut out = format!(
-        "monte-carlo {} (seed {}, {} initial states)\n{:<12} {:>9} {:>17} {:>9} {:>9} {:>12}  {}\n",
-        mc.scenario, mc.seed, mc.initial_states, "controller", "success", "95% Wilson", "median t", "p90 t", "min clear.", "abnormal"
+        "monte-carlo {} (seed {}, {} initial states)\n{:<12} {:>9} {:>17} {:>9} {:>9} {:>12} {:>9} {:>9} {:>8}  {}\n",
+        mc.scenario, mc.seed, mc.initial_states, "controller", "success", "95% Wilson", "median t", "p90 t", "min clear.", "q-jumps", "p90 jumps", "jumped", "abnormal"
     );
     for c in &mc.controllers {
         let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.2}"));
         out += &format!(
-            "{:<12} {:>8.1}% {:>17} {:>9} {:>9} {:>12}  {:?}\n",
+            "{:<12} {:>8.1}% {:>17} {:>9} {:>9} {:>12} {:>9} {:>9.1} {:>7.1}%  {:?}\n",
             c.controller, 100.0 * c.success_rate, format!("[{:.3}, {:.3}]", c.wilson_95.0, c.wilson_95.1),
-            f(c.median_time_to_target), f(c.p90_time_to_target), c.worst_min_clearance.map_or("-".into(), |v| format!("{v:.4}")), c.abnormal
+            f(c.median_time_to_target), f(c.p90_time_to_target), c.worst_min_clearance.map_or("-".into(), |v| format!("{v:.4}")),
+            c.q_jumps_median, c.q_jumps_p90, 100.0 * c.share_jumped, c.abnormal
         );
     }
     out

@@ -265,7 +265,7 @@ pub fn table(s: &NoiseSweep) -> String {
     for c in &s.cells {
         let abnormal = if c.abnormal.is_empty() { "-".to_string() } else { c.abnormal.iter().map(|(k, v)| format!("{k}: {v}")).collect::<Vec<_>>().join(", ") };
         out += &format!(
-            "| {} | {} | {:.4} | {}/{} | [{:.2}, {:.2}] | {} | {} | {:.3} | {:.3} | {} |\n",
+            "| {} | {} | {:.4} | {}/{} | [{:.2}, {:.2}] | {} | {:.1} | {:.3} | {:.3} | {} |\n",
             c.delta, c.level, c.delta / s.lipschitz_estimate, c.successes, c.runs, c.wilson_95.0, c.wilson_95.1, c.jumps_median, c.jumps_p90, c.jumps_per_second_median, c.jumps_per_second_p90, abnormal
         );
     }
