@@ -114,6 +114,7 @@ pub fn report(out: &Path, seeds: &[u64], readme: Option<&Path>) -> anyhow::Resul
             sweep.rows.iter().map(|r| format!("e({}) = {:.4} over {:.1} s", r.factor, r.error, r.interval)).collect::<Vec<_>>().join(", "), sweep.slope)?;
         writeln!(md, "![{}](figures/{}.svg)\n", c.name, c.name)?;
     }
+    md += &crate::sweep::noise::report_section(out);
     write_atomically(&out.join("REPORT.md"), md.as_bytes())?;
     if let Some(readme) = readme {
         replace_results(readme, &table, &seeds_text)?;

@@ -271,3 +271,28 @@ pub fn table(s: &NoiseSweep) -> String {
     }
     out
 }
+
+/// The REPORT.md section of the noise sweeps found under `<out>/noise/<kind>/` (written there by
+/// the commands it shows; the report does not run them, they take a minute or more each).
+pub fn report_section(out: &std::path::Path) -> String {
+    let mut md = String::new();
+    for kind in ["uniform", "adversarial"] {
+        let dir = out.join("noise").join(kind);
+        let Ok(entries) = std::fs::read_dir(&dir) else { continue };
+        let mut files: Vec<_> = entries.filter_map(|e| e.ok()).map(|e| e.path()).filter(|p| p.to_string_lossy().ends_with(".noise-sweep.json")).collect();
+        files.sort();
+        for f in files {
+            let Some(s) = std::fs::read_to_string(&f).ok().and_then(|t| serde_json::from_str::<NoiseSweep>(&t).ok()) else { continue };
+            if md.is_empty() {
+                md += "## Measurement noise: the hysteresis of the q-logic\n\nThe sweeps below are read from `noise/<kind>/`; each was written by the command above its table. A q-jump needs mu(p~_L, q) >= delta and right after it mu(p~_L, q+) = 0, so with the noise held over an interval a second jump needs the next interval's logic point to raise mu by delta: impossible unless the noise level b reaches delta / (2 L) (the logic point moves by at most 2b between intervals, L a Lipschitz constant of mu). `delta / L` is in each table.\n\n";
+            }
+            let levels: Vec<String> = s.levels.iter().map(|v| v.to_string()).collect();
+            let deltas: Vec<String> = s.deltas.iter().map(|v| v.to_string()).collect();
+            md += &format!(
+                "`synseek sweep noise {} --kind {} --levels {} --deltas {} --runs {} --out docs/noise/{}`\n\n{}\n![{} {}](noise/{}/{}.noise-sweep.svg)\n\n",
+                s.scenario, s.kind, levels.join(","), deltas.join(","), s.cells.first().map_or(0, |c| c.runs), s.kind, table(&s), s.scenario, s.kind, s.kind, s.scenario
+            );
+        }
+    }
+    md
+}
