@@ -42,8 +42,8 @@ impl Example<2> for Circle {
     type Family = CircleFamily;
 
     /// Noise displaces the point as `uncertainty::noise` describes for this space.
-    fn displacement(&self) -> crate::uncertainty::noise::Displacement {
-        crate::uncertainty::noise::Displacement::Circle
+    fn displacement(&self) -> Option<crate::uncertainty::noise::Displacement> {
+        Some(crate::uncertainty::noise::Displacement::Circle)
     }
     fn plant(&self) -> &CirclePlant {
         &CirclePlant

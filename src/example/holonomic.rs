@@ -58,8 +58,8 @@ impl Example<3> for Holonomic {
     type Family = CylinderFamily;
 
     /// Noise displaces the point as `uncertainty::noise` describes for this space.
-    fn displacement(&self) -> crate::uncertainty::noise::Displacement {
-        crate::uncertainty::noise::Displacement::Plane(self.vehicle.chart)
+    fn displacement(&self) -> Option<crate::uncertainty::noise::Displacement> {
+        Some(crate::uncertainty::noise::Displacement::Plane(self.vehicle.chart))
     }
     fn plant(&self) -> &HolonomicPlant {
         &self.plant

@@ -90,8 +90,11 @@ pub trait Example<const N: usize>: Sync {
         None
     }
 
-    /// How measurement noise displaces a point of this example's space (`uncertainty::noise`).
-    fn displacement(&self) -> Displacement;
+    /// How measurement noise displaces a point of this example's space (`uncertainty::noise`);
+    /// `None`: the example takes no `[noise]`.
+    fn displacement(&self) -> Option<Displacement> {
+        None
+    }
 
     /// How the law (11) drives each input: by default input i by oscillator i.
     fn es_inputs(&self) -> Vec<EsInput> {

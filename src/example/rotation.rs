@@ -46,8 +46,8 @@ impl Example<9> for RigidBody {
     type Family = RotationFamily;
 
     /// Noise displaces the point as `uncertainty::noise` describes for this space.
-    fn displacement(&self) -> crate::uncertainty::noise::Displacement {
-        crate::uncertainty::noise::Displacement::Body
+    fn displacement(&self) -> Option<crate::uncertainty::noise::Displacement> {
+        Some(crate::uncertainty::noise::Displacement::Body)
     }
     fn plant(&self) -> &AttitudePlant {
         &AttitudePlant

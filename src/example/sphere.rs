@@ -43,8 +43,8 @@ impl Example<3> for Sphere2 {
     type Family = SphereFamily;
 
     /// Noise displaces the point as `uncertainty::noise` describes for this space.
-    fn displacement(&self) -> crate::uncertainty::noise::Displacement {
-        crate::uncertainty::noise::Displacement::Sphere
+    fn displacement(&self) -> Option<crate::uncertainty::noise::Displacement> {
+        Some(crate::uncertainty::noise::Displacement::Sphere)
     }
     fn plant(&self) -> &SpherePlant {
         &SpherePlant

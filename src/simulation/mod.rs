@@ -76,7 +76,8 @@ pub fn run_watched<const N: usize, E: Example<N>>(
     let plant = example.plant();
     let mut system = ClosedLoop::new(example, law, &settings.es, settings.delta, &settings.schedule, settings.perturbation);
     system.toward = settings.toward.as_deref().map(nalgebra::SVector::<f64, N>::from_column_slice);
-    system.noise = settings.noise.clone().map(|n| crate::uncertainty::noise::HeldNoise::new(n, example.displacement()));
+    // An example without a displacement takes no noise (the scenario checks refuse it).
+    system.noise = settings.noise.clone().zip(example.displacement()).map(|(n, d)| crate::uncertainty::noise::HeldNoise::new(n, d));
     let mut solver = settings.solver.clone();
     if !law.is_oscillatory() {
         // No dither to resolve: the averaged and model-based flows are smooth.

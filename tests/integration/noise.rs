@@ -37,7 +37,7 @@ fn seen<const N: usize, E: Example<N>>(e: &E, p: &Prepared, law: Law) -> BTreeMa
     let noise = st.noise.clone().expect("noise on");
     let hold = noise.hold;
     let mut system = ClosedLoop::new(e, law, &st.es, st.delta, &st.schedule, st.perturbation);
-    system.noise = Some(HeldNoise::new(noise, e.displacement()));
+    system.noise = Some(HeldNoise::new(noise, e.displacement().expect("a built-in takes noise")));
     let mut solver = st.solver.clone();
     if !law.is_oscillatory() {
         solver.step = st.smooth_step;
