@@ -33,6 +33,7 @@ pub enum Law {
     /// The model-based synergistic feedback designed for θ = 1.
     Synergistic,
     #[serde(rename = "fixed-mode")]
+    /// The law (11) on V_{q0} without the q-logic (`fixed_mode`).
     FixedMode,
 }
 

@@ -45,8 +45,8 @@ pub fn noise(ck: &Checker, c: &ScenarioConfig, steps: &[(&str, f64)]) -> Result<
             return refuse(ck.origin, "noise.hold", format!("must be a positive multiple of the solver step {} s ({what}), so that the noise changes on step boundaries; got {} s ({} steps)", num(*step), num(hold), num(ratio)));
         }
     }
-    if c.t_end / hold > super::validate::MAX_SAMPLES {
-        return refuse(ck.origin, "noise.hold", format!("t_end / hold = {} noise intervals; at most {:e} are allowed (a longer hold)", num(c.t_end / hold), super::validate::MAX_SAMPLES));
+    if c.t_end / hold > crate::checks::MAX_SAMPLES {
+        return refuse(ck.origin, "noise.hold", format!("t_end / hold = {} noise intervals; at most {:e} are allowed (a longer hold)", num(c.t_end / hold), crate::checks::MAX_SAMPLES));
     }
     if logic == 0.0 && measurement == 0.0 {
         return Ok(None);
@@ -149,12 +149,21 @@ mod tests {
     fn every_escape_start_is_a_critical_point_of_v_q0_with_mu_above_delta() {
         for name in ["circle-escape", "sphere-escape", "so3-escape", "holonomic-escape", "nonholonomic-escape"] {
             let p = crate::scenario::prepare(crate::scenario::load(Some(name), None, &[]).unwrap()).unwrap();
-            match &p.example {
-                AnyExample::Circle(e) => check(name, e, &p, &sphere_basis::<2>),
-                AnyExample::Sphere(e) => check(name, e, &p, &sphere_basis::<3>),
-                AnyExample::So3(e) => check(name, e, &p, &body_basis),
-                AnyExample::Holonomic(e) => check(name, e, &p, &cylinder_basis::<3>),
-                AnyExample::Nonholonomic(e) => check(name, e, &p, &cylinder_basis::<5>),
+            use crate::example::{Circle, Holonomic, Nonholonomic, RigidBody, Sphere2};
+            use crate::simulation::Typed;
+            let any = p.example.as_any();
+            if let Some(Typed(e)) = any.downcast_ref::<Typed<2, Circle>>() {
+                check(name, e, &p, &sphere_basis::<2>);
+            } else if let Some(Typed(e)) = any.downcast_ref::<Typed<3, Sphere2>>() {
+                check(name, e, &p, &sphere_basis::<3>);
+            } else if let Some(Typed(e)) = any.downcast_ref::<Typed<9, RigidBody>>() {
+                check(name, e, &p, &body_basis);
+            } else if let Some(Typed(e)) = any.downcast_ref::<Typed<3, Holonomic>>() {
+                check(name, e, &p, &cylinder_basis::<3>);
+            } else if let Some(Typed(e)) = any.downcast_ref::<Typed<5, Nonholonomic>>() {
+                check(name, e, &p, &cylinder_basis::<5>);
+            } else {
+                panic!("{name}: an example this test does not know");
             }
         }
     }

@@ -78,8 +78,10 @@ pub struct McController {
     #[serde(default)]
     pub q_jumps_median: f64,
     #[serde(default)]
+    /// The 90th percentile of the q-jumps per run.
     pub q_jumps_p90: f64,
     #[serde(default)]
+    /// The share of runs with at least one q-jump.
     pub share_jumped: f64,
 }
 

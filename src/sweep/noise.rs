@@ -34,30 +34,48 @@ use crate::uncertainty::noise::{NoiseConfig, NoiseKind};
 /// One run of the sweep.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct NoiseRun {
+    /// δ of the q-logic (19).
     pub delta: f64,
+    /// The noise level: the budget of the logic point and of the measured point.
     pub level: f64,
+    /// The run i of the cell (0-based).
     pub index: usize,
+    /// The seed (of the run: its θ schedule and noise; of a study: its first run).
     pub seed: u64,
+    /// Whether the run succeeded (the summary's rule).
     pub success: bool,
+    /// The summary's final distance.
     pub final_distance: f64,
+    /// Jumps of q in the run.
     pub q_jumps: usize,
     /// q-jumps per second of the run's duration.
     pub jumps_per_second: f64,
+    /// Why the run stopped.
     pub termination: String,
 }
 
 /// The statistics of one (δ, level) cell.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct NoiseCell {
+    /// δ of the q-logic (19).
     pub delta: f64,
+    /// The noise level: the budget of the logic point and of the measured point.
     pub level: f64,
+    /// The runs (of a cell: their number; of the study: every run; of a request: runs per cell).
     pub runs: usize,
+    /// Successful runs.
     pub successes: usize,
+    /// successes / runs.
     pub success_rate: f64,
+    /// 95% Wilson score interval of the success rate.
     pub wilson_95: (f64, f64),
+    /// Median q-jumps per run.
     pub jumps_median: f64,
+    /// 90th percentile of the q-jumps per run.
     pub jumps_p90: f64,
+    /// Median q-jumps per second.
     pub jumps_per_second_median: f64,
+    /// 90th percentile of the q-jumps per second.
     pub jumps_per_second_p90: f64,
     /// Terminations other than "time reached", with their counts (the Zeno guard is "zeno").
     pub abnormal: BTreeMap<String, usize>,
@@ -66,29 +84,44 @@ pub struct NoiseCell {
 /// The study, `<out>/<scenario>.noise-sweep.json`.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct NoiseSweep {
+    /// The scenario's name.
     pub scenario: String,
+    /// The seed (of the run: its θ schedule and noise; of a study: its first run).
     pub seed: u64,
+    /// The law of the runs (hybrid).
     pub controller: String,
+    /// `uniform` or `adversarial`.
     pub kind: String,
     /// Seconds each displacement is held.
     pub hold: f64,
+    /// The horizon of each run (s).
     pub t_end: f64,
+    /// The success tolerance of the scenario.
     pub tolerance: f64,
+    /// The δ of the sweep.
     pub deltas: Vec<f64>,
+    /// The noise levels of the sweep.
     pub levels: Vec<f64>,
     /// An estimate of the Lipschitz constant L of μ(·, q) along the runs (see the module doc).
     pub lipschitz_estimate: f64,
+    /// One cell per (δ, level), δ major.
     pub cells: Vec<NoiseCell>,
+    /// The runs (of a cell: their number; of the study: every run; of a request: runs per cell).
     pub runs: Vec<NoiseRun>,
 }
 
 /// What the sweep asks for.
 #[derive(Debug, Clone)]
 pub struct NoiseRequest {
+    /// The noise levels of the sweep.
     pub levels: Vec<f64>,
+    /// The δ of the sweep.
     pub deltas: Vec<f64>,
+    /// The runs (of a cell: their number; of the study: every run; of a request: runs per cell).
     pub runs: usize,
+    /// `uniform` or `adversarial`.
     pub kind: NoiseKind,
+    /// Seconds each displacement is held.
     pub hold: Option<f64>,
 }
 
@@ -203,17 +236,10 @@ fn cell(delta: f64, level: f64, runs: &[NoiseRun]) -> NoiseCell {
 
 /// L of μ(·, q), estimated along a noiseless hybrid run of `p`'s scenario (see [`lipschitz_along`]).
 fn lipschitz(p: &Prepared) -> f64 {
-    use crate::scenario::AnyExample;
     let mut quiet = p.clone();
     quiet.settings.noise = None;
     let trace = quiet.run(Law::Hybrid).trace;
-    match &p.example {
-        AnyExample::Circle(e) => lipschitz_along(e, &trace),
-        AnyExample::Sphere(e) => lipschitz_along(e, &trace),
-        AnyExample::So3(e) => lipschitz_along(e, &trace),
-        AnyExample::Holonomic(e) => lipschitz_along(e, &trace),
-        AnyExample::Nonholonomic(e) => lipschitz_along(e, &trace),
-    }
+    p.example.mu_lipschitz(&trace)
 }
 
 /// At every sample of `trace`, the difference quotient |μ(D(x, w), q) - μ(x, q)| / |D(x, w) - x|

@@ -49,11 +49,14 @@ use crate::obstacle::Diffeomorphism;
 #[serde(rename_all = "lowercase")]
 pub enum NoiseKind {
     #[default]
+    /// Uniform in the ball.
     Uniform,
+    /// The maximiser of μ over the ball.
     Adversarial,
 }
 
 impl NoiseKind {
+    /// The kind's name as scenario files write it.
     pub fn name(self) -> &'static str {
         match self {
             NoiseKind::Uniform => "uniform",
@@ -67,6 +70,7 @@ impl NoiseKind {
 #[serde(deny_unknown_fields)]
 pub struct NoiseConfig {
     #[serde(default)]
+    /// `uniform` or `adversarial`.
     pub kind: NoiseKind,
     /// Budget of the logic point p̃_L (d_1, d_4), in the example's distance.
     #[serde(default)]
@@ -275,9 +279,13 @@ impl Displacement {
 /// The validated noise of a run: kind, budgets as displacement radii, hold, seed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NoiseSettings {
+    /// `uniform` or `adversarial`.
     pub kind: NoiseKind,
+    /// The logic point's budget (d_1, d_4), or its held displacement.
     pub logic: f64,
+    /// The measured point's budget (d_2), or its held displacement.
     pub measurement: f64,
+    /// Seconds each displacement is held.
     pub hold: f64,
     /// The run's seed (the θ schedule's), from which the noise's own stream is derived.
     pub seed: u64,
@@ -286,7 +294,9 @@ pub struct NoiseSettings {
 /// The pair of displacements held on one interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Held {
+    /// The logic point's budget (d_1, d_4), or its held displacement.
     pub logic: [f64; 3],
+    /// The measured point's budget (d_2), or its held displacement.
     pub measurement: [f64; 3],
 }
 
@@ -329,13 +339,16 @@ impl NoiseSettings {
 /// current flow step.
 #[derive(Debug)]
 pub struct HeldNoise {
+    /// Kind, budgets, hold and seed.
     pub settings: NoiseSettings,
+    /// How the example displaces its points.
     pub displacement: Displacement,
     cache: std::cell::RefCell<[(u64, Held); 4]>,
     step: std::cell::Cell<u64>,
 }
 
 impl HeldNoise {
+    /// The held noise of a run, before its first interval.
     pub fn new(settings: NoiseSettings, displacement: Displacement) -> Self {
         let empty = (u64::MAX, Held { logic: [0.0; 3], measurement: [0.0; 3] });
         HeldNoise { settings, displacement, cache: std::cell::RefCell::new([empty; 4]), step: std::cell::Cell::new(0) }
@@ -379,7 +392,7 @@ mod tests {
     use super::*;
     use crate::manifold::{Manifold, Rotations, Sphere};
     use crate::synergy::{CircleFamily, PotentialFamily, SphereFamily, mu};
-    use crate::sweep::sampler;
+    use crate::manifold::sampler;
 
     fn settings(kind: NoiseKind, b: f64) -> NoiseSettings {
         NoiseSettings { kind, logic: b, measurement: b / 2.0, hold: 0.02, seed: 7 }

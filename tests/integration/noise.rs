@@ -9,7 +9,9 @@ use synseek::closed_loop::{ClosedLoop, Mode};
 use synseek::controller::Law;
 use synseek::example::Example;
 use synseek::hybrid::{HybridTime, Observer, State, simulate};
-use synseek::scenario::{AnyExample, Prepared};
+use synseek::example::{Circle, Nonholonomic, Sphere2};
+use synseek::scenario::Prepared;
+use synseek::simulation::Typed;
 use synseek::uncertainty::noise::{Held, HeldNoise};
 
 use crate::prepared;
@@ -48,12 +50,15 @@ fn seen<const N: usize, E: Example<N>>(e: &E, p: &Prepared, law: Law) -> BTreeMa
 }
 
 fn seen_any(p: &Prepared, law: Law) -> BTreeMap<u64, Held> {
-    match &p.example {
-        AnyExample::Circle(e) => seen(e, p, law),
-        AnyExample::Sphere(e) => seen(e, p, law),
-        AnyExample::So3(e) => seen(e, p, law),
-        AnyExample::Holonomic(e) => seen(e, p, law),
-        AnyExample::Nonholonomic(e) => seen(e, p, law),
+    let any = p.example.as_any();
+    if let Some(Typed(e)) = any.downcast_ref::<Typed<2, Circle>>() {
+        seen(e, p, law)
+    } else if let Some(Typed(e)) = any.downcast_ref::<Typed<3, Sphere2>>() {
+        seen(e, p, law)
+    } else if let Some(Typed(e)) = any.downcast_ref::<Typed<5, Nonholonomic>>() {
+        seen(e, p, law)
+    } else {
+        panic!("{}: an example this test does not run", p.name())
     }
 }
 
