@@ -90,7 +90,7 @@ pub fn controller_color(controller: &str) -> Rgba {
         "nonhybrid" => [38, 139, 210, 255],   // blue, as in the paper's figures
         "averaged" => [133, 153, 0, 255],     // green: the ideal reference
         "synergistic" => [108, 113, 196, 255], // violet: the model-based baseline
-        "fixed-mode" => [181, 137, 0, 255],   // ochre: the ablation of the q-logic
+        "fixed-mode" => [211, 54, 130, 255],  // magenta: the ablation of the q-logic
         _ => [147, 161, 161, 255],
     }
 }

@@ -80,7 +80,9 @@ pub fn render(path: &Path, title: &str, kind: Projection, scene: &Scene, traces:
             chart.draw_series(std::iter::once(Circle::new(*end, 5, color.filled()))).map_err(err)?;
         }
     }
-    let panels = bottom.split_evenly((1, 3));
+    // Fig. 5 of the paper shows |d| below the vehicle: a fourth panel when a vehicle is pulled.
+    let pulled = traces.iter().any(|t| t.clearance.is_some() && t.perturbation.iter().any(|d| *d > 0.0));
+    let panels = bottom.split_evenly((1, if pulled { 4 } else { 3 }));
     let t_end = traces.iter().filter_map(|t| t.t.last().copied()).fold(0.0, f64::max).max(1e-9);
     // θ: the schedule is the same for every run; draw the first run's.
     if let Some(first) = traces.first() {
@@ -95,14 +97,36 @@ pub fn render(path: &Path, title: &str, kind: Projection, scene: &Scene, traces:
     let by_run = |f: &dyn Fn(&Trace) -> &Vec<f64>| -> Vec<(String, RGBColor, Vec<(f64, f64)>)> {
         traces.iter().map(|t| (t.controller.clone(), rgb(controller_color(&t.controller)), t.t.iter().copied().zip(f(t).iter().copied()).collect())).collect()
     };
-    time_panel(&panels[1], "q", t_end, (0.5, 2.5), by_run(&|t| &t.q)).map_err(err)?;
+    q_panel(&panels[1], t_end, traces).map_err(err)?;
     let v_max = traces.iter().flat_map(|t| t.v.iter().copied()).filter(|v| v.is_finite()).fold(0.0, f64::max).max(1e-6) * 1.05;
     time_panel(&panels[2], "V", t_end, (0.0, v_max), by_run(&|t| &t.v)).map_err(err)?;
+    if pulled {
+        let d_max = traces.iter().flat_map(|t| t.perturbation.iter().copied()).filter(|v| v.is_finite()).fold(0.0, f64::max).max(1e-6) * 1.1;
+        time_panel(&panels[3], "|d| (the pull)", t_end, (0.0, d_max), by_run(&|t| &t.perturbation)).map_err(err)?;
+    }
     root.present().map_err(err)?;
     Ok(())
 }
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+
+/// q over time, each run offset by 0.04 so that runs in the same mode stay apart, with a cyan
+/// marker at every q-jump (the recording's jump markers).
+fn q_panel(area: &Area, t_end: f64, traces: &[Trace]) -> Result<(), DrawingAreaErrorKind<<SVGBackend<'static> as DrawingBackend>::ErrorType>> {
+    let mut chart = ChartBuilder::on(area).caption("q (cyan: q-jumps)", ("sans-serif", 16)).margin(10).x_label_area_size(24).y_label_area_size(34).build_cartesian_2d(0.0..t_end, 0.5..2.5)?;
+    chart.configure_mesh().x_desc("t (s)").label_style(("sans-serif", 11)).draw()?;
+    let cyan = RGBColor(0, 190, 220);
+    for (k, t) in traces.iter().enumerate() {
+        let color = rgb(controller_color(&t.controller));
+        let dy = 0.04 * k as f64;
+        let pts: Vec<(f64, f64)> = t.t.iter().copied().zip(t.q.iter().map(|q| q + dy)).collect();
+        chart.draw_series(LineSeries::new(pts, color.stroke_width(2)))?.label(t.controller.clone()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], color.stroke_width(2)));
+        let jumps = t.events.iter().filter_map(|e| if let crate::trace::EventKind::QJump { to, .. } = e.kind { Some((e.t, to as f64 + dy)) } else { None });
+        chart.draw_series(jumps.map(|p| Circle::new(p, 4, cyan.filled())))?;
+    }
+    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 11)).draw()?;
+    Ok(())
+}
 
 fn time_panel(area: &Area, name: &str, t_end: f64, (lo, hi): (f64, f64), series: Vec<(String, RGBColor, Vec<(f64, f64)>)>) -> Result<(), DrawingAreaErrorKind<<SVGBackend<'static> as DrawingBackend>::ErrorType>> {
     let mut chart = ChartBuilder::on(area).caption(name, ("sans-serif", 16)).margin(10).x_label_area_size(24).y_label_area_size(34).build_cartesian_2d(0.0..t_end, lo..hi)?;
