@@ -168,6 +168,10 @@ pub enum SweepCommand {
         /// Factors f of eps = f * eps_paper.
         #[arg(long, value_delimiter = ',', default_value = "1,0.5,0.25,0.125")]
         factors: Vec<f64>,
+        /// Repeat for the theta schedules of seeds A..B: per factor the median and range of the
+        /// error, and the slope fitted to the medians.
+        #[arg(long, value_name = "A..B")]
+        seeds: Option<String>,
     },
     /// Success rates from N uniformly drawn initial states, every controller from each.
     #[command(name = "monte-carlo")]

@@ -95,7 +95,10 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Serve(cmd) => Ok(outcome_code(synseek::serve::serve(&cmd.request())?)),
         Command::Sweep(command) => {
             let printed = match command {
-                SweepCommand::Eps { scenario, output, factors } => synseek::study::sweep_eps(&cli::eps_request(&scenario, &output, &factors))?,
+                SweepCommand::Eps { scenario, output, factors, seeds: None } => synseek::study::sweep_eps(&cli::eps_request(&scenario, &output, &factors))?,
+                SweepCommand::Eps { scenario, output, factors, seeds: Some(seeds) } => {
+                    synseek::study::sweep_eps_seeds(&cli::eps_request(&scenario, &output, &factors), &synseek::report::parse_seeds(&seeds)?)?
+                }
                 SweepCommand::MonteCarlo { scenario, output, runs, threads, shard } => {
                     synseek::study::sweep_monte_carlo(&cli::monte_carlo_request(&scenario, &output, runs, threads, shard.as_deref())?)?
                 }

@@ -46,6 +46,20 @@ pub struct MonteCarloRequest {
     pub output: StudyOutput,
 }
 
+/// Runs the eps-sweep for each of `seeds` (`sweep eps --seeds`), writes
+/// `<scenario>.eps-sweep-seeds.json`, and returns its table.
+pub fn sweep_eps_seeds(request: &EpsRequest, seeds: &[u64]) -> anyhow::Result<String> {
+    let source = request.selection.load_one("sweep eps")?;
+    scenario::prepare(source.clone())?;
+    let start = std::time::Instant::now();
+    let result = crate::sweep::eps_seeds::eps_sweep_seeds(&source, &request.factors, seeds)?;
+    stopped_early()?;
+    let secs = start.elapsed().as_secs_f64();
+    create_dir(&request.output.out)?;
+    write_json(&request.output.out.join(format!("{}.eps-sweep-seeds.json", result.scenario)), &result)?;
+    Ok(format!("{}took {secs:.2} s\n", crate::sweep::eps_seeds::table(&result)))
+}
+
 /// Runs an eps-sweep, writes its JSON and recording, and returns its table.
 pub fn sweep_eps(request: &EpsRequest) -> anyhow::Result<String> {
     let source = request.selection.load_one("sweep eps")?;

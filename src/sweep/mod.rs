@@ -3,6 +3,7 @@
 //! splitting of a study into shards for a cluster.
 
 pub mod eps;
+pub mod eps_seeds;
 pub mod monte_carlo;
 pub mod noise;
 pub mod noise_cli;
