@@ -97,3 +97,31 @@ pub fn table(s: &EpsSeeds) -> String {
     out += &format!("slope of log(median e) against log eps: {:.3}; per seed: {}\n", s.slope_of_medians, each.join(" "));
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each seed's column is that seed's own sweep, and the median, min and max are those of the
+    /// column (three seeds: the median is the middle one).
+    #[test]
+    fn the_rows_summarise_each_seeds_own_sweep() {
+        let source = crate::scenario::load(Some("circle"), None, &["t_end=4".to_string()]).unwrap();
+        let seeds = [1, 2, 3];
+        let s = eps_sweep_seeds(&source, &[1.0, 0.5], &seeds).unwrap();
+        for (i, &seed) in seeds.iter().enumerate() {
+            let mut one = source.clone();
+            one.config.seed = seed;
+            let single = eps_sweep(&one, &[1.0, 0.5]).unwrap().0;
+            for (k, row) in s.rows.iter().enumerate() {
+                assert_eq!(row.errors[i], single.rows[k].error, "seed {seed}, factor {}", row.factor);
+            }
+            assert_eq!(s.slopes[i], single.slope);
+        }
+        for row in &s.rows {
+            let mut e = row.errors.clone();
+            e.sort_by(f64::total_cmp);
+            assert_eq!((row.min, row.median, row.max), (e[0], e[1], e[2]));
+        }
+    }
+}
