@@ -88,6 +88,24 @@ pub fn validate<const N: usize, E: Example<N>>(example: &E, law: Law, settings: 
         ck.non_negative("perturbation.amplitude", a)?;
         ck.positive("perturbation.radius", radius)?;
     }
+    if let Some(toward) = &settings.toward {
+        ck.vector("toward", toward, N)?;
+        let p = nalgebra::SVector::<f64, N>::from_column_slice(toward);
+        ck.on_manifold("toward", plant.manifold().distance_to(&p), "the plant's manifold")?;
+    }
+    if let Some(n) = &settings.noise {
+        ck.non_negative("noise.logic", n.logic)?;
+        ck.non_negative("noise.measurement", n.measurement)?;
+        ck.positive("noise.hold", n.hold)?;
+        let step = if law.is_oscillatory() { s.step } else { settings.smooth_step };
+        let ratio = n.hold / step;
+        if !(ratio >= 1.0 - 1e-9 && (ratio - ratio.round()).abs() <= 1e-6 * ratio.max(1.0)) {
+            return refuse(ORIGIN, "noise.hold", format!("must be a positive multiple of the solver step {} s, so that the noise changes on step boundaries; got {} s", num(step), num(n.hold)));
+        }
+        if example.displacement().is_none() {
+            return refuse(ORIGIN, "noise", "this example gives no displacement for noise (Example::displacement)");
+        }
+    }
     let x0 = example.initial();
     ck.on_manifold("initial state", plant.manifold().distance_to(&x0), "the plant's manifold")?;
     Ok(())
