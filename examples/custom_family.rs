@@ -140,6 +140,8 @@ fn main() -> anyhow::Result<()> {
         delta,
         schedule: generate(&params, 25.0, 1),
         perturbation: Some((3.0, 0.3)),
+        toward: None,
+        noise: None,
         q0: 1,
         solver: SolverOptions { step, t_end: 25.0, ..SolverOptions::default() },
         smooth_step: 1e-3,

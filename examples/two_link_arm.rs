@@ -158,6 +158,8 @@ pub fn setup(seed: u64) -> (Arm, RunSettings) {
         delta: 0.25,
         schedule: generate(&params, T_END, seed),
         perturbation: Some(PULL),
+        toward: None,
+        noise: None,
         q0: 1,
         solver: SolverOptions { step, t_end: T_END, ..SolverOptions::default() },
         smooth_step: sample / 20.0,
