@@ -1,0 +1,86 @@
+//! `serve --web` without a browser: the printed URL names the stream, the page and the viewer's
+//! wasm come from the binary itself (nothing is fetched from elsewhere), and a bind address other
+//! than loopback is warned about in one line. The browser itself is tests/web/browser.sh.
+
+use std::io::{BufRead as _, BufReader, Read as _, Write as _};
+use std::net::TcpStream;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_synseek");
+
+fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
+}
+
+/// Starts `serve` with `args` and reads its standard output until the runs are done.
+fn serve(args: &[&str]) -> (Child, String) {
+    let mut child = Command::new(BIN).arg("serve").args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+    let mut said = String::new();
+    while !said.contains("all runs done") {
+        match lines.next() {
+            Some(line) => said += &(line.unwrap() + "\n"),
+            None => panic!("serve stopped: {said}"),
+        }
+    }
+    (child, said)
+}
+
+fn stop(mut child: Child) -> (Option<i32>, String) {
+    assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+    let start = Instant::now();
+    loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            let mut err = String::new();
+            child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+            return (s.code(), err);
+        }
+        assert!(start.elapsed() < Duration::from_secs(30), "serve did not stop");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// An HTTP/1.0 GET of `path` on loopback `port`: the status line, the headers and the body.
+fn get(port: u16, path: &str) -> (String, Vec<u8>) {
+    let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
+    s.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
+    write!(s, "GET {path} HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n").unwrap();
+    let mut all = Vec::new();
+    s.read_to_end(&mut all).unwrap();
+    let split = all.windows(4).position(|w| w == b"\r\n\r\n").expect("an HTTP response");
+    (String::from_utf8_lossy(&all[..split]).to_string(), all[split + 4..].to_vec())
+}
+
+#[test]
+fn serve_web_prints_the_viewer_url_and_serves_the_viewer_from_the_binary() {
+    let (grpc, web) = (free_port(), free_port());
+    let (child, said) = serve(&["circle", "--t-end", "2", "--web", "--port", &grpc.to_string(), "--web-port", &web.to_string()]);
+    let url = format!("http://127.0.0.1:{web}/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A{grpc}%2Fproxy");
+    assert!(said.contains(&format!("web viewer: open {url} in a browser")), "{said}");
+
+    let (head, page) = get(web, "/");
+    assert!(head.starts_with("HTTP/1.") && head.contains(" 200"), "{head}");
+    assert!(String::from_utf8_lossy(&page).contains("re_viewer.js"), "the page loads the viewer");
+    let (head, wasm) = get(web, "/re_viewer_bg.wasm");
+    assert!(head.contains(" 200"), "{head}");
+    assert_eq!(&wasm[..4], b"\0asm", "the viewer's wasm module");
+    assert!(wasm.len() > 1 << 20, "the whole viewer ({} bytes), embedded in the binary", wasm.len());
+
+    let (code, err) = stop(child);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(!err.contains("warning"), "loopback is not warned about: {err}");
+}
+
+#[test]
+fn serve_beyond_loopback_warns_in_one_line_that_there_is_no_authentication() {
+    let grpc = free_port();
+    let (child, _) = serve(&["circle", "--t-end", "1", "--controllers", "hybrid", "--bind", "0.0.0.0", "--port", &grpc.to_string()]);
+    let (code, err) = stop(child);
+    assert_eq!(code, Some(0), "{err}");
+    let warnings: Vec<&str> = err.lines().filter(|l| l.contains("without authentication")).collect();
+    assert_eq!(warnings.len(), 1, "{err}");
+    assert!(warnings[0].contains("0.0.0.0") && warnings[0].contains("SSH tunnel"), "{}", warnings[0]);
+    let o = Command::new(BIN).args(["serve", "circle", "--web", "--web-port", "0"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+}
