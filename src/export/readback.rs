@@ -1,0 +1,83 @@
+//! The hybrid arcs of a recording, read back with the rerun crate: for every run `/<controller>/`,
+//! the series the recorder wrote (state, q, θ_i, V, μ, u_i, |d|, distance, clearance) on the
+//! timelines `t` and `j`, in the order they were logged (row ids), so that a recording exports the
+//! same rows as the run it was made from.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::io::Read;
+
+use anyhow::{Context, Result, bail};
+use rerun::log::RowId;
+use rerun::{ChunkStore, ChunkStoreConfig, TimelineName};
+
+use super::arc::{Column, HybridArc, leaves};
+
+/// One series of the recording: its rows' (row id, t in ns, j, value).
+type Rows = Vec<(RowId, i64, i64, f64)>;
+
+/// Every run's arc in the recording read from `reader`, by controller name.
+pub fn arcs_from_rrd(reader: &mut dyn Read) -> Result<Vec<HybridArc>> {
+    let stores = ChunkStore::from_rrd_reader(&ChunkStoreConfig::ALL_DISABLED, reader).context("not a readable Rerun recording")?;
+    let (id, store) = stores.iter().find(|(id, _)| id.is_recording()).context("the file holds no recording")?;
+    let recording_id = id.recording_id().to_string();
+    let (scenario, seed) = recording_id
+        .rsplit_once("-seed-")
+        .and_then(|(s, seed)| Some((s.to_string(), seed.parse::<u64>().ok()?)))
+        .with_context(|| format!("recording id {recording_id:?} is not synseek's `<scenario>-seed-<seed>`"))?;
+
+    let (t, j) = (TimelineName::from("t"), TimelineName::from("j"));
+    let scalars = rerun::Scalars::descriptor_scalars().component;
+    let mut series: BTreeMap<String, Rows> = BTreeMap::new();
+    for chunk in store.iter_physical_chunks() {
+        if chunk.is_static() {
+            continue;
+        }
+        let path = chunk.entity_path().to_string();
+        let (Some(tc), Some(jc)) = (chunk.timelines().get(&t), chunk.timelines().get(&j)) else { continue };
+        let values: Vec<&[f64]> = chunk.iter_slices::<f64>(scalars).collect();
+        if values.is_empty() {
+            continue; // not a series (points, arrows, text)
+        }
+        if values.len() != chunk.num_rows() || values.iter().any(|v| v.len() != 1) {
+            bail!("{path}: a series must have one value per row");
+        }
+        let rows = series.entry(path).or_default();
+        for (k, row_id) in chunk.row_ids().enumerate() {
+            rows.push((row_id, tc.times_raw()[k], jc.times_raw()[k], values[k][0]));
+        }
+    }
+    for rows in series.values_mut() {
+        rows.sort_by_key(|r| r.0);
+    }
+
+    let controllers: BTreeSet<String> = series.keys().filter_map(|p| p.strip_suffix("/V")).filter(|c| c.matches('/').count() == 1).map(|c| c[1..].to_string()).collect();
+    if controllers.is_empty() {
+        bail!("the recording has no run (no series /<controller>/V)");
+    }
+    controllers.into_iter().map(|c| arc(&series, &scenario, seed, &c)).collect()
+}
+
+/// The arc of `controller`: its indexed series counted, then each column checked to have the
+/// rows of `V`.
+fn arc(series: &BTreeMap<String, Rows>, scenario: &str, seed: u64, controller: &str) -> Result<HybridArc> {
+    let count = |leaf: &str| (1..).take_while(|i| series.contains_key(&format!("/{controller}/{leaf}/{i}"))).count();
+    let clearance = series.contains_key(&format!("/{controller}/clearance"));
+    let reference = &series[&format!("/{controller}/V")];
+    let mut columns = Vec::new();
+    for l in leaves(count(crate::record::STATE), count("theta"), count("u"), clearance) {
+        let path = format!("/{controller}/{}", l.leaf);
+        let rows = series.get(&path).with_context(|| format!("{path} is missing"))?;
+        if rows.len() != reference.len() || rows.iter().zip(reference).any(|(a, b)| (a.1, a.2) != (b.1, b.2)) {
+            bail!("{path} does not have the rows (t, j) of /{controller}/V");
+        }
+        columns.push(Column { name: l.name, unit: l.unit, meaning: l.meaning, values: rows.iter().map(|r| r.3).collect() });
+    }
+    Ok(HybridArc {
+        scenario: scenario.to_string(),
+        seed,
+        controller: controller.to_string(),
+        t_ns: reference.iter().map(|r| r.1).collect(),
+        j: reference.iter().map(|r| r.2).collect(),
+        columns,
+    })
+}

@@ -1,0 +1,120 @@
+//! Hybrid arcs out: a recording exports the same rows as the runs it was made from (CSV and
+//! Parquet, byte for byte), and the rows follow HyEQ's convention at every jump: two rows at the
+//! same t, j then j + 1, with the same state p (the jump maps of q (19) and of θ (14) leave p
+//! where it is) and a changed q or θ.
+
+use std::path::Path;
+use std::process::Command;
+
+use synseek::export::{self, Format, HybridArc};
+use synseek::record::{RecordOptions, write_recording};
+use synseek::trace::EventKind;
+
+use crate::prepared;
+
+/// The runs of a scenario, their recording in `dir`, and the arcs of both.
+fn both_ways(name: &str, sets: &[&str], dir: &Path) -> (Vec<HybridArc>, Vec<HybridArc>, Vec<synseek::trace::Trace>) {
+    let p = prepared(name, sets);
+    let traces: Vec<_> = p.config.controllers.iter().map(|&l| p.run(l).trace).collect();
+    let path = dir.join(format!("{name}.rrd"));
+    write_recording(&path, name, &p.scene(), &traces, &RecordOptions { seed: p.config.seed, ..Default::default() }).unwrap();
+    let refs: Vec<_> = traces.iter().collect();
+    let mut direct = export::arcs_of_runs(name, p.config.seed, &refs);
+    direct.sort_by(|a, b| a.controller.cmp(&b.controller));
+    let recorded = export::arcs_from_rrd(&mut std::fs::File::open(&path).unwrap()).unwrap();
+    (direct, recorded, traces)
+}
+
+#[test]
+fn a_recording_exports_the_rows_of_its_runs_exactly() {
+    let dir = tempfile::tempdir().unwrap();
+    // From the maximum of V_1, so that the hybrid run jumps in q as well as in θ.
+    let circle = ["p0=[0.7416198487095663, -0.6708203932499369]", "t_end=8"];
+    for (name, sets) in [("circle", &circle[..]), ("holonomic", &["t_end=6"][..]), ("so3", &["t_end=3"][..])] {
+        let (direct, recorded, traces) = both_ways(name, sets, dir.path());
+        assert_eq!(recorded.len(), traces.len(), "{name}: one arc per run");
+        assert_eq!(recorded, direct, "{name}: the recording's arcs are the runs'");
+        for (a, b) in direct.iter().zip(&recorded) {
+            assert_eq!(a.rows(), traces.iter().find(|t| t.controller == a.controller).unwrap().len());
+            for format in [Format::Csv, Format::Parquet] {
+                assert_eq!(export::encode(a, format).unwrap(), export::encode(b, format).unwrap(), "{name} {} {format:?}", a.controller);
+            }
+            assert_eq!(serde_json::to_string(&a.sidecar()).unwrap(), serde_json::to_string(&b.sidecar()).unwrap());
+        }
+        let states = direct[0].columns.iter().filter(|c| c.name.starts_with('x')).count();
+        assert_eq!(states, match name { "circle" => 2, "holonomic" => 3, _ => 9 }, "{name}: the whole state");
+        assert_eq!(direct[0].columns.iter().any(|c| c.name == "clearance"), name == "holonomic");
+    }
+}
+
+/// Splits a CSV line (no quoting: every field is a number).
+fn fields(line: &str) -> Vec<&str> {
+    line.split(',').collect()
+}
+
+#[test]
+fn csv_rows_follow_the_hybrid_arc_convention_at_every_jump() {
+    let dir = tempfile::tempdir().unwrap();
+    let (direct, _, traces) = both_ways("circle", &["p0=[0.7416198487095663, -0.6708203932499369]", "t_end=8"], dir.path());
+    for arc in &direct {
+        let trace = traces.iter().find(|t| t.controller == arc.controller).unwrap();
+        let text = String::from_utf8(export::encode(arc, Format::Csv).unwrap()).unwrap();
+        let mut lines = text.lines();
+        let header = fields(lines.next().unwrap());
+        assert_eq!(&header[..4], ["t", "j", "x1", "x2"]);
+        for name in ["q", "theta_1", "V", "mu", "u_1", "perturbation", "distance"] {
+            assert!(header.contains(&name), "{name} in {header:?}");
+        }
+        let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+        let rows: Vec<Vec<&str>> = lines.map(fields).collect();
+        assert_eq!(rows.len(), trace.len());
+        assert!(rows.iter().all(|r| r.len() == header.len()));
+        let mut jumps = 0;
+        for w in rows.windows(2) {
+            let (a, b) = (&w[0], &w[1]);
+            let (ja, jb): (i64, i64) = (a[1].parse().unwrap(), b[1].parse().unwrap());
+            assert!(jb == ja || jb == ja + 1, "j steps by one at most: {ja} -> {jb}");
+            let (ta, tb): (f64, f64) = (a[0].parse().unwrap(), b[0].parse().unwrap());
+            assert!(tb >= ta, "t never decreases");
+            if jb == ja + 1 {
+                jumps += 1;
+                assert_eq!(a[0], b[0], "a jump's two rows share t");
+                assert_eq!((a[col("x1")], a[col("x2")]), (b[col("x1")], b[col("x2")]), "a jump leaves p where it is");
+                let changed = |name: &str| a[col(name)] != b[col(name)];
+                assert!(changed("q") || header.iter().filter(|h| h.starts_with("theta_")).any(|h| changed(h)), "a jump changes q or θ at t = {}", a[0]);
+            }
+        }
+        let expected = trace.events.iter().filter(|e| !matches!(e.kind, EventKind::Collision)).count();
+        assert_eq!(jumps, expected, "{}: one row pair per jump", arc.controller);
+        if arc.controller == "hybrid" {
+            assert!(trace.events.iter().any(|e| matches!(e.kind, EventKind::QJump { .. })), "the hybrid run jumps in q");
+        }
+    }
+}
+
+/// The binary: `run --export` writes the same files as `export` of the recording it wrote.
+#[test]
+fn run_export_and_export_of_the_recording_write_the_same_files() {
+    let bin = env!("CARGO_BIN_EXE_synseek");
+    let dir = tempfile::tempdir().unwrap();
+    for format in ["csv", "parquet"] {
+        let o = Command::new(bin).args(["run", "circle", "--t-end", "5", "--out", "run", "--export", format]).current_dir(dir.path()).output().unwrap();
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        let o = Command::new(bin).args(["export", "run/circle.rrd", "--format", format, "--out", "exported"]).current_dir(dir.path()).output().unwrap();
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        for c in ["hybrid", "nonhybrid", "averaged"] {
+            for ext in [format, "json"] {
+                let name = format!("circle.{c}.arc.{ext}");
+                let a = std::fs::read(dir.path().join("run").join(&name)).unwrap();
+                let b = std::fs::read(dir.path().join("exported").join(&name)).unwrap();
+                assert!(a == b && !a.is_empty(), "{name} differs");
+            }
+        }
+        let sidecar: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.path().join("run/circle.hybrid.arc.json")).unwrap()).unwrap();
+        assert_eq!((sidecar["scenario"].as_str(), sidecar["controller"].as_str(), sidecar["seed"].as_u64()), (Some("circle"), Some("hybrid"), Some(1)));
+        assert_eq!(sidecar["columns"][0]["unit"], "s");
+    }
+    let o = Command::new(bin).args(["export", "run/circle.rrd", "--format", "xlsx"]).current_dir(dir.path()).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("csv or parquet"), "{}", String::from_utf8_lossy(&o.stderr));
+}
