@@ -10,7 +10,7 @@ use anyhow::{Context, Result};
 use rerun::{ChunkStore, ChunkStoreConfig, TimelineName};
 
 /// What a `.rrd` file holds, as the rerun crate decodes it.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RecordingInfo {
     /// The Rerun application id.
     pub application_id: String,
@@ -31,7 +31,7 @@ pub struct RecordingInfo {
 }
 
 /// One entity of the recording store.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct EntityInfo {
     /// Entity path, e.g. `/hybrid/V`.
     pub path: String,
@@ -46,7 +46,7 @@ pub struct EntityInfo {
 }
 
 /// The blueprint store of the file.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct BlueprintInfo {
     /// Entities in the blueprint store.
     pub entity_count: usize,
@@ -61,11 +61,21 @@ impl RecordingInfo {
     }
 }
 
-/// Decodes the recording at `path`; an unreadable or non-Rerun file is an error, never a panic.
+/// Decodes the recording at `path` (`-` for standard input); an unreadable or non-Rerun file is
+/// an error, never a panic.
 pub fn inspect(path: &Path) -> Result<RecordingInfo> {
+    if path == Path::new("-") {
+        return inspect_reader(&mut std::io::stdin().lock(), "standard input");
+    }
     let mut file =
         std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
-    let stores = ChunkStore::from_rrd_reader(&ChunkStoreConfig::DEFAULT, &mut file)
+    inspect_reader(&mut file, &path.display().to_string())
+}
+
+/// Decodes the recording read from `reader` (named `name` in messages).
+pub fn inspect_reader(reader: &mut dyn std::io::Read, name: &str) -> Result<RecordingInfo> {
+    let path = std::path::Path::new(name);
+    let stores = ChunkStore::from_rrd_reader(&ChunkStoreConfig::DEFAULT, reader)
         .with_context(|| format!("{} is not a readable Rerun recording", path.display()))?;
     let mut recordings = stores.iter().filter(|(id, _)| id.is_recording());
     let (id, store) = recordings
