@@ -8,6 +8,7 @@ pub mod monte_carlo;
 pub mod noise;
 pub mod noise_cli;
 pub mod noise_figure;
+pub mod shards;
 pub mod stats;
 
 use crate::error::InputError;

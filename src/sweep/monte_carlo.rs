@@ -98,10 +98,14 @@ pub struct MonteCarlo {
     pub controllers: Vec<McController>,
     /// Every run, by initial state and controller.
     pub runs: Vec<McRun>,
+    /// Which shard of the study this is (absent for a whole or a merged study), so that
+    /// `sweep merge` can name missing and duplicated shards.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<Shard>,
 }
 
 /// Which part of a study to run: initial states i with i mod count == index - 1.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Shard {
     /// K, 1-based.
     pub index: usize,
@@ -124,7 +128,8 @@ impl Shard {
         Ok(Shard { index, count })
     }
 
-    fn contains(&self, i: usize) -> bool {
+    /// Whether initial state `i` belongs to this shard.
+    pub fn contains(&self, i: usize) -> bool {
         i % self.count == self.index - 1
     }
 }
@@ -208,7 +213,9 @@ pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn F
         })
         .collect();
     let controllers: Vec<String> = source.config.controllers.iter().map(|l| l.name().to_string()).collect();
-    Ok(summarise(&source.config.name, seed, runs, &controllers, rows.into_iter().flatten().collect()))
+    let mut mc = summarise(&source.config.name, seed, runs, &controllers, rows.into_iter().flatten().collect());
+    mc.shard = (shard != Shard::WHOLE).then_some(shard);
+    Ok(mc)
 }
 
 /// The statistics of a set of runs (also what `sweep merge` recomputes).
@@ -241,7 +248,7 @@ pub fn summarise(scenario: &str, seed: u64, initial_states: usize, controllers: 
             }
         })
         .collect();
-    MonteCarlo { scenario: scenario.to_string(), seed, initial_states, controllers: stats, runs }
+    MonteCarlo { scenario: scenario.to_string(), seed, initial_states, controllers: stats, runs, shard: None }
 }
 
 /// Merges shards of one study; refuses parts of different studies and overlapping shards.
