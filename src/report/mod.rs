@@ -15,7 +15,7 @@ use crate::files::write_atomically;
 use crate::error::InputError;
 use crate::scenario::{self, registry};
 use crate::summary::{RunSummary, summarize};
-use crate::sweep::eps::{EpsSweep, eps_sweep};
+use crate::sweep::eps::{EpsSweep, eps_sweep_with};
 
 /// The ε factors of the report's sweeps.
 pub const FACTORS: [f64; 3] = [1.0, 0.5, 0.25];
@@ -48,6 +48,12 @@ pub fn parse_seeds(text: &str) -> Result<Vec<u64>, InputError> {
 
 /// Runs the report into `out`; returns REPORT.md's text.
 pub fn report(out: &Path, seeds: &[u64], readme: Option<&Path>) -> anyhow::Result<String> {
+    report_with(out, seeds, readme, &|_| {})
+}
+
+/// [`report`], telling `progress` how many runs there are (once, with `Some(total)`) and then
+/// after each run (`None`), for a progress bar.
+pub fn report_with(out: &Path, seeds: &[u64], readme: Option<&Path>, progress: &(dyn Fn(Option<u64>) + Sync)) -> anyhow::Result<String> {
     let names = scenario::builtin_names();
     let sources: Vec<_> = names.iter().map(|n| scenario::load(Some(n), None, &[])).collect::<Result<_, _>>()?;
     // Every (scenario, seed) prepared up front: bad input fails before any run.
@@ -61,11 +67,18 @@ pub fn report(out: &Path, seeds: &[u64], readme: Option<&Path>) -> anyhow::Resul
             scenario::prepare(src).map(|p| (i, seed, p))
         })
         .collect::<Result<_, _>>()?;
+    let runs: usize = jobs.iter().map(|(_, _, p)| p.config.controllers.len()).sum();
+    progress(Some((runs + 2 * FACTORS.len() * sources.len()) as u64));
+    let run = |p: &scenario::Prepared, l| {
+        let out = p.run(l);
+        progress(None);
+        out
+    };
     let outputs: Vec<(usize, u64, Vec<crate::simulation::RunOutput>)> = jobs
         .par_iter()
-        .map(|(i, seed, p)| (*i, *seed, p.config.controllers.par_iter().map(|&l| p.run(l)).collect()))
+        .map(|(i, seed, p)| (*i, *seed, p.config.controllers.par_iter().map(|&l| run(p, l)).collect()))
         .collect();
-    let sweeps: Vec<EpsSweep> = sources.par_iter().map(|s| eps_sweep(s, &FACTORS).map(|r| r.0)).collect::<Result<_, _>>()?;
+    let sweeps: Vec<EpsSweep> = sources.par_iter().map(|s| eps_sweep_with(s, &FACTORS, &|| progress(None)).map(|r| r.0)).collect::<Result<_, _>>()?;
 
     if crate::interrupt::requested() {
         return Err(crate::interrupt::Interrupted("the report's runs were stopped early, so nothing was written".into()).into());

@@ -65,6 +65,11 @@ pub struct ErrorCurve {
 
 /// Runs the sweep over `factors`.
 pub fn eps_sweep(source: &Source, factors: &[f64]) -> Result<(EpsSweep, Vec<ErrorCurve>), InputError> {
+    eps_sweep_with(source, factors, &|| {})
+}
+
+/// Runs the sweep over `factors`, calling `progress` after each run (two per factor).
+pub fn eps_sweep_with(source: &Source, factors: &[f64], progress: &(dyn Fn() + Sync)) -> Result<(EpsSweep, Vec<ErrorCurve>), InputError> {
     let eps0 = source.config.epsilon;
     for f in factors {
         if !(f.is_finite() && *f > 0.0) {
@@ -87,7 +92,12 @@ pub fn eps_sweep(source: &Source, factors: &[f64]) -> Result<(EpsSweep, Vec<Erro
         .par_iter()
         .zip(factors.par_iter())
         .map(|(p, &factor)| {
-            let (es, avg) = rayon::join(|| p.run(Law::Hybrid), || p.run(Law::Averaged));
+            let run = |law| {
+                let out = p.run(law);
+                progress();
+                out
+            };
+            let (es, avg) = rayon::join(|| run(Law::Hybrid), || run(Law::Averaged));
             let interval = common_q_interval(&es.trace, &avg.trace, p.config.t_end);
             let (t, error) = tracking_error(&es.trace, &avg.trace, interval, planar);
             let row = EpsRow {

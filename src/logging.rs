@@ -1,0 +1,14 @@
+//! The Rerun SDK's own messages (a viewer that went away, data it dropped, a stream it could not
+//! deliver) on standard error, through the SDK's logger. `RUST_LOG` chooses how much, as for any
+//! Rust program (e.g. `RUST_LOG=debug`); without it, warnings and errors only, so that a normal run
+//! prints nothing but its tables.
+
+use rerun::external::re_log;
+
+/// The level without `RUST_LOG`.
+pub const DEFAULT_LEVEL: &str = "warn";
+
+/// Installs the logger once for the process (later calls do nothing).
+pub fn install() {
+    re_log::setup_logging_with_filter(&re_log::log_filter_from_env_or_default(DEFAULT_LEVEL));
+}
