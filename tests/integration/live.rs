@@ -42,6 +42,27 @@ struct Received {
     text: BTreeMap<String, String>,
     recordings: BTreeSet<String>,
     blueprints: usize,
+    /// The temporal chunks of every entity, in arrival order, to check that they do not overlap.
+    pieces: BTreeMap<String, Vec<Chunk>>,
+}
+
+impl Received {
+    /// Entities whose pieces, put together as the viewer's store compacts them (in row-id order,
+    /// `Chunk::concat_and_sort`), are no longer sorted on a timeline: pieces that overlap.
+    fn overlapping(&self) -> Vec<String> {
+        let mut bad = Vec::new();
+        for (path, pieces) in &self.pieces {
+            let mut all = pieces[0].clone();
+            for next in &pieces[1..] {
+                assert!(all.concatenable(next), "{path}: pieces of different shapes");
+                all = Chunk::concat_and_sort(&all, next).unwrap();
+            }
+            if let Some(timeline) = all.unsorted_timelines().next() {
+                bad.push(format!("{path} ({timeline})"));
+            }
+        }
+        bad
+    }
 }
 
 impl Received {
@@ -58,6 +79,7 @@ impl Received {
         if !chunk.is_static() {
             *self.rows.entry(path.clone()).or_default() += chunk.num_rows();
             *self.chunks.entry(path.clone()).or_default() += 1;
+            self.pieces.entry(path.clone()).or_default().push(chunk.clone());
             if path.ends_with("/termination") {
                 self.text.entry(path).or_default().push_str(&chunk.to_string());
             }
@@ -120,6 +142,7 @@ fn run_connect_streams_every_row_of_every_run_while_it_proceeds() {
     }
     assert!(received.chunks["/hybrid/V"] >= 2, "streamed in pieces, not at the end only: {:?}", received.chunks);
     assert!(received.text["/hybrid/termination"].contains("time reached"), "{}", received.text["/hybrid/termination"]);
+    assert_eq!(received.overlapping(), Vec::<String>::new(), "the live stream's pieces overlap on a timeline");
 }
 
 /// A running viewer is required: without one, `--connect` fails before any run, and a URL that is
