@@ -26,7 +26,11 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// List the built-in scenarios.
-    List,
+    List {
+        /// Print JSON (name, description, example, controllers) for scripts.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run scenarios and write their recordings and summaries (and stream them to a viewer).
     Run(RunCommand),
     /// Run scenarios and serve them over gRPC to Rerun viewers, until interrupted.
@@ -57,9 +61,25 @@ pub enum Command {
     },
     /// Print what a recording holds (entities, timelines, samples, blueprint); exit 1 if it does not decode.
     Inspect {
-        /// Recordings (.rrd) to inspect.
+        /// Recordings (.rrd) to inspect; `-` reads standard input.
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// Print JSON (one object per file, in a list) for scripts.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Write each run of recordings as a hybrid arc (t, j, state, q, theta, V, mu, u, |d|, distance,
+    /// clearance; both rows at every jump) with a JSON sidecar naming scenario, controller, seed, units.
+    Export {
+        /// Recordings (.rrd) to export; `-` reads standard input.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// csv or parquet.
+        #[arg(long, default_value = "csv")]
+        format: synseek::export::Format,
+        /// Output folder (default: the recording's own folder; `.` for standard input).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
 }
 
@@ -128,12 +148,26 @@ pub struct RunCommand {
     /// rerun+http://127.0.0.1:9876/proxy); with --no-record, stream only.
     #[arg(long, value_name = "URL", num_args = 0..=1, default_missing_value = DEFAULT_URL)]
     pub connect: Option<String>,
+    /// Also write every run as a hybrid arc (t, j, state, signals) in this format (csv or parquet).
+    #[arg(long, value_name = "FORMAT")]
+    pub export: Option<synseek::export::Format>,
+    /// Write the recordings to standard output (one stream, for `| rerun -`) instead of files, and
+    /// the tables to standard error.
+    #[arg(long)]
+    pub stdout: bool,
 }
 
 impl RunCommand {
     /// The library's request.
     pub fn request(&self) -> RunRequest {
-        RunRequest { selection: self.scenario.selection(), out: self.output.out.clone(), record: !self.output.no_record, connect: self.connect.clone() }
+        RunRequest {
+            selection: self.scenario.selection(),
+            out: self.output.out.clone(),
+            record: !self.output.no_record,
+            connect: self.connect.clone(),
+            export: self.export,
+            stdout: self.stdout,
+        }
     }
 }
 
@@ -148,12 +182,18 @@ pub struct ServeCommand {
     /// Port to listen on (the viewer's default is 9876).
     #[arg(long, default_value_t = 9876)]
     pub port: u16,
+    /// Also serve the Rerun web viewer over HTTP (on --web-port), so that a browser shows the runs.
+    #[arg(long)]
+    pub web: bool,
+    /// Port of the web viewer (with --web).
+    #[arg(long = "web-port", default_value_t = synseek::record::DEFAULT_WEB_PORT)]
+    pub web_port: u16,
 }
 
 impl ServeCommand {
     /// The library's request.
     pub fn request(&self) -> ServeRequest {
-        ServeRequest { selection: self.scenario.selection(), bind: self.bind.clone(), port: self.port }
+        ServeRequest { selection: self.scenario.selection(), bind: self.bind.clone(), port: self.port, web: self.web.then_some(self.web_port) }
     }
 }
 
@@ -186,7 +226,8 @@ pub enum SweepCommand {
         /// Worker threads (default: every core); results do not depend on it.
         #[arg(long)]
         threads: Option<usize>,
-        /// Run only the K-th of N disjoint parts (initial states i with i mod N = K - 1).
+        /// Run only the K-th of N disjoint parts (initial states i with i mod N = K - 1); default
+        /// inside a Slurm job array: the task's own part (SLURM_ARRAY_TASK_ID, _COUNT, _MIN).
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
     },
@@ -228,9 +269,13 @@ pub fn eps_request(scenario: &ScenarioArgs, output: &OutputArgs, factors: &[f64]
     EpsRequest { selection: scenario.selection(), factors: factors.to_vec(), output: output.study() }
 }
 
-/// The Monte Carlo study's request (`--shard K/N` parsed).
+/// The Monte Carlo study's request (`--shard K/N` parsed; without it, inside a Slurm job array,
+/// the task's own shard).
 pub fn monte_carlo_request(scenario: &ScenarioArgs, output: &OutputArgs, runs: usize, threads: Option<usize>, shard: Option<&str>) -> Result<MonteCarloRequest, InputError> {
-    let shard = shard.map(Shard::parse).transpose()?.unwrap_or(Shard::WHOLE);
+    let shard = match shard {
+        Some(text) => Shard::parse(text)?,
+        None => synseek::sweep::shards::shard_from_slurm(|k| std::env::var(k).ok())?.unwrap_or(Shard::WHOLE),
+    };
     Ok(MonteCarloRequest { selection: scenario.selection(), runs, threads, shard, output: output.study() })
 }
 

@@ -72,14 +72,17 @@ pub mod closed_loop;
 pub mod controller;
 pub mod error;
 pub mod example;
+pub mod export;
 pub mod files;
 pub mod hybrid;
 pub mod interrupt;
 pub mod live;
+pub mod logging;
 pub mod manifold;
 pub mod obstacle;
 pub mod perturbation;
 pub mod plant;
+pub mod progress;
 pub mod record;
 #[cfg(feature = "cli")]
 pub mod report;

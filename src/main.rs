@@ -33,6 +33,9 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    // The Rerun SDK's own warnings (a viewer that went away, dropped data) reach the user on
+    // standard error; RUST_LOG chooses how much (default: warnings and errors).
+    synseek::logging::install();
     if let Err(e) = interrupt::install() {
         say_err(&format!("synseek: warning: cannot handle interrupts ({e}); Ctrl-C will stop at once"));
     }
@@ -78,13 +81,17 @@ fn outcome_code(outcome: Outcome) -> ExitCode {
 
 fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
     match command {
-        Command::List => {
-            say(&synseek::run::list()?)?;
+        Command::List { json } => {
+            say(&if json { synseek::run::list_json()? } else { synseek::run::list()? })?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Run(cmd) => {
             let (printed, outcome) = synseek::run::run(&cmd.request())?;
-            say(&printed)?;
+            if cmd.stdout {
+                say_err(printed.trim_end()); // standard output carries the recording
+            } else {
+                say(&printed)?;
+            }
             if interrupt::requested() {
                 // The runs stopped where the signal found them; their files are complete.
                 return Err(Interrupted("the runs stopped early; the recordings and summaries of what they computed are written".into()).into());
@@ -112,7 +119,12 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         }
         Command::Report { out, seeds, readme } => {
             let seeds = synseek::report::parse_seeds(&seeds)?;
-            synseek::report::report(&out, &seeds, readme.as_deref())?;
+            let bar = synseek::progress::bar(0);
+            synseek::report::report_with(&out, &seeds, readme.as_deref(), &|total| match total {
+                Some(n) => bar.set_length(n),
+                None => bar.inc(1),
+            })?;
+            bar.finish_and_clear();
             say(&format!("wrote {}\n", out.join("REPORT.md").display()))?;
             Ok(ExitCode::SUCCESS)
         }
@@ -124,10 +136,12 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
             say(&md)?;
             Ok(ExitCode::SUCCESS)
         }
-        Command::Inspect { files } => {
+        Command::Inspect { files, json } => {
             let mut code = ExitCode::SUCCESS;
+            let mut infos = Vec::new();
             for f in files {
                 match synseek::record::inspect(&f) {
+                    Ok(info) if json => infos.push(serde_json::json!({"file": f.display().to_string(), "recording": info})),
                     Ok(info) => say(&format!("{}\n{info}\n", f.display()))?,
                     Err(e) => {
                         say_err(&format!("synseek: {} does not decode as a recording: {e:#}", f.display()));
@@ -135,7 +149,22 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
                     }
                 }
             }
+            if json {
+                say(&(serde_json::to_string_pretty(&infos)? + "\n"))?;
+            }
             Ok(code)
+        }
+        Command::Export { files, format, out } => {
+            for f in files {
+                let dir = out.clone().unwrap_or_else(|| match f.parent() {
+                    Some(p) if !p.as_os_str().is_empty() && f != std::path::Path::new("-") => p.to_path_buf(),
+                    _ => ".".into(),
+                });
+                for written in synseek::export::export_recording(&f, format, &dir)? {
+                    say(&format!("wrote {}\n", written.display()))?;
+                }
+            }
+            Ok(ExitCode::SUCCESS)
         }
     }
 }

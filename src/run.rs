@@ -1,6 +1,7 @@
 //! Running scenarios, the library form of `synseek run`: load and check every scenario first (so
 //! bad input writes nothing), run every (scenario, controller) pair in parallel, write each
-//! scenario's recording and summary, and return one table per scenario.
+//! scenario's recording and summary (or, with `stdout`, one stream of every recording on standard
+//! output; with `export`, every run's hybrid arc too), and return one table per scenario.
 
 use std::path::PathBuf;
 
@@ -26,12 +27,16 @@ pub struct RunRequest {
     pub record: bool,
     /// Also stream every run, while it proceeds, to the Rerun viewer at this URL.
     pub connect: Option<String>,
+    /// Also write every run as a hybrid arc in this format (see `export`).
+    pub export: Option<crate::export::Format>,
+    /// Write the recordings to standard output (one stream) instead of files.
+    pub stdout: bool,
 }
 
 impl RunRequest {
     /// The given scenarios with their defaults, recorded into `out`, not streamed.
     pub fn new(selection: Selection, out: impl Into<PathBuf>) -> Self {
-        RunRequest { selection, out: out.into(), record: true, connect: None }
+        RunRequest { selection, out: out.into(), record: true, connect: None, export: None, stdout: false }
     }
 }
 
@@ -42,6 +47,16 @@ pub enum Outcome {
     Completed,
     /// At least one run ended abnormally (non-finite state, Zeno guard, left C ∪ D).
     Abnormal,
+}
+
+/// `synseek list --json`: every built-in scenario's name, description, example and controllers.
+pub fn list_json() -> Result<String, InputError> {
+    let mut items = Vec::new();
+    for name in scenario::builtin_names() {
+        let c = scenario::load(Some(name), None, &[])?.config;
+        items.push(serde_json::json!({"name": name, "description": c.description, "example": c.example, "controllers": c.controllers}));
+    }
+    Ok(serde_json::to_string_pretty(&items).expect("plain JSON values") + "\n")
 }
 
 /// `synseek list`.
@@ -82,6 +97,9 @@ pub fn run(request: &RunRequest) -> anyhow::Result<(String, Outcome)> {
         // First: `--connect circle` takes the scenario for the URL, which the message explains.
         crate::live::proxy_address(url)?;
     }
+    if args.stdout && args.record && std::io::IsTerminal::is_terminal(&std::io::stdout()) {
+        return Err(InputError::new("--stdout", "standard output is a terminal; pipe it (`| rerun -`, `| synseek inspect -`) or redirect it to a file").into());
+    }
     let prepared = prepare_all(&args.selection)?;
     if let Some(url) = connect {
         crate::live::check_viewer(url)?;
@@ -91,7 +109,7 @@ pub fn run(request: &RunRequest) -> anyhow::Result<(String, Outcome)> {
     let lives: Vec<Option<crate::record::LiveRecording>> =
         prepared.iter().map(|p| sink.as_ref().map(|s| crate::live::open(s, p)).transpose()).collect::<anyhow::Result<_>>()?;
     let streamed = std::sync::Mutex::new(Ok(()));
-    let done: Vec<anyhow::Result<ScenarioSummary>> = prepared
+    let done: Vec<anyhow::Result<(ScenarioSummary, Option<Vec<crate::trace::Trace>>)>> = prepared
         .par_iter()
         .zip(&lives)
         .map(|(p, live)| {
@@ -104,20 +122,34 @@ pub fn run(request: &RunRequest) -> anyhow::Result<(String, Outcome)> {
                 }
             }
             let summary = scenario_summary(p, &outputs);
-            if args.record {
-                let traces: Vec<_> = outputs.into_iter().map(|o| o.trace).collect();
+            if let Some(format) = args.export {
+                let traces: Vec<_> = outputs.iter().map(|o| &o.trace).collect();
+                crate::export::write_arcs(&args.out, &crate::export::arcs_of_runs(p.name(), p.config.seed, &traces), format)?;
+            }
+            let traces: Vec<_> = outputs.into_iter().map(|o| o.trace).collect();
+            let mut piped = None;
+            if args.stdout && args.record {
+                piped = Some(traces); // written in the scenarios' order below, as one stream
+            } else if args.record {
                 let path = args.out.join(format!("{}.rrd", p.name()));
                 write_recording(&path, p.name(), &p.scene(), &traces, &RecordOptions { seed: p.config.seed, ..RecordOptions::default() })
                     .with_context(|| format!("cannot write the recording {}", path.display()))?;
             }
             write_json(&args.out.join(format!("{}.summary.json", p.name())), &summary)?;
-            Ok(summary)
+            Ok((summary, piped))
         })
         .collect();
+    let done: Vec<(ScenarioSummary, Option<Vec<crate::trace::Trace>>)> = done.into_iter().collect::<anyhow::Result<_>>()?;
+    if args.stdout && args.record {
+        let mut pipe = crate::record::Pipe::new(std::io::BufWriter::new(std::io::stdout().lock()))?;
+        for (p, (_, traces)) in prepared.iter().zip(&done) {
+            pipe.append(p.name(), &p.scene(), traces.as_deref().unwrap_or_default(), &RecordOptions { seed: p.config.seed, ..RecordOptions::default() })?;
+        }
+        pipe.finish()?;
+    }
     let mut printed = String::new();
     let mut outcome = Outcome::Completed;
-    for summary in done {
-        let summary = summary?;
+    for (summary, _) in done {
         if summary.runs.iter().any(|r| !r.termination_detail.is_normal()) {
             outcome = Outcome::Abnormal;
         }

@@ -1,6 +1,7 @@
 //! Serving runs to Rerun viewers, the library form of `synseek serve`: the scenarios run while a
 //! gRPC server of our own streams them (per step, see `live`), and it keeps serving until a
-//! signal, so that viewers elsewhere can connect even after the runs are done.
+//! signal, so that viewers elsewhere can connect even after the runs are done; with `web`, the
+//! Rerun web viewer is served beside it (see `record::web`), so that a browser will do.
 
 use std::io::Write as _;
 use std::net::{IpAddr, SocketAddr, TcpListener};
@@ -28,6 +29,8 @@ pub struct ServeRequest {
     pub bind: String,
     /// The port to listen on (the viewer's default is 9876).
     pub port: u16,
+    /// Also serve the Rerun web viewer over HTTP on this port (pointed at the stream).
+    pub web: Option<u16>,
 }
 
 /// `synseek serve`: runs the scenarios while serving them over gRPC, prints their tables, and
@@ -37,6 +40,11 @@ pub fn serve(args: &ServeRequest) -> Result<Outcome> {
     let prepared = prepare_all(&args.selection)?;
     if args.port == 0 {
         return Err(InputError::new("--port", "must be in 1..=65535 (a viewer has to know the port)").into());
+    }
+    if let Some(web) = args.web
+        && (web == 0 || web == args.port)
+    {
+        return Err(InputError::new("--web-port", format!("must be in 1..=65535 and differ from --port {} (a browser has to know the port)", args.port)).into());
     }
     let ip: IpAddr = args.bind.parse().map_err(|e| InputError::new("--bind", format!("`{}` is not an IP address ({e}); e.g. 127.0.0.1 (this machine only) or 0.0.0.0 (every interface)", args.bind)))?;
     let addr = SocketAddr::new(ip, args.port);
@@ -50,7 +58,15 @@ pub fn serve(args: &ServeRequest) -> Result<Outcome> {
     .with_context(|| format!("cannot serve on {addr}"))?;
     let shown = if ip.is_unspecified() { SocketAddr::new(IpAddr::from([127, 0, 0, 1]), args.port) } else { addr };
     let url = format!("rerun+http://{shown}/proxy");
+    let web = args.web.map(|port| crate::record::host_web_viewer(ip, port, &url)).transpose()?;
+    let ports: Vec<u16> = std::iter::once(args.port).chain(args.web).collect();
+    if let Some(warning) = crate::record::exposure_warning(ip, &ports) {
+        eprintln!("{warning}");
+    }
     say(&format!("serving {} scenario(s) on {addr}: view them with `rerun --connect {url}`{}; stop with Ctrl-C\n", prepared.len(), if ip.is_unspecified() { " (or this machine's address)" } else { "" }))?;
+    if let Some(web) = &web {
+        say(&format!("web viewer: open {} in a browser\n", web.url))?;
+    }
     let sink = Sink::Server(Arc::new(server));
     let lives: Vec<LiveRecording> = prepared.iter().map(|p| open(&sink, p)).collect::<Result<_>>()?;
     let failures = Mutex::new(Vec::new());
@@ -89,6 +105,7 @@ pub fn serve(args: &ServeRequest) -> Result<Outcome> {
     while !interrupt::requested() {
         std::thread::sleep(Duration::from_millis(100));
     }
+    drop(web);
     drop(lives);
     drop(sink); // the last handle on the server: it shuts down
     Ok(outcome)

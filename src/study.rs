@@ -1,14 +1,13 @@
 //! The studies as library calls (the `sweep` commands): load the scenario, run the study, write
 //! its JSON, CSV and recording (each whole, through a temporary file), and return its table.
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use crate::error::InputError;
 use crate::files::{create_dir, write_atomically, write_json};
 use crate::record::{write_eps_recording, write_mc_recording};
 use crate::scenario::{self, Selection};
-use crate::sweep::eps::{self, eps_sweep};
+use crate::sweep::eps;
 use crate::sweep::monte_carlo::{self, MonteCarlo, Shard};
 
 /// Where a study writes: its folder, and whether it writes a recording beside its JSON and CSV.
@@ -65,7 +64,9 @@ pub fn sweep_eps(request: &EpsRequest) -> anyhow::Result<String> {
     let source = request.selection.load_one("sweep eps")?;
     scenario::prepare(source.clone())?;
     let start = std::time::Instant::now();
-    let (result, curves) = eps_sweep(&source, &request.factors)?;
+    let bar = crate::progress::bar(2 * request.factors.len() as u64);
+    let (result, curves) = eps::eps_sweep_with(&source, &request.factors, &|| bar.inc(1))?;
+    bar.finish_and_clear();
     stopped_early()?;
     let secs = start.elapsed().as_secs_f64();
     let out = &request.output.out;
@@ -88,7 +89,7 @@ pub fn sweep_monte_carlo(request: &MonteCarloRequest) -> anyhow::Result<String> 
     }
     let pool = rayon::ThreadPoolBuilder::new().num_threads(request.threads.unwrap_or(0)).build()?;
     let todo = (0..request.runs).filter(|i| i % shard.count == shard.index - 1).count() as u64;
-    let bar = if std::io::stderr().is_terminal() { indicatif::ProgressBar::new(todo) } else { indicatif::ProgressBar::hidden() };
+    let bar = crate::progress::bar(todo);
     let start = std::time::Instant::now();
     let mc = pool.install(|| monte_carlo::monte_carlo(&source, request.runs, shard, &|| bar.inc(1)))?;
     bar.finish_and_clear();
@@ -104,13 +105,16 @@ pub fn sweep_monte_carlo(request: &MonteCarloRequest) -> anyhow::Result<String> 
 
 /// Merges Monte Carlo shards (their JSON files) into the study's result in `out`; returns its table.
 pub fn sweep_merge(files: &[PathBuf], out: &Path) -> anyhow::Result<String> {
-    let parts: Vec<MonteCarlo> = files
+    let named: Vec<(String, MonteCarlo)> = files
         .iter()
         .map(|f| {
             let text = std::fs::read_to_string(f).map_err(|e| InputError::new(f.display().to_string(), format!("cannot read: {e}")))?;
-            serde_json::from_str(&text).map_err(|e| InputError::new(f.display().to_string(), format!("not a Monte Carlo result: {e}")))
+            let mc = serde_json::from_str(&text).map_err(|e| InputError::new(f.display().to_string(), format!("not a Monte Carlo result: {e}")))?;
+            Ok((f.display().to_string(), mc))
         })
         .collect::<Result<_, InputError>>()?;
+    crate::sweep::shards::check_complete(&named)?;
+    let parts: Vec<MonteCarlo> = named.into_iter().map(|(_, mc)| mc).collect();
     let mc = monte_carlo::merge(&parts)?;
     create_dir(out)?;
     write_outputs(out, &format!("{}.monte-carlo", mc.scenario), &mc, None)?;

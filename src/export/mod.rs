@@ -63,9 +63,9 @@ pub fn write_arcs(out: &Path, arcs: &[HybridArc], format: Format) -> Result<Vec<
     for a in arcs {
         let stem = format!("{}.{}.arc", a.scenario, a.controller);
         let data = out.join(format!("{stem}.{}", format.extension()));
-        crate::app::write_atomically(&data, &encode(a, format)?)?;
+        crate::files::write_atomically(&data, &encode(a, format)?)?;
         let sidecar = out.join(format!("{stem}.json"));
-        crate::app::write_json(&sidecar, &a.sidecar())?;
+        crate::files::write_json(&sidecar, &a.sidecar())?;
         written.extend([data, sidecar]);
     }
     Ok(written)

@@ -4,8 +4,9 @@
 //! with `theta_switch` markers, for rigid-body scenes the attitude (`body`, a transform over time,
 //! with `body/box` and `body/axes`), for vehicles with a heading an arrow at the vehicle over time
 //! (`heading`), entries into an obstacle (`collisions`, static), and why the run stopped
-//! (`termination`, a text log at its last instant). Every sample carries both timelines of the
-//! hybrid time domain: `t` (a duration) and `j` (a sequence).
+//! (`termination`, a text log at its last instant), and the whole state (`state/<i>`, see `state`).
+//! Every sample carries both timelines of the hybrid time domain: `t` (a duration) and `j` (a
+//! sequence).
 //!
 //! This file puts a run together; the signals are `series`, the motion `motion`, the events and
 //! the end `markers`.
@@ -78,6 +79,7 @@ fn log_new(rec: &RecordingStream, scene: &Scene, trace: &Trace, tint: Rgba) -> R
         return Ok(());
     }
     log_series(rec, trace, tint)?;
+    super::state::log_state(rec, trace, &time_columns(&trace.t, &trace.j))?;
     log_point(rec, scene.dim, trace, tint)?;
     if let Some(heading) = &trace.heading {
         log_heading(rec, scene.dim, trace, heading, tint)?;

@@ -4,16 +4,20 @@ mod arm;
 mod cli;
 mod escape;
 mod examples;
+mod export;
 mod faults;
 mod golden;
 mod live;
+mod load;
 mod noise;
+mod pipes;
 mod properties;
 mod recording;
 mod registry;
 mod settings;
 mod studies;
 mod vehicles;
+mod web;
 
 use synseek::scenario::{self, Prepared};
 
