@@ -20,7 +20,19 @@ use crate::trace::Trace;
 /// Points of the whole path redrawn at each live update (the final update draws all of them).
 const LIVE_PATH_POINTS: usize = 5_000;
 
-/// A builder for the live recording of `scenario`: the same ids as its file, and the layout for
+/// The recording id of a live stream: its file's, then `-live-` and when this process started
+/// (milliseconds since 1970) and its process id, the same for every scenario of the process. Two
+/// streams of one scenario into one viewer (a second `run --connect`, or a stream beside the open
+/// file) thus stay two recordings: with one id the viewer would merge both copies of every run into one store,
+/// and every entity's timelines `t` and `j` would become unsorted ("overlapping chunks").
+pub fn live_recording_id(scenario: &str, options: &RecordOptions) -> String {
+    static SESSION: std::sync::OnceLock<u128> = std::sync::OnceLock::new();
+    let session = SESSION.get_or_init(|| std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_millis()));
+    format!("{}-live-{session}-{}", options.recording_id(scenario), std::process::id())
+}
+
+/// A builder for the live recording of `scenario`: the file's application id, a recording id of
+/// its own ([`live_recording_id`]), and the layout for
 /// `controllers` (runs measure a clearance if `obstacle`), sent first so the viewer opens on it.
 pub fn live_builder(scenario: &str, scene: &Scene, controllers: &[&str], obstacle: bool, options: &RecordOptions) -> Result<RecordingStreamBuilder> {
     let app = rerun::ApplicationId::try_new(options.application_id.as_str())
@@ -35,7 +47,7 @@ pub fn live_builder(scenario: &str, scene: &Scene, controllers: &[&str], obstacl
         })
         .collect();
     Ok(RecordingStreamBuilder::new(app)
-        .recording_id(options.recording_id(scenario))
+        .recording_id(live_recording_id(scenario, options))
         .enabled(true) // streaming was asked for: ignore the RERUN environment variable
         .with_blueprint(super::layout(scene, &stubs)))
 }

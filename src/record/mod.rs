@@ -21,7 +21,7 @@ mod world;
 
 pub use arc::{arc_layout, log_arc, write_arc};
 pub use blueprint::layout;
-pub use live::{LiveRecording, LiveRun, live_builder};
+pub use live::{LiveRecording, LiveRun, live_builder, live_recording_id};
 pub use pipe::Pipe;
 pub use readback::{BlueprintInfo, EntityInfo, RecordingInfo, inspect, inspect_reader};
 pub use recording::{RecordOptions, log_to_stream, write_recording};

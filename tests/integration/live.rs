@@ -135,7 +135,9 @@ fn run_connect_streams_every_row_of_every_run_while_it_proceeds() {
     drain(&rx, &mut received, |r| {
         expected.iter().all(|(e, n)| r.rows.get(e) == Some(n)) && r.entities.contains("/averaged/termination") && r.entities.contains("/hybrid/termination")
     });
-    assert_eq!(received.recordings, BTreeSet::from(["circle-seed-1".to_string()]));
+    assert_eq!(received.recordings.len(), 1, "{:?}", received.recordings);
+    let first = received.recordings.first().unwrap().clone();
+    assert!(first.starts_with("circle-seed-1-live-"), "the file's id, then the stream's own: {first}");
     assert!(received.blueprints > 0, "the layout is sent");
     for e in ["/world/S1", "/world/target", "/hybrid/path", "/hybrid/point", "/hybrid/theta/1", "/hybrid/events", "/averaged/q"] {
         assert!(received.entities.contains(e), "{e} missing: {:?}", received.entities);
@@ -143,6 +145,19 @@ fn run_connect_streams_every_row_of_every_run_while_it_proceeds() {
     assert!(received.chunks["/hybrid/V"] >= 2, "streamed in pieces, not at the end only: {:?}", received.chunks);
     assert!(received.text["/hybrid/termination"].contains("time reached"), "{}", received.text["/hybrid/termination"]);
     assert_eq!(received.overlapping(), Vec::<String>::new(), "the live stream's pieces overlap on a timeline");
+
+    // The same scenario streamed again into the same viewer is a recording of its own: with the
+    // same id its rows would be merged with the first stream's, and every timeline would become
+    // unsorted (the viewer's "overlapping chunks" warning).
+    let o = Command::new(BIN)
+        .args(["run", "circle", "--controllers", "hybrid", "--t-end", "2", "--no-record", "--out", "o", &format!("--connect={url}")])
+        .args(sets[1..].iter().flat_map(|s| ["--set", s]))
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    drain(&rx, &mut received, |r| r.recordings.len() == 2);
+    assert!(received.recordings.iter().all(|id| id.starts_with("circle-seed-1-live-")), "{:?}", received.recordings);
 }
 
 /// A running viewer is required: without one, `--connect` fails before any run, and a URL that is

@@ -56,9 +56,29 @@ fn list_json_names_every_scenario_as_list_does() {
 fn progress_bars_stay_off_a_pipe() {
     let dir = tempfile::tempdir().unwrap();
     for args in [&["sweep", "eps", "circle", "--factors", "1,0.5", "--t-end", "6", "--no-record", "--out", "o"][..], &["sweep", "monte-carlo", "circle", "--runs", "3", "--t-end", "4", "--no-record", "--out", "o"][..]] {
-        let o = Command::new(BIN).args(args).current_dir(dir.path()).output().unwrap();
+        let o = Command::new(BIN).args(args).env_remove("RUST_LOG").current_dir(dir.path()).output().unwrap();
         assert_eq!(o.status.code(), Some(0), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
         assert!(o.stderr.is_empty(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
         assert!(!o.stdout.is_empty());
     }
+}
+
+/// The Rerun SDK's own messages reach standard error through its logger, as much as `RUST_LOG`
+/// asks for; without it, only warnings and errors (none for a normal run).
+#[test]
+fn the_sdks_messages_follow_rust_log() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |log: Option<&str>| {
+        let mut c = Command::new(BIN);
+        c.args(["run", "circle", "--t-end", "2", "--out", "o"]).env_remove("RUST_LOG").current_dir(dir.path());
+        if let Some(level) = log {
+            c.env("RUST_LOG", level);
+        }
+        let o = c.output().unwrap();
+        assert_eq!(o.status.code(), Some(0));
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    assert_eq!(run(None), "", "a normal run prints nothing on standard error");
+    let debug = run(Some("debug"));
+    assert!(debug.contains("re_sdk::recording_stream"), "the SDK's debug messages: {debug}");
 }

@@ -44,7 +44,7 @@ expected="rerun%2Bhttp%3A%2F%2F127.0.0.1%3A$grpc%2Fproxy"
 [[ "$url" == "http://127.0.0.1:$web/?url=$expected" ]] || { echo "unexpected URL $url"; exit 1; }
 
 status=0
-"$venv/bin/python" "$here/viewer_check.py" "$url" "$shot" circle-seed-1 "$t_end" \
+"$venv/bin/python" "$here/viewer_check.py" "$url" "$shot" circle-seed-1-live- "$t_end" \
   "hybrid V,nonhybrid V,averaged V,hybrid distance,averaged distance" 20 || status=$?
 echo "== screenshot: $shot"
 

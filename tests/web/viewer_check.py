@@ -1,12 +1,13 @@
 """Opens synseek's web viewer in headless Chromium and checks what it shows.
 
-    python viewer_check.py URL SCREENSHOT.png RECORDING_ID T_END LABEL[,LABEL...] [WAIT_SECONDS]
+    python viewer_check.py URL SCREENSHOT.png RECORDING_ID_PREFIX T_END LABEL[,LABEL...] [WAIT_SECONDS]
 
 The page is Rerun's web viewer (served by `synseek serve --web`), which draws with WebGL; here
 WebGL runs on the CPU (SwiftShader), so the wait is real time, not virtual time. After the wait the
 script saves a screenshot and checks:
   1. the viewer's canvas is not blank (its pixels take many colours, not one);
-  2. the viewer reports the recording: its active recording id, and a range of timeline `t` that
+  2. the viewer reports the recording: its active recording id (a live stream's id starts with its
+     file's), and a range of timeline `t` that
      reaches the runs' horizon (so every row has arrived);
   3. the viewer names the recording's entities: each given label (the name the recording gives a
      series, e.g. `hybrid V` for `/hybrid/V`) appears in what the viewer shows. The viewer draws
@@ -117,8 +118,8 @@ def main() -> int:
     else:
         if report.get("panicked"):
             failures.append("the viewer panicked")
-        if report.get("recording") != recording_id:
-            failures.append(f"active recording {report.get('recording')!r}, expected {recording_id!r}")
+        if not str(report.get("recording")).startswith(recording_id):
+            failures.append(f"active recording {report.get('recording')!r}, expected {recording_id!r}...")
         rng = report.get("range") or {}
         # The range is in the timeline's unit (nanoseconds for the duration timeline t).
         top = max((float(v) for v in rng.values() if isinstance(v, (int, float))), default=0.0) if isinstance(rng, dict) else 0.0
