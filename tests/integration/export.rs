@@ -118,3 +118,42 @@ fn run_export_and_export_of_the_recording_write_the_same_files() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("csv or parquet"), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+/// A Parquet arc reads back with the parquet crate's own reader: the CSV's columns and rows, the
+/// same values, and the sidecar in the file's metadata.
+#[test]
+fn parquet_arcs_read_back_with_the_csv_values() {
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    use rerun::external::arrow::array::{Array as _, Float64Array, Int64Array};
+    let dir = tempfile::tempdir().unwrap();
+    let (direct, _, _) = both_ways("holonomic", &["t_end=4"], dir.path());
+    let arc = &direct[0];
+    let path = dir.path().join("arc.parquet");
+    std::fs::write(&path, export::encode(arc, Format::Parquet).unwrap()).unwrap();
+    let builder = ParquetRecordBatchReaderBuilder::try_new(std::fs::File::open(&path).unwrap()).unwrap();
+    let meta = builder.metadata().file_metadata().key_value_metadata().cloned().unwrap_or_default();
+    let sidecar = meta.iter().find(|kv| kv.key == "synseek.arc").and_then(|kv| kv.value.clone()).expect("the sidecar in the metadata");
+    assert_eq!(serde_json::from_str::<serde_json::Value>(&sidecar).unwrap()["controller"], arc.controller);
+    let csv = String::from_utf8(export::encode(arc, Format::Csv).unwrap()).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let mut read = 0;
+    for batch in builder.build().unwrap() {
+        let batch = batch.unwrap();
+        let names: Vec<String> = batch.schema().fields().iter().map(|f| f.name().clone()).collect();
+        assert_eq!(names, header);
+        let j = batch.column(1).as_any().downcast_ref::<Int64Array>().unwrap();
+        for (c, name) in header.iter().enumerate().skip(2) {
+            let values = batch.column(c).as_any().downcast_ref::<Float64Array>().unwrap();
+            for k in 0..batch.num_rows() {
+                let expected: f64 = rows[read + k][c].parse().unwrap();
+                assert!(values.value(k) == expected || (values.value(k).is_nan() && expected.is_nan()), "{name} row {}", read + k);
+            }
+        }
+        for k in 0..batch.num_rows() {
+            assert_eq!(j.value(k).to_string(), rows[read + k][1]);
+        }
+        read += batch.num_rows();
+    }
+    assert_eq!(read, rows.len());
+}
