@@ -11,17 +11,24 @@ use crate::trace::Trace;
 /// One exported column: its name, unit and meaning, and one value per row.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Column {
+    /// The column's header, e.g. `x1`, `theta_2`, `V`.
     pub name: String,
+    /// Its unit (`1`: dimensionless, as the paper's quantities are).
     pub unit: &'static str,
+    /// What it is, for the sidecar.
     pub meaning: String,
+    /// One value per row.
     pub values: Vec<f64>,
 }
 
 /// One run's hybrid arc.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HybridArc {
+    /// The scenario's name.
     pub scenario: String,
+    /// The scenario's seed.
     pub seed: u64,
+    /// The controller of the run.
     pub controller: String,
     /// Continuous time of each row in nanoseconds, as the recording's timeline `t` holds it (so a
     /// run and its recording export the same digits).
@@ -35,9 +42,13 @@ pub struct HybridArc {
 /// Where a column comes from in a recording: `/<controller>/<leaf>` (see `record::run`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Leaf {
+    /// The entity's leaf under `/<controller>/`, e.g. `theta/1`.
     pub leaf: String,
+    /// The exported column's name.
     pub name: String,
+    /// Its unit.
     pub unit: &'static str,
+    /// What it is.
     pub meaning: String,
 }
 
@@ -102,6 +113,7 @@ impl HybridArc {
         }
     }
 
+    /// Number of rows (samples).
     pub fn rows(&self) -> usize {
         self.t_ns.len()
     }
@@ -139,19 +151,30 @@ impl HybridArc {
 /// The description written beside an exported arc (`<scenario>.<controller>.arc.json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Sidecar {
+    /// The scenario's name.
     pub scenario: String,
+    /// The controller of the run.
     pub controller: String,
+    /// The scenario's seed.
     pub seed: u64,
+    /// The id of the recording the run is written to.
     pub recording_id: String,
+    /// Number of rows.
     pub rows: usize,
+    /// Number of jumps (row pairs at one t).
     pub jumps: usize,
+    /// How the rows are laid out.
     pub convention: &'static str,
+    /// Every column, `t` and `j` first.
     pub columns: Vec<ColumnInfo>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ColumnInfo {
+    /// The column's header.
     pub name: String,
+    /// Its unit.
     pub unit: &'static str,
+    /// What it is.
     pub meaning: String,
 }

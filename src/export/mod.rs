@@ -23,11 +23,14 @@ use crate::trace::Trace;
 /// A file format for hybrid arcs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
+    /// Comma-separated values with a header row.
     Csv,
+    /// Apache Parquet (columnar, typed), the sidecar also in its metadata.
     Parquet,
 }
 
 impl Format {
+    /// The file name extension.
     pub fn extension(self) -> &'static str {
         match self {
             Format::Csv => "csv",

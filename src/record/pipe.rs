@@ -18,6 +18,7 @@ pub struct Pipe<W: Write> {
 }
 
 impl<W: Write> Pipe<W> {
+    /// Starts the stream (its header) on `writer`.
     pub fn new(writer: W) -> Result<Self> {
         Ok(Pipe { encoder: Encoder::new_eager(CrateVersion::LOCAL, EncodingOptions::PROTOBUF_COMPRESSED, writer)? })
     }
