@@ -16,6 +16,7 @@ mod run;
 mod series;
 mod state;
 mod study;
+#[cfg(feature = "cli")]
 mod web;
 mod world;
 
@@ -27,4 +28,5 @@ pub use readback::{BlueprintInfo, EntityInfo, RecordingInfo, inspect, inspect_re
 pub use recording::{RecordOptions, log_to_stream, write_recording};
 pub use state::STATE;
 pub use study::{save_atomically, write_eps_recording, write_mc_recording};
+#[cfg(feature = "cli")]
 pub use web::{DEFAULT_WEB_PORT, WebViewer, exposure_warning, host as host_web_viewer};
