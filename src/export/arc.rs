@@ -170,6 +170,7 @@ pub struct Sidecar {
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
+/// One column as the sidecar describes it.
 pub struct ColumnInfo {
     /// The column's header.
     pub name: String,
