@@ -5,7 +5,7 @@
 //!
 //! cargo run --release --example bouncing_ball [-- OUT.rrd]
 
-use nalgebra::Vector2;
+use synseek::nalgebra::Vector2;
 use synseek::hybrid::{HybridArc, HybridSystem, SolverOptions, State, Termination, simulate};
 
 struct Ball {

@@ -13,7 +13,7 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{RealField, SVector, Vector2};
+use synseek::nalgebra::{RealField, SVector, Vector2};
 use synseek::controller::{Law, MinimumSeeking, Oscillator};
 use synseek::example::Example;
 use synseek::hybrid::SolverOptions;

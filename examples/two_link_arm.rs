@@ -17,8 +17,8 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{SVector, Vector2, Vector4};
-use rerun::{LineStrips2D, Points2D, TimeColumn};
+use synseek::nalgebra::{SVector, Vector2, Vector4};
+use synseek::rerun::{self, LineStrips2D, Points2D, TimeColumn};
 use synseek::controller::{Law, MinimumSeeking, Oscillator};
 use synseek::example::Example;
 use synseek::hybrid::SolverOptions;

@@ -103,6 +103,11 @@ pub mod uncertainty;
 /// `SVector` is synseek's (no second, mismatched version of nalgebra).
 pub use nalgebra;
 
+/// The Rerun SDK synseek records with (pinned to 0.36.3), re-exported so that a user's own
+/// logging into synseek's recordings (as `examples/two_link_arm.rs` draws the arm) uses the same
+/// version.
+pub use rerun;
+
 /// What a user's program needs, in one import: `use synseek::prelude::*;`.
 pub mod prelude {
     pub use crate::controller::{EsInput, Law, MinimumSeeking, Oscillator};
