@@ -10,7 +10,7 @@ use synseek::scenario::Selection;
 use synseek::serve::ServeRequest;
 use synseek::study::{EpsRequest, MonteCarloRequest, StudyOutput};
 use synseek::sweep::noise::NoiseRequest;
-use synseek::sweep::noise_cli::NoiseStudyRequest;
+use synseek::noise_study::NoiseStudyRequest;
 use synseek::sweep::monte_carlo::Shard;
 
 /// Where `run --connect` streams unless given a URL (the Rerun viewer's default).
@@ -282,7 +282,7 @@ pub fn monte_carlo_request(scenario: &ScenarioArgs, output: &OutputArgs, runs: u
 /// The noise sweep's request (`--kind` parsed).
 #[allow(clippy::too_many_arguments)]
 pub fn noise_request(scenario: &ScenarioArgs, output: &OutputArgs, levels: &[f64], deltas: &[f64], runs: usize, kind: &str, hold: Option<f64>) -> Result<NoiseStudyRequest, InputError> {
-    let kind = synseek::sweep::noise_cli::parse_kind(kind)?;
+    let kind = synseek::noise_study::parse_kind(kind)?;
     let sweep = NoiseRequest { levels: levels.to_vec(), deltas: deltas.to_vec(), runs, kind, hold };
     Ok(NoiseStudyRequest { selection: scenario.selection(), sweep, output: output.study() })
 }

@@ -7,6 +7,7 @@
 //! second signal does not wait: it removes the temporary files being written and exits at once.
 //! Only the binary installs the handler ([`install`]), so the library never stops on its own.
 
+#[cfg(feature = "cli")]
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;

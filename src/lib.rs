@@ -79,6 +79,8 @@ pub mod interrupt;
 pub mod live;
 pub mod logging;
 pub mod manifold;
+#[cfg(feature = "cli")]
+pub mod noise_study;
 pub mod obstacle;
 pub mod perturbation;
 pub mod plant;

@@ -110,7 +110,7 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
                     synseek::study::sweep_monte_carlo(&cli::monte_carlo_request(&scenario, &output, runs, threads, shard.as_deref())?)?
                 }
                 SweepCommand::Noise { scenario, output, levels, deltas, runs, kind, hold } => {
-                    synseek::sweep::noise_cli::sweep_noise(&cli::noise_request(&scenario, &output, &levels, &deltas, runs, &kind, hold)?)?
+                    synseek::noise_study::sweep_noise(&cli::noise_request(&scenario, &output, &levels, &deltas, runs, &kind, hold)?)?
                 }
                 SweepCommand::Merge { files, out } => synseek::study::sweep_merge(&files, &out)?,
             };

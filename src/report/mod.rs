@@ -4,6 +4,7 @@
 //! copy of the report's, replaced between two markers by `--readme`.
 
 pub mod figures;
+pub mod noise_figure;
 
 use std::fmt::Write as _;
 use std::path::Path;

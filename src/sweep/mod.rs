@@ -6,8 +6,6 @@ pub mod eps;
 pub mod eps_seeds;
 pub mod monte_carlo;
 pub mod noise;
-pub mod noise_cli;
-pub mod noise_figure;
 pub mod shards;
 pub mod stats;
 

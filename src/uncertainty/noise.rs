@@ -19,7 +19,7 @@
 //! where the solver locates their crossings. Each D keeps the budget whatever p is: |w| <= r(b),
 //! with r(b) = 2 asin(b/2) for a rotation of a unit sphere (chord 2 sin(α/2) <= 2 sin(|w|/2) for a
 //! rotation by |w| about any axis), r(b) = 2 asin(b / (2√2)) on SO(3)
-//! (|R exp([w]x) - R|_F = 2√2 sin(|w|/2), exactly), and r(b) = b in the plane.
+//! (|R exp(`[w]x`) - R|_F = 2√2 sin(|w|/2), exactly), and r(b) = b in the plane.
 //!
 //! **Kinds.**
 //! - `uniform`: w_k uniform in the ball |w| <= r(b) of R^m (direction from m normals, radius
@@ -89,9 +89,9 @@ pub struct NoiseConfig {
 pub enum Displacement {
     /// S1 ⊂ R^2: p̃ = exp(w S) p, m = 1.
     Circle,
-    /// S2 ⊂ R^3: p̃ = exp([w]x) p, m = 3.
+    /// S2 ⊂ R^3: p̃ = exp(`[w]x`) p, m = 3.
     Sphere,
-    /// SO(3) as vec(R) ∈ R^9: R̃ = R exp([w]x), m = 3.
+    /// SO(3) as vec(R) ∈ R^9: R̃ = R exp(`[w]x`), m = 3.
     Body,
     /// The vehicles: z̃ = z + w in the plane (z = φ^-1 of the first three coordinates), p̃ = φ(z̃)
     /// with the other coordinates (the heading) unchanged, m = 2. A z̃ inside the ball φ is not
