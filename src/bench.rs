@@ -122,7 +122,7 @@ pub fn bench(repeats: usize) -> Result<String> {
     let circle_all = scenario::load(Some("circle"), None, &[])?;
     let (eps, _) = fastest(repeats, || crate::sweep::eps::eps_sweep(&circle_all, &[1.0, 0.5, 0.25, 0.125]));
     md += &format!(
-        "\nGoals ({cores} cores):\n\n| task | measured | goal |\n|---|---|---|\n| `synseek run all` (five scenarios, recordings written; a fresh process) | {child_secs:.2} s | <= 1 s |\n| Monte Carlo, 1000 circle states, hybrid and nonhybrid | {mc:.2} s | <= 2.5 s |\n| circle eps-sweep, factors 1 to 1/8 | {eps:.2} s | <= 3 s |\n| peak memory of `run all` | {:.0} MB | <= 200 MB |\n",
+        "\nGoals ({cores} cores):\n\n| task | measured | goal |\n|---|---|---|\n| `synseek run all` (every built-in scenario, recordings written; a fresh process) | {child_secs:.2} s | <= 1 s |\n| Monte Carlo, 1000 circle states, hybrid and nonhybrid | {mc:.2} s | <= 2.5 s |\n| circle eps-sweep, factors 1 to 1/8 | {eps:.2} s | <= 3 s |\n| peak memory of `run all` | {:.0} MB | <= 200 MB |\n",
         peak_kb as f64 / 1024.0
     );
     md += &growth(repeats, &dir)?;
