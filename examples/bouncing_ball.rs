@@ -6,6 +6,7 @@
 //! cargo run --release --example bouncing_ball [-- OUT.rrd]
 
 use synseek::nalgebra::Vector2;
+use synseek::hybrid::test_models::TextbookBall;
 use synseek::hybrid::{HybridArc, HybridSystem, SolverOptions, State, Termination, simulate};
 
 struct Ball {
@@ -40,14 +41,14 @@ fn main() -> anyhow::Result<()> {
     let end = simulate(&ball, State { x: Vector2::new(h0, 0.0), d: () }, &opts, &mut arc);
     anyhow::ensure!(end.termination == Termination::JumpsReached, "stopped early: {}", end.termination);
 
-    // Closed form: t_1 = sqrt(2 h0 / g), then flights of 2 e^k v_1 / g with v_1 = g t_1.
-    let (mut exact, v1) = ((2.0 * h0 / g).sqrt(), (2.0 * g * h0).sqrt());
+    // The closed form (t_1 = sqrt(2 h0 / g), then flights of 2 e^k v_1 / g) is the solver's test
+    // model's, for the same ball.
+    let closed_form = TextbookBall { gravity: g, restitution: e }.impact_times(h0, 20);
     let mut worst = 0.0f64;
-    for (k, (before, after)) in arc.jumps().enumerate() {
+    for (k, ((before, after), exact)) in arc.jumps().zip(closed_form).enumerate() {
         let err = (before.time.t - exact).abs();
         worst = worst.max(err);
         println!("impact {:2}: t = {:.12} s (closed form {exact:.12}, error {err:.1e}), rebound {:.6} m/s", k + 1, before.time.t, after.state.x[1]);
-        exact += 2.0 * e.powi(k as i32 + 1) * v1 / g;
     }
     println!("20 bounces, largest impact-time error {worst:.1e} s");
 

@@ -15,10 +15,9 @@ use std::f64::consts::PI;
 
 use synseek::nalgebra::{RealField, SVector, Vector2};
 use synseek::controller::{Law, MinimumSeeking, Oscillator};
-use synseek::example::Example;
+use synseek::example::{CirclePlant, Example};
 use synseek::hybrid::SolverOptions;
 use synseek::manifold::Sphere;
-use synseek::plant::Plant;
 use synseek::record::{RecordOptions, write_recording};
 use synseek::scene::{Scene, SceneDim, SceneItem};
 use synseek::simulation::{RunSettings, run};
@@ -61,20 +60,6 @@ impl PotentialFamily<2> for Tilted {
     }
 }
 
-/// The circle's plant, b(p) = S p.
-struct CirclePlant;
-impl Plant<2> for CirclePlant {
-    type M = Sphere;
-    fn manifold(&self) -> &Sphere {
-        &Sphere
-    }
-    fn inputs(&self) -> usize {
-        1
-    }
-    fn b(&self, p: &SVector<f64, 2>, _i: usize) -> SVector<f64, 2> {
-        Vector2::new(p[1], -p[0])
-    }
-}
 
 struct TiltedCircle {
     family: Tilted,

@@ -13,11 +13,11 @@ mod rotation;
 mod sphere;
 mod vehicle;
 
-pub use circle::Circle;
+pub use circle::{Circle, CirclePlant};
 pub use holonomic::{Holonomic, HolonomicPlant};
 pub use nonholonomic::{Nonholonomic, NonholonomicPlant};
-pub use rotation::RigidBody;
-pub use sphere::Sphere2;
+pub use rotation::{AttitudePlant, RigidBody};
+pub use sphere::{Sphere2, SpherePlant};
 pub use vehicle::Vehicle;
 
 

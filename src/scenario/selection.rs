@@ -69,13 +69,15 @@ impl Selection {
 
     /// Loads the one scenario a study names (`command` is named in the message otherwise).
     pub fn load_one(&self, command: &str) -> Result<Source, InputError> {
-        match (&self.config, self.names.as_slice()) {
-            (Some(_), []) | (None, [_]) if self.names.first().is_none_or(|n| n != "all") => {
-                let mut sources = self.load_all()?;
-                Ok(sources.remove(0))
-            }
-            (Some(_), _) => Err(InputError::new("--config", "give either a scenario name or --config FILE, not both")),
-            _ => Err(InputError::new(command, "takes exactly one scenario: name one (see `synseek list`) or give --config FILE")),
+        let one = match (&self.config, self.names.as_slice()) {
+            (Some(_), []) => true,
+            (Some(_), _) => return Err(InputError::new("--config", "give either a scenario name or --config FILE, not both")),
+            (None, [name]) => name != "all",
+            (None, _) => false,
+        };
+        if !one {
+            return Err(InputError::new(command, "takes exactly one scenario: name one (see `synseek list`) or give --config FILE"));
         }
+        Ok(self.load_all()?.remove(0))
     }
 }

@@ -4,10 +4,9 @@
 //! with every row of the runs, and that a run is streamed in several pieces while it proceeds.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::io::{BufRead as _, BufReader};
 use std::net::{SocketAddr, TcpListener, TcpStream};
 use std::path::Path;
-use std::process::{Command, Stdio};
+use std::process::Command;
 use std::time::{Duration, Instant};
 
 use re_log_channel::{DataSourceMessage, LogReceiver};
@@ -185,21 +184,7 @@ fn connect_without_a_viewer_or_with_a_bad_url_fails_before_running() {
 fn serve_serves_the_runs_to_a_viewer_that_connects_later_until_interrupted() {
     let port = free_port();
     let dir = tempfile::tempdir().unwrap();
-    let mut child = Command::new(BIN)
-        .args(["serve", "circle", "--t-end", "4", "--port", &port.to_string()])
-        .current_dir(dir.path())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
-    let mut said = String::new();
-    while !said.contains("all runs done") {
-        match lines.next() {
-            Some(line) => said += &(line.unwrap() + "\n"),
-            None => panic!("serve stopped: {said}"),
-        }
-    }
+    let (mut child, said) = crate::serve_until_done(&["circle", "--t-end", "4", "--port", &port.to_string()]);
     assert!(said.contains(&format!("rerun --connect rerun+http://127.0.0.1:{port}/proxy")), "{said}");
 
     let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(1).enable_all().build().unwrap();

@@ -21,6 +21,28 @@ mod web;
 
 use synseek::scenario::{self, Prepared};
 
+/// Starts `synseek serve ARGS` and reads its standard output until its runs are done; returns
+/// the running server and what it said.
+pub fn serve_until_done(args: &[&str]) -> (std::process::Child, String) {
+    use std::io::BufRead as _;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_synseek"))
+        .arg("serve")
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut lines = std::io::BufReader::new(child.stdout.take().unwrap()).lines();
+    let mut said = String::new();
+    while !said.contains("all runs done") {
+        match lines.next() {
+            Some(line) => said += &(line.unwrap() + "\n"),
+            None => panic!("serve stopped: {said}"),
+        }
+    }
+    (child, said)
+}
+
 /// A built-in scenario with `--set` overrides, checked and ready to run.
 pub fn prepared(name: &str, sets: &[&str]) -> Prepared {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();

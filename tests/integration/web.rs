@@ -2,9 +2,9 @@
 //! wasm come from the binary itself (nothing is fetched from elsewhere), and a bind address other
 //! than loopback is warned about in one line. The browser itself is tests/web/browser.sh.
 
-use std::io::{BufRead as _, BufReader, Read as _, Write as _};
+use std::io::{Read as _, Write as _};
 use std::net::TcpStream;
-use std::process::{Child, Command, Stdio};
+use std::process::{Child, Command};
 use std::time::{Duration, Instant};
 
 const BIN: &str = env!("CARGO_BIN_EXE_synseek");
@@ -13,19 +13,6 @@ fn free_port() -> u16 {
     std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
 }
 
-/// Starts `serve` with `args` and reads its standard output until the runs are done.
-fn serve(args: &[&str]) -> (Child, String) {
-    let mut child = Command::new(BIN).arg("serve").args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
-    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
-    let mut said = String::new();
-    while !said.contains("all runs done") {
-        match lines.next() {
-            Some(line) => said += &(line.unwrap() + "\n"),
-            None => panic!("serve stopped: {said}"),
-        }
-    }
-    (child, said)
-}
 
 fn stop(mut child: Child) -> (Option<i32>, String) {
     assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
@@ -55,7 +42,7 @@ fn get(port: u16, path: &str) -> (String, Vec<u8>) {
 #[test]
 fn serve_web_prints_the_viewer_url_and_serves_the_viewer_from_the_binary() {
     let (grpc, web) = (free_port(), free_port());
-    let (child, said) = serve(&["circle", "--t-end", "2", "--web", "--port", &grpc.to_string(), "--web-port", &web.to_string()]);
+    let (child, said) = crate::serve_until_done(&["circle", "--t-end", "2", "--web", "--port", &grpc.to_string(), "--web-port", &web.to_string()]);
     let url = format!("http://127.0.0.1:{web}/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A{grpc}%2Fproxy");
     assert!(said.contains(&format!("web viewer: open {url} in a browser")), "{said}");
 
@@ -75,7 +62,7 @@ fn serve_web_prints_the_viewer_url_and_serves_the_viewer_from_the_binary() {
 #[test]
 fn serve_beyond_loopback_warns_in_one_line_that_there_is_no_authentication() {
     let grpc = free_port();
-    let (child, _) = serve(&["circle", "--t-end", "1", "--controllers", "hybrid", "--bind", "0.0.0.0", "--port", &grpc.to_string()]);
+    let (child, _) = crate::serve_until_done(&["circle", "--t-end", "1", "--controllers", "hybrid", "--bind", "0.0.0.0", "--port", &grpc.to_string()]);
     let (code, err) = stop(child);
     assert_eq!(code, Some(0), "{err}");
     let warnings: Vec<&str> = err.lines().filter(|l| l.contains("without authentication")).collect();
