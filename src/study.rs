@@ -81,7 +81,9 @@ pub fn sweep_eps(request: &EpsRequest) -> anyhow::Result<String> {
 /// Runs a Monte Carlo study (or one shard of it), writes its JSON, CSV and recording, and returns
 /// its table.
 pub fn sweep_monte_carlo(request: &MonteCarloRequest) -> anyhow::Result<String> {
-    let source = monte_carlo::with_ablation(&request.selection.load_one("sweep monte-carlo")?);
+    let loaded = request.selection.load_one("sweep monte-carlo")?;
+    // The ablation joins the scenario's own controllers; an explicit `--controllers` is taken as is.
+    let source = if request.selection.controllers.is_some() { loaded } else { monte_carlo::with_ablation(&loaded) };
     let prepared = scenario::prepare(source.clone())?;
     let shard = request.shard;
     if request.threads == Some(0) {

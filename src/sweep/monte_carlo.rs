@@ -2,8 +2,8 @@
 //! are drawn uniformly (Haar measure on the manifold; a random q(0)), each with its own seeded θ
 //! schedule, and every controller of the scenario runs from each with the perturbation on.
 //!
-//! The command adds `fixed-mode` (the law (11) on V_{q0} without the q-logic) to the scenario's
-//! controllers ([`with_ablation`]): the ablation that tells what the switching adds. Each
+//! Unless `--controllers` names the set, the command adds `fixed-mode` (the law (11) on V_{q0}
+//! without the q-logic) to the scenario's controllers ([`with_ablation`]): the ablation that tells what the switching adds. Each
 //! controller's summary counts its q-jumps per run (median, 90th percentile, share that jumped).
 //!
 //! Run i is a pure function of (scenario, seed, i): runs are computed in parallel, collected in

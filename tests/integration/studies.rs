@@ -28,6 +28,22 @@ fn circle_eps_sweep_error_decreases_with_a_slope_near_one() {
     assert_eq!(curves.len(), 3);
 }
 
+/// The ablation joins the scenario's controllers by default; `--controllers` is taken as given.
+#[test]
+fn monte_carlo_adds_fixed_mode_only_when_the_controllers_are_not_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let names = |extra: &[&str], out: &str| -> Vec<String> {
+        let mut args = vec!["sweep", "monte-carlo", "circle", "--runs", "2", "--t-end", "2", "--no-record", "--out", out];
+        args.extend(extra);
+        let o = synseek(&args, dir.path());
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join(out).join("circle.monte-carlo.json")).unwrap()).unwrap();
+        json["controllers"].as_array().unwrap().iter().map(|c| c["controller"].as_str().unwrap().to_string()).collect()
+    };
+    assert_eq!(names(&[], "default"), ["hybrid", "nonhybrid", "averaged", "fixed-mode"]);
+    assert_eq!(names(&["--controllers", "hybrid,nonhybrid"], "named"), ["hybrid", "nonhybrid"]);
+}
+
 #[test]
 fn monte_carlo_is_identical_for_one_and_two_threads_and_shards_merge_to_the_whole() {
     let dir = tempfile::tempdir().unwrap();
