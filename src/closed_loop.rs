@@ -8,11 +8,11 @@
 //! With `[noise]` (`uncertainty::noise`, the Corollary "Robustness"), the q-logic sees the logic
 //! point p̃_L (μ in C and D, argmin in G) and the law measures at p̃_M, each held per interval.
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 
 use nalgebra::{SVector, Vector2};
 
-use crate::controller::{Law, MinimumSeeking};
+use crate::controller::{Drives, Law, MinimumSeeking, StageEtas};
 use crate::example::Example;
 use crate::hybrid::{HybridSystem, State};
 use crate::manifold::Manifold;
@@ -52,9 +52,11 @@ pub struct ClosedLoop<'a, const N: usize, E: Example<N>> {
     pub toward: Option<SVector<f64, N>>,
     /// Measurement noise, if any.
     pub noise: Option<HeldNoise>,
-    /// η_k(t) at the last t asked for: RK4's 2nd and 3rd stages share t, and a step's 1st stage is
-    /// the previous step's 4th, so half of the oscillator evaluations are repeats.
-    eta_memo: Cell<(f64, [Vector2<f64>; MAX_INPUTS])>,
+    /// The law's gains, worked out once.
+    drives: Drives,
+    /// η_k at the current step's stage times, by rotation (`StageEtas`): no sine or cosine per
+    /// stage.
+    etas: RefCell<StageEtas>,
     /// V(p, q) at the last (p, q) measured: the guards at a step's end and the next step's first
     /// stage measure the same state.
     v_memo: Cell<Option<(SVector<f64, N>, usize, f64)>>,
@@ -77,6 +79,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     /// The closed loop of `example` under `law`.
     pub fn new(example: &'a E, law: Law, es: &'a MinimumSeeking, delta: f64, schedule: &'a Schedule, perturbation: Option<(f64, f64)>) -> Self {
         assert!(es.oscillators.len() <= MAX_INPUTS, "at most {MAX_INPUTS} oscillators");
+        assert_eq!(es.inputs.len(), example.plant().inputs(), "the law (11) drives every input of the plant");
         ClosedLoop {
             example,
             plant: example.plant(),
@@ -88,7 +91,8 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
             perturbation,
             toward: None,
             noise: None,
-            eta_memo: Cell::new((f64::NAN, [Vector2::zeros(); MAX_INPUTS])),
+            drives: es.drives(),
+            etas: RefCell::new(StageEtas::new(&es.oscillators)),
             v_memo: Cell::new(None),
         }
     }
@@ -106,18 +110,9 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
         v
     }
 
-    /// η_k(t) for every oscillator (memoised for one t).
+    /// η_k(t) for every oscillator (prepared for the current step's stage times).
     fn etas(&self, t: f64) -> [Vector2<f64>; MAX_INPUTS] {
-        let (t0, e) = self.eta_memo.get();
-        if t0 == t {
-            return e;
-        }
-        let mut e = [Vector2::zeros(); MAX_INPUTS];
-        for (k, o) in self.es.oscillators.iter().enumerate() {
-            e[k] = o.eta(t);
-        }
-        self.eta_memo.set((t, e));
-        e
+        self.etas.borrow().at(t)
     }
 
     /// The noise's interval at time t (0 without noise).
@@ -176,8 +171,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
         match self.law {
             Law::Hybrid | Law::Nonhybrid | Law::FixedMode => {
                 let phase = self.es.phase(self.potential(p, d.q));
-                let etas = self.etas(t);
-                fill(&|i| self.es.input_with(i, phase, &etas));
+                return self.drives.inputs(phase, &self.etas(t));
             }
             Law::Averaged => {
                 // u_i = -γ <∇V, θ_i b_i> (eq. (9)); shown for reference, the flow uses the plant's
@@ -283,11 +277,19 @@ impl<const N: usize, E: Example<N>> HybridSystem<N> for ClosedLoop<'_, N, E> {
         ((-sched).min(-logic), sched.max(logic))
     }
 
-    /// The held noise of a step is that of its start.
-    fn begin_step(&self, t: f64) {
+    /// The held noise of a step is that of its start; the oscillators are prepared at its stages.
+    fn begin_step(&self, t: f64, h: f64) {
         if let Some(n) = &self.noise {
             n.begin_step(t);
         }
+        if self.law.is_oscillatory() {
+            self.etas.borrow_mut().begin_step(t, h);
+        }
+    }
+
+    /// The q-logic's part of D (a due θ switch is landed on by the solver, not located).
+    fn state_jump_guard(&self, t: f64, s: &State<N, Mode>) -> f64 {
+        self.logic_guard(t, s)
     }
 
     fn next_scheduled(&self, t: f64) -> Option<f64> {

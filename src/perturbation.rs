@@ -27,8 +27,14 @@ impl<const N: usize> Perturbation<N> {
     /// The pull before projection, a β(|p - p#| / r) (p# - p): d itself in a flat space (the
     /// vehicles' plane).
     pub fn ambient(&self, p: &SVector<f64, N>) -> SVector<f64, N> {
-        let s = (p - self.toward).norm() / self.radius;
-        if self.amplitude == 0.0 || s >= 1.0 {
+        let offset = p - self.toward;
+        // Clearly outside the ball (the margin covers the rounding of the norm and the division
+        // below): zero without a square root, as almost everywhere along a run.
+        if self.amplitude == 0.0 || offset.norm_squared() > self.radius * self.radius * (1.0 + 1e-9) {
+            return SVector::zeros();
+        }
+        let s = offset.norm() / self.radius;
+        if s >= 1.0 {
             return SVector::zeros();
         }
         let beta = (1.0 - s * s).powi(2);

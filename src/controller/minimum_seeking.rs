@@ -6,6 +6,7 @@
 use nalgebra::Vector2;
 
 use super::Oscillator;
+use crate::plant::MAX_INPUTS;
 
 /// How input i is driven: by oscillator `oscillator`, either η_k itself or S η_k (quadrature, used
 /// when one oscillator drives two inputs, Section 4.2), or by a constant (u_2 = 2π/ε, Section 4.5).
@@ -20,6 +21,57 @@ pub enum EsInput {
     },
     /// A constant input (the nonholonomic vehicle's turning rate).
     Constant(f64),
+}
+
+/// Input i of (11a) with its gain worked out: u_i = gain <exp(-κVS) e1, η_k> (or S η_k), or a
+/// constant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Drive {
+    /// u_i = gain ((cos κV) η_k,1 + (sin κV) η_k,2), with η_k replaced by S η_k in quadrature.
+    Dither {
+        /// ε⁻¹ sqrt(4πγ / (T_k κ)).
+        gain: f64,
+        /// Which oscillator (0-based).
+        oscillator: usize,
+        /// S η_k instead of η_k.
+        quadrature: bool,
+    },
+    /// A constant input.
+    Constant(f64),
+}
+
+impl Drive {
+    /// u_i given exp(-κVS) e1 = (cos κV, sin κV) and the oscillators' states.
+    pub fn value(&self, (c, s): (f64, f64), etas: &[Vector2<f64>]) -> f64 {
+        match *self {
+            Drive::Constant(u) => u,
+            Drive::Dither { gain, oscillator, quadrature } => {
+                let mut eta = etas[oscillator];
+                if quadrature {
+                    eta = Vector2::new(eta[1], -eta[0]);
+                }
+                gain * (c * eta[0] + s * eta[1])
+            }
+        }
+    }
+}
+
+/// The drives of every input of a run (at most `MAX_INPUTS`), from [`MinimumSeeking::drives`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drives {
+    drives: [Drive; MAX_INPUTS],
+    count: usize,
+}
+
+impl Drives {
+    /// Every u_i at once, given the phase of V and the oscillators' states.
+    pub fn inputs(&self, phase: (f64, f64), etas: &[Vector2<f64>]) -> [f64; MAX_INPUTS] {
+        let mut u = [0.0; MAX_INPUTS];
+        for (ui, d) in u.iter_mut().zip(&self.drives[..self.count]) {
+            *ui = d.value(phase, etas);
+        }
+        u
+    }
 }
 
 /// The law (11a) for all inputs.
@@ -52,20 +104,30 @@ impl MinimumSeeking {
     }
 
     /// u_i given the phase of V and the oscillators' states η_k(t).
-    pub fn input_with(&self, i: usize, (c, s): (f64, f64), etas: &[Vector2<f64>]) -> f64 {
+    pub fn input_with(&self, i: usize, phase: (f64, f64), etas: &[Vector2<f64>]) -> f64 {
+        self.drive(i).value(phase, etas)
+    }
+
+    /// Input i with its constant part of (11a) worked out: the gain ε⁻¹ sqrt(4πγ / (T_i κ)).
+    pub fn drive(&self, i: usize) -> Drive {
         match self.inputs[i] {
-            EsInput::Constant(u) => u,
+            EsInput::Constant(u) => Drive::Constant(u),
             EsInput::Dither { oscillator, quadrature } => {
                 let osc = &self.oscillators[oscillator];
-                let mut eta = etas[oscillator];
-                if quadrature {
-                    eta = Vector2::new(eta[1], -eta[0]);
-                }
-                let gain = (4.0 * std::f64::consts::PI * self.gamma / (osc.period * self.kappa)).sqrt()
-                    / self.epsilon;
-                gain * (c * eta[0] + s * eta[1])
+                let gain = (4.0 * std::f64::consts::PI * self.gamma / (osc.period * self.kappa)).sqrt() / self.epsilon;
+                Drive::Dither { gain, oscillator, quadrature }
             }
         }
+    }
+
+    /// Every input's [`Drive`], worked out once for a run: the gains' square root and divisions
+    /// would otherwise run at every integrator stage. Gives the values of `input_with`, bit for bit.
+    pub fn drives(&self) -> Drives {
+        let mut d = Drives { drives: [Drive::Constant(0.0); MAX_INPUTS], count: self.inputs.len().min(MAX_INPUTS) };
+        for i in 0..self.inputs.len().min(MAX_INPUTS) {
+            d.drives[i] = self.drive(i);
+        }
+        d
     }
 
     /// The shortest true oscillator period, which the solver step must resolve.

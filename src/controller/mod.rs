@@ -15,8 +15,8 @@ mod fixed_mode;
 mod minimum_seeking;
 mod oscillator;
 
-pub use minimum_seeking::{EsInput, MinimumSeeking};
-pub use oscillator::Oscillator;
+pub use minimum_seeking::{Drive, Drives, EsInput, MinimumSeeking};
+pub use oscillator::{Oscillator, StageEtas};
 
 use serde::{Deserialize, Serialize};
 

@@ -1,8 +1,13 @@
 //! The linear oscillators of eq. (11b), η_i' = (2π / (T_i ε²)) S η_i on S1, used through their
 //! exact solution η_i(t) = exp(ω_i t S) η_i(0), ω_i = 2π / (T_i ε²): nothing to integrate, no drift
 //! off the circle, and no step-size error in the dither.
+//!
+//! [`StageEtas`] gives the same solution at a flow step's RK4 stage times by the exact rotation
+//! η(t + τ) = exp(ω τ S) η(t), instead of a sine and a cosine at every stage.
 
 use nalgebra::Vector2;
+
+use crate::plant::MAX_INPUTS;
 
 /// One oscillator η_i with its period T_i (in units of ε², i.e. its true period is T_i ε²).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,6 +38,123 @@ impl Oscillator {
     }
 }
 
+/// Steps chained by rotation between two evaluations of the closed form. Each chained step adds
+/// a few rounding errors (about 1e-16) to η, so 64 of them stay near 1e-14, below the rounding of
+/// the closed form's own angle ω t (its last bit is worth about 2e-13 at the circle's ω t ≈ 2000),
+/// while the closed form costs a sine and cosine only once every 64 steps.
+const CHAIN: u32 = 64;
+
+/// exp(ω h/2 S) and exp(ω h S) of every oscillator, as (cos, sin), for one step length h.
+#[derive(Debug, Clone, Copy)]
+struct StepRotations {
+    h: f64,
+    half: [(f64, f64); MAX_INPUTS],
+    full: [(f64, f64); MAX_INPUTS],
+}
+
+/// The rotation exp(a S) η, with (c, s) = (cos a, sin a), as in [`Oscillator::eta`].
+fn rotate((c, s): (f64, f64), eta: Vector2<f64>) -> Vector2<f64> {
+    Vector2::new(c * eta[0] + s * eta[1], -s * eta[0] + c * eta[1])
+}
+
+/// The oscillators η_k at the stage times of the current flow step, t, t + h/2 and t + h (as
+/// RK4 computes them), by exact rotation from the step's start. The start is the previous step's
+/// end rotated on when the step continues it, and the closed form otherwise (after a jump, a
+/// root-finding trial, or every [`CHAIN`] steps), so rounding cannot build up over a long
+/// horizon. A step cut short at a θ switch gets its own rotations (the last two step lengths are
+/// kept, so the regular step's survive it). Any other time gets the closed form.
+#[derive(Debug, Clone)]
+pub struct StageEtas {
+    oscillators: [Oscillator; MAX_INPUTS],
+    count: usize,
+    /// The stage times as RK4 computes them, t, t + 0.5 h, t + h.
+    times: [f64; 3],
+    /// η_k at those times.
+    etas: [[Vector2<f64>; MAX_INPUTS]; 3],
+    /// The current step's start and length.
+    start: f64,
+    h: f64,
+    /// Steps since the closed form was last used.
+    chained: u32,
+    rotations: [StepRotations; 2],
+}
+
+impl StageEtas {
+    /// The stage oscillators of `oscillators` (at most `MAX_INPUTS`), before any step.
+    pub fn new(oscillators: &[Oscillator]) -> Self {
+        assert!(oscillators.len() <= MAX_INPUTS, "at most {MAX_INPUTS} oscillators");
+        let mut all = [Oscillator { period: 1.0, omega: 0.0, eta0: Vector2::x() }; MAX_INPUTS];
+        all[..oscillators.len()].copy_from_slice(oscillators);
+        let none = StepRotations { h: f64::NAN, half: [(1.0, 0.0); MAX_INPUTS], full: [(1.0, 0.0); MAX_INPUTS] };
+        StageEtas {
+            oscillators: all,
+            count: oscillators.len(),
+            times: [f64::NAN; 3],
+            etas: [[Vector2::zeros(); MAX_INPUTS]; 3],
+            start: f64::NAN,
+            h: f64::NAN,
+            chained: 0,
+            rotations: [none; 2],
+        }
+    }
+
+    /// η_k(t) of every oscillator by the closed form.
+    pub fn exact(&self, t: f64) -> [Vector2<f64>; MAX_INPUTS] {
+        let mut e = [Vector2::zeros(); MAX_INPUTS];
+        for (ek, o) in e.iter_mut().zip(&self.oscillators[..self.count]) {
+            *ek = o.eta(t);
+        }
+        e
+    }
+
+    /// The rotations of step length h (computed once per distinct length, two kept).
+    fn rotations(&mut self, h: f64) -> StepRotations {
+        if let Some(r) = self.rotations.iter().find(|r| r.h == h) {
+            return *r;
+        }
+        let mut r = StepRotations { h, half: [(1.0, 0.0); MAX_INPUTS], full: [(1.0, 0.0); MAX_INPUTS] };
+        for (k, o) in self.oscillators[..self.count].iter().enumerate() {
+            let (s, c) = (o.omega * (0.5 * h)).sin_cos();
+            r.half[k] = (c, s);
+            let (s, c) = (o.omega * h).sin_cos();
+            r.full[k] = (c, s);
+        }
+        self.rotations = [r, self.rotations[0]];
+        r
+    }
+
+    /// A flow step of length h starts at t: prepare η_k at its three stage times.
+    pub fn begin_step(&mut self, t: f64, h: f64) {
+        // t - start is exact here (Sterbenz: the solver's step ends are within a factor 2 of their
+        // starts), so equality means this step starts where the last one ended.
+        let continues = t - self.start == self.h && self.chained < CHAIN;
+        let first = if continues {
+            self.chained += 1;
+            self.etas[2]
+        } else {
+            self.chained = 0;
+            self.exact(t)
+        };
+        let r = self.rotations(h);
+        self.times = [t, t + 0.5 * h, t + h];
+        self.etas[0] = first;
+        for k in 0..self.count {
+            self.etas[1][k] = rotate(r.half[k], first[k]);
+            self.etas[2][k] = rotate(r.full[k], first[k]);
+        }
+        self.start = t;
+        self.h = h;
+    }
+
+    /// η_k(t): the prepared value at a stage time of the current step, else the closed form.
+    pub fn at(&self, t: f64) -> [Vector2<f64>; MAX_INPUTS] {
+        match self.times.iter().position(|&s| s == t) {
+            Some(i) => self.etas[i],
+            None => self.exact(t),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -46,5 +168,71 @@ mod tests {
         assert!((deriv - s_eta * o.omega).norm() < 1e-6 * o.omega);
         assert!((o.eta(t).norm() - 1.0).abs() < 1e-15);
         assert!((o.eta(o.true_period()) - o.eta0).norm() < 1e-12);
+    }
+
+    /// η at the real time hi + lo (lo below hi's last bit) with ω t in double-double arithmetic:
+    /// the closed form without the rounding of its angle, to about 1e-16 (a reference, not the
+    /// code under test: the code rounds ω t to one double).
+    fn reference(o: &Oscillator, hi: f64, lo: f64) -> Vector2<f64> {
+        let a = o.omega * hi;
+        let a_lo = o.omega.mul_add(hi, -a) + o.omega * lo;
+        let (s, c) = a.sin_cos();
+        let (s, c) = (s + a_lo * c, c - a_lo * s);
+        Vector2::new(c * o.eta0[0] + s * o.eta0[1], -s * o.eta0[0] + c * o.eta0[1])
+    }
+
+    /// The largest distance from the reference at the real stage times (t, t + h/2, t + h) over
+    /// `steps` steps on the grid k·h, with a step cut short (as at a θ switch) every `cut` steps
+    /// and a jump inside a step (the next step starting off the last one's end) every `jump`.
+    fn worst_drift(o: Oscillator, h: f64, steps: usize, cut: usize, jump: usize) -> (f64, f64) {
+        let mut bank = StageEtas::new(&[o]);
+        let (mut t, mut worst) = (0.0f64, 0.0f64);
+        for n in 0..steps {
+            let grid = ((t / h + 1e-9).floor() + 1.0) * h;
+            let step = if n % cut == cut - 1 { 0.37 * (grid - t) } else { grid - t };
+            bank.begin_step(t, step);
+            let half = t + 0.5 * step;
+            let half_lo = (t - half) + 0.5 * step; // two-sum: half + half_lo = t + step/2 exactly
+            let end = t + step;
+            let end_lo = (t - end) + step;
+            for (key, hi, lo) in [(t, t, 0.0), (half, half, half_lo), (end, end, end_lo)] {
+                worst = worst.max((bank.at(key)[0] - reference(&o, hi, lo)).norm());
+            }
+            t = if n % jump == jump - 1 { t + 0.5 * step } else { end };
+        }
+        (worst, t)
+    }
+
+    /// Over a million steps with θ-switch cuts and jumps inside steps, the stage values stay on
+    /// the exact solution at the real stage times. Two errors add up: the closed form at each
+    /// restart rounds its angle ω t (up to ω t 2⁻⁵³), and each chained step adds a few rounding
+    /// errors of 1e-16, at most 64 in a row. With ω t up to 100 the first is 1e-14 (measured
+    /// worst: 3.2e-15); for a fast oscillator over a long horizon, ω t up to 7.4e4, the first dominates (7.3e-12 of
+    /// 8.3e-12). A rotation for the wrong step length (the cut steps') errs by 6e-5. Chaining
+    /// without restarts drifts like a random walk, 3e-14 after 250,000 steps: the restarts keep
+    /// that from growing with the horizon.
+    #[test]
+    fn stage_values_stay_on_the_exact_solution_over_long_horizons_and_at_switches() {
+        for (o, h) in [
+            (Oscillator::new(2.0 * std::f64::consts::PI, 1.0, Vector2::new(0.6, 0.8)), 1e-4),
+            (Oscillator::new(1.0, 0.05, Vector2::new(0.6, 0.8)), 0.0025 / 85.0),
+        ] {
+            let (worst, t_max) = worst_drift(o, h, 1_000_000, 997, 250_007);
+            let bound = o.omega * t_max * f64::EPSILON / 2.0 + 1e-13;
+                        assert!(worst < bound, "drift {worst:e} exceeds {bound:e}");
+            assert!(worst > 0.0, "the rotation is not the closed form bit for bit");
+        }
+    }
+
+    #[test]
+    fn times_other_than_the_stages_get_the_closed_form_bit_for_bit() {
+        let o = Oscillator::new(2.0, 0.3, Vector2::new(0.6, 0.8));
+        let mut bank = StageEtas::new(&[o, Oscillator::new(3.0, 0.3, Vector2::new(0.0, 1.0))]);
+        bank.begin_step(0.5, 0.01);
+        for t in [0.5025, 0.507, 0.51 + 1e-9] {
+            assert_eq!(bank.at(t), bank.exact(t));
+            assert_eq!(bank.at(t)[0], o.eta(t));
+        }
+        assert_eq!(bank.at(0.5), bank.exact(0.5), "a step off the chain starts from the closed form");
     }
 }

@@ -108,10 +108,20 @@ pub trait HybridSystem<const N: usize> {
         None
     }
 
-    /// Called before every flow step from its start time t (its root-finding trials start there
-    /// too): a system whose inputs are sampled and held over intervals that end on step
-    /// boundaries uses it to hold them for the whole step, whose last stage lies on the boundary.
-    fn begin_step(&self, _t: f64) {}
+    /// The state-triggered part of D as a guard (`jump_guard` by default). A system whose D also
+    /// holds the instants of `next_scheduled` (a due switch) returns the rest of D here: a step
+    /// that ends on a scheduled instant already lands on it exactly, so the solver locates a
+    /// crossing inside the step only if this guard says the state itself entered D.
+    fn state_jump_guard(&self, t: f64, s: &State<N, Self::Discrete>) -> f64 {
+        self.jump_guard(t, s)
+    }
+
+    /// Called before every flow step from its start time t, with the step's length h (its
+    /// root-finding trials start at t too, with shorter lengths): a system whose inputs are sampled
+    /// and held over intervals that end on step boundaries uses it to hold them for the whole
+    /// step, whose last stage lies on the boundary; one whose flow map follows a known signal of
+    /// time can prepare it at the RK4 stage times t, t + h/2 and t + h.
+    fn begin_step(&self, _t: f64, _h: f64) {}
 
     /// Maps `x` back onto the manifold the system evolves on (a retraction); identity in R^N.
     fn retract(&self, x: &SVector<f64, N>) -> SVector<f64, N> {

@@ -201,19 +201,25 @@ where
         // sample at the same instants even after a jump inside a step), cut short to land exactly
         // on t_end or on the next scheduled change.
         let mut t_next = grid_after(time.t, opts.step).min(opts.t_end);
+        let mut on_schedule = false;
         if let Some(ts) = sys.next_scheduled(time.t) {
             if ts <= t_next {
                 t_next = ts;
+                on_schedule = true;
             }
         }
         let h = t_next - time.t;
-        sys.begin_step(time.t);
+        sys.begin_step(time.t, h);
         let mut x_next = rk4_step(sys, time.t, &s.x, &s.d, h);
         steps += 1;
         let next = State { x: x_next, d: s.d };
         let end = sys.guards(t_next, &next);
         cached = Some(end);
-        if end.1 >= 0.0 && !in_d {
+        // A step cut at a scheduled instant ends in D by the schedule alone unless the state
+        // entered D too: only then is there a crossing inside the step to locate. (Locating it
+        // anyway ends on the step's end after some 35 trial steps, with the same jump.)
+        let entered = end.1 >= 0.0 && !in_d && (!on_schedule || sys.state_jump_guard(t_next, &next) >= 0.0);
+        if entered {
             // The flow entered D inside this step: move to the crossing.
             let (sigma_a, sigma_b) = locate_crossing(sys, time.t, &s, h, opts.event_tolerance);
             if sigma_b < h {
