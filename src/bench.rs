@@ -115,12 +115,14 @@ pub fn bench(repeats: usize) -> Result<String> {
     let (with, _) = fastest(repeats, || crate::run::run(&args(true)).map(|_| ()));
     let (without, _) = fastest(repeats, || crate::run::run(&args(false)).map(|_| ()));
     md += &format!("\nRecording overhead: `run all` in-process with recordings {:.1} ms, with `--no-record` {:.1} ms: ratio {:.2} (goal <= 1.25).\n", with * 1e3, without * 1e3, with / without);
+    md += &recording_costs(repeats, &dir)?;
 
     let (child_secs, peak_kb) = child(&["run", "all", "--out", &dir.to_string_lossy()])?;
     let circle = scenario::load(Some("circle"), None, &["controllers=[\"hybrid\", \"nonhybrid\"]".to_string()])?;
     let (mc, _) = fastest(repeats, || crate::sweep::monte_carlo::monte_carlo(&circle, 1000, crate::sweep::monte_carlo::Shard::WHOLE, &|| ()));
     let circle_all = scenario::load(Some("circle"), None, &[])?;
     let (eps, _) = fastest(repeats, || crate::sweep::eps::eps_sweep(&circle_all, &[1.0, 0.5, 0.25, 0.125]));
+    md += &sincos_floor(&circle, repeats)?;
     md += &format!(
         "\nGoals ({cores} cores):\n\n| task | measured | goal |\n|---|---|---|\n| `synseek run all` (every built-in scenario, recordings written; a fresh process) | {child_secs:.2} s | <= 1 s |\n| Monte Carlo, 1000 circle states, hybrid and nonhybrid | {mc:.2} s | <= 2.5 s |\n| circle eps-sweep, factors 1 to 1/8 | {eps:.2} s | <= 3 s |\n| peak memory of `run all` | {:.0} MB | <= 200 MB |\n",
         peak_kb as f64 / 1024.0
@@ -128,6 +130,56 @@ pub fn bench(repeats: usize) -> Result<String> {
     md += &growth(repeats, &dir)?;
     let _ = std::fs::remove_dir_all(&dir);
     Ok(md)
+}
+
+/// What one recording costs whatever its length (the stream and its threads, the blueprint, the
+/// scene, the footer, the rename and fsync: a circle recording with no run in it), and what the
+/// recordings of `run all` hold (bytes on disk, rows).
+fn recording_costs(repeats: usize, dir: &std::path::Path) -> Result<String> {
+    let p = scenario::prepare(scenario::load(Some("circle"), None, &[])?)?;
+    let path = dir.join("empty.rrd");
+    let options = crate::record::RecordOptions::default();
+    let (fixed, _) = fastest(repeats.max(5), || crate::record::write_recording(&path, "circle", &p.scene(), &[], &options));
+    let (mut files, mut bytes) = (0, 0);
+    for entry in std::fs::read_dir(dir)? {
+        let path = entry?.path();
+        if path.extension().is_some_and(|e| e == "rrd") && path.file_name().is_some_and(|n| n != "empty.rrd") {
+            files += 1;
+            bytes += std::fs::metadata(&path)?.len();
+        }
+    }
+    let _ = std::fs::remove_file(&path);
+    Ok(format!(
+        "Fixed cost of one recording (stream, threads, blueprint, scene, footer, fsync; no run in it): {:.2} ms; `run all` writes {files} recordings, {:.1} MB compressed.\n",
+        fixed * 1e3,
+        bytes as f64 / 1e6
+    ))
+}
+
+/// The circle study's lower bound from sine and cosine alone: at every RK4 stage the hybrid law
+/// evaluates V_q (a rotation by W/2: a sine and cosine of the state) and then the phase of (11a)
+/// (a sine and cosine of κ V_q), the non-hybrid law the phase only; each needs the one before, so
+/// a step costs at least (2 + 1) × 4 × the latency of one dependent `sin_cos` for the pair.
+fn sincos_floor(circle: &crate::scenario::Source, repeats: usize) -> Result<String> {
+    let n = 2_000_000u64;
+    let (secs, x) = fastest(repeats, || {
+        let mut x = 0.1f64;
+        for _ in 0..n {
+            let (s, c) = std::hint::black_box(x).sin_cos();
+            x = 0.5 + 0.4 * s * c;
+        }
+        x
+    });
+    std::hint::black_box(x);
+    let latency = secs / n as f64;
+    let p = scenario::prepare(circle.clone())?;
+    let steps = p.run(crate::controller::Law::Hybrid).trace.steps as f64;
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get()) as f64;
+    let floor = 1000.0 * steps * 4.0 * 3.0 * latency / cores;
+    Ok(format!(
+        "\nA dependent `sin_cos` takes {:.1} ns here. The circle's hybrid law needs two in a row per RK4 stage and the non-hybrid law one, so 1000 states of {steps:.0} steps cost at least {floor:.2} s on {cores} cores in sine and cosine alone.\n",
+        latency * 1e9
+    ))
 }
 
 fn tempfile_dir() -> Result<std::path::PathBuf> {

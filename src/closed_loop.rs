@@ -221,14 +221,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
             return f64::NEG_INFINITY;
         }
         let x = self.logic_point(t, &s.x, s.d.q);
-        let (mut vq, mut min) = (f64::NAN, f64::INFINITY);
-        for m in 1..=self.family.modes() {
-            let v = self.family.v_q(&x, m);
-            if m == s.d.q {
-                vq = v;
-            }
-            min = min.min(v);
-        }
+        let (vq, min) = self.family.value_and_min(&x, s.d.q);
         self.v_memo.set(Some((x, s.d.q, vq)));
         vq - min - self.delta
     }

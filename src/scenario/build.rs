@@ -97,7 +97,8 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
         ..SolverOptions::default()
     };
     let smooth_step = dividing(sample, s.smooth_step);
-    check_steps(&source.origin, "solver.steps_per_period", solver.step, c.t_end, "the dither's step (fastest period T_i epsilon² / steps_per_period)")?;
+    // The step is T_i ε² / steps_per_period: any of the three can make it too small.
+    check_steps(&source.origin, "periods, epsilon and solver.steps_per_period", solver.step, c.t_end, "the dither's step (fastest period T_i epsilon² / steps_per_period)")?;
     if c.controllers.iter().any(|l| !l.is_oscillatory()) {
         check_steps(&source.origin, "solver.smooth_step", smooth_step, c.t_end, "smooth_step")?;
     }

@@ -45,13 +45,18 @@ fn plain_loop<const N: usize, E: Example<N>>(system: &ClosedLoop<'_, N, E>, x0: 
     let (mut t, mut x, mut steps) = (0.0, x0, 0u64);
     let n = (t_end / h).round() as u64;
     for k in 0..n {
+        // Each step ends on the grid (k + 1) h, as the solver's do; its length is the exact
+        // difference, and the closed loop prepares its oscillators for it.
+        let t_next = (k + 1) as f64 * h;
+        let h = t_next - t;
         let d = Mode { q, k: system.schedule.index_at(t) };
+        system.begin_step(t, h);
         let k1 = system.flow_map(t, &x, &d);
         let k2 = system.flow_map(t + 0.5 * h, &(x + k1 * (0.5 * h)), &d);
         let k3 = system.flow_map(t + 0.5 * h, &(x + k2 * (0.5 * h)), &d);
         let k4 = system.flow_map(t + h, &(x + k3 * h), &d);
         x = m.retract(&(x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)));
-        t = (k + 1) as f64 * h;
+        t = t_next;
         steps += 1;
     }
     (steps, x)

@@ -31,6 +31,22 @@ impl PotentialFamily<2> for CircleFamily {
         self.w(&self.phi_q(p, q))
     }
 
+    /// V_1 and V_2 rotate by a = ±W/2: sin(-a) = -sin a and cos(-a) = cos a (exactly, in IEEE
+    /// arithmetic and in the math library), so one sine and cosine give both, bit for bit as
+    /// `v_q` gives them.
+    fn value_and_min(&self, p: &SVector<f64, 2>, q: usize) -> (f64, f64) {
+        let a = 0.5 * self.w(p);
+        let (s, c) = (a.sin(), a.cos());
+        let v1 = self.w(&Vector2::new(c * p[0] + s * p[1], -s * p[0] + c * p[1]));
+        let v2 = self.w(&Vector2::new(c * p[0] + -s * p[1], s * p[0] + c * p[1]));
+        let vq = match q {
+            1 => v1,
+            2 => v2,
+            _ => f64::NAN,
+        };
+        (vq, f64::INFINITY.min(v1).min(v2))
+    }
+
     fn w<T: RealField + Copy>(&self, p: &SVector<T, 2>) -> T {
         T::one() - (c::<T>(self.target[0]) * p[0] + c::<T>(self.target[1]) * p[1])
     }
@@ -64,6 +80,18 @@ mod tests {
             for q in 1..=2 {
                 assert!((f.phi_q(&p, q).norm() - 1.0).abs() < 1e-14);
             }
+        }
+    }
+
+    /// The shared sine and cosine give what each V_q gives alone, bit for bit.
+    #[test]
+    fn value_and_min_equals_the_modes_one_by_one() {
+        let f = family();
+        for k in 0..1000 {
+            let p = at(2.0 * PI * k as f64 / 1000.0 + 0.001);
+            let (v1, v2) = (f.v_q(&p, 1), f.v_q(&p, 2));
+            assert_eq!(f.value_and_min(&p, 1), (v1, v1.min(v2)));
+            assert_eq!(f.value_and_min(&p, 2), (v2, v1.min(v2)));
         }
     }
 

@@ -73,6 +73,21 @@ pub trait PotentialFamily<const N: usize>: Sync {
     /// V_q(p), extended to a neighbourhood of M in R^N by the same formula.
     fn v_q<T: RealField + Copy>(&self, p: &SVector<T, N>, q: usize) -> T;
 
+    /// V_q(p) and min_q' V_q'(p) together (what μ of eq. (19) needs, at every solver step). By
+    /// default every V_q' once; a family whose potentials share work overrides it (the circle's
+    /// two rotations by ±W/2 share one sine and cosine).
+    fn value_and_min(&self, p: &SVector<f64, N>, q: usize) -> (f64, f64) {
+        let (mut vq, mut min) = (f64::NAN, f64::INFINITY);
+        for m in 1..=self.modes() {
+            let v = self.v_q(p, m);
+            if m == q {
+                vq = v;
+            }
+            min = min.min(v);
+        }
+        (vq, min)
+    }
+
     /// The single potential W(p) (no synergy), e.g. W(p) = 1 - <p*, p>.
     fn w<T: RealField + Copy>(&self, p: &SVector<T, N>) -> T;
 
@@ -87,15 +102,7 @@ pub(crate) fn c<T: RealField + Copy>(x: f64) -> T {
 
 /// μ(p, q) = V_q(p) - min_q' V_q'(p), eq. (19).
 pub fn mu<const N: usize, F: PotentialFamily<N>>(f: &F, p: &SVector<f64, N>, q: usize) -> f64 {
-    // One evaluation per mode (this runs at every solver step).
-    let (mut vq, mut min) = (f64::NAN, f64::INFINITY);
-    for m in 1..=f.modes() {
-        let v = f.v_q(p, m);
-        if m == q {
-            vq = v;
-        }
-        min = min.min(v);
-    }
+    let (vq, min) = f.value_and_min(p, q);
     vq - min
 }
 
