@@ -104,6 +104,8 @@ pub trait HybridSystem<const N: usize> {
 
     /// The earliest time strictly after `t` at which the data change discontinuously in time (for
     /// example a switch of the unknown control directions). Steps are cut to land exactly on it.
+    /// The solver asks again only once that instant is reached or after a jump, so the answer
+    /// may depend on t and on the discrete state, but not on x during a flow.
     fn next_scheduled(&self, _t: f64) -> Option<f64> {
         None
     }

@@ -152,6 +152,8 @@ where
     // The jump decided at the end of the last flow step (a located crossing): its image and the
     // image's guards, so that neither is computed twice.
     let mut located: Option<(State<N, H::Discrete>, (f64, f64))> = None;
+    // `next_scheduled` as last asked, with the jump count it was asked at.
+    let mut scheduled: Option<(u64, Option<f64>)> = None;
     observer.start(time, &s);
 
     let termination = loop {
@@ -202,7 +204,11 @@ where
         // on t_end or on the next scheduled change.
         let mut t_next = grid_after(time.t, opts.step).min(opts.t_end);
         let mut on_schedule = false;
-        if let Some(ts) = sys.next_scheduled(time.t) {
+        // The next scheduled instant only changes once it is reached, or with a jump.
+        if scheduled.is_none_or(|(since, ts)| since != time.j || ts.is_some_and(|ts| time.t >= ts)) {
+            scheduled = Some((time.j, sys.next_scheduled(time.t)));
+        }
+        if let Some((_, Some(ts))) = scheduled {
             if ts <= t_next {
                 t_next = ts;
                 on_schedule = true;
