@@ -60,7 +60,7 @@ fn rotate((c, s): (f64, f64), eta: Vector2<f64>) -> Vector2<f64> {
 /// The oscillators η_k at the stage times of the current flow step, t, t + h/2 and t + h (as
 /// RK4 computes them), by exact rotation from the step's start. The start is the previous step's
 /// end rotated on when the step continues it, and the closed form otherwise (after a jump, a
-/// root-finding trial, or every [`CHAIN`] steps), so rounding cannot build up over a long
+/// root-finding trial, or every 64 steps), so rounding cannot build up over a long
 /// horizon. A step cut short at a θ switch gets its own rotations (the last two step lengths are
 /// kept, so the regular step's survive it). Any other time gets the closed form.
 #[derive(Debug, Clone)]
