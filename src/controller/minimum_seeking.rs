@@ -123,11 +123,12 @@ impl MinimumSeeking {
     /// Every input's [`Drive`], worked out once for a run: the gains' square root and divisions
     /// would otherwise run at every integrator stage. Gives the values of `input_with`, bit for bit.
     pub fn drives(&self) -> Drives {
-        let mut d = Drives { drives: [Drive::Constant(0.0); MAX_INPUTS], count: self.inputs.len().min(MAX_INPUTS) };
-        for i in 0..self.inputs.len().min(MAX_INPUTS) {
-            d.drives[i] = self.drive(i);
+        let mut drives = [Drive::Constant(0.0); MAX_INPUTS];
+        let count = self.inputs.len().min(MAX_INPUTS);
+        for (i, d) in drives.iter_mut().enumerate().take(count) {
+            *d = self.drive(i);
         }
-        d
+        Drives { drives, count }
     }
 
     /// The shortest true oscillator period, which the solver step must resolve.

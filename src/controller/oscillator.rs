@@ -7,6 +7,7 @@
 
 use nalgebra::Vector2;
 
+use crate::manifold::exp_as;
 use crate::plant::MAX_INPUTS;
 
 /// One oscillator η_i with its period T_i (in units of ε², i.e. its true period is T_i ε²).
@@ -29,7 +30,7 @@ impl Oscillator {
     /// η(t) = exp(ω t S) η(0), with exp(aS) = [[cos a, sin a], [-sin a, cos a]].
     pub fn eta(&self, t: f64) -> Vector2<f64> {
         let (s, c) = (self.omega * t).sin_cos();
-        Vector2::new(c * self.eta0[0] + s * self.eta0[1], -s * self.eta0[0] + c * self.eta0[1])
+        exp_as((c, s), &self.eta0)
     }
 
     /// The true period T_i ε² of η_i (what the solver step must resolve).
@@ -50,11 +51,6 @@ struct StepRotations {
     h: f64,
     half: [(f64, f64); MAX_INPUTS],
     full: [(f64, f64); MAX_INPUTS],
-}
-
-/// The rotation exp(a S) η, with (c, s) = (cos a, sin a), as in [`Oscillator::eta`].
-fn rotate((c, s): (f64, f64), eta: Vector2<f64>) -> Vector2<f64> {
-    Vector2::new(c * eta[0] + s * eta[1], -s * eta[0] + c * eta[1])
 }
 
 /// The oscillators η_k at the stage times of the current flow step, t, t + h/2 and t + h (as
@@ -139,8 +135,8 @@ impl StageEtas {
         self.times = [t, t + 0.5 * h, t + h];
         self.etas[0] = first;
         for k in 0..self.count {
-            self.etas[1][k] = rotate(r.half[k], first[k]);
-            self.etas[2][k] = rotate(r.full[k], first[k]);
+            self.etas[1][k] = exp_as(r.half[k], &first[k]);
+            self.etas[2][k] = exp_as(r.full[k], &first[k]);
         }
         self.start = t;
         self.h = h;

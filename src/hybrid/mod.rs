@@ -14,6 +14,7 @@ pub mod test_models;
 pub use arc::{ArcRow, HybridArc};
 pub use observer::{NoObserver, Observer};
 pub use solver::{Priority, Solution, SolverOptions, simulate};
+pub(crate) use solver::rk4_step;
 pub use termination::Termination;
 
 use nalgebra::SVector;

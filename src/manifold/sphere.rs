@@ -1,9 +1,15 @@
 //! The unit sphere S^{N-1} = {p ∈ R^N : |p| = 1}: the circle S1 (N = 2) of Section 4.1 and the
 //! sphere S2 (N = 3) of Section 4.3.
 
-use nalgebra::SVector;
+use nalgebra::{RealField, SVector, Vector2};
 
 use super::Manifold;
+
+/// exp(a S) p on R², with S = [[0, 1], [-1, 0]] (NOTES conventions), given (cos a, sin a): the
+/// rotation of S1 that the circle's family (22) and the oscillators of (11b) are written with.
+pub fn exp_as<T: RealField + Copy>((c, s): (T, T), p: &SVector<T, 2>) -> SVector<T, 2> {
+    Vector2::new(c * p[0] + s * p[1], -s * p[0] + c * p[1])
+}
 
 /// S^{N-1}, with T_pS = {v : <v, p> = 0}.
 #[derive(Debug, Clone, Copy, Default)]

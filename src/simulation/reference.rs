@@ -8,9 +8,7 @@ use super::RunSettings;
 use crate::closed_loop::{ClosedLoop, Mode};
 use crate::controller::Law;
 use crate::example::Example;
-use crate::hybrid::{HybridSystem, NoObserver, State, simulate};
-use crate::manifold::Manifold;
-use crate::plant::Plant;
+use crate::hybrid::{HybridSystem, NoObserver, State, rk4_step, simulate};
 
 /// The solver's and the plain loop's fastest times (seconds) and their step counts.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,9 +37,10 @@ pub fn fastest<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, T) {
 }
 
 /// Integrates the closed loop from `x0` in mode `q` with plain RK4 steps of `h` up to `t_end`,
-/// reading θ's interval from the schedule at each step (what a hand-written loop would do).
+/// reading θ's interval from the schedule at each step (what a hand-written loop would do). Each
+/// step is the solver's own `rk4_step` (the same stages and retraction), so that the comparison
+/// measures what the solver adds around it.
 fn plain_loop<const N: usize, E: Example<N>>(system: &ClosedLoop<'_, N, E>, x0: nalgebra::SVector<f64, N>, q: usize, h: f64, t_end: f64) -> (u64, nalgebra::SVector<f64, N>) {
-    let m = system.plant.manifold();
     let (mut t, mut x, mut steps) = (0.0, x0, 0u64);
     let n = (t_end / h).round() as u64;
     for k in 0..n {
@@ -51,11 +50,7 @@ fn plain_loop<const N: usize, E: Example<N>>(system: &ClosedLoop<'_, N, E>, x0: 
         let h = t_next - t;
         let d = Mode { q, k: system.schedule.index_at(t) };
         system.begin_step(t, h);
-        let k1 = system.flow_map(t, &x, &d);
-        let k2 = system.flow_map(t + 0.5 * h, &(x + k1 * (0.5 * h)), &d);
-        let k3 = system.flow_map(t + 0.5 * h, &(x + k2 * (0.5 * h)), &d);
-        let k4 = system.flow_map(t + h, &(x + k3 * h), &d);
-        x = m.retract(&(x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)));
+        x = rk4_step(system, t, &x, &d, h);
         t = t_next;
         steps += 1;
     }

@@ -5,6 +5,7 @@
 use nalgebra::{RealField, SVector, Vector2};
 
 use super::{PotentialFamily, c};
+use crate::manifold::exp_as;
 
 /// {V_1, V_2} on S1 with target p*.
 #[derive(Debug, Clone, Copy)]
@@ -13,16 +14,11 @@ pub struct CircleFamily {
     pub target: Vector2<f64>,
 }
 
-/// exp(a S) p with S = [[0, 1], [-1, 0]].
-pub fn rotate<T: RealField + Copy>(a: T, p: &SVector<T, 2>) -> SVector<T, 2> {
-    let (s, co) = (a.sin(), a.cos());
-    Vector2::new(co * p[0] + s * p[1], -s * p[0] + co * p[1])
-}
-
 impl CircleFamily {
     /// Φ_q(p) = exp((3/2 - q) W(p) S) p.
     pub fn phi_q<T: RealField + Copy>(&self, p: &SVector<T, 2>, q: usize) -> SVector<T, 2> {
-        rotate(c::<T>(1.5 - q as f64) * self.w(p), p)
+        let a = c::<T>(1.5 - q as f64) * self.w(p);
+        exp_as((a.cos(), a.sin()), p)
     }
 }
 
@@ -37,8 +33,7 @@ impl PotentialFamily<2> for CircleFamily {
     fn value_and_min(&self, p: &SVector<f64, 2>, q: usize) -> (f64, f64) {
         let a = 0.5 * self.w(p);
         let (s, c) = (a.sin(), a.cos());
-        let v1 = self.w(&Vector2::new(c * p[0] + s * p[1], -s * p[0] + c * p[1]));
-        let v2 = self.w(&Vector2::new(c * p[0] + -s * p[1], s * p[0] + c * p[1]));
+        let (v1, v2) = (self.w(&exp_as((c, s), p)), self.w(&exp_as((c, -s), p)));
         let vq = match q {
             1 => v1,
             2 => v2,
