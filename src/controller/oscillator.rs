@@ -67,8 +67,7 @@ pub struct StageEtas {
     times: [f64; 3],
     /// η_k at those times.
     etas: [[Vector2<f64>; MAX_INPUTS]; 3],
-    /// The current step's start and length.
-    start: f64,
+    /// The current step's length (its start is `times[0]`).
     h: f64,
     /// Steps since the closed form was last used.
     chained: u32,
@@ -87,7 +86,6 @@ impl StageEtas {
             count: oscillators.len(),
             times: [f64::NAN; 3],
             etas: [[Vector2::zeros(); MAX_INPUTS]; 3],
-            start: f64::NAN,
             h: f64::NAN,
             chained: 0,
             rotations: [none; 2],
@@ -121,9 +119,9 @@ impl StageEtas {
 
     /// A flow step of length h starts at t: prepare η_k at its three stage times.
     pub fn begin_step(&mut self, t: f64, h: f64) {
-        // t - start is exact here (Sterbenz: the solver's step ends are within a factor 2 of their
-        // starts), so equality means this step starts where the last one ended.
-        let continues = t - self.start == self.h && self.chained < CHAIN;
+        // t minus the last start is exact here (Sterbenz: the solver's step ends are within a
+        // factor 2 of their starts), so equality means this step starts where the last one ended.
+        let continues = t - self.times[0] == self.h && self.chained < CHAIN;
         let first = if continues {
             self.chained += 1;
             self.etas[2]
@@ -138,7 +136,6 @@ impl StageEtas {
             self.etas[1][k] = exp_as(r.half[k], &first[k]);
             self.etas[2][k] = exp_as(r.full[k], &first[k]);
         }
-        self.start = t;
         self.h = h;
     }
 
