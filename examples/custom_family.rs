@@ -46,13 +46,13 @@ impl Tilted {
 
 impl PotentialFamily<2> for Tilted {
     fn v_q<T: RealField + Copy>(&self, p: &SVector<T, 2>, q: usize) -> T {
-        let k: T = nalgebra::convert(if q == 1 { self.k } else { -self.k });
-        let (t0, t1): (T, T) = (nalgebra::convert(self.target[0]), nalgebra::convert(self.target[1]));
+        let k: T = synseek::synergy::c(if q == 1 { self.k } else { -self.k });
+        let (t0, t1): (T, T) = (synseek::synergy::c(self.target[0]), synseek::synergy::c(self.target[1]));
         // p*⊥ = (-p*_2, p*_1).
         self.w(p) * (T::one() + k * (p[1] * t0 - p[0] * t1))
     }
     fn w<T: RealField + Copy>(&self, p: &SVector<T, 2>) -> T {
-        let (t0, t1): (T, T) = (nalgebra::convert(self.target[0]), nalgebra::convert(self.target[1]));
+        let (t0, t1): (T, T) = (synseek::synergy::c(self.target[0]), synseek::synergy::c(self.target[1]));
         T::one() - (t0 * p[0] + t1 * p[1])
     }
     fn delta_range(&self) -> (f64, f64) {

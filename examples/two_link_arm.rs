@@ -10,25 +10,31 @@
 //! ideal reference; all three see the same θ schedule and the same pull. At (π, π) ∇W = 0 and the
 //! pull holds the non-hybrid law, while no V_q is critical there (μ = 0, both joints' modes tie):
 //! the hybrid law flows away on V_(1,1) without a jump, and the q-logic stands guard at V_q's
-//! own critical points elsewhere. The recording draws the
-//! arm (links, end-effector path) beside the torus's square chart, with θ, q, V and the distance.
+//! own critical points elsewhere. The scene draws the arm's reach, its target and bad poses and
+//! the torus's square chart; the runs are drawn by their end effector.
 //!
-//! cargo run --release --example two_link_arm [-- OUT.rrd [SEED]]
+//! The arm is registered as a user's crate would register its own system (a `Registration` with
+//! its builder and two scenario files, `arm` and `arm-escape`), and the whole command line is
+//! handed the registry, so that every command works on it:
+//!
+//!     cargo run --release --example two_link_arm -- list
+//!     cargo run --release --example two_link_arm -- run arm --out recordings
+//!     cargo run --release --example two_link_arm -- sweep monte-carlo arm --runs 200
+//!     cargo run --release --example two_link_arm -- serve arm --web
 
 use std::f64::consts::PI;
 
-use synseek::nalgebra::{SVector, Vector2, Vector4};
-use synseek::rerun::{self, LineStrips2D, Points2D, TimeColumn};
-use synseek::controller::{Law, MinimumSeeking, Oscillator};
-use synseek::example::Example;
-use synseek::hybrid::SolverOptions;
+use serde::Deserialize;
+use synseek::error::InputError;
+use synseek::example::{Example, Initial, StudyExample, TrackingMetric};
 use synseek::manifold::{Product, Sphere};
+use synseek::nalgebra::{SVector, Vector2, Vector4};
 use synseek::plant::Plant;
-use synseek::scene::{Scene, SceneDim, SceneItem, controller_color};
-use synseek::simulation::{RunSettings, run};
+use synseek::scenario::{Built, Checker, Registration, Registry, ScenarioConfig, system_params};
+use synseek::scene::{Projection, Scene, SceneDim, SceneItem};
 use synseek::synergy::{CircleFamily, ProductFamily};
-use synseek::trace::{EventKind, Trace};
-use synseek::uncertainty::{AutomatonParams, generate};
+use synseek::uncertainty::Rng;
+use synseek::uncertainty::noise::Displacement;
 
 /// Link lengths (m).
 const L1: f64 = 1.0;
@@ -37,13 +43,6 @@ const L2: f64 = 0.8;
 /// drawn to the right of the arm: a = (-π/2, -π/2) at `CHART_ORIGIN`, a side of `CHART_SIDE`.
 const CHART_ORIGIN: [f64; 2] = [2.4, -1.8];
 const CHART_SIDE: f64 = 3.6;
-/// Horizon (s).
-pub const T_END: f64 = 30.0;
-/// Amplitude a and radius r of the pull towards (π, π): the circle's a = 3, r = 0.3 (NOTES) per
-/// joint. The pull's radius is a chord of R^4, in which both joints' offsets add in quadrature,
-/// so r = 0.3 sqrt(2) gives each joint the circle's 0.3. (With r = 0.3 itself the non-hybrid law
-/// escaped on seeds 1 and 4 of 1..5; the hybrid law's runs were the same.)
-pub const PULL: (f64, f64) = (3.0, 0.3 * std::f64::consts::SQRT_2);
 type Torus = Product<Sphere, Sphere, 2, 2>;
 const TORUS: Torus = Product { first: Sphere, second: Sphere };
 
@@ -68,6 +67,7 @@ impl Plant<4> for ArmPlant {
 }
 
 /// The arm from `p0` towards the stretched pose.
+#[derive(Debug, Clone)]
 pub struct Arm {
     pub family: ProductFamily<CircleFamily, CircleFamily, 2, 2>,
     pub p0: Vector4<f64>,
@@ -138,102 +138,71 @@ impl Example<4> for Arm {
         }
         Scene { dim: SceneDim::Two, items, rigid_body: false }
     }
+    /// Each joint turned by its own noise angle.
+    fn displacement(&self) -> Option<Displacement> {
+        Some(Displacement::Circles(2))
+    }
 }
 
-/// The arm started at (π, π) and the settings of one seed: the paper's circle gains (γ = 1,
-/// κ = 4, δ = 1/4) on each joint, two oscillators of periods T = (2, 1) with ε = 1/sqrt(8π) (the
-/// sphere's, whose two slower oscillators these are), and θ from the automaton (14) with the
-/// defaults χ1 = 1, χ2 = 1/2, T_0 = 1, both joints switching.
-pub fn setup(seed: u64) -> (Arm, RunSettings) {
+/// What the studies need: uniform joint angles for Monte Carlo, the plane for the figure, the
+/// distance of the states for the eps-sweep.
+impl StudyExample<4> for Arm {
+    fn draw_initial(&self, rng: &mut Rng) -> Initial {
+        let (a1, a2) = (2.0 * PI * rng.uniform(), 2.0 * PI * rng.uniform());
+        Initial { p0: pose(a1, a2).as_slice().to_vec(), psi0: None }
+    }
+    fn projection(&self) -> Projection {
+        Projection::Plane
+    }
+    fn tracking_metric(&self) -> TrackingMetric {
+        TrackingMetric::State
+    }
+}
+
+/// The arm's own table of a scenario file, `[system]`: the start p(0) ∈ T² ⊂ R^4.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Params {
+    p0: Vec<f64>,
+}
+
+/// Checks `[system]` and builds the arm: p0 is (cos a1, sin a1, cos a2, sin a2), each pair within
+/// 1e-6 of the unit circle.
+fn build(c: &ScenarioConfig, ck: &Checker) -> Result<Built, InputError> {
+    let params: Params = system_params(c, ck)?;
+    let p = ck.vector("system.p0", &params.p0, 4)?;
+    for k in 0..2 {
+        ck.on_manifold("system.p0", (p[2 * k].hypot(p[2 * k + 1]) - 1.0).abs(), "the torus T² (each joint's pair on the unit circle)")?;
+    }
+    let p0 = pose(p[1].atan2(p[0]), p[3].atan2(p[2]));
     let joint = CircleFamily { target: Vector2::new(1.0, 0.0) };
-    let arm = Arm { family: ProductFamily::new(joint, joint), p0: pose(PI, PI) };
-    let epsilon = 1.0 / (8.0 * PI).sqrt();
-    let oscillators: Vec<Oscillator> = [2.0, 1.0].iter().map(|&t| Oscillator::new(t, epsilon, Vector2::new(1.0, 0.0))).collect();
-    let es = MinimumSeeking { gamma: 1.0, kappa: 4.0, epsilon, oscillators, inputs: arm.es_inputs() };
-    let sample = 1.0 / 50.0;
-    let step = sample / (sample / (es.fastest_period() / 64.0)).ceil();
-    let params = AutomatonParams { chi_1: 1.0, chi_2: 0.5, t_0: 1.0, theta0: vec![1, 1], switching: vec![true, true] };
-    let settings = RunSettings {
-        es,
-        delta: 0.25,
-        schedule: generate(&params, T_END, seed),
-        perturbation: Some(PULL),
-        toward: None,
-        noise: None,
-        q0: 1,
-        solver: SolverOptions { step, t_end: T_END, ..SolverOptions::default() },
-        smooth_step: sample / 20.0,
-        samples_per_second: 50.0,
-        interrupt: None,
-    };
-    (arm, settings)
+    Built::new::<4, _>(Arm { family: ProductFamily::new(joint, joint), p0 }, "the torus T² of the joint angles")
 }
 
-/// Hybrid, non-hybrid and averaged runs of one seed (the settings checked by `run`).
-pub fn runs(seed: u64) -> Result<(Arm, Vec<Trace>), synseek::error::InputError> {
-    let (arm, settings) = setup(seed);
-    let traces = [Law::Hybrid, Law::Nonhybrid, Law::Averaged].into_iter().map(|law| run(&arm, law, &settings).map(|o| o.trace)).collect::<Result<_, _>>()?;
-    Ok((arm, traces))
+/// The arm's registration: its claim, its builder and its two scenario files.
+pub fn registration() -> Registration {
+    Registration::new(
+        "arm",
+        "A two-link arm on T² (a system beyond the paper): from (π, π), W's maximum held by the pull, the hybrid law stretches the arm; the non-hybrid ES law stays folded.",
+        build,
+    )
+    .scenario("arm", include_str!("scenarios/arm.toml"))
+    .scenario("arm-escape", include_str!("scenarios/arm-escape.toml"))
 }
 
-/// The number of q-jumps of a run.
-pub fn q_jumps(trace: &Trace) -> usize {
-    trace.events.iter().filter(|e| matches!(e.kind, EventKind::QJump { .. })).count()
+/// The paper's examples and the arm.
+pub fn registry() -> Result<Registry, InputError> {
+    Registry::builtin().with(registration())
 }
 
-/// The arm's links over time and the run's point and path on the chart, under the run's own
-/// entities (so they appear in its view); the chart's path is cut where an angle wraps.
-fn log_arm(rec: &rerun::RecordingStream, trace: &Trace) -> anyhow::Result<()> {
-    let c = &trace.controller;
-    let tint = controller_color(c);
-    let color = rerun::Color::from_unmultiplied_rgba(tint[0], tint[1], tint[2], tint[3]);
-    let times = || [TimeColumn::new_duration_secs("t", trace.t.iter().copied()), TimeColumn::new_sequence("j", trace.j.iter().copied())];
-    rec.log_static(format!("/{c}/arm"), &LineStrips2D::update_fields().with_colors([color]).with_radii([0.025]))?;
-    let strips = trace.state.iter().map(|p| links(p).to_vec());
-    rec.send_columns(format!("/{c}/arm"), times(), LineStrips2D::update_fields().with_strips(strips).columns_of_unit_batches()?)?;
-    let on_chart: Vec<[f32; 3]> = trace.state.iter().map(|p| chart(angles(p))).collect();
-    let mut pieces: Vec<Vec<[f32; 2]>> = vec![Vec::new()];
-    for (k, p) in on_chart.iter().enumerate() {
-        if k > 0 && ((p[0] - on_chart[k - 1][0]).abs() > 1.0 || (p[1] - on_chart[k - 1][1]).abs() > 1.0) {
-            pieces.push(Vec::new());
+#[allow(dead_code)] // the integration tests include this file for `registry`, not for `main`
+fn main() -> std::process::ExitCode {
+    match registry() {
+        Ok(registry) => synseek::cli::main(registry),
+        Err(e) => {
+            eprintln!("two_link_arm: {e}");
+            std::process::ExitCode::from(2)
         }
-        pieces.last_mut().unwrap().push([p[0], p[1]]);
     }
-    rec.log_static(format!("/{c}/chart/path"), &LineStrips2D::new(pieces).with_colors([color]).with_radii([0.01]))?;
-    rec.log_static(format!("/{c}/chart/point"), &Points2D::update_fields().with_colors([color]).with_radii([0.05]))?;
-    let positions = on_chart.iter().map(|p| [p[0], p[1]]);
-    rec.send_columns(format!("/{c}/chart/point"), times(), Points2D::update_fields().with_positions(positions).columns_of_unit_batches()?)?;
-    Ok(())
 }
 
-#[allow(dead_code)] // the integration tests include this file for `runs`, not for `main`
-fn main() -> anyhow::Result<()> {
-    let mut args = std::env::args().skip(1);
-    let out = args.next().unwrap_or_else(|| "recordings/two_link_arm.rrd".into());
-    let seed: u64 = match args.next() {
-        Some(s) => s.parse().map_err(|e| anyhow::anyhow!("SEED must be a whole number >= 0, got {s:?}: {e}"))?,
-        None => 1,
-    };
-    let (arm, traces) = runs(seed)?;
-    for tr in &traces {
-        let (a1, a2) = angles(tr.state.last().map_or(&[1.0, 0.0, 1.0, 0.0][..], |p| p));
-        println!(
-            "seed {seed} {:9}: final distance {:.3} (angles {a1:+.3}, {a2:+.3}), {} q-jumps, {}",
-            tr.controller,
-            tr.distance.last().copied().unwrap_or(f64::NAN),
-            q_jumps(tr),
-            tr.termination
-        );
-    }
-    if let Some(dir) = std::path::Path::new(&out).parent() {
-        std::fs::create_dir_all(dir)?;
-    }
-    let scene = arm.scene();
-    let id = format!("two_link_arm-seed-{seed}");
-    synseek::record::save_atomically(out.as_ref(), "synseek", &id, synseek::record::layout(&scene, &traces), |rec| {
-        synseek::record::log_to_stream(rec, "two_link_arm", &scene, &traces)?;
-        traces.iter().try_for_each(|tr| log_arm(rec, tr))
-    })?;
-    println!("wrote {out}");
-    Ok(())
-}

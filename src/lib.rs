@@ -68,6 +68,8 @@
 
 pub mod bench;
 pub mod checks;
+#[cfg(feature = "cli")]
+pub mod cli;
 pub mod closed_loop;
 pub mod controller;
 pub mod error;

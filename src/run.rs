@@ -50,20 +50,20 @@ pub enum Outcome {
 }
 
 /// `synseek list --json`: every built-in scenario's name, description, example and controllers.
-pub fn list_json() -> Result<String, InputError> {
+pub fn list_json(registry: &scenario::Registry) -> Result<String, InputError> {
     let mut items = Vec::new();
-    for name in scenario::builtin_names() {
-        let c = scenario::load(Some(name), None, &[])?.config;
+    for name in registry.scenario_names() {
+        let c = registry.load(Some(name), None, &[])?.config;
         items.push(serde_json::json!({"name": name, "description": c.description, "example": c.example, "controllers": c.controllers}));
     }
     Ok(serde_json::to_string_pretty(&items).expect("plain JSON values") + "\n")
 }
 
 /// `synseek list`.
-pub fn list() -> Result<String, InputError> {
+pub fn list(registry: &scenario::Registry) -> Result<String, InputError> {
     let mut out = String::new();
-    for name in scenario::builtin_names() {
-        let source = scenario::load(Some(name), None, &[])?;
+    for name in registry.scenario_names() {
+        let source = registry.load(Some(name), None, &[])?;
         out += &format!("{:<14} {}\n", name, source.config.description);
     }
     Ok(out)

@@ -100,7 +100,7 @@ pub fn sweep_monte_carlo(request: &MonteCarloRequest) -> anyhow::Result<String> 
     let out = &request.output.out;
     create_dir(out)?;
     let stem = if shard == Shard::WHOLE { format!("{}.monte-carlo", mc.scenario) } else { format!("{}.monte-carlo.shard-{}-of-{}", mc.scenario, shard.index, shard.count) };
-    let record = request.output.record.then(|| (prepared.scene(), prepared.example.has_rigid_body()));
+    let record = request.output.record.then(|| prepared.scene());
     write_outputs(out, &stem, &mc, record)?;
     Ok(format!("{}took {secs:.2} s\n", monte_carlo::table(&mc)))
 }
@@ -131,13 +131,12 @@ pub(crate) fn stopped_early() -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The study's JSON and CSV, and its recording if `record` gives the scene (and whether the
-/// initial states are rotations).
-fn write_outputs(out: &Path, stem: &str, mc: &MonteCarlo, record: Option<(crate::scene::Scene, bool)>) -> anyhow::Result<()> {
+/// The study's JSON and CSV, and its recording if `record` gives the scene.
+fn write_outputs(out: &Path, stem: &str, mc: &MonteCarlo, record: Option<crate::scene::Scene>) -> anyhow::Result<()> {
     write_json(&out.join(format!("{stem}.json")), mc)?;
     write_atomically(&out.join(format!("{stem}.csv")), monte_carlo::csv(mc).as_bytes())?;
-    if let Some((scene, rotation)) = record {
-        write_mc_recording(&out.join(format!("{stem}.rrd")), mc, &scene, rotation)?;
+    if let Some(scene) = record {
+        write_mc_recording(&out.join(format!("{stem}.rrd")), mc, &scene)?;
     }
     Ok(())
 }

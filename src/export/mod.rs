@@ -62,6 +62,7 @@ pub fn encode(arc: &HybridArc, format: Format) -> Result<Vec<u8>> {
 /// Writes each arc to `<out>/<scenario>.<controller>.arc.<ext>` with its sidecar
 /// `<scenario>.<controller>.arc.json` (both whole, through temporary files); returns the paths.
 pub fn write_arcs(out: &Path, arcs: &[HybridArc], format: Format) -> Result<Vec<PathBuf>> {
+    crate::files::create_dir(out)?;
     let mut written = Vec::new();
     for a in arcs {
         let stem = format!("{}.{}.arc", a.scenario, a.controller);

@@ -128,19 +128,9 @@ pub fn write_eps_recording(path: &Path, sweep: &EpsSweep, curves: &[ErrorCurve])
     })
 }
 
-/// The point drawn for an initial state given as scenario values.
-pub fn initial_point(p0: &[f64], rotation: bool) -> [f32; 3] {
-    if rotation {
-        // R e3, the body z-axis (entries 3, 6, 9 of R row by row).
-        [p0[2] as f32, p0[5] as f32, p0[8] as f32]
-    } else {
-        [p0[0] as f32, p0[1] as f32, p0.get(2).copied().unwrap_or(0.0) as f32]
-    }
-}
-
 /// `<scenario>.monte-carlo.rrd`: per controller, `/<controller>/success` and `/<controller>/failure`
-/// points at the initial states, on the scenario's scene.
-pub fn write_mc_recording(path: &Path, mc: &MonteCarlo, scene: &Scene, rotation: bool) -> Result<()> {
+/// points at the initial states (where the example draws them), on the scenario's scene.
+pub fn write_mc_recording(path: &Path, mc: &MonteCarlo, scene: &Scene) -> Result<()> {
     let views: Vec<ContainerLike> = mc
         .controllers
         .iter()
@@ -155,14 +145,14 @@ pub fn write_mc_recording(path: &Path, mc: &MonteCarlo, scene: &Scene, rotation:
         .collect();
     let bp = panels(Blueprint::new(Horizontal::new(views)));
     save_atomically(path, "synseek", &format!("{}-monte-carlo-seed-{}", mc.scenario, mc.seed), bp, |rec| {
-        let starts: Vec<[f32; 3]> = mc.runs.iter().map(|r| initial_point(&r.p0, rotation)).collect();
+        let starts: Vec<[f32; 3]> = mc.runs.iter().map(|r| r.start).collect();
         super::world::log_world(rec, scene, starts.iter())?;
         for c in &mc.controllers {
             if scene.dim == SceneDim::Two {
                 super::world::flip_y(rec, &format!("/{}", c.controller))?;
             }
             for (leaf, ok, color) in [("success", true, [40, 200, 80, 255]), ("failure", false, [230, 40, 40, 255])] {
-                let pts: Vec<[f32; 3]> = mc.runs.iter().filter(|r| r.controller == c.controller && r.success == ok).map(|r| initial_point(&r.p0, rotation)).collect();
+                let pts: Vec<[f32; 3]> = mc.runs.iter().filter(|r| r.controller == c.controller && r.success == ok).map(|r| r.start).collect();
                 let e = format!("/{}/{leaf}", c.controller);
                 match scene.dim {
                     SceneDim::Two => rec.log_static(e.as_str(), &rerun::Points2D::new(pts.iter().map(|p| [p[0], p[1]])).with_colors([color]).with_radii([rerun::Radius::new_ui_points(3.0)]))?,

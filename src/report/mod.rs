@@ -1,4 +1,4 @@
-//! `synseek report`: every built-in scenario for a range of seeds plus the ε-sweep of each,
+//! `synseek report`: every scenario of a registry for a range of seeds plus the ε-sweep of each,
 //! written to `<out>/REPORT.md` with the paper's claim, the measured numbers and the command behind
 //! each, and one SVG figure per example in `<out>/figures/`. The README's "Results" table is a
 //! copy of the report's, replaced between two markers by `--readme`.
@@ -14,7 +14,7 @@ use rayon::prelude::*;
 
 use crate::files::write_atomically;
 use crate::error::InputError;
-use crate::scenario::{self, registry};
+use crate::scenario::{self, Registry};
 use crate::summary::{RunSummary, summarize};
 use crate::sweep::eps::{EpsSweep, eps_sweep_with};
 
@@ -48,15 +48,15 @@ pub fn parse_seeds(text: &str) -> Result<Vec<u64>, InputError> {
 }
 
 /// Runs the report into `out`; returns REPORT.md's text.
-pub fn report(out: &Path, seeds: &[u64], readme: Option<&Path>) -> anyhow::Result<String> {
-    report_with(out, seeds, readme, &|_| {})
+pub fn report(registry: &Registry, out: &Path, seeds: &[u64], readme: Option<&Path>) -> anyhow::Result<String> {
+    report_with(registry, out, seeds, readme, &|_| {})
 }
 
 /// [`report`], telling `progress` how many runs there are (once, with `Some(total)`) and then
 /// after each run (`None`), for a progress bar.
-pub fn report_with(out: &Path, seeds: &[u64], readme: Option<&Path>, progress: &(dyn Fn(Option<u64>) + Sync)) -> anyhow::Result<String> {
-    let names = scenario::builtin_names();
-    let sources: Vec<_> = names.iter().map(|n| scenario::load(Some(n), None, &[])).collect::<Result<_, _>>()?;
+pub fn report_with(registry: &Registry, out: &Path, seeds: &[u64], readme: Option<&Path>, progress: &(dyn Fn(Option<u64>) + Sync)) -> anyhow::Result<String> {
+    let names = registry.scenario_names();
+    let sources: Vec<_> = names.iter().map(|n| registry.load(Some(n), None, &[])).collect::<Result<_, _>>()?;
     // Every (scenario, seed) prepared up front: bad input fails before any run.
     let jobs: Vec<(usize, u64, scenario::Prepared)> = sources
         .iter()
@@ -112,7 +112,7 @@ pub fn report_with(out: &Path, seeds: &[u64], readme: Option<&Path>, progress: &
         let claim = if c.name.ends_with("-escape") {
             ESCAPE_CLAIM
         } else {
-            registry::find(&c.example).map(|r| r.claim).unwrap_or("(the example is not registered)")
+            registry.find(&c.example).map(|r| r.claim).unwrap_or("(the example is not registered)")
         };
         writeln!(md, "## {}\n\n**Claim.** {}\n", c.name, claim)?;
         writeln!(md, "Per-seed verdicts (`synseek run {} --seed S`; tolerance {}, horizon {} s):\n", c.name, c.tolerance, c.t_end)?;

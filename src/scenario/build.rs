@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use nalgebra::Vector2;
 
-use super::registry;
+use super::Built;
 use super::validate::num;
 use crate::checks::check_steps;
 use super::{Checker, ScenarioConfig, Source, validate_common};
@@ -26,6 +26,8 @@ pub struct Prepared {
     pub example: Arc<dyn Runnable>,
     /// The validated run parameters.
     pub settings: RunSettings,
+    /// The registry it was loaded from.
+    pub registry: super::Registry,
 }
 
 impl Prepared {
@@ -63,8 +65,11 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
     if c.name.is_empty() || !c.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_') {
         return refuse(&source.origin, "name", format!("must be a non-empty file name of letters, digits, '-' and '_', got {:?}", c.name));
     }
-    let registration = registry::find(&c.example).map_err(|why| InputError::new(format!("{}: example", source.origin), why))?;
-    let registry::Built { example, shape } = (registration.build)(c, &ck)?;
+    let registration = source.registry.find(&c.example).map_err(|why| InputError::new(format!("{}: example", source.origin), why))?;
+    let Built { example, shape } = (registration.build)(c, &ck).map_err(|e| {
+        // `Built::new` knows the example, not the file.
+        if e.context == "example" { InputError::new(format!("{}: example", source.origin), e.message) } else { e }
+    })?;
     let schedule = validate_common(c, &source.origin, &shape)?;
     let eta0 = c.eta0.clone().unwrap_or_else(|| vec![[1.0, 0.0]; c.periods.len()]);
     let oscillators: Vec<Oscillator> = c
@@ -124,7 +129,7 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
         // handler sets (see `interrupt`).
         interrupt: Some(&crate::interrupt::INTERRUPTED),
     };
-    Ok(Prepared { config: source.config.clone(), origin: source.origin.clone(), example, settings })
+    Ok(Prepared { config: source.config.clone(), origin: source.origin.clone(), example, settings, registry: source.registry.clone() })
 }
 
 /// The largest step <= `h` that divides the sample period, so that every run's samples fall on

@@ -5,7 +5,6 @@
 use serde::{Deserialize, Serialize};
 
 use crate::controller::Law;
-use crate::obstacle::ShapeConfig;
 
 /// Everything a scenario file may say. Unknown keys are refused.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -54,27 +53,10 @@ pub struct ScenarioConfig {
     pub tolerance: f64,
     /// Initial logic mode q(0).
     pub q0: usize,
-    /// Initial point p(0) in the ambient space (S1, S2), R(0) as rows for SO(3), or the vehicle's
-    /// position z(0) in the plane.
-    pub p0: Vec<f64>,
-    /// Target p* (R* = I for SO(3), as rows; z* in the plane for the vehicles).
-    pub target: Vec<f64>,
-    /// p*_⊥ for the sphere family.
+    /// The example's own parameters (its initial state, target, family data, obstacle...), parsed
+    /// by the example's builder into its own type (see `scenario::system_params`).
     #[serde(default)]
-    pub target_perp: Option<Vec<f64>>,
-    /// w~ for the SO(3) family: A = 3 diag(w~) / Σ w~_i, w = w~ / |w~|.
-    #[serde(default)]
-    pub weights: Option<Vec<f64>>,
-    /// The vehicles' obstacle O, its true shape (`shape = "disk" | "box" | "convex_polygon" |
-    /// "compound"`); the controller avoids the ball that bounds it (Sections 4.2, 4.5).
-    #[serde(default)]
-    pub obstacle: Option<ShapeConfig>,
-    /// Radius r_v of the vehicle's disk, for clearance and collisions (vehicles; default 0.05).
-    #[serde(default)]
-    pub vehicle_radius: Option<f64>,
-    /// The nonholonomic vehicle's initial heading ψ(0), a unit vector (default (1, 0)).
-    #[serde(default)]
-    pub psi0: Option<Vec<f64>>,
+    pub system: toml::Table,
     /// The adversarial pull towards p#.
     pub perturbation: PerturbationConfig,
     /// Measurement noise (`uncertainty::noise`); absent: none.
@@ -133,16 +115,10 @@ impl Default for SolverConfig {
     }
 }
 
-/// The built-in scenarios, embedded at compile time.
-pub const BUILTIN: &[(&str, &str)] = &[
-    ("circle", include_str!("../../assets/scenarios/circle.toml")),
-    ("sphere", include_str!("../../assets/scenarios/sphere.toml")),
-    ("so3", include_str!("../../assets/scenarios/so3.toml")),
-    ("holonomic", include_str!("../../assets/scenarios/holonomic.toml")),
-    ("nonholonomic", include_str!("../../assets/scenarios/nonholonomic.toml")),
-    ("circle-escape", include_str!("../../assets/scenarios/circle-escape.toml")),
-    ("sphere-escape", include_str!("../../assets/scenarios/sphere-escape.toml")),
-    ("so3-escape", include_str!("../../assets/scenarios/so3-escape.toml")),
-    ("holonomic-escape", include_str!("../../assets/scenarios/holonomic-escape.toml")),
-    ("nonholonomic-escape", include_str!("../../assets/scenarios/nonholonomic-escape.toml")),
-];
+impl ScenarioConfig {
+    /// Sets key `key` of the example's own table `[system]` to the vector `v` (a Monte Carlo
+    /// study's drawn start, `p0` and `psi0`).
+    pub fn set_system_vector(&mut self, key: &str, v: &[f64]) {
+        self.system.insert(key.to_string(), toml::Value::Array(v.iter().map(|x| toml::Value::Float(*x)).collect()));
+    }
+}

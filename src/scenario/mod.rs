@@ -12,8 +12,9 @@ pub mod robustness;
 mod validate;
 
 pub use build::{Prepared, prepare};
-pub use config::{BUILTIN, PerturbationConfig, ScenarioConfig, SolverConfig};
-pub use registry::{Built, EXAMPLES, Registration};
+pub use config::{PerturbationConfig, ScenarioConfig, SolverConfig};
+pub use registration::system_params;
+pub use registry::{Built, Registration, Registry};
 pub use selection::Selection;
 pub use overrides::apply_overrides;
 pub use validate::{Checker, Shape, validate_common};
@@ -29,29 +30,23 @@ pub struct Source {
     pub config: ScenarioConfig,
     /// "built-in scenario circle" or the file's path.
     pub origin: String,
+    /// The registry it was loaded from, where its example is found.
+    pub registry: Registry,
 }
 
-/// Names of the built-in scenarios, in the order `run all` runs them.
+/// Names of the paper's built-in scenarios, in the order `run all` runs them.
 pub fn builtin_names() -> Vec<&'static str> {
-    BUILTIN.iter().map(|(n, _)| *n).collect()
-}
-
-/// The TOML table of a built-in scenario.
-pub fn builtin_table(name: &str) -> Result<toml::Table, InputError> {
-    let Some((_, text)) = BUILTIN.iter().find(|(n, _)| *n == name) else {
-        return Err(InputError::new(
-            "scenario",
-            format!("unknown scenario `{name}`; the built-in ones are: {}", builtin_names().join(", ")),
-        ));
-    };
-    parse_table(text, &format!("built-in scenario {name}"))
+    Registry::builtin().scenario_names()
 }
 
 /// The TOML table of a scenario file.
 pub fn file_table(path: &Path) -> Result<toml::Table, InputError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| InputError::new(path.display().to_string(), format!("cannot read the scenario file: {e}")))?;
-    parse_table(&text, &path.display().to_string())
+    let origin = path.display().to_string();
+    let mut table = parse_table(&text, &origin)?;
+    migrate_moved_keys(&mut table, &origin)?;
+    Ok(table)
 }
 
 fn parse_table(text: &str, origin: &str) -> Result<toml::Table, InputError> {
@@ -59,22 +54,47 @@ fn parse_table(text: &str, origin: &str) -> Result<toml::Table, InputError> {
         .map_err(|e| InputError::new(origin, format!("not a valid TOML document: {}", e.message())))
 }
 
-/// Loads a scenario (a built-in by name, or `--config FILE`), applies `--set` overrides, parses it.
-pub fn load(name: Option<&str>, file: Option<&Path>, sets: &[String]) -> Result<Source, InputError> {
-    let (mut table, origin) = match (file, name) {
-        (Some(path), _) => (file_table(path)?, path.display().to_string()),
-        (None, Some(name)) => (builtin_table(name)?, format!("built-in scenario {name}")),
-        (None, None) => return Err(InputError::new("scenario", "name a scenario or give --config FILE")),
-    };
-    apply_overrides(&mut table, sets)?;
-    let config: ScenarioConfig = toml::Value::Table(table.clone()).try_into().map_err(|e: toml::de::Error| {
-        let what = if sets.is_empty() { origin.clone() } else { format!("{origin} (with --set)") };
-        match refused_field(&table, e.message()) {
-            Some(field) => InputError::new(format!("{what}: {field}"), e.message().to_string()),
-            None => InputError::new(what, e.message().to_string()),
+/// The example's own keys that scenario files once wrote at the top level and now write in the
+/// `[system]` table (parsed by the example into its own type).
+pub const MOVED_TO_SYSTEM: [&str; 7] = ["p0", "target", "target_perp", "weights", "obstacle", "vehicle_radius", "psi0"];
+
+/// Moves the keys of [`MOVED_TO_SYSTEM`] written at the top level of a file into its `[system]`
+/// table, so that old files keep working; a key given in both places is refused.
+fn migrate_moved_keys(table: &mut toml::Table, origin: &str) -> Result<(), InputError> {
+    for key in MOVED_TO_SYSTEM {
+        let Some(value) = table.remove(key) else { continue };
+        let system = table.entry("system").or_insert_with(|| toml::Value::Table(Default::default()));
+        let Some(system) = system.as_table_mut() else {
+            return Err(InputError::new(format!("{origin}: system"), "must be a table of the example's own parameters"));
+        };
+        if system.contains_key(key) {
+            return Err(InputError::new(format!("{origin}: {key}"), format!("is given twice, at the top level and as system.{key}; it belongs in the [system] table")));
         }
-    })?;
-    Ok(Source { config, origin })
+        system.insert(key.to_string(), value);
+    }
+    Ok(())
+}
+
+/// A `--set` of a key that moved into `[system]` (`p0=...`, `obstacle.radius=...`), written as
+/// its new dotted key (`system.p0=...`), so that old command lines keep working.
+fn moved_set(set: &str) -> String {
+    let first = set.split(['=', '.']).next().unwrap_or("").trim();
+    if MOVED_TO_SYSTEM.contains(&first) { format!("system.{}", set.trim_start()) } else { set.to_string() }
+}
+
+/// The scenario of `table`, parsed; `what` names it in messages.
+fn parse_config(table: &toml::Table, what: &str) -> Result<ScenarioConfig, InputError> {
+    toml::Value::Table(table.clone()).try_into().map_err(|e: toml::de::Error| match refused_field::<ScenarioConfig>(table, e.message()) {
+        Some(field) => InputError::new(format!("{what}: {field}"), e.message().to_string()),
+        None => InputError::new(what, e.message().to_string()),
+    })
+}
+
+/// Loads a scenario of the paper's registry ([`Registry::builtin`]): a built-in by name, or
+/// `--config FILE`, with `--set` overrides. A program with its own registry calls
+/// [`Registry::load`].
+pub fn load(name: Option<&str>, file: Option<&Path>, sets: &[String]) -> Result<Source, InputError> {
+    Registry::builtin().load(name, file, sets)
 }
 
 /// The dotted key of the field a scenario table is refused for (with `message`). Deserialising a
@@ -82,9 +102,9 @@ pub fn load(name: Option<&str>, file: Option<&Path>, sets: &[String]) -> Result<
 /// error's position, and the key written at that position (under its `[table]` header) is the
 /// field. If the text is not refused the same way, the field is the top-level key without which
 /// the table is accepted or only misses that key.
-fn refused_field(table: &toml::Table, message: &str) -> Option<String> {
+fn refused_field<T: serde::de::DeserializeOwned>(table: &toml::Table, message: &str) -> Option<String> {
     let doc = toml::to_string(table).ok()?;
-    if let Err(e) = toml::from_str::<ScenarioConfig>(&doc)
+    if let Err(e) = toml::from_str::<T>(&doc)
         && e.message() == message
         && let Some(field) = e.span().and_then(|span| field_at(&doc, span.start))
     {
@@ -93,7 +113,7 @@ fn refused_field(table: &toml::Table, message: &str) -> Option<String> {
     table.keys().find(|k| {
         let mut without = table.clone();
         without.remove(*k);
-        match toml::Value::Table(without).try_into::<ScenarioConfig>() {
+        match toml::Value::Table(without).try_into::<T>() {
             Ok(_) => true,
             Err(e) => e.message() == format!("missing field `{k}`"),
         }

@@ -1,22 +1,48 @@
-//! What registering a built-in example takes: its name, the paper's claim for it, and a builder
-//! from a parsed scenario to a runnable example (see `registry` for the list).
+//! What registering an example takes: its name, the paper's claim for it (or the user's), a builder
+//! from a parsed scenario to a runnable example, and the scenario files it brings. The paper's five
+//! examples are registered with exactly this type (see `scenario::builders`), as a user's are.
 
 use std::sync::Arc;
+
+use serde::de::DeserializeOwned;
 
 use super::{Checker, ScenarioConfig, Shape};
 use crate::error::InputError;
 use crate::example::StudyExample;
+use crate::plant::{MAX_INPUTS, Plant};
 use crate::simulation::{Runnable, Typed};
+use crate::synergy::PotentialFamily;
 
-/// A built-in example: every field is required, so a registration cannot forget one.
-#[derive(Debug, Clone, Copy)]
+/// The builder of a registration: checks the example's own table (`[system]`) of a scenario and
+/// builds the example.
+pub type Builder = fn(&ScenarioConfig, &Checker) -> Result<Built, InputError>;
+
+/// An example as the registry knows it.
+#[derive(Debug, Clone)]
 pub struct Registration {
     /// The value of `example = "..."` in scenario files.
     pub name: &'static str,
-    /// The paper's claim for this example (its section and figure), as the report states it.
+    /// The claim its runs test (for the paper's examples, the section and figure), as the report
+    /// states it.
     pub claim: &'static str,
-    /// Checks the example-specific fields of a scenario and builds the example.
-    pub build: fn(&ScenarioConfig, &Checker) -> Result<Built, InputError>,
+    /// Checks the example's parameters of a scenario and builds the example.
+    pub build: Builder,
+    /// Its built-in scenario files, `(name, TOML text)`, in the order `list` and `run all` show
+    /// them; each must say `example = "<name>"` and pass the checks when the registry is built.
+    pub scenarios: Vec<(&'static str, &'static str)>,
+}
+
+impl Registration {
+    /// A registration without scenario files.
+    pub fn new(name: &'static str, claim: &'static str, build: Builder) -> Self {
+        Registration { name, claim, build, scenarios: Vec::new() }
+    }
+
+    /// Adds a built-in scenario (`include_str!` of its file, so that it ships in the binary).
+    pub fn scenario(mut self, name: &'static str, toml: &'static str) -> Self {
+        self.scenarios.push((name, toml));
+        self
+    }
 }
 
 /// A built example and the shape its generic fields are checked against.
@@ -29,12 +55,58 @@ pub struct Built {
 }
 
 impl Built {
-    /// Erases a typed example; only examples with what the studies need ([`StudyExample`]) can be
-    /// built-ins.
-    pub fn new<const N: usize, E>(example: E, shape: Shape) -> Built
+    /// Erases a typed example on `manifold` (its name, for messages). The numbers of directions,
+    /// oscillators and modes, and the δ range, come from the plant, the law's inputs and the
+    /// family; every direction may switch (see [`Built::holding`]). Only examples with what the
+    /// studies need ([`StudyExample`]) can be registered. A plant with more inputs than the law's
+    /// fixed-size arrays hold ([`MAX_INPUTS`]) is refused here, before any run.
+    pub fn new<const N: usize, E>(example: E, manifold: &'static str) -> Result<Built, InputError>
     where
         E: StudyExample<N> + std::fmt::Debug + Send + Sync + 'static,
     {
-        Built { example: Arc::new(Typed::<N, E>(example)), shape }
+        let inputs = example.plant().inputs();
+        if inputs > MAX_INPUTS {
+            return Err(InputError::new(
+                "example",
+                format!("its plant on {manifold} has {inputs} inputs; synseek's law (11) drives at most {MAX_INPUTS} (MAX_INPUTS)"),
+            ));
+        }
+        let es_inputs = example.es_inputs();
+        let oscillators = es_inputs
+            .iter()
+            .filter_map(|i| match i {
+                crate::controller::EsInput::Dither { oscillator, .. } => Some(oscillator + 1),
+                crate::controller::EsInput::Constant(_) => None,
+            })
+            .max()
+            .unwrap_or(0);
+        let directions = example.plant().directions();
+        let family = example.family();
+        let shape = Shape {
+            directions,
+            switching: vec![true; directions],
+            oscillators,
+            delta_range: family.delta_range(),
+            modes: family.modes(),
+            manifold,
+        };
+        Ok(Built { example: Arc::new(Typed::<N, E>(example)), shape })
     }
+
+    /// The same, with direction `i` (0-based) held at its θ(0): the automaton never switches it
+    /// (the holonomic vehicle's θ_2 = 1).
+    pub fn holding(mut self, i: usize) -> Self {
+        self.shape.switching[i] = false;
+        self
+    }
+}
+
+/// The example's own table `[system]` of scenario `c`, parsed into its typed parameters `T`
+/// (declare `T` with `#[serde(deny_unknown_fields)]`): a key `T` does not have is refused naming
+/// `system.<key>` and the example.
+pub fn system_params<T: DeserializeOwned>(c: &ScenarioConfig, ck: &Checker) -> Result<T, InputError> {
+    toml::Value::Table(c.system.clone()).try_into::<T>().map_err(|e: toml::de::Error| {
+        let field = super::refused_field::<T>(&c.system, e.message()).map_or("system".to_string(), |f| format!("system.{f}"));
+        InputError::new(format!("{}: {field}", ck.origin), format!("{} (the parameters of example = \"{}\")", e.message(), c.example))
+    })
 }

@@ -20,9 +20,9 @@ use crate::uncertainty::noise::NoiseSettings;
 pub fn toward(ck: &Checker, c: &ScenarioConfig, registration: &Registration) -> Result<Option<Vec<f64>>, InputError> {
     let Some(v) = &c.perturbation.toward else { return Ok(None) };
     let mut as_start = c.clone();
-    as_start.p0 = v.clone();
+    as_start.set_system_vector("p0", v);
     let built = (registration.build)(&as_start, ck).map_err(|e| {
-        let what = e.context.rsplit(": ").next().unwrap_or("p0").to_string();
+        let what = e.context.rsplit(": ").next().unwrap_or("system.p0").to_string();
         InputError::new(format!("{}: perturbation.toward", ck.origin), format!("{} (checked as {what} is)", e.message.replace("the start z(0)", "the point")))
     })?;
     Ok(Some(built.example.initial_state()))

@@ -4,13 +4,15 @@
 
 use std::path::PathBuf;
 
-use super::{Source, builtin_names, load};
+use super::{Registry, Source};
 use crate::controller::Law;
 use crate::error::InputError;
 
 /// The scenarios of a request and their overrides.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Selection {
+    /// Where the scenarios and their examples are registered (default: the paper's).
+    pub registry: Registry,
     /// Built-in scenario names, or `all` (empty when `config` is given).
     pub names: Vec<String>,
     /// A scenario file that replaces the built-in defaults.
@@ -53,16 +55,17 @@ impl Selection {
         Ok(sets)
     }
 
-    /// Loads every scenario named (`all` is every built-in one, in `run all`'s order), or the file.
+    /// Loads every scenario named (`all` is every built-in one of the registry, in `run all`'s
+    /// order), or the file.
     pub fn load_all(&self) -> Result<Vec<Source>, InputError> {
         let sets = self.overrides()?;
         match (&self.config, self.names.as_slice()) {
-            (Some(path), []) => Ok(vec![load(None, Some(path), &sets)?]),
+            (Some(path), []) => Ok(vec![self.registry.load(None, Some(path), &sets)?]),
             (Some(_), _) => Err(InputError::new("--config", "give either scenario names or --config FILE, not both")),
             (None, []) => Err(InputError::new("scenario", "name scenarios (see `synseek list`), `all`, or give --config FILE")),
             (None, names) => {
-                let names: Vec<&str> = if names.iter().any(|n| n == "all") { builtin_names() } else { names.iter().map(String::as_str).collect() };
-                names.iter().map(|n| load(Some(n), None, &sets)).collect()
+                let names: Vec<&str> = if names.iter().any(|n| n == "all") { self.registry.scenario_names() } else { names.iter().map(String::as_str).collect() };
+                names.iter().map(|n| self.registry.load(Some(n), None, &sets)).collect()
             }
         }
     }

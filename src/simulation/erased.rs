@@ -32,13 +32,17 @@ pub trait Runnable: Send + Sync + Debug {
     fn has_obstacle(&self) -> bool;
     /// Whether runs draw a rigid body: the example reports an attitude at its start.
     fn has_rigid_body(&self) -> bool;
+    /// |Q|, the family's number of logic modes.
+    fn modes(&self) -> usize;
+    /// The point drawn in the scene for state `p` (see [`crate::example::Example::display`]).
+    fn display(&self, p: &[f64]) -> [f32; 3];
     /// Checks `settings` for `law` as [`super::run`] does (see [`super::validate::validate`]).
     fn validate(&self, law: Law, settings: &RunSettings) -> Result<(), InputError>;
     /// The solver against a plain RK4 loop over the same closed loop (the benchmark).
     fn solver_overhead(&self, law: Law, settings: &RunSettings, repeats: usize) -> Overhead;
     /// The initial state p(0) in the state's coordinates (`perturbation.toward` is built as one).
     fn initial_state(&self) -> Vec<f64>;
-    /// An estimate of the Lipschitz constant of μ along `trace` (see `sweep::noise::lipschitz_along`).
+    /// An estimate of the Lipschitz constant of μ along `trace` (see `uncertainty::noise::lipschitz_along`).
     fn mu_lipschitz(&self, trace: &Trace) -> f64;
     /// The typed example, for code that knows which it is (`downcast_ref::<Typed<N, E>>()`).
     fn as_any(&self) -> &dyn Any;
@@ -76,6 +80,12 @@ where
     fn has_rigid_body(&self) -> bool {
         self.0.attitude(&self.0.initial()).is_some()
     }
+    fn modes(&self) -> usize {
+        crate::synergy::PotentialFamily::modes(self.0.family())
+    }
+    fn display(&self, p: &[f64]) -> [f32; 3] {
+        self.0.display(&nalgebra::SVector::<f64, N>::from_column_slice(p))
+    }
     fn validate(&self, law: Law, settings: &RunSettings) -> Result<(), InputError> {
         super::validate::validate(&self.0, law, settings)
     }
@@ -86,7 +96,7 @@ where
         self.0.initial().as_slice().to_vec()
     }
     fn mu_lipschitz(&self, trace: &Trace) -> f64 {
-        crate::sweep::noise::lipschitz_along(&self.0, trace)
+        crate::uncertainty::noise::lipschitz_along(&self.0, &trace.state, &trace.q)
     }
     fn as_any(&self) -> &dyn Any {
         self

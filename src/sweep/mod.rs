@@ -16,5 +16,5 @@ use crate::scenario::{Prepared, Source, prepare};
 pub fn variant(source: &Source, change: impl FnOnce(&mut crate::scenario::ScenarioConfig)) -> Result<Prepared, InputError> {
     let mut config = source.config.clone();
     change(&mut config);
-    prepare(Source { config, origin: source.origin.clone() })
+    prepare(Source { config, origin: source.origin.clone(), registry: source.registry.clone() })
 }

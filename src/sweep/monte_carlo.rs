@@ -51,6 +51,10 @@ pub struct McRun {
     /// Jumps of the logic mode q in this run.
     #[serde(default)]
     pub q_jumps: usize,
+    /// Where the example draws the initial state (its display projection), for the study's
+    /// recording; not part of the result files.
+    #[serde(skip)]
+    pub start: [f32; 3],
 }
 
 /// Per-controller statistics.
@@ -141,10 +145,10 @@ pub fn run_seed(seed: u64, i: usize) -> u64 {
 }
 
 /// A uniform initial state for the scenario's example (its own sampler, see
-/// `StudyExample::draw_initial`), then q(0) uniform on {1, ..., |Q|} of the paper's two modes.
+/// `StudyExample::draw_initial`), then q(0) uniform on {1, ..., |Q|}.
 pub fn draw_initial(base: &Prepared, rng: &mut Rng) -> (Initial, usize) {
     let init = base.example.draw_initial(rng);
-    (init, 1 + rng.below(2))
+    (init, 1 + rng.below(base.example.modes()))
 }
 
 /// The scenario with `fixed-mode` among its controllers (the command's default set).
@@ -172,11 +176,11 @@ pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn F
             let s = run_seed(seed, i);
             let (init, q0) = draw_initial(&base, &mut Rng::new(s));
             let p = variant(source, |c| {
-                c.p0 = init.p0.clone();
+                c.set_system_vector("p0", &init.p0);
                 c.q0 = q0;
                 c.seed = s;
-                if init.psi0.is_some() {
-                    c.psi0 = init.psi0.clone();
+                if let Some(psi0) = &init.psi0 {
+                    c.set_system_vector("psi0", psi0);
                 }
             })?;
             Ok((i, s, init.p0, q0, p))
@@ -205,6 +209,7 @@ pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn F
                         termination: r.termination,
                         steps: r.steps,
                         q_jumps: r.q_jumps,
+                        start: p.example.display(&p.example.initial_state()),
                     }
                 })
                 .collect();

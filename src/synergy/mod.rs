@@ -35,14 +35,14 @@ use num_dual::DualSVec64;
 /// V_q's own maximum is where the other is lower: the q-logic can leave it. [`verify`] finds Δ*.
 ///
 /// ```
-/// use nalgebra::{RealField, SVector, Vector2};
+/// use synseek::nalgebra::{RealField, SVector, Vector2};
 /// use synseek::manifold::Sphere;
 /// use synseek::synergy::{PotentialFamily, best_mode, grad_v_q, mu, verify};
 ///
 /// struct Tilted { k: f64 }
 /// impl PotentialFamily<2> for Tilted {
 ///     fn v_q<T: RealField + Copy>(&self, p: &SVector<T, 2>, q: usize) -> T {
-///         let k: T = nalgebra::convert(if q == 1 { self.k } else { -self.k });
+///         let k: T = synseek::synergy::c(if q == 1 { self.k } else { -self.k });
 ///         self.w(p) * (T::one() + k * p[1])
 ///     }
 ///     fn w<T: RealField + Copy>(&self, p: &SVector<T, 2>) -> T {
@@ -96,7 +96,7 @@ pub trait PotentialFamily<const N: usize>: Sync {
 }
 
 /// Converts an `f64` constant into the generic scalar.
-pub(crate) fn c<T: RealField + Copy>(x: f64) -> T {
+pub fn c<T: RealField + Copy>(x: f64) -> T {
     nalgebra::convert(x)
 }
 

@@ -89,6 +89,9 @@ pub struct NoiseConfig {
 pub enum Displacement {
     /// S1 ⊂ R^2: p̃ = exp(w S) p, m = 1.
     Circle,
+    /// A torus T^k = S1 × ... × S1 ⊂ R^{2k} (k <= 3; e.g. a two-link arm's joints): each circle
+    /// turned by its own angle, p̃_i = exp(w_i S) p_i, m = k.
+    Circles(usize),
     /// S2 ⊂ R^3: p̃ = exp(`[w]x`) p, m = 3.
     Sphere,
     /// SO(3) as vec(R) ∈ R^9: R̃ = R exp(`[w]x`), m = 3.
@@ -104,6 +107,7 @@ impl Displacement {
     pub fn dim(&self) -> usize {
         match self {
             Displacement::Circle => 1,
+            Displacement::Circles(k) => *k,
             Displacement::Sphere | Displacement::Body => 3,
             Displacement::Plane(_) => 2,
         }
@@ -113,6 +117,12 @@ impl Displacement {
     pub fn radius(&self, budget: f64) -> f64 {
         match self {
             Displacement::Circle | Displacement::Sphere => 2.0 * (budget / 2.0).min(1.0).asin(),
+            // The chord is sqrt(Σ 4 sin²(w_i / 2)); 4 sin²(√s / 2) is concave in s = w_i², so over
+            // |w| = r it is largest for equal w_i: sqrt(k) 2 sin(r / (2 sqrt(k))) <= b.
+            Displacement::Circles(k) => {
+                let rk = (*k as f64).sqrt();
+                2.0 * rk * (budget / (2.0 * rk)).min(1.0).asin()
+            }
             Displacement::Body => 2.0 * (budget / (2.0 * std::f64::consts::SQRT_2)).min(1.0).asin(),
             Displacement::Plane(_) => budget,
         }
@@ -126,6 +136,14 @@ impl Displacement {
                 let (s, c) = w[0].sin_cos();
                 out[0] = c * p[0] + s * p[1];
                 out[1] = -s * p[0] + c * p[1];
+            }
+            Displacement::Circles(k) => {
+                for (i, wi) in w.iter().enumerate().take(*k) {
+                    let (s, c) = wi.sin_cos();
+                    let (x, y) = (p[2 * i], p[2 * i + 1]);
+                    out[2 * i] = c * x + s * y;
+                    out[2 * i + 1] = -s * x + c * y;
+                }
             }
             Displacement::Sphere => {
                 let v = Vector3::new(w[0], w[1], w[2]);
@@ -170,7 +188,7 @@ impl Displacement {
     /// The example's distance between p and q (what the budget bounds).
     pub fn distance<const N: usize>(&self, p: &SVector<f64, N>, q: &SVector<f64, N>) -> f64 {
         match self {
-            Displacement::Circle | Displacement::Sphere | Displacement::Body => (p - q).norm(),
+            Displacement::Circle | Displacement::Circles(_) | Displacement::Sphere | Displacement::Body => (p - q).norm(),
             Displacement::Plane(chart) => {
                 let z = |x: &SVector<f64, N>| chart.phi_inv(&Vector3::new(x[0], x[1], x[2]));
                 (z(p) - z(q)).norm()
@@ -387,6 +405,35 @@ impl HeldNoise {
     }
 }
 
+/// At every sample (`states` with their modes `q`) of a run, the difference quotient |μ(D(x, w), q) - μ(x, q)| / |D(x, w) - x|
+/// for displacements w of 10^-4 along the axes of R^m (both signs), the largest over the run: an
+/// estimate of the Lipschitz constant of μ(·, q) where the run goes (0 for an example without a
+/// displacement).
+pub fn lipschitz_along<const N: usize, E: crate::example::Example<N>>(e: &E, states: &[Vec<f64>], q: &[f64]) -> f64 {
+    let Some(d) = e.displacement() else { return 0.0 };
+    let mut l: f64 = 0.0;
+    let dirs: Vec<[f64; 3]> = match d.dim() {
+        1 => vec![[1.0, 0.0, 0.0]],
+        2 => vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.7071, 0.7071, 0.0]],
+        _ => vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    };
+    for (x, q) in states.iter().zip(q) {
+        let x = nalgebra::SVector::<f64, N>::from_column_slice(x);
+        let q = *q as usize;
+        let m0 = crate::synergy::mu(e.family(), &x, q);
+        for w in &dirs {
+            for sign in [1e-4, -1e-4] {
+                let y = d.apply(&x, &[w[0] * sign, w[1] * sign, w[2] * sign]);
+                let dist = d.distance(&x, &y);
+                if dist > 0.0 {
+                    l = l.max((crate::synergy::mu(e.family(), &y, q) - m0).abs() / dist);
+                }
+            }
+        }
+    }
+    l
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -407,6 +454,13 @@ mod tests {
         (0..n)
             .map(|_| match d {
                 Displacement::Circle | Displacement::Sphere => SVector::from_column_slice(&sampler::sphere(rng, N)),
+                Displacement::Circles(k) => {
+                    let mut p = SVector::<f64, N>::zeros();
+                    for i in 0..*k {
+                        p.as_mut_slice()[2 * i..2 * i + 2].copy_from_slice(&sampler::sphere(rng, 2));
+                    }
+                    p
+                }
                 Displacement::Body => {
                     let r = sampler::rotation(rng);
                     SVector::from_column_slice(&vec(&nalgebra::Matrix3::from_row_slice(&r)).as_slice()[..N])
@@ -460,6 +514,8 @@ mod tests {
         budget_is_never_exceeded::<2>(Displacement::Circle, &|q| Manifold::<2>::distance_to(&Sphere, q));
         budget_is_never_exceeded::<3>(Displacement::Sphere, &|q| Manifold::<3>::distance_to(&Sphere, q));
         budget_is_never_exceeded::<9>(Displacement::Body, &|q| Rotations.distance_to(q));
+        let on_torus = |q: &SVector<f64, 4>| (q[0].hypot(q[1]) - 1.0).abs() + (q[2].hypot(q[3]) - 1.0).abs();
+        budget_is_never_exceeded::<4>(Displacement::Circles(2), &on_torus);
         budget_is_never_exceeded::<3>(Displacement::Plane(chart()), &|q| (q[1].hypot(q[2]) - 1.0).abs());
         budget_is_never_exceeded::<5>(Displacement::Plane(chart()), &|q| (q[1].hypot(q[2]) - 1.0).abs() + (q[3] - 1.0).abs());
     }

@@ -7,14 +7,17 @@ use proptest::prelude::*;
 use proptest::test_runner::Config;
 use synseek::scenario::{self, Prepared};
 
-/// Every key a scenario file has, dotted for tables, plus the obstacle's.
+/// Every key a scenario file has, dotted for tables, plus the obstacle's, in the `[system]` table and
+/// at the top level where older files wrote them.
 const KEYS: &[&str] = &[
     "name", "description", "example", "controllers", "gamma", "kappa", "epsilon", "delta", "periods", "eta0", "chi_1",
     "chi_2", "t_0", "theta0", "schedule", "t_end", "seed", "tolerance", "q0", "p0", "target", "target_perp", "weights",
     "obstacle", "vehicle_radius", "psi0", "perturbation", "perturbation.amplitude", "perturbation.radius",
     "perturbation.toward", "solver", "solver.steps_per_period", "solver.smooth_step", "solver.samples_per_second",
     "solver.j_max", "solver.zeno_jumps", "solver.zeno_window", "solver.priority", "obstacle.shape", "obstacle.center",
-    "obstacle.radius", "obstacle.half_extents", "obstacle.rotation", "obstacle.points", "obstacle.parts",
+    "obstacle.radius", "obstacle.half_extents", "obstacle.rotation", "obstacle.points", "obstacle.parts", "system",
+    "system.p0", "system.target", "system.target_perp", "system.weights", "system.obstacle", "system.obstacle.radius",
+    "system.vehicle_radius", "system.psi0",
 ];
 
 /// The fields that take one positive number.
@@ -217,7 +220,7 @@ proptest! {
         insert in prop::collection::vec((key_part(), value()), 0..3),
         replace in prop::collection::vec((prop::sample::select(KEYS), value()), 0..3),
     ) {
-        let mut table = scenario::builtin_table(name).unwrap();
+        let mut table = scenario::Registry::builtin().scenario_table(name).unwrap();
         table.insert("t_end".into(), toml::Value::Float(0.3));
         for k in &remove {
             table.remove(*k);

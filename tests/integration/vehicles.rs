@@ -76,7 +76,7 @@ fn the_l_shape_scenario_runs_from_its_file_and_its_hybrid_run_succeeds() {
     let (s, last) = verdict(&p, Law::Hybrid);
     assert!(s.success && s.final_distance <= 0.3, "final distance {}", s.final_distance);
     assert!(s.min_clearance.expect("clearance") > 0.0 && s.collisions == Some(0));
-    let target = &p.config.target;
+    let target: Vec<f64> = p.config.system["target"].as_array().unwrap().iter().map(|v| v.as_float().unwrap()).collect();
     assert!((last[0] as f64 - target[0]).hypot(last[1] as f64 - target[1]) < 0.5, "ends at {last:?}");
 }
 

@@ -1,24 +1,40 @@
 //! `example = "nonholonomic"`: the unicycle around an obstacle (Section 4.5), with its heading
 //! ψ(0) (`psi0`, default (1, 0)).
 
-use super::{shape, unit, vehicle};
+use serde::Deserialize;
+
+use super::{VehicleParams, unit, vehicle};
 use crate::error::InputError;
 use crate::example::Nonholonomic;
-use crate::scenario::registration::{Built, Registration};
-use crate::scenario::{Checker, ScenarioConfig};
-use crate::synergy::CylinderFamily;
+use crate::obstacle::ShapeConfig;
+use crate::scenario::{Built, Checker, Registration, ScenarioConfig, system_params};
 
-/// The nonholonomic vehicle's registration.
-pub const REGISTRATION: Registration = Registration {
-    name: "nonholonomic",
-    claim: "Sec. 4.5, Fig. 5: the hybrid law steers the unicycle to z* = (0, 2); the non-hybrid ES law is trapped behind the obstacle by the adversarial pull.",
-    build,
-};
+/// The unicycle's `[system]`: the vehicles' keys and the heading.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Params {
+    p0: Vec<f64>,
+    target: Vec<f64>,
+    obstacle: Option<ShapeConfig>,
+    vehicle_radius: Option<f64>,
+    psi0: Option<Vec<f64>>,
+}
+
+/// The nonholonomic vehicle's registration, with its two scenario files.
+pub fn registration() -> Registration {
+    Registration::new(
+        "nonholonomic",
+        "Sec. 4.5, Fig. 5: the hybrid law steers the unicycle to z* = (0, 2); the non-hybrid ES law is trapped behind the obstacle by the adversarial pull.",
+        build,
+    )
+    .scenario("nonholonomic", include_str!("../../../assets/scenarios/nonholonomic.toml"))
+    .scenario("nonholonomic-escape", include_str!("../../../assets/scenarios/nonholonomic-escape.toml"))
+}
 
 fn build(c: &ScenarioConfig, ck: &Checker) -> Result<Built, InputError> {
-    let psi0 = c.psi0.clone().unwrap_or_else(|| vec![1.0, 0.0]);
-    let psi0 = unit::<2>(ck, "psi0", &psi0)?;
-    let v = vehicle(ck, c)?;
-    let sh = shape::<5, CylinderFamily>(1, 1, &v.family, "R x S1 x S1 (position outside the obstacle's bounding ball, heading)");
-    Ok(Built::new::<5, _>(Nonholonomic::new(v, psi0, c.epsilon), sh))
+    let params: Params = system_params(c, ck)?;
+    let psi0 = params.psi0.unwrap_or_else(|| vec![1.0, 0.0]);
+    let psi0 = unit::<2>(ck, "system.psi0", &psi0)?;
+    let v = vehicle(ck, &VehicleParams { p0: params.p0, target: params.target, obstacle: params.obstacle, vehicle_radius: params.vehicle_radius })?;
+    Built::new::<5, _>(Nonholonomic::new(v, psi0, c.epsilon), "R x S1 x S1 (position outside the obstacle's bounding ball, heading)")
 }

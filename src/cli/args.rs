@@ -1,21 +1,22 @@
-//! The command line: clap definitions, and their conversion into the library's requests. Nothing
-//! here runs anything; `main.rs` dispatches.
+//! The command line's clap definitions, and their conversion into the library's requests (with
+//! the registry the program was given). Nothing here runs anything; `cli::dispatch` does.
 
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
-use synseek::error::InputError;
-use synseek::run::RunRequest;
-use synseek::scenario::Selection;
-use synseek::serve::ServeRequest;
-use synseek::study::{EpsRequest, MonteCarloRequest, StudyOutput};
-use synseek::sweep::noise::NoiseRequest;
-use synseek::noise_study::NoiseStudyRequest;
-use synseek::sweep::monte_carlo::Shard;
+use crate::error::InputError;
+use crate::run::RunRequest;
+use crate::scenario::{Registry, Selection};
+use crate::serve::ServeRequest;
+use crate::study::{EpsRequest, MonteCarloRequest, StudyOutput};
+use crate::sweep::noise::NoiseRequest;
+use crate::noise_study::NoiseStudyRequest;
+use crate::sweep::monte_carlo::Shard;
 
 /// Where `run --connect` streams unless given a URL (the Rerun viewer's default).
-const DEFAULT_URL: &str = synseek::live::DEFAULT_URL;
+const DEFAULT_URL: &str = crate::live::DEFAULT_URL;
 
+/// The whole command line.
 #[derive(Debug, Parser)]
 #[command(name = "synseek", version, about = "Hybrid minimum-seeking control under unknown switching control directions, recorded to Rerun")]
 pub struct Cli {
@@ -76,7 +77,7 @@ pub enum Command {
         files: Vec<PathBuf>,
         /// csv or parquet.
         #[arg(long, default_value = "csv")]
-        format: synseek::export::Format,
+        format: crate::export::Format,
         /// Output folder (default: the recording's own folder; `.` for standard input).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -108,8 +109,9 @@ pub struct ScenarioArgs {
 }
 
 impl ScenarioArgs {
-    fn selection(&self) -> Selection {
+    fn selection(&self, registry: &Registry) -> Selection {
         Selection {
+            registry: registry.clone(),
             names: self.scenarios.clone(),
             config: self.config.clone(),
             sets: self.sets.clone(),
@@ -150,7 +152,7 @@ pub struct RunCommand {
     pub connect: Option<String>,
     /// Also write every run as a hybrid arc (t, j, state, signals) in this format (csv or parquet).
     #[arg(long, value_name = "FORMAT")]
-    pub export: Option<synseek::export::Format>,
+    pub export: Option<crate::export::Format>,
     /// Write the recordings to standard output (one stream, for `| rerun -`) instead of files, and
     /// the tables to standard error.
     #[arg(long)]
@@ -159,9 +161,9 @@ pub struct RunCommand {
 
 impl RunCommand {
     /// The library's request.
-    pub fn request(&self) -> RunRequest {
+    pub fn request(&self, registry: &Registry) -> RunRequest {
         RunRequest {
-            selection: self.scenario.selection(),
+            selection: self.scenario.selection(registry),
             out: self.output.out.clone(),
             record: !self.output.no_record,
             connect: self.connect.clone(),
@@ -186,14 +188,14 @@ pub struct ServeCommand {
     #[arg(long)]
     pub web: bool,
     /// Port of the web viewer (with --web).
-    #[arg(long = "web-port", default_value_t = synseek::record::DEFAULT_WEB_PORT)]
+    #[arg(long = "web-port", default_value_t = crate::record::DEFAULT_WEB_PORT)]
     pub web_port: u16,
 }
 
 impl ServeCommand {
     /// The library's request.
-    pub fn request(&self) -> ServeRequest {
-        ServeRequest { selection: self.scenario.selection(), bind: self.bind.clone(), port: self.port, web: self.web.then_some(self.web_port) }
+    pub fn request(&self, registry: &Registry) -> ServeRequest {
+        ServeRequest { selection: self.scenario.selection(registry), bind: self.bind.clone(), port: self.port, web: self.web.then_some(self.web_port) }
     }
 }
 
@@ -265,24 +267,24 @@ pub enum SweepCommand {
 }
 
 /// The eps-sweep's request.
-pub fn eps_request(scenario: &ScenarioArgs, output: &OutputArgs, factors: &[f64]) -> EpsRequest {
-    EpsRequest { selection: scenario.selection(), factors: factors.to_vec(), output: output.study() }
+pub fn eps_request(registry: &Registry, scenario: &ScenarioArgs, output: &OutputArgs, factors: &[f64]) -> EpsRequest {
+    EpsRequest { selection: scenario.selection(registry), factors: factors.to_vec(), output: output.study() }
 }
 
 /// The Monte Carlo study's request (`--shard K/N` parsed; without it, inside a Slurm job array,
 /// the task's own shard).
-pub fn monte_carlo_request(scenario: &ScenarioArgs, output: &OutputArgs, runs: usize, threads: Option<usize>, shard: Option<&str>) -> Result<MonteCarloRequest, InputError> {
+pub fn monte_carlo_request(registry: &Registry, scenario: &ScenarioArgs, output: &OutputArgs, runs: usize, threads: Option<usize>, shard: Option<&str>) -> Result<MonteCarloRequest, InputError> {
     let shard = match shard {
         Some(text) => Shard::parse(text)?,
-        None => synseek::sweep::shards::shard_from_slurm(|k| std::env::var(k).ok())?.unwrap_or(Shard::WHOLE),
+        None => crate::sweep::shards::shard_from_slurm(|k| std::env::var(k).ok())?.unwrap_or(Shard::WHOLE),
     };
-    Ok(MonteCarloRequest { selection: scenario.selection(), runs, threads, shard, output: output.study() })
+    Ok(MonteCarloRequest { selection: scenario.selection(registry), runs, threads, shard, output: output.study() })
 }
 
 /// The noise sweep's request (`--kind` parsed).
 #[allow(clippy::too_many_arguments)]
-pub fn noise_request(scenario: &ScenarioArgs, output: &OutputArgs, levels: &[f64], deltas: &[f64], runs: usize, kind: &str, hold: Option<f64>) -> Result<NoiseStudyRequest, InputError> {
-    let kind = synseek::noise_study::parse_kind(kind)?;
+pub fn noise_request(registry: &Registry, scenario: &ScenarioArgs, output: &OutputArgs, levels: &[f64], deltas: &[f64], runs: usize, kind: &str, hold: Option<f64>) -> Result<NoiseStudyRequest, InputError> {
+    let kind = crate::noise_study::parse_kind(kind)?;
     let sweep = NoiseRequest { levels: levels.to_vec(), deltas: deltas.to_vec(), runs, kind, hold };
-    Ok(NoiseStudyRequest { selection: scenario.selection(), sweep, output: output.study() })
+    Ok(NoiseStudyRequest { selection: scenario.selection(registry), sweep, output: output.study() })
 }

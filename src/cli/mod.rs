@@ -1,0 +1,198 @@
+//! The whole command line as a library function, so that a program with systems of its own gets
+//! every command for them: `list`, `run`, `serve`, `sweep eps | monte-carlo | noise | merge`,
+//! `report`, `export`, `inspect` and `bench`, with the same messages and exit codes as `synseek`
+//! itself (0 completed, 1 I/O or other failure, 2 bad input, 3 a run ended abnormally, 130
+//! interrupted by a signal). No message is a Rust panic or a backtrace: a panic (a bug) becomes
+//! one line and exit code 1.
+//!
+//! ```no_run
+//! use std::process::ExitCode;
+//! use synseek::scenario::Registry;
+//!
+//! fn main() -> ExitCode {
+//!     // The paper's examples; add a user's own with `.with(registration)?`.
+//!     synseek::cli::main(Registry::builtin())
+//! }
+//! ```
+
+mod args;
+
+use std::ffi::OsString;
+use std::io::Write as _;
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use args::{Cli, Command, SweepCommand};
+use crate::error::InputError;
+use crate::interrupt::{self, Interrupted};
+use crate::run::Outcome;
+use crate::scenario::Registry;
+
+/// The program's `main`: the command line of the process, for the systems of `registry`. Installs
+/// the one-line panic message, the Rerun SDK's logger and the signal handler (once per process).
+pub fn main(registry: Registry) -> ExitCode {
+    // One line for a panic, wherever it happens (rayon passes worker panics on to `dispatch`).
+    std::panic::set_hook(Box::new(|info| {
+        let what = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown cause".into());
+        let at = info.location().map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
+        say_err(&format!("synseek: internal error: {what}{at} (this is a bug; please report it with the command that caused it)"));
+    }));
+    // The Rerun SDK's own warnings (a viewer that went away, dropped data) reach the user on
+    // standard error; RUST_LOG chooses how much (default: warnings and errors).
+    crate::logging::install();
+    if let Err(e) = interrupt::install() {
+        say_err(&format!("synseek: warning: cannot handle interrupts ({e}); Ctrl-C will stop at once"));
+    }
+    ExitCode::from(run(registry, std::env::args_os()))
+}
+
+/// One command, `args` as a process's (the program's name first), for the systems of
+/// `registry`: what [`main`] does after its set-up, callable from a test or a program. Messages go
+/// to standard output and standard error; the exit code is returned.
+pub fn run<I, T>(registry: Registry, args: I) -> u8
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() { 2 } else { 0 };
+        }
+    };
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| dispatch(&registry, cli.command))) {
+        Ok(Ok(code)) => code,
+        Ok(Err(e)) => {
+            if let Some(input) = e.downcast_ref::<InputError>() {
+                say_err(&format!("synseek: bad input: {input}"));
+                2
+            } else if let Some(stop) = e.downcast_ref::<Interrupted>() {
+                say_err(&format!("synseek: {stop}"));
+                interrupt::EXIT_CODE
+            } else {
+                say_err(&format!("synseek: error: {e:#}"));
+                1
+            }
+        }
+        Err(_) => 1, // the hook has said what happened
+    }
+}
+
+/// Standard output, as an error rather than a panic if it is closed (`synseek list | head -0`).
+fn say(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes()).and_then(|_| out.flush()).map_err(|e| anyhow::anyhow!("cannot write to standard output: {e}"))
+}
+
+/// Standard error; nothing more can be done if it is closed.
+fn say_err(text: &str) {
+    let _ = writeln!(std::io::stderr(), "{text}");
+}
+
+/// The exit code of a `run` or `serve` whose runs ended with `outcome`.
+fn outcome_code(outcome: Outcome) -> u8 {
+    match outcome {
+        Outcome::Completed => 0,
+        Outcome::Abnormal => {
+            say_err("synseek: at least one run ended abnormally (see the termination column)");
+            3
+        }
+    }
+}
+
+fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
+    match command {
+        Command::List { json } => {
+            say(&if json { crate::run::list_json(registry)? } else { crate::run::list(registry)? })?;
+            Ok(0)
+        }
+        Command::Run(cmd) => {
+            let (printed, outcome) = crate::run::run(&cmd.request(registry))?;
+            if cmd.stdout {
+                say_err(printed.trim_end()); // standard output carries the recording
+            } else {
+                say(&printed)?;
+            }
+            if interrupt::requested() {
+                // The runs stopped where the signal found them; their files are complete.
+                return Err(Interrupted("the runs stopped early; the recordings and summaries of what they computed are written".into()).into());
+            }
+            Ok(outcome_code(outcome))
+        }
+        // Stopping a server with a signal is its normal end (exit 0, or 3 if a run was abnormal).
+        Command::Serve(cmd) => Ok(outcome_code(crate::serve::serve(&cmd.request(registry))?)),
+        Command::Sweep(command) => {
+            let printed = match command {
+                SweepCommand::Eps { scenario, output, factors, seeds: None } => crate::study::sweep_eps(&args::eps_request(registry, &scenario, &output, &factors))?,
+                SweepCommand::Eps { scenario, output, factors, seeds: Some(seeds) } => {
+                    crate::study::sweep_eps_seeds(&args::eps_request(registry, &scenario, &output, &factors), &crate::report::parse_seeds(&seeds)?)?
+                }
+                SweepCommand::MonteCarlo { scenario, output, runs, threads, shard } => {
+                    crate::study::sweep_monte_carlo(&args::monte_carlo_request(registry, &scenario, &output, runs, threads, shard.as_deref())?)?
+                }
+                SweepCommand::Noise { scenario, output, levels, deltas, runs, kind, hold } => {
+                    crate::noise_study::sweep_noise(&args::noise_request(registry, &scenario, &output, &levels, &deltas, runs, &kind, hold)?)?
+                }
+                SweepCommand::Merge { files, out } => crate::study::sweep_merge(&files, &out)?,
+            };
+            say(&printed)?;
+            Ok(0)
+        }
+        Command::Report { out, seeds, readme } => {
+            let seeds = crate::report::parse_seeds(&seeds)?;
+            let bar = crate::progress::bar(0);
+            crate::report::report_with(registry, &out, &seeds, readme.as_deref(), &|total| match total {
+                Some(n) => bar.set_length(n),
+                None => bar.inc(1),
+            })?;
+            bar.finish_and_clear();
+            say(&format!("wrote {}\n", out.join("REPORT.md").display()))?;
+            Ok(0)
+        }
+        Command::Bench { repeats, readme } => {
+            let md = crate::bench::bench(repeats)?;
+            if let Some(readme) = readme {
+                crate::report::replace_block(&readme, "<!-- bench:begin (output of synseek bench) -->", "<!-- bench:end -->", &md)?;
+            }
+            say(&md)?;
+            Ok(0)
+        }
+        Command::Inspect { files, json } => {
+            let mut code = 0;
+            let mut infos = Vec::new();
+            for f in files {
+                match crate::record::inspect(&f) {
+                    Ok(info) if json => infos.push(serde_json::json!({"file": f.display().to_string(), "recording": info})),
+                    Ok(info) => say(&format!("{}\n{info}\n", f.display()))?,
+                    Err(e) => {
+                        say_err(&format!("synseek: {} does not decode as a recording: {e:#}", f.display()));
+                        code = 1;
+                    }
+                }
+            }
+            if json {
+                say(&(serde_json::to_string_pretty(&infos)? + "\n"))?;
+            }
+            Ok(code)
+        }
+        Command::Export { files, format, out } => {
+            for f in files {
+                let dir = out.clone().unwrap_or_else(|| match f.parent() {
+                    Some(p) if !p.as_os_str().is_empty() && f != std::path::Path::new("-") => p.to_path_buf(),
+                    _ => ".".into(),
+                });
+                for written in crate::export::export_recording(&f, format, &dir)? {
+                    say(&format!("wrote {}\n", written.display()))?;
+                }
+            }
+            Ok(0)
+        }
+    }
+}
