@@ -14,15 +14,13 @@
 use std::f64::consts::PI;
 
 use synseek::nalgebra::{RealField, SVector, Vector2};
-use synseek::controller::{Law, MinimumSeeking, Oscillator};
+use synseek::controller::Law;
 use synseek::example::{CirclePlant, Example};
-use synseek::hybrid::SolverOptions;
 use synseek::manifold::Sphere;
 use synseek::record::{RecordOptions, write_recording};
 use synseek::scene::{Scene, SceneDim, SceneItem};
 use synseek::simulation::{RunSettings, run};
 use synseek::synergy::{PotentialFamily, verify};
-use synseek::uncertainty::{AutomatonParams, generate};
 
 /// {V_1, V_2}: W tilted by ±k along p*⊥.
 #[derive(Clone, Copy)]
@@ -114,25 +112,10 @@ fn main() -> anyhow::Result<()> {
     anyhow::ensure!(gap.allows(delta) && !bad.allows(delta), "δ = {delta} against Δ* = {} and {}", gap.delta_star, bad.delta_star);
     println!("k = 0.5: Δ* = {:.4}, so δ = {delta} is allowed", gap.delta_star);
 
-    // The circle's settings of Section 4.1: γ = 1, κ = 4, ε = 1/sqrt(4π), T = 1, and θ from (14).
+    // The circle's settings of Section 4.1 (the builder's defaults: γ = 1, κ = 4, ε = 1/sqrt(4π),
+    // T = 1, θ from (14) with seed 1), its δ and the pull of NOTES towards p#.
     let example = TiltedCircle { family };
-    let epsilon = 1.0 / (4.0 * PI).sqrt();
-    let es = MinimumSeeking { gamma: 1.0, kappa: 4.0, epsilon, oscillators: vec![Oscillator::new(1.0, epsilon, Vector2::new(1.0, 0.0))], inputs: example.es_inputs() };
-    let step = 0.02 / (0.02 / (es.fastest_period() / 64.0)).ceil();
-    let params = AutomatonParams { chi_1: 1.0, chi_2: 0.5, t_0: 1.0, theta0: vec![1], switching: vec![true] };
-    let settings = RunSettings {
-        es,
-        delta,
-        schedule: generate(&params, 25.0, 1),
-        perturbation: Some((3.0, 0.3)),
-        toward: None,
-        noise: None,
-        q0: 1,
-        solver: SolverOptions { step, t_end: 25.0, ..SolverOptions::default() },
-        smooth_step: 1e-3,
-        samples_per_second: 50.0,
-        interrupt: None,
-    };
+    let settings = RunSettings::builder(25.0).delta(delta).pull(3.0, 0.3).build(&example)?;
     let traces: Vec<_> = [Law::Hybrid, Law::Nonhybrid, Law::Averaged].into_iter().map(|law| run(&example, law, &settings).map(|o| o.trace)).collect::<Result<_, _>>()?;
     for tr in &traces {
         println!("{:9}: final distance {:.3}, {}", tr.controller, tr.distance.last().copied().unwrap_or(f64::NAN), tr.termination);

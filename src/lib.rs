@@ -2,14 +2,17 @@
 //! (Abdelgalil and Poveda, "Hybrid Minimum-Seeking in Synergistic Lyapunov Functions"), simulated
 //! on hybrid time domains and written to Rerun recordings.
 //!
-//! The layout follows the mathematics: [`hybrid`] is a generic hybrid system (C, F, D, G) and its
-//! solver; [`manifold`] the spaces; [`synergy`] the synergistic potentials and the q-logic;
-//! [`uncertainty`] the unknown directions θ; [`controller`] the laws compared; [`plant`] and
-//! [`example`] the paper's five examples, [`obstacle`] the vehicles' obstacle (parry geometry and the
-//! diffeomorphism φ of eq. (24)); [`closed_loop`] puts them together; [`simulation`] runs one law
-//! on one example; [`record`] writes what a run shows. Above them: [`scenario`] (files, checks and
-//! the registry of built-in examples), [`run`], [`serve`] and [`study`] (what the commands do, as
-//! library calls), [`sweep`] and [`report`].
+//! The crate is in layers, each using only those below it:
+//!
+//! 1. [`math`]: a generic hybrid system (C, F, D, G) and its solver ([`hybrid`]), the manifolds,
+//!    the synergistic potentials and the q-logic ([`synergy`]), the unknown directions θ and
+//!    measurement noise ([`uncertainty`]), obstacles, plants and the control laws ([`controller`]).
+//! 2. [`example`]: the paper's five examples (and the [`scene`]s they are drawn on).
+//! 3. [`simulation`]: one run: scenario files and the registry of examples ([`scenario`]), the
+//!    closed loop, the solver's sampler into a [`trace`], a run's [`summary`].
+//! 4. [`io`]: recordings ([`record`]), hybrid arcs ([`export`]), files written whole, live streams.
+//! 5. [`app`]: what the commands do, as library calls: [`run`], `serve`, the studies ([`sweep`],
+//!    [`study`]), `report`, [`bench`]; and on top the command line itself (`cli`, feature `cli`).
 //!
 //! # A hybrid system of your own
 //!
@@ -66,42 +69,27 @@
 //! crate's `examples/` folder holds complete programs.
 #![warn(missing_docs)]
 
-pub mod bench;
-pub mod checks;
+pub mod app;
 #[cfg(feature = "cli")]
 pub mod cli;
-pub mod closed_loop;
-pub mod controller;
 pub mod error;
 pub mod example;
-pub mod export;
-pub mod files;
-pub mod hybrid;
-pub mod interrupt;
-pub mod live;
-pub mod logging;
-pub mod manifold;
-#[cfg(feature = "cli")]
-pub mod noise_study;
-pub mod obstacle;
-pub mod perturbation;
-pub mod plant;
-pub mod progress;
-pub mod record;
-#[cfg(feature = "cli")]
-pub mod report;
-pub mod run;
-pub mod scenario;
-pub mod scene;
-#[cfg(feature = "cli")]
-pub mod serve;
+pub mod io;
+pub mod math;
 pub mod simulation;
-pub mod study;
-pub mod summary;
-pub mod sweep;
-pub mod synergy;
-pub mod trace;
-pub mod uncertainty;
+
+// Every module is also at the crate root under its own name (`synseek::hybrid`,
+// `synseek::scenario`, ...): the layers order the tree, the names stay short.
+#[cfg(feature = "cli")]
+pub use app::{noise_study, report, serve};
+pub use app::{bench, run, study, sweep};
+pub(crate) use app::progress;
+pub use example::scene;
+pub use io::{export, files, live, record};
+#[cfg(feature = "cli")]
+pub(crate) use io::logging;
+pub use math::{controller, hybrid, manifold, obstacle, perturbation, plant, rng, synergy, uncertainty};
+pub use simulation::{checks, closed_loop, interrupt, scenario, summary, trace};
 
 /// The linear algebra crate synseek's types are written in, re-exported so that a user's
 /// `SVector` is synseek's (no second, mismatched version of nalgebra).

@@ -9,14 +9,15 @@
 mod circle;
 mod holonomic;
 mod nonholonomic;
-mod rotation;
+pub mod scene;
+mod so3;
 mod sphere;
 mod vehicle;
 
 pub use circle::{Circle, CirclePlant};
 pub use holonomic::{Holonomic, HolonomicPlant};
 pub use nonholonomic::{Nonholonomic, NonholonomicPlant};
-pub use rotation::{AttitudePlant, RigidBody};
+pub use so3::{AttitudePlant, RigidBody};
 pub use sphere::{Sphere2, SpherePlant};
 pub use vehicle::Vehicle;
 
@@ -27,7 +28,7 @@ use crate::controller::EsInput;
 use crate::perturbation::Perturbation;
 use crate::plant::Plant;
 use crate::scene::{Projection, Scene};
-use crate::uncertainty::Rng;
+use crate::rng::Rng;
 use crate::synergy::PotentialFamily;
 use crate::uncertainty::noise::Displacement;
 

@@ -42,7 +42,7 @@ pub trait Runnable: Send + Sync + Debug {
     fn solver_overhead(&self, law: Law, settings: &RunSettings, repeats: usize) -> Overhead;
     /// The initial state p(0) in the state's coordinates (`perturbation.toward` is built as one).
     fn initial_state(&self) -> Vec<f64>;
-    /// An estimate of the Lipschitz constant of μ along `trace` (see `uncertainty::noise::lipschitz_along`).
+    /// An estimate of the Lipschitz constant of μ along `trace` (see [`lipschitz_along`]).
     fn mu_lipschitz(&self, trace: &Trace) -> f64;
     /// The typed example, for code that knows which it is (`downcast_ref::<Typed<N, E>>()`).
     fn as_any(&self) -> &dyn Any;
@@ -96,9 +96,38 @@ where
         self.0.initial().as_slice().to_vec()
     }
     fn mu_lipschitz(&self, trace: &Trace) -> f64 {
-        crate::uncertainty::noise::lipschitz_along(&self.0, &trace.state, &trace.q)
+        lipschitz_along(&self.0, &trace.state, &trace.q)
     }
     fn as_any(&self) -> &dyn Any {
         self
     }
+}
+
+/// At every sample (`states` with their modes `q`) of a run, the difference quotient |μ(D(x, w), q) - μ(x, q)| / |D(x, w) - x|
+/// for displacements w of 10^-4 along the axes of R^m (both signs), the largest over the run: an
+/// estimate of the Lipschitz constant of μ(·, q) where the run goes (0 for an example without a
+/// displacement).
+pub fn lipschitz_along<const N: usize, E: crate::example::Example<N>>(e: &E, states: &[Vec<f64>], q: &[f64]) -> f64 {
+    let Some(d) = e.displacement() else { return 0.0 };
+    let mut l: f64 = 0.0;
+    let dirs: Vec<[f64; 3]> = match d.dim() {
+        1 => vec![[1.0, 0.0, 0.0]],
+        2 => vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.7071, 0.7071, 0.0]],
+        _ => vec![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    };
+    for (x, q) in states.iter().zip(q) {
+        let x = nalgebra::SVector::<f64, N>::from_column_slice(x);
+        let q = *q as usize;
+        let m0 = crate::synergy::mu(e.family(), &x, q);
+        for w in &dirs {
+            for sign in [1e-4, -1e-4] {
+                let y = d.apply(&x, &[w[0] * sign, w[1] * sign, w[2] * sign]);
+                let dist = d.distance(&x, &y);
+                if dist > 0.0 {
+                    l = l.max((crate::synergy::mu(e.family(), &y, q) - m0).abs() / dist);
+                }
+            }
+        }
+    }
+    l
 }

@@ -1,11 +1,22 @@
-//! One run: an example closed by one controller, solved on the hybrid time domain and sampled for
-//! display. The sampler is an observer of the solver, so the same code runs with or without a
-//! recording.
+//! Layer 3, one run. [`scenario`] turns a scenario file (or a registered one) into a checked
+//! example and [`RunSettings`]; [`closed_loop`] closes the example with one law as a hybrid
+//! system; this module solves it on the hybrid time domain and samples it into a [`trace::Trace`]
+//! (the sampler is an observer of the solver, so the same code runs with or without a recording);
+//! [`summary`] gives a run's verdict. [`checks`] are the value checks scenario files and settings
+//! built in code share; [`interrupt`] the signal flag every run polls.
 
+mod builder;
+pub mod checks;
+pub mod closed_loop;
 mod erased;
+pub mod interrupt;
 pub mod reference;
+pub mod scenario;
+pub mod summary;
+pub mod trace;
 pub mod validate;
 
+pub use builder::RunSettingsBuilder;
 pub use erased::{Runnable, Typed};
 
 use std::time::Instant;
@@ -43,6 +54,12 @@ pub struct RunSettings {
     pub samples_per_second: f64,
     /// A flag the run polls between steps to stop early (the process's signal flag).
     pub interrupt: Option<&'static std::sync::atomic::AtomicBool>,
+}
+
+/// The largest step <= `h` that divides the sample period, so that every run's samples fall on
+/// solver steps at exactly k / rate, whatever the law (runs then compare at equal times).
+pub(crate) fn dividing(sample: f64, h: f64) -> f64 {
+    sample / (sample / h).ceil()
 }
 
 /// The result of one run: its samples and events, and its cost.

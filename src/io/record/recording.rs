@@ -47,7 +47,7 @@ pub fn write_recording(
     traces: &[Trace],
     options: &RecordOptions,
 ) -> Result<()> {
-    super::study::save_atomically(
+    super::save::save_atomically(
         path,
         &options.application_id,
         &options.recording_id(scenario),

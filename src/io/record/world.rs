@@ -40,7 +40,7 @@ pub(super) fn color(c: Rgba) -> Color {
 
 /// Logs the scene's static items, and the conventions of the views they are drawn in. `paths` are
 /// the runs' trajectories, which the 2D framing must include too.
-pub(super) fn log_world<'a>(
+pub(crate) fn log_world<'a>(
     rec: &RecordingStream,
     scene: &Scene,
     paths: impl Iterator<Item = &'a [f32; 3]>,
@@ -109,7 +109,7 @@ fn log_frame<'a>(
 
 /// 2D views draw +y downwards (image convention); a reflection at the top of each subtree puts +y
 /// up as in the paper's figures. Labels and radii are screen-space and unaffected.
-pub(super) fn flip_y(rec: &RecordingStream, entity: &str) -> Result<()> {
+pub(crate) fn flip_y(rec: &RecordingStream, entity: &str) -> Result<()> {
     rec.log_static(entity, &Transform3D::from_scale([1.0, -1.0, 1.0]))?;
     Ok(())
 }

@@ -93,7 +93,7 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
     let s = &c.solver;
     let sample = 1.0 / s.samples_per_second;
     let solver = SolverOptions {
-        step: dividing(sample, es.fastest_period() / s.steps_per_period),
+        step: crate::simulation::dividing(sample, es.fastest_period() / s.steps_per_period),
         t_end: c.t_end,
         j_max: s.j_max,
         priority: if s.priority == "flow" { Priority::Flow } else { Priority::Jump },
@@ -101,7 +101,7 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
         zeno_window: s.zeno_window,
         ..SolverOptions::default()
     };
-    let smooth_step = dividing(sample, s.smooth_step);
+    let smooth_step = crate::simulation::dividing(sample, s.smooth_step);
     // The step is T_i ε² / steps_per_period: any of the three can make it too small.
     check_steps(&source.origin, "periods, epsilon and solver.steps_per_period", solver.step, c.t_end, "the dither's step (fastest period T_i epsilon² / steps_per_period)")?;
     if c.controllers.iter().any(|l| !l.is_oscillatory()) {
@@ -131,10 +131,3 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
     };
     Ok(Prepared { config: source.config.clone(), origin: source.origin.clone(), example, settings, registry: source.registry.clone() })
 }
-
-/// The largest step <= `h` that divides the sample period, so that every run's samples fall on
-/// solver steps at exactly k / rate, whatever the law (runs then compare at equal times).
-fn dividing(sample: f64, h: f64) -> f64 {
-    sample / (sample / h).ceil()
-}
-

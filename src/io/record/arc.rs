@@ -28,7 +28,7 @@ use crate::hybrid::HybridArc;
 /// ```
 pub fn write_arc<const N: usize, D: Copy + PartialEq>(path: &Path, name: &str, arc: &HybridArc<N, D>, labels: &[&str]) -> Result<()> {
     check_labels::<N>(name, labels)?;
-    super::study::save_atomically(path, "synseek", name, arc_layout(name, labels), |rec| log_arc(rec, name, arc, labels))
+    super::save::save_atomically(path, "synseek", name, arc_layout(name, labels), |rec| log_arc(rec, name, arc, labels))
 }
 
 /// Logs `arc` under `/<name>/` to any stream (see [`write_arc`]).

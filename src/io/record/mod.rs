@@ -13,12 +13,12 @@ mod pipe;
 mod readback;
 mod recording;
 mod run;
+mod save;
 mod series;
 mod state;
-mod study;
 #[cfg(feature = "cli")]
 mod web;
-mod world;
+pub(crate) mod world;
 
 pub use arc::{arc_layout, log_arc, write_arc};
 pub use blueprint::layout;
@@ -27,6 +27,6 @@ pub use pipe::Pipe;
 pub use readback::{BlueprintInfo, EntityInfo, RecordingInfo, inspect, inspect_reader};
 pub use recording::{RecordOptions, log_to_stream, write_recording};
 pub use state::STATE;
-pub use study::{save_atomically, write_eps_recording, write_mc_recording};
+pub use save::save_atomically;
 #[cfg(feature = "cli")]
 pub use web::{DEFAULT_WEB_PORT, WebViewer, exposure_warning, host as host_web_viewer};

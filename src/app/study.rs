@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use crate::error::InputError;
 use crate::files::{create_dir, write_atomically, write_json};
-use crate::record::{write_eps_recording, write_mc_recording};
+use super::study_recordings::{write_eps_recording, write_mc_recording};
 use crate::scenario::{self, Selection};
 use crate::sweep::eps;
 use crate::sweep::monte_carlo::{self, MonteCarlo, Shard};

@@ -116,6 +116,11 @@ impl Registry {
         Ok(Source { config, origin, registry: self.clone() })
     }
 
+    /// Built-in scenario `name` with its defaults, to change with [`Source`]'s typed setters.
+    pub fn scenario(&self, name: &str) -> Result<Source, InputError> {
+        self.load(Some(name), None, &[])
+    }
+
     /// Loads and checks built-in scenario `name` with its defaults.
     pub fn prepare(&self, name: &str) -> Result<Prepared, InputError> {
         super::prepare(self.load(Some(name), None, &[])?)

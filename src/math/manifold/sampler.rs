@@ -3,7 +3,7 @@
 
 use nalgebra::{Quaternion, UnitQuaternion};
 
-use crate::uncertainty::Rng;
+use crate::math::rng::Rng;
 
 /// A uniform point of S^{n-1} (a normalised Gaussian vector; uniform by rotation invariance).
 pub fn sphere(rng: &mut Rng, n: usize) -> Vec<f64> {

@@ -8,11 +8,10 @@
 mod automaton;
 mod bounds;
 pub mod noise;
-mod rng;
 
 pub use automaton::{AutomatonParams, generate};
 pub use bounds::{BoundViolation, check_bounds};
-pub use rng::Rng;
+pub use crate::math::rng::Rng;
 
 /// A piecewise-constant θ(t): `values[0]` on `[0, times[0])`, `values[k]` on `[times[k-1], times[k])`.
 /// Each switch is a jump of the closed loop (θ⁺ ∈ E \ {θ}).

@@ -234,7 +234,7 @@ fn cell(delta: f64, level: f64, runs: &[NoiseRun]) -> NoiseCell {
     }
 }
 
-/// L of μ(·, q), estimated along a noiseless hybrid run of `p`'s scenario (see [`crate::uncertainty::noise::lipschitz_along`]).
+/// L of μ(·, q), estimated along a noiseless hybrid run of `p`'s scenario (see `Runnable::mu_lipschitz`).
 fn lipschitz(p: &Prepared) -> f64 {
     let mut quiet = p.clone();
     quiet.settings.noise = None;

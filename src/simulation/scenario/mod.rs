@@ -136,3 +136,90 @@ fn field_at(doc: &str, offset: usize) -> Option<String> {
     })
 }
 
+
+/// A scenario changed from code with typed setters, then checked and built with
+/// [`Source::prepare`]:
+///
+/// ```
+/// use synseek::controller::Law;
+/// use synseek::scenario::Registry;
+///
+/// let scenario = Registry::builtin().scenario("circle").unwrap()
+///     .t_end(2.0).seed(3).epsilon(0.2).controllers(&[Law::Hybrid]).pull(0.0, 0.3)
+///     .prepare().unwrap();
+/// assert!(scenario.run(Law::Hybrid).trace.termination.is_normal());
+/// ```
+impl Source {
+    /// The seed of the θ schedule (and of a study's draws).
+    pub fn seed(mut self, v: u64) -> Self {
+        self.config.seed = v;
+        self
+    }
+    /// The horizon in seconds.
+    pub fn t_end(mut self, v: f64) -> Self {
+        self.config.t_end = v;
+        self
+    }
+    /// γ of (11).
+    pub fn gamma(mut self, v: f64) -> Self {
+        self.config.gamma = v;
+        self
+    }
+    /// κ of (11).
+    pub fn kappa(mut self, v: f64) -> Self {
+        self.config.kappa = v;
+        self
+    }
+    /// ε of (11).
+    pub fn epsilon(mut self, v: f64) -> Self {
+        self.config.epsilon = v;
+        self
+    }
+    /// δ of the q-logic (19).
+    pub fn delta(mut self, v: f64) -> Self {
+        self.config.delta = v;
+        self
+    }
+    /// The success threshold on `final_distance`.
+    pub fn tolerance(mut self, v: f64) -> Self {
+        self.config.tolerance = v;
+        self
+    }
+    /// q(0).
+    pub fn q0(mut self, v: usize) -> Self {
+        self.config.q0 = v;
+        self
+    }
+    /// The controllers run side by side.
+    pub fn controllers(mut self, laws: &[crate::controller::Law]) -> Self {
+        self.config.controllers = laws.to_vec();
+        self
+    }
+    /// The adversarial pull: amplitude a (0 turns it off) and radius r.
+    pub fn pull(mut self, amplitude: f64, radius: f64) -> Self {
+        self.config.perturbation.amplitude = amplitude;
+        self.config.perturbation.radius = radius;
+        self
+    }
+    /// Key `key` of the example's own table `[system]` (e.g. `("p0", vec![1.0, 0.0])`).
+    pub fn system(mut self, key: &str, value: impl Into<toml::Value>) -> Self {
+        self.config.system.insert(key.to_string(), value.into());
+        self
+    }
+    /// `--set`-style overrides (`key=value`, TOML values, dotted keys), for scripts.
+    pub fn set(self, sets: &[&str]) -> Result<Self, InputError> {
+        let table = match toml::Value::try_from(&self.config) {
+            Ok(toml::Value::Table(t)) => t,
+            _ => return Err(InputError::new(&self.origin, "the scenario cannot be written as TOML")),
+        };
+        let sets: Vec<String> = sets.iter().map(|s| moved_set(s)).collect();
+        let mut table = table;
+        apply_overrides(&mut table, &sets)?;
+        let config = parse_config(&table, &format!("{} (with --set)", self.origin))?;
+        Ok(Source { config, ..self })
+    }
+    /// Checks the scenario and builds it (see [`prepare`]).
+    pub fn prepare(self) -> Result<Prepared, InputError> {
+        prepare(self)
+    }
+}

@@ -62,9 +62,11 @@ pub fn list_json(registry: &scenario::Registry) -> Result<String, InputError> {
 /// `synseek list`.
 pub fn list(registry: &scenario::Registry) -> Result<String, InputError> {
     let mut out = String::new();
-    for name in registry.scenario_names() {
+    let names = registry.scenario_names();
+    let width = names.iter().map(|n| n.len()).max().unwrap_or(0);
+    for name in names {
         let source = registry.load(Some(name), None, &[])?;
-        out += &format!("{:<14} {}\n", name, source.config.description);
+        out += &format!("{name:<width$}  {}\n", source.config.description);
     }
     Ok(out)
 }

@@ -1,0 +1,95 @@
+//! A recording saved whole or not at all: written under a temporary name in its folder (with its
+//! write errors reported, which rerun's own file sink only logs) and renamed once complete.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use rerun::blueprint::Blueprint;
+use rerun::{RecordingStream, RecordingStreamBuilder};
+
+/// Saves a recording built by `log` to `path`, atomically: it is written under a temporary name
+/// in the same folder and renamed only once complete (with its footer), so a reader never sees a
+/// partial recording; on error, a panic or a second interrupt the temporary file is removed.
+pub fn save_atomically(path: &Path, application_id: &str, recording_id: &str, blueprint: Blueprint, log: impl FnOnce(&RecordingStream) -> Result<()>) -> Result<()> {
+    let tmp = crate::interrupt::TemporaryFile::new(crate::files::temporary_name(path));
+    let what = || format!("cannot write {}", tmp.path().display());
+    let app = rerun::ApplicationId::try_new(application_id).map_err(|e| anyhow::anyhow!("application id {application_id:?}: {e}"))?;
+    let file = CheckedFile::create(tmp.path()).with_context(|| format!("cannot create {}", tmp.path().display()))?;
+    let writer = file.0.clone();
+    let rec = RecordingStreamBuilder::new(app)
+        .recording_id(recording_id)
+        .enabled(true) // a file was asked for: ignore the RERUN environment variable
+        .with_blueprint(blueprint)
+        .buffered()?;
+    rec.set_sink(Box::new(file)); // the blueprint, buffered so far, goes first
+    log(&rec)?;
+    rec.flush_blocking().with_context(what)?;
+    drop(rec);
+    CheckedFile::finish(&writer).with_context(what)?;
+    std::fs::rename(tmp.path(), path).with_context(|| format!("cannot rename {} to {}", tmp.path().display(), path.display()))
+}
+
+type Encoder = rerun::external::re_log_encoding::Encoder<std::io::BufWriter<std::fs::File>>;
+
+/// The file a recording is written to, reporting its write errors. rerun's own file sink writes
+/// in a thread that can only log an error (a full disk, say), and a flush queued just before that
+/// thread stopped waits for ever; this sink writes in the stream's own thread and keeps the first
+/// error for the flush and for [`CheckedFile::finish`], which writes the footer.
+struct CheckedFile(std::sync::Arc<std::sync::Mutex<Writer>>);
+
+struct Writer {
+    encoder: Option<Encoder>,
+    error: Option<String>,
+}
+
+impl CheckedFile {
+    fn create(path: &Path) -> Result<Self> {
+        use rerun::external::re_log_encoding::{CrateVersion, EncodingOptions};
+        let file = std::io::BufWriter::new(std::fs::File::create(path)?);
+        let encoder = Encoder::new_eager(CrateVersion::LOCAL, EncodingOptions::PROTOBUF_COMPRESSED, file)?;
+        Ok(CheckedFile(std::sync::Arc::new(std::sync::Mutex::new(Writer { encoder: Some(encoder), error: None }))))
+    }
+
+    /// Writes the footer and everything buffered, once the stream is dropped.
+    fn finish(writer: &std::sync::Mutex<Writer>) -> Result<()> {
+        let mut w = writer.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(e) = &w.error {
+            anyhow::bail!("{e}");
+        }
+        let mut encoder = w.encoder.take().context("the recording was already finished")?;
+        encoder.finish()?;
+        let file = encoder.into_inner()?.into_inner().map_err(|e| e.into_error())?;
+        file.sync_all()?;
+        Ok(())
+    }
+
+    fn fail(w: &mut Writer, e: impl std::fmt::Display) {
+        w.error.get_or_insert_with(|| e.to_string());
+        w.encoder = None;
+    }
+}
+
+impl rerun::sink::LogSink for CheckedFile {
+    fn send(&self, msg: rerun::log::LogMsg) {
+        let mut w = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(encoder) = w.encoder.as_mut()
+            && let Err(e) = encoder.append(&msg)
+        {
+            CheckedFile::fail(&mut w, e);
+        }
+    }
+
+    fn flush_blocking(&self, _timeout: std::time::Duration) -> Result<(), rerun::sink::SinkFlushError> {
+        let mut w = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(encoder) = w.encoder.as_mut()
+            && let Err(e) = encoder.flush_blocking()
+        {
+            CheckedFile::fail(&mut w, e);
+        }
+        match &w.error {
+            Some(e) => Err(rerun::sink::SinkFlushError::failed(e.clone())),
+            None => Ok(()),
+        }
+    }
+}
+

@@ -1,0 +1,17 @@
+//! Layer 1, the mathematics: nothing here knows an example, a scenario file or a recording.
+//!
+//! [`hybrid`] is a generic hybrid system (C, F, D, G) on a hybrid time domain (t, j) and its
+//! solver; [`manifold`] the spaces; [`synergy`] the synergistic potentials V_q and the q-logic μ;
+//! [`obstacle`] parry's shapes and the chart φ of eq. (24); [`uncertainty`] the unknown directions
+//! θ (the automaton (14)) and measurement noise; [`plant`] the plants of eq. (16); [`perturbation`]
+//! the adversarial pull; [`controller`] the laws; [`rng`] the seeded random source of every draw.
+
+pub mod controller;
+pub mod hybrid;
+pub mod manifold;
+pub mod obstacle;
+pub mod perturbation;
+pub mod plant;
+pub mod rng;
+pub mod synergy;
+pub mod uncertainty;
