@@ -12,7 +12,7 @@
 //!    closed loop, the solver's sampler into a [`trace`], a run's [`summary`].
 //! 4. [`io`]: recordings ([`record`]), hybrid arcs ([`export`]), files written whole, live streams.
 //! 5. [`app`]: what the commands do, as library calls: [`run`], `serve`, the studies ([`sweep`],
-//!    [`study`]), `report`, [`bench`]; and on top the command line itself (`cli`, feature `cli`).
+//!    [`study`]), `report`, [`bench`](mod@bench); and on top the command line itself (`cli`, feature `cli`).
 //!
 //! # A hybrid system of your own
 //!
@@ -83,11 +83,8 @@ pub mod simulation;
 #[cfg(feature = "cli")]
 pub use app::{noise_study, report, serve};
 pub use app::{bench, run, study, sweep};
-pub(crate) use app::progress;
 pub use example::scene;
 pub use io::{export, files, live, record};
-#[cfg(feature = "cli")]
-pub(crate) use io::logging;
 pub use math::{controller, hybrid, manifold, obstacle, perturbation, plant, rng, synergy, uncertainty};
 pub use simulation::{checks, closed_loop, interrupt, scenario, summary, trace};
 
@@ -102,18 +99,18 @@ pub use rerun;
 
 /// What a user's program needs, in one import: `use synseek::prelude::*;`.
 pub mod prelude {
-    pub use crate::controller::{EsInput, Law, MinimumSeeking, Oscillator};
+    pub use crate::math::controller::{EsInput, Law, MinimumSeeking, Oscillator};
     pub use crate::example::{Example, Initial, StudyExample, TrackingMetric};
-    pub use crate::hybrid::{HybridArc, HybridSystem, HybridTime, NoObserver, Observer, Priority, Solution, SolverOptions, State, Termination, simulate};
-    pub use crate::manifold::{Cylinder, Manifold, Product, Rotations, Sphere};
-    pub use crate::plant::Plant;
-    pub use crate::record::{RecordOptions, write_arc, write_recording};
-    pub use crate::run::RunRequest;
-    pub use crate::scenario::{Prepared, Selection};
-    pub use crate::scene::{Projection, Scene, SceneDim, SceneItem};
+    pub use crate::math::hybrid::{HybridArc, HybridSystem, HybridTime, NoObserver, Observer, Priority, Solution, SolverOptions, State, Termination, simulate};
+    pub use crate::math::manifold::{Cylinder, Manifold, Product, Rotations, Sphere};
+    pub use crate::math::plant::Plant;
+    pub use crate::io::record::{RecordOptions, write_arc, write_recording};
+    pub use crate::app::run::RunRequest;
+    pub use crate::simulation::scenario::{Prepared, Selection};
+    pub use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
     pub use crate::simulation::{RunOutput, RunSettings, Runnable, Typed};
-    pub use crate::synergy::{CircleFamily, CylinderFamily, PotentialFamily, ProductFamily, RotationFamily, SphereFamily};
-    pub use crate::trace::Trace;
-    pub use crate::uncertainty::{Rng, Schedule};
+    pub use crate::math::synergy::{CircleFamily, CylinderFamily, PotentialFamily, ProductFamily, RotationFamily, SphereFamily};
+    pub use crate::simulation::trace::Trace;
+    pub use crate::math::uncertainty::{Rng, Schedule};
     pub use nalgebra::{Matrix3, SVector, Vector2, Vector3};
 }

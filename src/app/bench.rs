@@ -18,9 +18,9 @@ use std::time::Instant;
 
 use anyhow::Result;
 
-use crate::controller::Law;
-use crate::run::RunRequest;
-use crate::scenario::{self, Prepared, Selection};
+use crate::math::controller::Law;
+use crate::app::run::RunRequest;
+use crate::simulation::scenario::{self, Prepared, Selection};
 use crate::simulation::reference::{Overhead, fastest};
 
 /// The solver against the plain loop for `law` on a prepared scenario.
@@ -65,14 +65,14 @@ fn growth(repeats: usize, dir: &std::path::Path) -> Result<String> {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
         let mut base = None;
         for n in [250, 500, 1000, 2000] {
-            let (secs, _) = pool.install(|| fastest(repeats, || crate::sweep::monte_carlo::monte_carlo(&circle, n, crate::sweep::monte_carlo::Shard::WHOLE, &|| ())));
+            let (secs, _) = pool.install(|| fastest(repeats, || crate::app::sweep::monte_carlo::monte_carlo(&circle, n, crate::app::sweep::monte_carlo::Shard::WHOLE, &|| ())));
             rows(&format!("Monte Carlo, circle, hybrid + nonhybrid, {threads} thread(s)"), &format!("{n} runs"), n as f64 / 250.0, secs, &mut base);
         }
     }
     let circle_all = scenario::load(Some("circle"), None, &["controllers=[\"hybrid\", \"averaged\"]".to_string()])?;
     let mut base = None;
     for f in [1.0, 0.5, 0.25, 0.125] {
-        let (secs, _) = one.install(|| fastest(repeats, || crate::sweep::eps::eps_sweep(&circle_all, &[f])));
+        let (secs, _) = one.install(|| fastest(repeats, || crate::app::sweep::eps::eps_sweep(&circle_all, &[f])));
         rows("eps-sweep, circle, one factor (1 thread)", &format!("f = {f}"), 1.0 / (f * f), secs, &mut base);
     }
     let mut base = None;
@@ -112,16 +112,16 @@ pub fn bench(repeats: usize) -> Result<String> {
 
     let dir = tempfile_dir()?;
     let args = |record: bool| RunRequest { record, ..RunRequest::new(Selection::builtin("all"), dir.clone()) };
-    let (with, _) = fastest(repeats, || crate::run::run(&args(true)).map(|_| ()));
-    let (without, _) = fastest(repeats, || crate::run::run(&args(false)).map(|_| ()));
+    let (with, _) = fastest(repeats, || crate::app::run::run(&args(true)).map(|_| ()));
+    let (without, _) = fastest(repeats, || crate::app::run::run(&args(false)).map(|_| ()));
     md += &format!("\nRecording overhead: `run all` in-process with recordings {:.1} ms, with `--no-record` {:.1} ms: ratio {:.2} (goal <= 1.25).\n", with * 1e3, without * 1e3, with / without);
     md += &recording_costs(repeats, &dir)?;
 
     let (child_secs, peak_kb) = child(&["run", "all", "--out", &dir.to_string_lossy()])?;
     let circle = scenario::load(Some("circle"), None, &["controllers=[\"hybrid\", \"nonhybrid\"]".to_string()])?;
-    let (mc, _) = fastest(repeats, || crate::sweep::monte_carlo::monte_carlo(&circle, 1000, crate::sweep::monte_carlo::Shard::WHOLE, &|| ()));
+    let (mc, _) = fastest(repeats, || crate::app::sweep::monte_carlo::monte_carlo(&circle, 1000, crate::app::sweep::monte_carlo::Shard::WHOLE, &|| ()));
     let circle_all = scenario::load(Some("circle"), None, &[])?;
-    let (eps, _) = fastest(repeats, || crate::sweep::eps::eps_sweep(&circle_all, &[1.0, 0.5, 0.25, 0.125]));
+    let (eps, _) = fastest(repeats, || crate::app::sweep::eps::eps_sweep(&circle_all, &[1.0, 0.5, 0.25, 0.125]));
     md += &sincos_floor(&circle, repeats)?;
     md += &format!(
         "\nGoals ({cores} cores):\n\n| task | measured | goal |\n|---|---|---|\n| `synseek run all` (every built-in scenario, recordings written; a fresh process) | {child_secs:.2} s | <= 1 s |\n| Monte Carlo, 1000 circle states, hybrid and nonhybrid | {mc:.2} s | <= 2.5 s |\n| circle eps-sweep, factors 1 to 1/8 | {eps:.2} s | <= 3 s |\n| peak memory of `run all` | {:.0} MB | <= 200 MB |\n",
@@ -138,8 +138,8 @@ pub fn bench(repeats: usize) -> Result<String> {
 fn recording_costs(repeats: usize, dir: &std::path::Path) -> Result<String> {
     let p = scenario::prepare(scenario::load(Some("circle"), None, &[])?)?;
     let path = dir.join("empty.rrd");
-    let options = crate::record::RecordOptions::default();
-    let (fixed, _) = fastest(repeats.max(5), || crate::record::write_recording(&path, "circle", &p.scene(), &[], &options));
+    let options = crate::io::record::RecordOptions::default();
+    let (fixed, _) = fastest(repeats.max(5), || crate::io::record::write_recording(&path, "circle", &p.scene(), &[], &options));
     let (mut files, mut bytes) = (0, 0);
     for entry in std::fs::read_dir(dir)? {
         let path = entry?.path();
@@ -160,7 +160,7 @@ fn recording_costs(repeats: usize, dir: &std::path::Path) -> Result<String> {
 /// evaluates V_q (a rotation by W/2: a sine and cosine of the state) and then the phase of (11a)
 /// (a sine and cosine of κ V_q), the non-hybrid law the phase only; each needs the one before, so
 /// a step costs at least (2 + 1) × 4 × the latency of one dependent `sin_cos` for the pair.
-fn sincos_floor(circle: &crate::scenario::Source, repeats: usize) -> Result<String> {
+fn sincos_floor(circle: &crate::simulation::scenario::Source, repeats: usize) -> Result<String> {
     let n = 2_000_000u64;
     let (secs, x) = fastest(repeats, || {
         let mut x = 0.1f64;
@@ -173,7 +173,7 @@ fn sincos_floor(circle: &crate::scenario::Source, repeats: usize) -> Result<Stri
     std::hint::black_box(x);
     let latency = secs / n as f64;
     let p = scenario::prepare(circle.clone())?;
-    let steps = p.run(crate::controller::Law::Hybrid).trace.steps as f64;
+    let steps = p.run(crate::math::controller::Law::Hybrid).trace.steps as f64;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get()) as f64;
     let floor = 1000.0 * steps * 4.0 * 3.0 * latency / cores;
     Ok(format!(

@@ -1,13 +1,13 @@
 //! `sweep noise` as a library call: run the noise sweep, write its JSON, CSV, SVG figure and
 //! recording (each written whole, through a temporary file), and return its table.
 
-use crate::sweep::noise::{self, NoiseRequest, noise_sweep};
+use crate::app::sweep::noise::{self, NoiseRequest, noise_sweep};
 use crate::error::InputError;
-use crate::files::{create_dir, write_atomically, write_json};
-use crate::record::{RecordOptions, write_recording};
-use crate::scenario::{self, Selection};
-use crate::study::{StudyOutput, stopped_early};
-use crate::uncertainty::noise::NoiseKind;
+use crate::io::files::{create_dir, write_atomically, write_json};
+use crate::io::record::{RecordOptions, write_recording};
+use crate::simulation::scenario::{self, Selection};
+use crate::app::study::{StudyOutput, stopped_early};
+use crate::math::uncertainty::noise::NoiseKind;
 
 /// `sweep noise`: the q-logic's hysteresis under measurement noise.
 #[derive(Debug, Clone)]
@@ -42,7 +42,7 @@ pub fn sweep_noise(request: &NoiseStudyRequest) -> anyhow::Result<String> {
     let stem = format!("{}.noise-sweep", result.scenario);
     write_json(&out.join(format!("{stem}.json")), &result)?;
     write_atomically(&out.join(format!("{stem}.csv")), noise::csv(&result).as_bytes())?;
-    crate::report::noise_figure::render(&out.join(format!("{stem}.svg")), &result)?;
+    crate::app::report::noise_figure::render(&out.join(format!("{stem}.svg")), &result)?;
     if request.output.record {
         let name = format!("{}-noise-sweep", result.scenario);
         write_recording(&out.join(format!("{stem}.rrd")), &name, &prepared.scene(), &traces, &RecordOptions { seed: result.seed, ..RecordOptions::default() })?;

@@ -13,12 +13,12 @@ use rayon::prelude::*;
 use rerun::grpc_server::GrpcServerSink;
 
 use crate::error::InputError;
-use crate::interrupt::{self, Interrupted};
-use crate::live::{DELIVERY_TIMEOUT, Sink, open, run_scenario};
-use crate::record::LiveRecording;
-use crate::run::{Outcome, prepare_all, scenario_summary};
-use crate::scenario::Selection;
-use crate::summary::table;
+use crate::simulation::interrupt::{self, Interrupted};
+use crate::io::live::{DELIVERY_TIMEOUT, Sink, open, run_scenario};
+use crate::io::record::LiveRecording;
+use crate::app::run::{Outcome, prepare_all, scenario_summary};
+use crate::simulation::scenario::Selection;
+use crate::simulation::summary::table;
 
 /// What `serve` is asked to do.
 #[derive(Debug, Clone, PartialEq)]
@@ -58,9 +58,9 @@ pub fn serve(args: &ServeRequest) -> Result<Outcome> {
     .with_context(|| format!("cannot serve on {addr}"))?;
     let shown = if ip.is_unspecified() { SocketAddr::new(IpAddr::from([127, 0, 0, 1]), args.port) } else { addr };
     let url = format!("rerun+http://{shown}/proxy");
-    let web = args.web.map(|port| crate::record::host_web_viewer(ip, port, &url)).transpose()?;
+    let web = args.web.map(|port| crate::io::record::host_web_viewer(ip, port, &url)).transpose()?;
     let ports: Vec<u16> = std::iter::once(args.port).chain(args.web).collect();
-    if let Some(warning) = crate::record::exposure_warning(ip, &ports) {
+    if let Some(warning) = crate::io::record::exposure_warning(ip, &ports) {
         eprintln!("{warning}");
     }
     say(&format!("serving {} scenario(s) on {addr}: view them with `rerun --connect {url}`{}; stop with Ctrl-C\n", prepared.len(), if ip.is_unspecified() { " (or this machine's address)" } else { "" }))?;

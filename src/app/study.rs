@@ -4,11 +4,11 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::InputError;
-use crate::files::{create_dir, write_atomically, write_json};
+use crate::io::files::{create_dir, write_atomically, write_json};
 use super::study_recordings::{write_eps_recording, write_mc_recording};
-use crate::scenario::{self, Selection};
-use crate::sweep::eps;
-use crate::sweep::monte_carlo::{self, MonteCarlo, Shard};
+use crate::simulation::scenario::{self, Selection};
+use crate::app::sweep::eps;
+use crate::app::sweep::monte_carlo::{self, MonteCarlo, Shard};
 
 /// Where a study writes: its folder, and whether it writes a recording beside its JSON and CSV.
 #[derive(Debug, Clone, PartialEq)]
@@ -51,12 +51,12 @@ pub fn sweep_eps_seeds(request: &EpsRequest, seeds: &[u64]) -> anyhow::Result<St
     let source = request.selection.load_one("sweep eps")?;
     scenario::prepare(source.clone())?;
     let start = std::time::Instant::now();
-    let result = crate::sweep::eps_seeds::eps_sweep_seeds(&source, &request.factors, seeds)?;
+    let result = crate::app::sweep::eps_seeds::eps_sweep_seeds(&source, &request.factors, seeds)?;
     stopped_early()?;
     let secs = start.elapsed().as_secs_f64();
     create_dir(&request.output.out)?;
     write_json(&request.output.out.join(format!("{}.eps-sweep-seeds.json", result.scenario)), &result)?;
-    Ok(format!("{}took {secs:.2} s\n", crate::sweep::eps_seeds::table(&result)))
+    Ok(format!("{}took {secs:.2} s\n", crate::app::sweep::eps_seeds::table(&result)))
 }
 
 /// Runs an eps-sweep, writes its JSON and recording, and returns its table.
@@ -64,7 +64,7 @@ pub fn sweep_eps(request: &EpsRequest) -> anyhow::Result<String> {
     let source = request.selection.load_one("sweep eps")?;
     scenario::prepare(source.clone())?;
     let start = std::time::Instant::now();
-    let bar = crate::progress::bar(2 * request.factors.len() as u64);
+    let bar = crate::app::progress::bar(2 * request.factors.len() as u64);
     let (result, curves) = eps::eps_sweep_with(&source, &request.factors, &|| bar.inc(1))?;
     bar.finish_and_clear();
     stopped_early()?;
@@ -91,7 +91,7 @@ pub fn sweep_monte_carlo(request: &MonteCarloRequest) -> anyhow::Result<String> 
     }
     let pool = rayon::ThreadPoolBuilder::new().num_threads(request.threads.unwrap_or(0)).build()?;
     let todo = (0..request.runs).filter(|i| i % shard.count == shard.index - 1).count() as u64;
-    let bar = crate::progress::bar(todo);
+    let bar = crate::app::progress::bar(todo);
     let start = std::time::Instant::now();
     let mc = pool.install(|| monte_carlo::monte_carlo(&source, request.runs, shard, &|| bar.inc(1)))?;
     bar.finish_and_clear();
@@ -115,7 +115,7 @@ pub fn sweep_merge(files: &[PathBuf], out: &Path) -> anyhow::Result<String> {
             Ok((f.display().to_string(), mc))
         })
         .collect::<Result<_, InputError>>()?;
-    crate::sweep::shards::check_complete(&named)?;
+    crate::app::sweep::shards::check_complete(&named)?;
     let parts: Vec<MonteCarlo> = named.into_iter().map(|(_, mc)| mc).collect();
     let mc = monte_carlo::merge(&parts)?;
     create_dir(out)?;
@@ -125,14 +125,14 @@ pub fn sweep_merge(files: &[PathBuf], out: &Path) -> anyhow::Result<String> {
 
 /// A study whose runs a signal cut short would report wrong rates and errors: write nothing.
 pub(crate) fn stopped_early() -> anyhow::Result<()> {
-    if crate::interrupt::requested() {
-        return Err(crate::interrupt::Interrupted("the study's runs were stopped early, so nothing was written".into()).into());
+    if crate::simulation::interrupt::requested() {
+        return Err(crate::simulation::interrupt::Interrupted("the study's runs were stopped early, so nothing was written".into()).into());
     }
     Ok(())
 }
 
 /// The study's JSON and CSV, and its recording if `record` gives the scene.
-fn write_outputs(out: &Path, stem: &str, mc: &MonteCarlo, record: Option<crate::scene::Scene>) -> anyhow::Result<()> {
+fn write_outputs(out: &Path, stem: &str, mc: &MonteCarlo, record: Option<crate::example::scene::Scene>) -> anyhow::Result<()> {
     write_json(&out.join(format!("{stem}.json")), mc)?;
     write_atomically(&out.join(format!("{stem}.csv")), monte_carlo::csv(mc).as_bytes())?;
     if let Some(scene) = record {

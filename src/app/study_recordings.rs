@@ -7,10 +7,10 @@ use anyhow::Result;
 use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial2DView, Spatial3DView, TimePanel, TimeSeriesView, Vertical};
 
-use crate::record::save_atomically;
-use crate::scene::{Scene, SceneDim};
-use crate::sweep::eps::{EpsSweep, ErrorCurve};
-use crate::sweep::monte_carlo::MonteCarlo;
+use crate::io::record::save_atomically;
+use crate::example::scene::{Scene, SceneDim};
+use crate::app::sweep::eps::{EpsSweep, ErrorCurve};
+use crate::app::sweep::monte_carlo::MonteCarlo;
 
 fn panels(b: Blueprint) -> Blueprint {
     b.with_time_panel(TimePanel::new().with_timeline("t").with_state(PanelState::Collapsed))
@@ -60,10 +60,10 @@ pub fn write_mc_recording(path: &Path, mc: &MonteCarlo, scene: &Scene) -> Result
     let bp = panels(Blueprint::new(Horizontal::new(views)));
     save_atomically(path, "synseek", &format!("{}-monte-carlo-seed-{}", mc.scenario, mc.seed), bp, |rec| {
         let starts: Vec<[f32; 3]> = mc.runs.iter().map(|r| r.start).collect();
-        crate::record::world::log_world(rec, scene, starts.iter())?;
+        crate::io::record::world::log_world(rec, scene, starts.iter())?;
         for c in &mc.controllers {
             if scene.dim == SceneDim::Two {
-                crate::record::world::flip_y(rec, &format!("/{}", c.controller))?;
+                crate::io::record::world::flip_y(rec, &format!("/{}", c.controller))?;
             }
             for (leaf, ok, color) in [("success", true, [40, 200, 80, 255]), ("failure", false, [230, 40, 40, 255])] {
                 let pts: Vec<[f32; 3]> = mc.runs.iter().filter(|r| r.controller == c.controller && r.success == ok).map(|r| r.start).collect();

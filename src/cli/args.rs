@@ -5,16 +5,16 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 use crate::error::InputError;
-use crate::run::RunRequest;
-use crate::scenario::{Registry, Selection};
-use crate::serve::ServeRequest;
-use crate::study::{EpsRequest, MonteCarloRequest, StudyOutput};
-use crate::sweep::noise::NoiseRequest;
-use crate::noise_study::NoiseStudyRequest;
-use crate::sweep::monte_carlo::Shard;
+use crate::app::run::RunRequest;
+use crate::simulation::scenario::{Registry, Selection};
+use crate::app::serve::ServeRequest;
+use crate::app::study::{EpsRequest, MonteCarloRequest, StudyOutput};
+use crate::app::sweep::noise::NoiseRequest;
+use crate::app::noise_study::NoiseStudyRequest;
+use crate::app::sweep::monte_carlo::Shard;
 
 /// Where `run --connect` streams unless given a URL (the Rerun viewer's default).
-const DEFAULT_URL: &str = crate::live::DEFAULT_URL;
+const DEFAULT_URL: &str = crate::io::live::DEFAULT_URL;
 
 /// The whole command line.
 #[derive(Debug, Parser)]
@@ -77,7 +77,7 @@ pub enum Command {
         files: Vec<PathBuf>,
         /// csv or parquet.
         #[arg(long, default_value = "csv")]
-        format: crate::export::Format,
+        format: crate::io::export::Format,
         /// Output folder (default: the recording's own folder; `.` for standard input).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -152,7 +152,7 @@ pub struct RunCommand {
     pub connect: Option<String>,
     /// Also write every run as a hybrid arc (t, j, state, signals) in this format (csv or parquet).
     #[arg(long, value_name = "FORMAT")]
-    pub export: Option<crate::export::Format>,
+    pub export: Option<crate::io::export::Format>,
     /// Write the recordings to standard output (one stream, for `| rerun -`) instead of files, and
     /// the tables to standard error.
     #[arg(long)]
@@ -188,7 +188,7 @@ pub struct ServeCommand {
     #[arg(long)]
     pub web: bool,
     /// Port of the web viewer (with --web).
-    #[arg(long = "web-port", default_value_t = crate::record::DEFAULT_WEB_PORT)]
+    #[arg(long = "web-port", default_value_t = crate::io::record::DEFAULT_WEB_PORT)]
     pub web_port: u16,
 }
 
@@ -276,7 +276,7 @@ pub fn eps_request(registry: &Registry, scenario: &ScenarioArgs, output: &Output
 pub fn monte_carlo_request(registry: &Registry, scenario: &ScenarioArgs, output: &OutputArgs, runs: usize, threads: Option<usize>, shard: Option<&str>) -> Result<MonteCarloRequest, InputError> {
     let shard = match shard {
         Some(text) => Shard::parse(text)?,
-        None => crate::sweep::shards::shard_from_slurm(|k| std::env::var(k).ok())?.unwrap_or(Shard::WHOLE),
+        None => crate::app::sweep::shards::shard_from_slurm(|k| std::env::var(k).ok())?.unwrap_or(Shard::WHOLE),
     };
     Ok(MonteCarloRequest { selection: scenario.selection(registry), runs, threads, shard, output: output.study() })
 }
@@ -284,7 +284,7 @@ pub fn monte_carlo_request(registry: &Registry, scenario: &ScenarioArgs, output:
 /// The noise sweep's request (`--kind` parsed).
 #[allow(clippy::too_many_arguments)]
 pub fn noise_request(registry: &Registry, scenario: &ScenarioArgs, output: &OutputArgs, levels: &[f64], deltas: &[f64], runs: usize, kind: &str, hold: Option<f64>) -> Result<NoiseStudyRequest, InputError> {
-    let kind = crate::noise_study::parse_kind(kind)?;
+    let kind = crate::app::noise_study::parse_kind(kind)?;
     let sweep = NoiseRequest { levels: levels.to_vec(), deltas: deltas.to_vec(), runs, kind, hold };
     Ok(NoiseStudyRequest { selection: scenario.selection(registry), sweep, output: output.study() })
 }

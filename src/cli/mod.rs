@@ -25,9 +25,9 @@ use clap::Parser;
 
 use args::{Cli, Command, SweepCommand};
 use crate::error::InputError;
-use crate::interrupt::{self, Interrupted};
-use crate::run::Outcome;
-use crate::scenario::Registry;
+use crate::simulation::interrupt::{self, Interrupted};
+use crate::app::run::Outcome;
+use crate::simulation::scenario::Registry;
 
 /// The program's `main`: the command line of the process, for the systems of `registry`. Installs
 /// the one-line panic message, the Rerun SDK's logger and the signal handler (once per process).
@@ -45,7 +45,7 @@ pub fn main(registry: Registry) -> ExitCode {
     }));
     // The Rerun SDK's own warnings (a viewer that went away, dropped data) reach the user on
     // standard error; RUST_LOG chooses how much (default: warnings and errors).
-    crate::logging::install();
+    crate::io::logging::install();
     if let Err(e) = interrupt::install() {
         say_err(&format!("synseek: warning: cannot handle interrupts ({e}); Ctrl-C will stop at once"));
     }
@@ -110,11 +110,11 @@ fn outcome_code(outcome: Outcome) -> u8 {
 fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
     match command {
         Command::List { json } => {
-            say(&if json { crate::run::list_json(registry)? } else { crate::run::list(registry)? })?;
+            say(&if json { crate::app::run::list_json(registry)? } else { crate::app::run::list(registry)? })?;
             Ok(0)
         }
         Command::Run(cmd) => {
-            let (printed, outcome) = crate::run::run(&cmd.request(registry))?;
+            let (printed, outcome) = crate::app::run::run(&cmd.request(registry))?;
             if cmd.stdout {
                 say_err(printed.trim_end()); // standard output carries the recording
             } else {
@@ -127,28 +127,28 @@ fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
             Ok(outcome_code(outcome))
         }
         // Stopping a server with a signal is its normal end (exit 0, or 3 if a run was abnormal).
-        Command::Serve(cmd) => Ok(outcome_code(crate::serve::serve(&cmd.request(registry))?)),
+        Command::Serve(cmd) => Ok(outcome_code(crate::app::serve::serve(&cmd.request(registry))?)),
         Command::Sweep(command) => {
             let printed = match command {
-                SweepCommand::Eps { scenario, output, factors, seeds: None } => crate::study::sweep_eps(&args::eps_request(registry, &scenario, &output, &factors))?,
+                SweepCommand::Eps { scenario, output, factors, seeds: None } => crate::app::study::sweep_eps(&args::eps_request(registry, &scenario, &output, &factors))?,
                 SweepCommand::Eps { scenario, output, factors, seeds: Some(seeds) } => {
-                    crate::study::sweep_eps_seeds(&args::eps_request(registry, &scenario, &output, &factors), &crate::report::parse_seeds(&seeds)?)?
+                    crate::app::study::sweep_eps_seeds(&args::eps_request(registry, &scenario, &output, &factors), &crate::app::report::parse_seeds(&seeds)?)?
                 }
                 SweepCommand::MonteCarlo { scenario, output, runs, threads, shard } => {
-                    crate::study::sweep_monte_carlo(&args::monte_carlo_request(registry, &scenario, &output, runs, threads, shard.as_deref())?)?
+                    crate::app::study::sweep_monte_carlo(&args::monte_carlo_request(registry, &scenario, &output, runs, threads, shard.as_deref())?)?
                 }
                 SweepCommand::Noise { scenario, output, levels, deltas, runs, kind, hold } => {
-                    crate::noise_study::sweep_noise(&args::noise_request(registry, &scenario, &output, &levels, &deltas, runs, &kind, hold)?)?
+                    crate::app::noise_study::sweep_noise(&args::noise_request(registry, &scenario, &output, &levels, &deltas, runs, &kind, hold)?)?
                 }
-                SweepCommand::Merge { files, out } => crate::study::sweep_merge(&files, &out)?,
+                SweepCommand::Merge { files, out } => crate::app::study::sweep_merge(&files, &out)?,
             };
             say(&printed)?;
             Ok(0)
         }
         Command::Report { out, seeds, readme } => {
-            let seeds = crate::report::parse_seeds(&seeds)?;
-            let bar = crate::progress::bar(0);
-            crate::report::report_with(registry, &out, &seeds, readme.as_deref(), &|total| match total {
+            let seeds = crate::app::report::parse_seeds(&seeds)?;
+            let bar = crate::app::progress::bar(0);
+            crate::app::report::report_with(registry, &out, &seeds, readme.as_deref(), &|total| match total {
                 Some(n) => bar.set_length(n),
                 None => bar.inc(1),
             })?;
@@ -157,9 +157,9 @@ fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
             Ok(0)
         }
         Command::Bench { repeats, readme } => {
-            let md = crate::bench::bench(repeats)?;
+            let md = crate::app::bench::bench(repeats)?;
             if let Some(readme) = readme {
-                crate::report::replace_block(&readme, "<!-- bench:begin (output of synseek bench) -->", "<!-- bench:end -->", &md)?;
+                crate::app::report::replace_block(&readme, "<!-- bench:begin (output of synseek bench) -->", "<!-- bench:end -->", &md)?;
             }
             say(&md)?;
             Ok(0)
@@ -168,7 +168,7 @@ fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
             let mut code = 0;
             let mut infos = Vec::new();
             for f in files {
-                match crate::record::inspect(&f) {
+                match crate::io::record::inspect(&f) {
                     Ok(info) if json => infos.push(serde_json::json!({"file": f.display().to_string(), "recording": info})),
                     Ok(info) => say(&format!("{}\n{info}\n", f.display()))?,
                     Err(e) => {
@@ -188,7 +188,7 @@ fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
                     Some(p) if !p.as_os_str().is_empty() && f != std::path::Path::new("-") => p.to_path_buf(),
                     _ => ".".into(),
                 });
-                for written in crate::export::export_recording(&f, format, &dir)? {
+                for written in crate::io::export::export_recording(&f, format, &dir)? {
                     say(&format!("wrote {}\n", written.display()))?;
                 }
             }

@@ -4,11 +4,11 @@
 use nalgebra::{SVector, Vector2};
 
 use super::{Example, Initial, StudyExample, TrackingMetric, point3};
-use crate::manifold::{Sphere, sampler};
-use crate::plant::Plant;
-use crate::scene::{Projection, Scene, SceneDim, SceneItem};
-use crate::uncertainty::Rng;
-use crate::synergy::CircleFamily;
+use crate::math::manifold::{Sphere, sampler};
+use crate::math::plant::Plant;
+use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
+use crate::math::uncertainty::Rng;
+use crate::math::synergy::CircleFamily;
 
 /// The plant on S1: one input, b_1(p) = S p.
 #[derive(Debug, Clone, Copy)]
@@ -42,8 +42,8 @@ impl Example<2> for Circle {
     type Family = CircleFamily;
 
     /// Noise displaces the point as `uncertainty::noise` describes for this space.
-    fn displacement(&self) -> Option<crate::uncertainty::noise::Displacement> {
-        Some(crate::uncertainty::noise::Displacement::Circle)
+    fn displacement(&self) -> Option<crate::math::uncertainty::noise::Displacement> {
+        Some(crate::math::uncertainty::noise::Displacement::Circle)
     }
     fn plant(&self) -> &CirclePlant {
         &CirclePlant

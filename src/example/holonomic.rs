@@ -7,13 +7,13 @@
 use nalgebra::SVector;
 
 use super::{Example, Initial, StudyExample, TrackingMetric, Vehicle};
-use crate::controller::EsInput;
-use crate::manifold::Cylinder;
-use crate::obstacle::Diffeomorphism;
-use crate::plant::Plant;
-use crate::scene::{Projection, Scene, SceneDim};
-use crate::uncertainty::Rng;
-use crate::synergy::CylinderFamily;
+use crate::math::controller::EsInput;
+use crate::math::manifold::Cylinder;
+use crate::math::obstacle::Diffeomorphism;
+use crate::math::plant::Plant;
+use crate::example::scene::{Projection, Scene, SceneDim};
+use crate::math::uncertainty::Rng;
+use crate::math::synergy::CylinderFamily;
 
 /// The single integrator in the chart: two inputs, b_i(p) = Dφ(φ^-1(p)) e_i.
 #[derive(Debug, Clone, Copy)]
@@ -58,8 +58,8 @@ impl Example<3> for Holonomic {
     type Family = CylinderFamily;
 
     /// Noise displaces the point as `uncertainty::noise` describes for this space.
-    fn displacement(&self) -> Option<crate::uncertainty::noise::Displacement> {
-        Some(crate::uncertainty::noise::Displacement::Plane(self.vehicle.chart))
+    fn displacement(&self) -> Option<crate::math::uncertainty::noise::Displacement> {
+        Some(crate::math::uncertainty::noise::Displacement::Plane(self.vehicle.chart))
     }
     fn plant(&self) -> &HolonomicPlant {
         &self.plant
@@ -119,7 +119,7 @@ mod tests {
     use nalgebra::{Vector2, Vector3};
 
     use super::*;
-    use crate::obstacle::{Obstacle, ShapeConfig};
+    use crate::math::obstacle::{Obstacle, ShapeConfig};
 
     fn example() -> Holonomic {
         let o = Obstacle::new(ShapeConfig::Disk { center: [0.0, 0.0], radius: 1.0 }, 0.05);

@@ -24,13 +24,13 @@ pub use vehicle::Vehicle;
 
 use nalgebra::SVector;
 
-use crate::controller::EsInput;
-use crate::perturbation::Perturbation;
-use crate::plant::Plant;
-use crate::scene::{Projection, Scene};
-use crate::rng::Rng;
-use crate::synergy::PotentialFamily;
-use crate::uncertainty::noise::Displacement;
+use crate::math::controller::EsInput;
+use crate::math::perturbation::Perturbation;
+use crate::math::plant::Plant;
+use crate::example::scene::{Projection, Scene};
+use crate::math::rng::Rng;
+use crate::math::synergy::PotentialFamily;
+use crate::math::uncertainty::noise::Displacement;
 
 /// One of the paper's examples, instantiated from a scenario.
 pub trait Example<const N: usize>: Sync {

@@ -11,13 +11,13 @@
 use nalgebra::{SVector, Vector2, Vector3};
 
 use super::{Example, Initial, StudyExample, TrackingMetric, Vehicle};
-use crate::controller::EsInput;
-use crate::manifold::{Cylinder, sampler};
-use crate::obstacle::Diffeomorphism;
-use crate::plant::Plant;
-use crate::scene::{Projection, Scene, SceneDim};
-use crate::uncertainty::Rng;
-use crate::synergy::CylinderFamily;
+use crate::math::controller::EsInput;
+use crate::math::manifold::{Cylinder, sampler};
+use crate::math::obstacle::Diffeomorphism;
+use crate::math::plant::Plant;
+use crate::example::scene::{Projection, Scene, SceneDim};
+use crate::math::uncertainty::Rng;
+use crate::math::synergy::CylinderFamily;
 
 /// The unicycle in the chart: input 1 drives along the heading, input 2 turns it.
 #[derive(Debug, Clone, Copy)]
@@ -104,8 +104,8 @@ impl Example<5> for Nonholonomic {
     type Family = CylinderFamily;
 
     /// Noise displaces the point as `uncertainty::noise` describes for this space.
-    fn displacement(&self) -> Option<crate::uncertainty::noise::Displacement> {
-        Some(crate::uncertainty::noise::Displacement::Plane(self.vehicle.chart))
+    fn displacement(&self) -> Option<crate::math::uncertainty::noise::Displacement> {
+        Some(crate::math::uncertainty::noise::Displacement::Plane(self.vehicle.chart))
     }
     fn plant(&self) -> &NonholonomicPlant {
         &self.plant
@@ -174,8 +174,8 @@ impl StudyExample<5> for Nonholonomic {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::obstacle::{Obstacle, ShapeConfig};
-    use crate::plant::drive;
+    use crate::math::obstacle::{Obstacle, ShapeConfig};
+    use crate::math::plant::drive;
 
     fn example() -> Nonholonomic {
         let o = Obstacle::new(ShapeConfig::Disk { center: [0.0, 0.0], radius: 1.0 }, 0.05);
@@ -209,7 +209,7 @@ mod tests {
         let e = example();
         let hol = super::super::HolonomicPlant { chart: e.vehicle.chart };
         let p = e.initial();
-        let grad = crate::synergy::grad_v_q(e.family(), &p, 1);
+        let grad = crate::math::synergy::grad_v_q(e.family(), &p, 1);
         let f = e.plant.averaged_flow(&p, &grad, &[-1], 2.0);
         let g3 = mu(&grad);
         let fh = hol.averaged_flow(&mu(&p), &g3, &[1, 1], 2.0);

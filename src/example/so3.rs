@@ -5,12 +5,12 @@
 use nalgebra::{Matrix3, SVector, Vector3};
 
 use super::{Example, Initial, StudyExample, TrackingMetric};
-use crate::manifold::{Rotations, sampler};
-use crate::manifold::rotation::{hat, unvec, vec};
-use crate::plant::Plant;
-use crate::scene::{Projection, Scene, SceneDim, SceneItem};
-use crate::uncertainty::Rng;
-use crate::synergy::RotationFamily;
+use crate::math::manifold::{Rotations, sampler};
+use crate::math::manifold::rotation::{hat, unvec, vec};
+use crate::math::plant::Plant;
+use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
+use crate::math::uncertainty::Rng;
+use crate::math::synergy::RotationFamily;
 
 /// The attitude kinematics: three body-axis inputs.
 #[derive(Debug, Clone, Copy)]
@@ -46,8 +46,8 @@ impl Example<9> for RigidBody {
     type Family = RotationFamily;
 
     /// Noise displaces the point as `uncertainty::noise` describes for this space.
-    fn displacement(&self) -> Option<crate::uncertainty::noise::Displacement> {
-        Some(crate::uncertainty::noise::Displacement::Body)
+    fn displacement(&self) -> Option<crate::math::uncertainty::noise::Displacement> {
+        Some(crate::math::uncertainty::noise::Displacement::Body)
     }
     fn plant(&self) -> &AttitudePlant {
         &AttitudePlant

@@ -4,11 +4,11 @@
 use nalgebra::{SVector, Vector3};
 
 use super::{Example, Initial, StudyExample, TrackingMetric, point3};
-use crate::manifold::{Sphere, sampler};
-use crate::plant::Plant;
-use crate::scene::{Projection, Scene, SceneDim, SceneItem};
-use crate::uncertainty::Rng;
-use crate::synergy::SphereFamily;
+use crate::math::manifold::{Sphere, sampler};
+use crate::math::plant::Plant;
+use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
+use crate::math::uncertainty::Rng;
+use crate::math::synergy::SphereFamily;
 
 /// The plant on S2: three inputs, b_i(p) = e_i - <p, e_i> p (the projected coordinate axes).
 #[derive(Debug, Clone, Copy)]
@@ -43,8 +43,8 @@ impl Example<3> for Sphere2 {
     type Family = SphereFamily;
 
     /// Noise displaces the point as `uncertainty::noise` describes for this space.
-    fn displacement(&self) -> Option<crate::uncertainty::noise::Displacement> {
-        Some(crate::uncertainty::noise::Displacement::Sphere)
+    fn displacement(&self) -> Option<crate::math::uncertainty::noise::Displacement> {
+        Some(crate::math::uncertainty::noise::Displacement::Sphere)
     }
     fn plant(&self) -> &SpherePlant {
         &SpherePlant

@@ -5,11 +5,11 @@
 
 use nalgebra::{Vector2, Vector3};
 
-use crate::obstacle::{Diffeomorphism, Obstacle};
-use crate::perturbation::Perturbation;
-use crate::scene::SceneItem;
-use crate::synergy::{CircleFamily, CylinderFamily};
-use crate::uncertainty::Rng;
+use crate::math::obstacle::{Diffeomorphism, Obstacle};
+use crate::math::perturbation::Perturbation;
+use crate::example::scene::SceneItem;
+use crate::math::synergy::{CircleFamily, CylinderFamily};
+use crate::math::uncertainty::Rng;
 
 /// Vertices of the polygon that draws a disk's outline.
 const DISK_VERTICES: usize = 128;
@@ -141,7 +141,7 @@ impl Vehicle {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::obstacle::ShapeConfig;
+    use crate::math::obstacle::ShapeConfig;
 
     fn paper() -> Vehicle {
         let o = Obstacle::new(ShapeConfig::Disk { center: [0.0, 0.0], radius: 1.0 }, 0.05);

@@ -19,8 +19,8 @@ use rerun::grpc_server::GrpcServerSink;
 use rerun::sink::{LogSink, SinkFlushError};
 
 use crate::error::InputError;
-use crate::record::{LiveRecording, RecordOptions, live_builder};
-use crate::scenario::Prepared;
+use crate::io::record::{LiveRecording, RecordOptions, live_builder};
+use crate::simulation::scenario::Prepared;
 use crate::simulation::RunOutput;
 
 /// Where a viewer listens unless told otherwise (the Rerun viewer's default).

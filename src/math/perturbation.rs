@@ -5,7 +5,7 @@
 
 use nalgebra::SVector;
 
-use crate::manifold::Manifold;
+use crate::math::manifold::Manifold;
 
 /// d(p) with amplitude a, radius r, towards p#.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,7 +47,7 @@ mod tests {
     use nalgebra::Vector2;
 
     use super::*;
-    use crate::manifold::Sphere;
+    use crate::math::manifold::Sphere;
 
     #[test]
     fn vanishes_outside_its_radius_and_pulls_towards_p_sharp() {

@@ -4,7 +4,7 @@
 
 use nalgebra::SVector;
 
-use crate::manifold::Manifold;
+use crate::math::manifold::Manifold;
 
 /// The most inputs a plant may have (the examples have at most 3).
 pub const MAX_INPUTS: usize = 4;

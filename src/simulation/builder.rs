@@ -5,13 +5,13 @@
 use nalgebra::Vector2;
 
 use super::RunSettings;
-use crate::checks::Checker;
-use crate::controller::{EsInput, MinimumSeeking, Oscillator};
+use crate::simulation::checks::Checker;
+use crate::math::controller::{EsInput, MinimumSeeking, Oscillator};
 use crate::error::InputError;
 use crate::example::Example;
-use crate::hybrid::SolverOptions;
-use crate::plant::Plant;
-use crate::uncertainty::{AutomatonParams, check_bounds, generate};
+use crate::math::hybrid::SolverOptions;
+use crate::math::plant::Plant;
+use crate::math::uncertainty::{AutomatonParams, check_bounds, generate};
 
 /// The parameters of a run, with defaults: the law (11) with γ = 1, κ = 4, ε = 1/sqrt(4π) (the
 /// circle's), periods T_i = 1, 2, ... (one per oscillator the example's inputs use), δ = 1/4;
@@ -137,8 +137,8 @@ impl RunSettingsBuilder {
         ck.positive("chi_1", chi_1)?;
         ck.open("chi_2", chi_2, 0.0, 1.0)?;
         ck.positive("t_0", t_0)?;
-        if chi_1 * t_end > crate::checks::MAX_SWITCHES {
-            return crate::error::refuse(ck.origin, "chi_1", format!("chi_1 × t_end = {}: the schedule would switch up to that many times; at most {:e} are allowed", crate::checks::num(chi_1 * t_end), crate::checks::MAX_SWITCHES));
+        if chi_1 * t_end > crate::simulation::checks::MAX_SWITCHES {
+            return crate::error::refuse(ck.origin, "chi_1", format!("chi_1 × t_end = {}: the schedule would switch up to that many times; at most {:e} are allowed", crate::simulation::checks::num(chi_1 * t_end), crate::simulation::checks::MAX_SWITCHES));
         }
         let r = example.plant().directions();
         let theta0 = self.theta0.unwrap_or_else(|| vec![1; r]);

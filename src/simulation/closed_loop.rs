@@ -12,14 +12,14 @@ use std::cell::{Cell, RefCell};
 
 use nalgebra::{SVector, Vector2};
 
-use crate::controller::{Drives, Law, MinimumSeeking, StageEtas};
+use crate::math::controller::{Drives, Law, MinimumSeeking, StageEtas, averaged_inputs, synergistic_inputs};
 use crate::example::Example;
-use crate::hybrid::{HybridSystem, State};
-use crate::manifold::Manifold;
-use crate::plant::{MAX_INPUTS, Plant, drive};
-use crate::synergy::{PotentialFamily, best_mode, grad_v_q, mu};
-use crate::uncertainty::Schedule;
-use crate::uncertainty::noise::HeldNoise;
+use crate::math::hybrid::{HybridSystem, State};
+use crate::math::manifold::Manifold;
+use crate::math::plant::{MAX_INPUTS, Plant, drive};
+use crate::math::synergy::{PotentialFamily, best_mode, grad_v_q, mu};
+use crate::math::uncertainty::Schedule;
+use crate::math::uncertainty::noise::HeldNoise;
 
 /// The discrete state: logic mode q ∈ {1, ..., |Q|} and θ interval index k.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -121,7 +121,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     }
 
     /// The held displacements of interval k (computed from (p, q) if they are adversarial and new).
-    fn held(&self, k: u64, p: &SVector<f64, N>, q: usize) -> Option<crate::uncertainty::noise::Held> {
+    fn held(&self, k: u64, p: &SVector<f64, N>, q: usize) -> Option<crate::math::uncertainty::noise::Held> {
         // The adversary maximises g = V_q - min_{q' != q} V_q' (μ = max(g, 0), `uncertainty::noise`).
         let gap = |x: &SVector<f64, N>| {
             let others = (1..=self.family.modes()).filter(|&m| m != q).map(|m| self.family.v_q(x, m)).fold(f64::INFINITY, f64::min);
@@ -131,7 +131,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     }
 
     /// The noise's held displacements of interval k, if they were met (for observers and tests).
-    pub fn noise_held(&self, k: u64) -> Option<crate::uncertainty::noise::Held> {
+    pub fn noise_held(&self, k: u64) -> Option<crate::math::uncertainty::noise::Held> {
         self.noise.as_ref().and_then(|n| n.cached(k))
     }
 
@@ -161,33 +161,15 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     fn inputs_in(&self, t: f64, x: &SVector<f64, N>, d: &Mode, k: u64) -> [f64; MAX_INPUTS] {
         let pm = self.measured_point(k, x, d.q);
         let p = &pm;
-        let r = self.plant.inputs();
         let mut u = [0.0; MAX_INPUTS];
-        let mut fill = |f: &dyn Fn(usize) -> f64| {
-            for (i, ui) in u.iter_mut().enumerate().take(r) {
-                *ui = f(i);
-            }
-        };
         match self.law {
             Law::Hybrid | Law::Nonhybrid | Law::FixedMode => {
                 let phase = self.es.phase(self.potential(p, d.q));
                 return self.drives.inputs(phase, &self.etas(t));
             }
-            Law::Averaged => {
-                // u_i = -γ <∇V, θ_i b_i> (eq. (9)); shown for reference, the flow uses the plant's
-                // averaged field (which differs for the nonholonomic vehicle).
-                let g = grad_v_q(self.family, p, d.q);
-                let theta = self.schedule.theta(d.k);
-                fill(&|i| {
-                    let th = self.plant.direction_of(i).map_or(1.0, |k| theta[k] as f64);
-                    -self.es.gamma * th * g.dot(&self.plant.b(x, i))
-                });
-            }
-            Law::Synergistic => {
-                // Designed for θ = 1: u_i = -γ <∇V_q, b_i>.
-                let g = grad_v_q(self.family, p, d.q);
-                fill(&|i| -self.es.gamma * g.dot(&self.plant.b(x, i)));
-            }
+            // Shown for reference; the averaged flow is the plant's averaged field.
+            Law::Averaged => averaged_inputs(self.plant, x, &grad_v_q(self.family, p, d.q), self.schedule.theta(d.k), self.es.gamma, &mut u),
+            Law::Synergistic => synergistic_inputs(self.plant, x, &grad_v_q(self.family, p, d.q), self.es.gamma, &mut u),
         }
         u
     }

@@ -7,12 +7,12 @@ use std::fmt::Debug;
 
 use super::reference::{Overhead, overhead};
 use super::{RunOutput, RunSettings, run_watched};
-use crate::controller::{EsInput, Law};
+use crate::math::controller::{EsInput, Law};
 use crate::error::InputError;
 use crate::example::{Initial, StudyExample, TrackingMetric};
-use crate::scene::{Projection, Scene};
-use crate::trace::Trace;
-use crate::uncertainty::Rng;
+use crate::example::scene::{Projection, Scene};
+use crate::simulation::trace::Trace;
+use crate::math::uncertainty::Rng;
 
 /// A built example, whatever its dimension.
 pub trait Runnable: Send + Sync + Debug {
@@ -42,7 +42,7 @@ pub trait Runnable: Send + Sync + Debug {
     fn solver_overhead(&self, law: Law, settings: &RunSettings, repeats: usize) -> Overhead;
     /// The initial state p(0) in the state's coordinates (`perturbation.toward` is built as one).
     fn initial_state(&self) -> Vec<f64>;
-    /// An estimate of the Lipschitz constant of μ along `trace` (see [`lipschitz_along`]).
+    /// An estimate of the Lipschitz constant of μ along `trace` (the largest difference quotient of μ along the run's samples).
     fn mu_lipschitz(&self, trace: &Trace) -> f64;
     /// The typed example, for code that knows which it is (`downcast_ref::<Typed<N, E>>()`).
     fn as_any(&self) -> &dyn Any;
@@ -81,7 +81,7 @@ where
         self.0.attitude(&self.0.initial()).is_some()
     }
     fn modes(&self) -> usize {
-        crate::synergy::PotentialFamily::modes(self.0.family())
+        crate::math::synergy::PotentialFamily::modes(self.0.family())
     }
     fn display(&self, p: &[f64]) -> [f32; 3] {
         self.0.display(&nalgebra::SVector::<f64, N>::from_column_slice(p))
@@ -118,13 +118,13 @@ pub fn lipschitz_along<const N: usize, E: crate::example::Example<N>>(e: &E, sta
     for (x, q) in states.iter().zip(q) {
         let x = nalgebra::SVector::<f64, N>::from_column_slice(x);
         let q = *q as usize;
-        let m0 = crate::synergy::mu(e.family(), &x, q);
+        let m0 = crate::math::synergy::mu(e.family(), &x, q);
         for w in &dirs {
             for sign in [1e-4, -1e-4] {
                 let y = d.apply(&x, &[w[0] * sign, w[1] * sign, w[2] * sign]);
                 let dist = d.distance(&x, &y);
                 if dist > 0.0 {
-                    l = l.max((crate::synergy::mu(e.family(), &y, q) - m0).abs() / dist);
+                    l = l.max((crate::math::synergy::mu(e.family(), &y, q) - m0).abs() / dist);
                 }
             }
         }

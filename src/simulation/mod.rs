@@ -12,6 +12,7 @@ mod erased;
 pub mod interrupt;
 pub mod reference;
 pub mod scenario;
+pub mod signals;
 pub mod summary;
 pub mod trace;
 pub mod validate;
@@ -21,13 +22,13 @@ pub use erased::{Runnable, Typed};
 
 use std::time::Instant;
 
-use crate::closed_loop::{ClosedLoop, Mode};
-use crate::controller::{Law, MinimumSeeking};
+use crate::simulation::closed_loop::{ClosedLoop, Mode};
+use crate::math::controller::{Law, MinimumSeeking};
 use crate::example::Example;
-use crate::hybrid::{HybridTime, Observer, SolverOptions, State, Termination, simulate};
-use crate::plant::Plant;
-use crate::trace::{Event, EventKind, Trace};
-use crate::uncertainty::Schedule;
+use crate::math::hybrid::{HybridTime, Observer, SolverOptions, State, Termination, simulate};
+use crate::math::plant::Plant;
+use crate::simulation::trace::{Event, EventKind, Trace};
+use crate::math::uncertainty::Schedule;
 
 /// The validated parameters a run needs besides the example.
 #[derive(Debug, Clone)]
@@ -43,7 +44,7 @@ pub struct RunSettings {
     /// The point the pull is towards, in the state's coordinates, if not the example's p#.
     pub toward: Option<Vec<f64>>,
     /// Measurement noise (`[noise]`), if any.
-    pub noise: Option<crate::uncertainty::noise::NoiseSettings>,
+    pub noise: Option<crate::math::uncertainty::noise::NoiseSettings>,
     /// q(0).
     pub q0: usize,
     /// The solver's settings (the dither's step).
@@ -94,7 +95,7 @@ pub fn run_watched<const N: usize, E: Example<N>>(
     let mut system = ClosedLoop::new(example, law, &settings.es, settings.delta, &settings.schedule, settings.perturbation);
     system.toward = settings.toward.as_deref().map(nalgebra::SVector::<f64, N>::from_column_slice);
     // An example without a displacement takes no noise (the scenario checks refuse it).
-    system.noise = settings.noise.clone().zip(example.displacement()).map(|(n, d)| crate::uncertainty::noise::HeldNoise::new(n, d));
+    system.noise = settings.noise.clone().zip(example.displacement()).map(|(n, d)| crate::math::uncertainty::noise::HeldNoise::new(n, d));
     let mut solver = settings.solver.clone();
     if !law.is_oscillatory() {
         // No dither to resolve: the averaged and model-based flows are smooth.

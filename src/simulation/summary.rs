@@ -2,8 +2,8 @@
 
 use serde::Serialize;
 
-use crate::hybrid::Termination;
-use crate::trace::{EventKind, Trace};
+use crate::math::hybrid::Termination;
+use crate::simulation::trace::{EventKind, Trace};
 
 /// One run's verdict.
 #[derive(Debug, Clone, Serialize, PartialEq)]

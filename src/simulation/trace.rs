@@ -4,7 +4,7 @@
 //! The layout is columnar (one `Vec` per quantity) because the recorder sends it to Rerun with
 //! `send_columns`, one column per entity, and the summary reduces the same columns.
 
-use crate::hybrid::Termination;
+use crate::math::hybrid::Termination;
 
 /// One closed-loop run of one controller, sampled for display.
 #[derive(Debug, Clone, PartialEq)]

@@ -8,13 +8,13 @@
 //! entries in {-1, 0, 1}, one per direction); `uncertainty::check_bounds` checks the bounds.
 
 use super::RunSettings;
-use crate::checks::{self, Checker, check_steps, num};
-use crate::controller::{EsInput, Law};
+use crate::simulation::checks::{self, Checker, check_steps, num};
+use crate::math::controller::{EsInput, Law};
 use crate::error::{InputError, refuse};
 use crate::example::Example;
-use crate::manifold::Manifold;
-use crate::plant::Plant;
-use crate::synergy::PotentialFamily;
+use crate::math::manifold::Manifold;
+use crate::math::plant::Plant;
+use crate::math::synergy::PotentialFamily;
 
 /// The context every message names.
 pub const ORIGIN: &str = "run settings";

@@ -6,14 +6,14 @@
 use std::path::Path;
 use std::process::Command;
 
-use synseek::export::{self, Format, HybridArc};
+use synseek::export::{self, Format, ArcTable};
 use synseek::record::{RecordOptions, write_recording};
 use synseek::trace::EventKind;
 
 use crate::prepared;
 
 /// The runs of a scenario, their recording in `dir`, and the arcs of both.
-fn both_ways(name: &str, sets: &[&str], dir: &Path) -> (Vec<HybridArc>, Vec<HybridArc>, Vec<synseek::trace::Trace>) {
+fn both_ways(name: &str, sets: &[&str], dir: &Path) -> (Vec<ArcTable>, Vec<ArcTable>, Vec<synseek::trace::Trace>) {
     let p = prepared(name, sets);
     let traces: Vec<_> = p.config.controllers.iter().map(|&l| p.run(l).trace).collect();
     let path = dir.join(format!("{name}.rrd"));

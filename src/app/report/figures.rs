@@ -12,8 +12,8 @@ use std::path::Path;
 use anyhow::{Result, anyhow};
 use plotters::prelude::*;
 
-use crate::scene::{Projection, Scene, SceneItem, controller_color};
-use crate::trace::Trace;
+use crate::example::scene::{Projection, Scene, SceneItem, controller_color};
+use crate::simulation::trace::Trace;
 
 fn rgb(c: [u8; 4]) -> RGBColor {
     RGBColor(c[0], c[1], c[2])
@@ -121,7 +121,7 @@ fn q_panel(area: &Area, t_end: f64, traces: &[Trace]) -> Result<(), DrawingAreaE
         let dy = 0.04 * k as f64;
         let pts: Vec<(f64, f64)> = t.t.iter().copied().zip(t.q.iter().map(|q| q + dy)).collect();
         chart.draw_series(LineSeries::new(pts, color.stroke_width(2)))?.label(t.controller.clone()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], color.stroke_width(2)));
-        let jumps = t.events.iter().filter_map(|e| if let crate::trace::EventKind::QJump { to, .. } = e.kind { Some((e.t, to as f64 + dy)) } else { None });
+        let jumps = t.events.iter().filter_map(|e| if let crate::simulation::trace::EventKind::QJump { to, .. } = e.kind { Some((e.t, to as f64 + dy)) } else { None });
         chart.draw_series(jumps.map(|p| Circle::new(p, 4, cyan.filled())))?;
     }
     chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 11)).draw()?;

@@ -12,11 +12,11 @@ use std::path::Path;
 use anyhow::Context;
 use rayon::prelude::*;
 
-use crate::files::write_atomically;
+use crate::io::files::write_atomically;
 use crate::error::InputError;
-use crate::scenario::{self, Registry};
-use crate::summary::{RunSummary, summarize};
-use crate::sweep::eps::{EpsSweep, eps_sweep_with};
+use crate::simulation::scenario::{self, Registry};
+use crate::simulation::summary::{RunSummary, summarize};
+use crate::app::sweep::eps::{EpsSweep, eps_sweep_with};
 
 /// The ε factors of the report's sweeps.
 pub const FACTORS: [f64; 3] = [1.0, 0.5, 0.25];
@@ -81,8 +81,8 @@ pub fn report_with(registry: &Registry, out: &Path, seeds: &[u64], readme: Optio
         .collect();
     let sweeps: Vec<EpsSweep> = sources.par_iter().map(|s| eps_sweep_with(s, &FACTORS, &|| progress(None)).map(|r| r.0)).collect::<Result<_, _>>()?;
 
-    if crate::interrupt::requested() {
-        return Err(crate::interrupt::Interrupted("the report's runs were stopped early, so nothing was written".into()).into());
+    if crate::simulation::interrupt::requested() {
+        return Err(crate::simulation::interrupt::Interrupted("the report's runs were stopped early, so nothing was written".into()).into());
     }
     let figures = out.join("figures");
     std::fs::create_dir_all(&figures).with_context(|| format!("cannot create {}", figures.display()))?;
@@ -128,7 +128,7 @@ pub fn report_with(registry: &Registry, out: &Path, seeds: &[u64], readme: Optio
             sweep.rows.iter().map(|r| format!("e({}) = {:.4} over {:.1} s", r.factor, r.error, r.interval)).collect::<Vec<_>>().join(", "), sweep.slope)?;
         writeln!(md, "![{}](figures/{}.svg)\n", c.name, c.name)?;
     }
-    md += &crate::sweep::noise::report_section(out);
+    md += &crate::app::sweep::noise::report_section(out);
     write_atomically(&out.join("REPORT.md"), md.as_bytes())?;
     if let Some(readme) = readme {
         replace_results(readme, &table, &seeds_text)?;

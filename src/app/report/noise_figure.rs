@@ -7,7 +7,7 @@ use std::path::Path;
 use anyhow::{Result, anyhow};
 use plotters::prelude::*;
 
-use crate::sweep::noise::NoiseSweep;
+use crate::app::sweep::noise::NoiseSweep;
 
 /// A colour per δ, from the widest hysteresis (dark blue) to the narrowest (red).
 fn shade(k: usize, n: usize) -> RGBColor {

@@ -10,11 +10,11 @@ use serde::Serialize;
 
 use super::stats::slope;
 use super::variant;
-use crate::controller::Law;
+use crate::math::controller::Law;
 use crate::error::InputError;
 use crate::example::TrackingMetric;
-use crate::scenario::Source;
-use crate::trace::{EventKind, Trace};
+use crate::simulation::scenario::Source;
+use crate::simulation::trace::{EventKind, Trace};
 
 /// One factor's result.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -85,7 +85,7 @@ pub fn eps_sweep_with(source: &Source, factors: &[f64], progress: &(dyn Fn() + S
         .collect::<Result<_, _>>()?;
     let metric = match prepared.first() {
         Some(p) => p.example.tracking_metric(),
-        None => crate::scenario::prepare(source.clone())?.example.tracking_metric(),
+        None => crate::simulation::scenario::prepare(source.clone())?.example.tracking_metric(),
     };
     let planar = metric == TrackingMetric::Display;
     let results: Vec<(EpsRow, ErrorCurve)> = prepared

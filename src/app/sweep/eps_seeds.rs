@@ -10,7 +10,7 @@ use serde::Serialize;
 use super::eps::{EpsSweep, eps_sweep};
 use super::stats::{quantile, slope};
 use crate::error::InputError;
-use crate::scenario::Source;
+use crate::simulation::scenario::Source;
 
 /// One factor over the seeds.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -106,7 +106,7 @@ mod tests {
     /// column (three seeds: the median is the middle one).
     #[test]
     fn the_rows_summarise_each_seeds_own_sweep() {
-        let source = crate::scenario::load(Some("circle"), None, &["t_end=4".to_string()]).unwrap();
+        let source = crate::simulation::scenario::load(Some("circle"), None, &["t_end=4".to_string()]).unwrap();
         let seeds = [1, 2, 3];
         let s = eps_sweep_seeds(&source, &[1.0, 0.5], &seeds).unwrap();
         for (i, &seed) in seeds.iter().enumerate() {

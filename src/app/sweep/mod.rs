@@ -10,10 +10,10 @@ pub mod shards;
 pub mod stats;
 
 use crate::error::InputError;
-use crate::scenario::{Prepared, Source, prepare};
+use crate::simulation::scenario::{Prepared, Source, prepare};
 
 /// A variant of `source`: the same scenario with some fields changed, checked again.
-pub fn variant(source: &Source, change: impl FnOnce(&mut crate::scenario::ScenarioConfig)) -> Result<Prepared, InputError> {
+pub fn variant(source: &Source, change: impl FnOnce(&mut crate::simulation::scenario::ScenarioConfig)) -> Result<Prepared, InputError> {
     let mut config = source.config.clone();
     change(&mut config);
     prepare(Source { config, origin: source.origin.clone(), registry: source.registry.clone() })

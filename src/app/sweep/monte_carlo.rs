@@ -16,12 +16,12 @@ use serde::{Deserialize, Serialize};
 
 use super::stats::{quantile, wilson};
 use super::variant;
-use crate::controller::Law;
+use crate::math::controller::Law;
 use crate::error::InputError;
 use crate::example::Initial;
-use crate::scenario::{Prepared, Source};
-use crate::summary::summarize;
-use crate::uncertainty::Rng;
+use crate::simulation::scenario::{Prepared, Source};
+use crate::simulation::summary::summarize;
+use crate::math::uncertainty::Rng;
 
 /// One (initial state, controller) run.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -167,7 +167,7 @@ pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn F
         return Err(InputError::new("--runs", "must be at least 1"));
     }
     let seed = source.config.seed;
-    let base = crate::scenario::prepare(source.clone())?;
+    let base = crate::simulation::scenario::prepare(source.clone())?;
     let indices: Vec<usize> = (0..runs).filter(|i| shard.contains(*i)).collect();
     // Draw and check every variant first, so that a bad scenario fails before any run.
     let variants: Vec<_> = indices

@@ -24,12 +24,12 @@ use serde::{Deserialize, Serialize};
 use super::monte_carlo::run_seed;
 use super::stats::{quantile, wilson};
 use super::variant;
-use crate::controller::Law;
+use crate::math::controller::Law;
 use crate::error::InputError;
-use crate::scenario::{Prepared, Source};
-use crate::summary::summarize;
-use crate::trace::{EventKind, Trace};
-use crate::uncertainty::noise::{NoiseConfig, NoiseKind};
+use crate::simulation::scenario::{Prepared, Source};
+use crate::simulation::summary::summarize;
+use crate::simulation::trace::{EventKind, Trace};
+use crate::math::uncertainty::noise::{NoiseConfig, NoiseKind};
 
 /// One run of the sweep.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]

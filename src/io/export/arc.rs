@@ -6,7 +6,8 @@
 
 use serde::Serialize;
 
-use crate::trace::Trace;
+use crate::simulation::signals::of_trace;
+use crate::simulation::trace::Trace;
 
 /// One exported column: its name, unit and meaning, and one value per row.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,9 +22,9 @@ pub struct Column {
     pub values: Vec<f64>,
 }
 
-/// One run's hybrid arc.
+/// One run's hybrid arc as a table of rows (the export's form of `hybrid::HybridArc`).
 #[derive(Debug, Clone, PartialEq)]
-pub struct HybridArc {
+pub struct ArcTable {
     /// The scenario's name.
     pub scenario: String,
     /// The scenario's seed.
@@ -39,70 +40,19 @@ pub struct HybridArc {
     pub columns: Vec<Column>,
 }
 
-/// Where a column comes from in a recording: `/<controller>/<leaf>` (see `record::run`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Leaf {
-    /// The entity's leaf under `/<controller>/`, e.g. `theta/1`.
-    pub leaf: String,
-    /// The exported column's name.
-    pub name: String,
-    /// Its unit.
-    pub unit: &'static str,
-    /// What it is.
-    pub meaning: String,
-}
-
-/// The columns of a run with `states` state components, `directions` θ_i, `inputs` u_i, and a
-/// clearance if `clearance`, in the exported order.
-pub fn leaves(states: usize, directions: usize, inputs: usize, clearance: bool) -> Vec<Leaf> {
-    let leaf = |leaf: String, name: String, meaning: String| Leaf { leaf, name, unit: "1", meaning };
-    let mut out: Vec<Leaf> = (1..=states)
-        .map(|i| leaf(format!("{}/{i}", crate::record::STATE), format!("x{i}"), format!("state component {i} (the example's ambient coordinates)")))
-        .collect();
-    out.push(leaf("q".into(), "q".into(), "logic mode q of the q-logic (19)".into()));
-    out.extend((1..=directions).map(|i| leaf(format!("theta/{i}"), format!("theta_{i}"), format!("unknown control direction θ_{i} ∈ {{-1, 0, 1}} (automaton (14))"))));
-    out.push(leaf("V".into(), "V".into(), "measured potential V_q(p) (hybrid) or W(p) (non-hybrid)".into()));
-    out.push(leaf("mu".into(), "mu".into(), "synergy gap μ(p, q) of (19)".into()));
-    out.extend((1..=inputs).map(|i| leaf(format!("u/{i}"), format!("u_{i}"), format!("input u_{i} of the law (11)"))));
-    out.push(leaf("perturbation".into(), "perturbation".into(), "|d(p)|, magnitude of the adversarial pull towards p#".into()));
-    out.push(leaf("distance".into(), "distance".into(), "distance to the target (chord on S1/S2, |R - I|_F on SO(3), Euclidean in the plane)".into()));
-    if clearance {
-        out.push(leaf("clearance".into(), "clearance".into(), "distance between the vehicle's disk and the obstacle's true shape".into()));
-    }
-    out
-}
-
 /// A value as the recording stores it: non-finite values are NaN (see `record::run::send_series`).
 fn stored(v: f64) -> f64 {
     if v.is_finite() { v } else { f64::NAN }
 }
 
-impl HybridArc {
+impl ArcTable {
     /// The arc of a run of `scenario` with `seed`, straight from its trace.
-    pub fn from_trace(scenario: &str, seed: u64, trace: &Trace) -> HybridArc {
-        let states = trace.state.first().map_or(0, Vec::len);
-        let mut columns = Vec::new();
-        for l in leaves(states, trace.theta.len(), trace.u.len(), trace.clearance.is_some()) {
-            let values: Vec<f64> = match l.leaf.split_once('/') {
-                Some(("state", i)) => {
-                    let i: usize = i.parse::<usize>().expect("a 1-based index") - 1;
-                    trace.state.iter().map(|x| x.get(i).copied().unwrap_or(f64::NAN)).collect()
-                }
-                Some(("theta", i)) => trace.theta[i.parse::<usize>().expect("a 1-based index") - 1].clone(),
-                Some(("u", i)) => trace.u[i.parse::<usize>().expect("a 1-based index") - 1].clone(),
-                _ => match l.leaf.as_str() {
-                    "q" => trace.q.clone(),
-                    "V" => trace.v.clone(),
-                    "mu" => trace.mu.clone(),
-                    "perturbation" => trace.perturbation.clone(),
-                    "distance" => trace.distance.clone(),
-                    "clearance" => trace.clearance.clone().unwrap_or_default(),
-                    other => unreachable!("leaf {other} has no trace column"),
-                },
-            };
-            columns.push(Column { name: l.name, unit: l.unit, meaning: l.meaning, values: values.into_iter().map(stored).collect() });
-        }
-        HybridArc {
+    pub fn from_trace(scenario: &str, seed: u64, trace: &Trace) -> ArcTable {
+        let columns = of_trace(trace)
+            .into_iter()
+            .map(|s| Column { values: s.signal.values(trace).iter().copied().map(stored).collect(), name: s.column, unit: s.unit, meaning: s.meaning })
+            .collect();
+        ArcTable {
             scenario: scenario.to_string(),
             seed,
             controller: trace.controller.clone(),
@@ -139,7 +89,7 @@ impl HybridArc {
             scenario: self.scenario.clone(),
             controller: self.controller.clone(),
             seed: self.seed,
-            recording_id: crate::record::RecordOptions { seed: self.seed, ..Default::default() }.recording_id(&self.scenario),
+            recording_id: crate::io::record::RecordOptions { seed: self.seed, ..Default::default() }.recording_id(&self.scenario),
             rows: self.rows(),
             jumps: self.jumps(),
             convention: "HyEQ hybrid arc: one row per sample (t, j); at every jump two rows share t, the pre-jump row with j and the post-jump row with j + 1; the paper's quantities are dimensionless (unit 1), t is in seconds; non-finite values are NaN",

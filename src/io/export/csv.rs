@@ -4,7 +4,7 @@
 
 use std::fmt::Write as _;
 
-use super::arc::HybridArc;
+use super::arc::ArcTable;
 
 /// `t` in seconds from nanoseconds, exactly (no floating-point rounding).
 pub fn seconds(ns: i64) -> String {
@@ -13,7 +13,7 @@ pub fn seconds(ns: i64) -> String {
     format!("{sign}{}.{:09}", a / 1_000_000_000, a % 1_000_000_000)
 }
 
-pub fn encode(arc: &HybridArc) -> String {
+pub fn encode(arc: &ArcTable) -> String {
     let mut out = String::from("t,j");
     for c in &arc.columns {
         out.push(',');

@@ -14,11 +14,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 
-pub use arc::{HybridArc, Sidecar};
+pub use arc::{ArcTable, Sidecar};
 pub use readback::arcs_from_rrd;
 
 use crate::error::InputError;
-use crate::trace::Trace;
+use crate::simulation::trace::Trace;
 
 /// A file format for hybrid arcs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,7 +52,7 @@ impl std::str::FromStr for Format {
 }
 
 /// The bytes of `arc` in `format`.
-pub fn encode(arc: &HybridArc, format: Format) -> Result<Vec<u8>> {
+pub fn encode(arc: &ArcTable, format: Format) -> Result<Vec<u8>> {
     match format {
         Format::Csv => Ok(csv::encode(arc).into_bytes()),
         Format::Parquet => parquet::encode(arc),
@@ -61,23 +61,23 @@ pub fn encode(arc: &HybridArc, format: Format) -> Result<Vec<u8>> {
 
 /// Writes each arc to `<out>/<scenario>.<controller>.arc.<ext>` with its sidecar
 /// `<scenario>.<controller>.arc.json` (both whole, through temporary files); returns the paths.
-pub fn write_arcs(out: &Path, arcs: &[HybridArc], format: Format) -> Result<Vec<PathBuf>> {
-    crate::files::create_dir(out)?;
+pub fn write_arcs(out: &Path, arcs: &[ArcTable], format: Format) -> Result<Vec<PathBuf>> {
+    crate::io::files::create_dir(out)?;
     let mut written = Vec::new();
     for a in arcs {
         let stem = format!("{}.{}.arc", a.scenario, a.controller);
         let data = out.join(format!("{stem}.{}", format.extension()));
-        crate::files::write_atomically(&data, &encode(a, format)?)?;
+        crate::io::files::write_atomically(&data, &encode(a, format)?)?;
         let sidecar = out.join(format!("{stem}.json"));
-        crate::files::write_json(&sidecar, &a.sidecar())?;
+        crate::io::files::write_json(&sidecar, &a.sidecar())?;
         written.extend([data, sidecar]);
     }
     Ok(written)
 }
 
 /// The arcs of the runs of `scenario` with `seed`, straight from their traces.
-pub fn arcs_of_runs(scenario: &str, seed: u64, traces: &[&Trace]) -> Vec<HybridArc> {
-    traces.iter().map(|t| HybridArc::from_trace(scenario, seed, t)).collect()
+pub fn arcs_of_runs(scenario: &str, seed: u64, traces: &[&Trace]) -> Vec<ArcTable> {
+    traces.iter().map(|t| ArcTable::from_trace(scenario, seed, t)).collect()
 }
 
 /// `synseek export`: the arcs of the recording at `path` (`-` for standard input), written to

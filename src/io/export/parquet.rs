@@ -11,9 +11,9 @@ use parquet::file::metadata::KeyValue;
 use rerun::external::arrow::array::{ArrayRef, Float64Array, Int64Array, RecordBatch};
 use rerun::external::arrow::datatypes::{DataType, Field, Schema};
 
-use super::arc::HybridArc;
+use super::arc::ArcTable;
 
-pub fn encode(arc: &HybridArc) -> Result<Vec<u8>> {
+pub fn encode(arc: &ArcTable) -> Result<Vec<u8>> {
     let mut fields = vec![Field::new("t", DataType::Float64, false), Field::new("j", DataType::Int64, false)];
     let mut arrays: Vec<ArrayRef> = vec![
         Arc::new(Float64Array::from_iter_values((0..arc.rows()).map(|k| arc.t(k)))),

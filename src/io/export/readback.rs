@@ -10,13 +10,14 @@ use anyhow::{Context, Result, bail};
 use rerun::log::RowId;
 use rerun::{ChunkStore, ChunkStoreConfig, TimelineName};
 
-use super::arc::{Column, HybridArc, leaves};
+use super::arc::{ArcTable, Column};
+use crate::simulation::signals::{STATE, signals};
 
 /// One series of the recording: its rows' (row id, t in ns, j, value).
 type Rows = Vec<(RowId, i64, i64, f64)>;
 
 /// Every run's arc in the recording read from `reader`, by controller name.
-pub fn arcs_from_rrd(reader: &mut dyn Read) -> Result<Vec<HybridArc>> {
+pub fn arcs_from_rrd(reader: &mut dyn Read) -> Result<Vec<ArcTable>> {
     let stores = ChunkStore::from_rrd_reader(&ChunkStoreConfig::ALL_DISABLED, reader).context("not a readable Rerun recording")?;
     let (id, store) = stores.iter().find(|(id, _)| id.is_recording()).context("the file holds no recording")?;
     let recording_id = id.recording_id().to_string();
@@ -59,20 +60,20 @@ pub fn arcs_from_rrd(reader: &mut dyn Read) -> Result<Vec<HybridArc>> {
 
 /// The arc of `controller`: its indexed series counted, then each column checked to have the
 /// rows of `V`.
-fn arc(series: &BTreeMap<String, Rows>, scenario: &str, seed: u64, controller: &str) -> Result<HybridArc> {
+fn arc(series: &BTreeMap<String, Rows>, scenario: &str, seed: u64, controller: &str) -> Result<ArcTable> {
     let count = |leaf: &str| (1..).take_while(|i| series.contains_key(&format!("/{controller}/{leaf}/{i}"))).count();
     let clearance = series.contains_key(&format!("/{controller}/clearance"));
     let reference = &series[&format!("/{controller}/V")];
     let mut columns = Vec::new();
-    for l in leaves(count(crate::record::STATE), count("theta"), count("u"), clearance) {
+    for l in signals(count(STATE), count("theta"), count("u"), clearance) {
         let path = format!("/{controller}/{}", l.leaf);
         let rows = series.get(&path).with_context(|| format!("{path} is missing"))?;
         if rows.len() != reference.len() || rows.iter().zip(reference).any(|(a, b)| (a.1, a.2) != (b.1, b.2)) {
             bail!("{path} does not have the rows (t, j) of /{controller}/V");
         }
-        columns.push(Column { name: l.name, unit: l.unit, meaning: l.meaning, values: rows.iter().map(|r| r.3).collect() });
+        columns.push(Column { name: l.column, unit: l.unit, meaning: l.meaning, values: rows.iter().map(|r| r.3).collect() });
     }
-    Ok(HybridArc {
+    Ok(ArcTable {
         scenario: scenario.to_string(),
         seed,
         controller: controller.to_string(),

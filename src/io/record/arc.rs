@@ -10,7 +10,7 @@ use rerun::blueprint::components::{PanelState, PlayState};
 use rerun::blueprint::{Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial2DView, TimePanel, TimeSeriesView, Vertical};
 use rerun::{LineStrips2D, Points2D, RecordingStream, Scalars, SeriesLines, TimeColumn};
 
-use crate::hybrid::HybridArc;
+use crate::math::hybrid::HybridArc;
 
 /// Writes `arc` to `path` (atomically), under `/<name>/...`, with `labels` naming the state's
 /// components (one each; entity path parts, so no '/' or spaces). The recording's id is `name`.
@@ -113,8 +113,8 @@ mod tests {
     use nalgebra::Vector2;
 
     use super::*;
-    use crate::hybrid::test_models::TextbookBall;
-    use crate::hybrid::{SolverOptions, State, simulate};
+    use crate::math::hybrid::test_models::TextbookBall;
+    use crate::math::hybrid::{SolverOptions, State, simulate};
 
     /// The written arc reads back with every row on both timelines, pre- and post-jump rows
     /// included.
@@ -128,7 +128,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("ball.rrd");
         write_arc(&path, "ball", &arc, &["h", "v"]).unwrap();
-        let info = crate::record::inspect(&path).unwrap();
+        let info = crate::io::record::inspect(&path).unwrap();
         assert_eq!(info.recording_id, "ball");
         for leaf in ["h", "v", "phase/point"] {
             let e = info.entity(&format!("/ball/{leaf}")).unwrap_or_else(|| panic!("{leaf}"));

@@ -11,8 +11,8 @@ use rerun::blueprint::{
 
 use super::run::entity;
 use super::series::{CLEARANCE, DISTANCE, Q, THETA, THETA_SWITCH, V};
-use crate::scene::{Scene, SceneDim};
-use crate::trace::Trace;
+use crate::example::scene::{Scene, SceneDim};
+use crate::simulation::trace::Trace;
 
 /// The blueprint of a scenario's recording (send it with `RecordingStreamBuilder::with_blueprint`
 /// or `Blueprint::send`).

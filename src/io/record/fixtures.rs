@@ -1,8 +1,8 @@
 //! Synthetic scenes and runs shared by the recorder's tests: a circle S1 with its target and bad
 //! point, and runs along arcs of it with one q-jump and one theta switch each.
 
-use crate::scene::{Scene, SceneDim, SceneItem};
-use crate::trace::{Event, EventKind, Trace};
+use crate::example::scene::{Scene, SceneDim, SceneItem};
+use crate::simulation::trace::{Event, EventKind, Trace};
 
 /// A circle scene: S1, the target p* = (0, 1), the bad point p# = (0, -1).
 pub(super) fn circle_scene() -> Scene {

@@ -14,8 +14,8 @@ use super::RecordOptions;
 use super::recording::check;
 use super::run::{Logged, log_termination, log_trace_since};
 use super::world::log_world;
-use crate::scene::Scene;
-use crate::trace::Trace;
+use crate::example::scene::Scene;
+use crate::simulation::trace::Trace;
 
 /// Points of the whole path redrawn at each live update (the final update draws all of them).
 const LIVE_PATH_POINTS: usize = 5_000;

@@ -8,8 +8,8 @@ use rerun::{RecordingStream, SeriesPoints, TextLog};
 
 use super::series::{THETA_SWITCH, entity, send_series, time_columns};
 use super::world::{color, log_points};
-use crate::scene::{Rgba, SceneDim};
-use crate::trace::{EventKind, Trace};
+use crate::example::scene::{Rgba, SceneDim};
+use crate::simulation::trace::{EventKind, Trace};
 
 /// Colour of q-jump markers in the scene: cyan, distinct from every controller colour and from the
 /// examples' amber target.
@@ -24,7 +24,7 @@ pub(super) fn log_termination(rec: &RecordingStream, trace: &Trace) -> Result<()
     let why = &trace.termination;
     let level = match why {
         w if w.is_normal() => rerun::TextLogLevel::INFO,
-        crate::hybrid::Termination::Interrupted { .. } => rerun::TextLogLevel::WARN,
+        crate::math::hybrid::Termination::Interrupted { .. } => rerun::TextLogLevel::WARN,
         _ => rerun::TextLogLevel::ERROR,
     };
     let text = format!("{}: {why} after {} solver steps", trace.controller, trace.steps);
@@ -47,7 +47,7 @@ pub(super) fn log_events(rec: &RecordingStream, trace: &Trace, tint: Rgba) -> Re
         EventKind::ThetaSwitch { from, to } => format!("θ switch {} → {}", signs(from), signs(to)),
         EventKind::Collision => "collision: the vehicle entered the obstacle".to_string(),
     });
-    let level = |e: &crate::trace::Event| match e.kind {
+    let level = |e: &crate::simulation::trace::Event| match e.kind {
         EventKind::Collision => rerun::TextLogLevel::WARN,
         _ => rerun::TextLogLevel::INFO,
     };

@@ -7,8 +7,8 @@ use rerun::{Arrows2D, Arrows3D, Boxes3D, Color, FillMode, Points2D, Points3D, Re
 
 use super::series::{entity, time_columns};
 use super::world::{ORDER_PATH, ORDER_POINT, color, log_strips};
-use crate::scene::{Rgba, SceneDim};
-use crate::trace::Trace;
+use crate::example::scene::{Rgba, SceneDim};
+use crate::simulation::trace::Trace;
 
 /// Length of the heading arrow, in scene units (the vehicles' scenes span a few units).
 const HEADING_LENGTH: f32 = 0.4;
@@ -166,7 +166,7 @@ mod tests {
     use super::super::fixtures::{arc_trace, circle_scene};
     use super::super::{RecordOptions, inspect, write_recording};
     use super::*;
-    use crate::trace::{Event, EventKind};
+    use crate::simulation::trace::{Event, EventKind};
 
     #[test]
     fn the_heading_is_an_arrow_over_time_and_collisions_are_marked() {

@@ -9,8 +9,8 @@ use rerun::RecordingStreamBuilder;
 use rerun::external::re_log_encoding::{CrateVersion, Encoder, EncodingOptions};
 
 use super::RecordOptions;
-use crate::scene::Scene;
-use crate::trace::Trace;
+use crate::example::scene::Scene;
+use crate::simulation::trace::Trace;
 
 /// An RRD stream being written to `W`.
 pub struct Pipe<W: Write> {

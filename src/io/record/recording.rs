@@ -8,8 +8,8 @@ use rerun::RecordingStream;
 
 use super::run::log_trace;
 use super::world::log_world;
-use crate::scene::Scene;
-use crate::trace::Trace;
+use crate::example::scene::Scene;
+use crate::simulation::trace::Trace;
 
 /// How a recording is identified, so that viewers group and name it consistently.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -115,7 +115,7 @@ mod tests {
     use super::super::fixtures::{arc_trace, circle_scene, written_circle};
     use super::super::run::entity;
     use super::*;
-    use crate::scene::{SceneDim, SceneItem};
+    use crate::example::scene::{SceneDim, SceneItem};
 
     #[test]
     fn recording_holds_every_run_and_no_temporary_file() {

@@ -24,8 +24,8 @@ use super::motion::{log_body, log_heading, log_path, log_point};
 use super::series::{log_series, time_columns};
 pub(super) use super::series::entity;
 use super::world::flip_y;
-use crate::scene::{Rgba, Scene, SceneDim, controller_color};
-use crate::trace::Trace;
+use crate::example::scene::{Rgba, Scene, SceneDim, controller_color};
+use crate::simulation::trace::Trace;
 
 /// How much of a run has been logged: its first `samples` samples and `events` events.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]

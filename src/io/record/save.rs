@@ -11,7 +11,7 @@ use rerun::{RecordingStream, RecordingStreamBuilder};
 /// in the same folder and renamed only once complete (with its footer), so a reader never sees a
 /// partial recording; on error, a panic or a second interrupt the temporary file is removed.
 pub fn save_atomically(path: &Path, application_id: &str, recording_id: &str, blueprint: Blueprint, log: impl FnOnce(&RecordingStream) -> Result<()>) -> Result<()> {
-    let tmp = crate::interrupt::TemporaryFile::new(crate::files::temporary_name(path));
+    let tmp = crate::simulation::interrupt::TemporaryFile::new(crate::io::files::temporary_name(path));
     let what = || format!("cannot write {}", tmp.path().display());
     let app = rerun::ApplicationId::try_new(application_id).map_err(|e| anyhow::anyhow!("application id {application_id:?}: {e}"))?;
     let file = CheckedFile::create(tmp.path()).with_context(|| format!("cannot create {}", tmp.path().display()))?;

@@ -1,14 +1,17 @@
 //! The scalar signals of a run over hybrid time (t, j), each a plotted series under
-//! `/<controller>/<leaf>`: [`columns`] is the one list of them, so that a new signal is one entry
-//! there (and its field in `Trace`).
+//! `/<controller>/<leaf>`, as `simulation::signals` declares them (the export reads the same
+//! declaration).
+
+use std::borrow::Cow;
 
 use anyhow::Result;
 use rerun::components::InterpolationMode;
 use rerun::{RecordingStream, Scalars, SeriesLines, TimeColumn};
 
 use super::world::color;
-use crate::scene::Rgba;
-use crate::trace::Trace;
+use crate::example::scene::Rgba;
+use crate::simulation::signals::{Signal, of_trace};
+use crate::simulation::trace::Trace;
 
 /// Series leaf names, shared with the blueprint that plots them.
 pub(super) const V: &str = "V";
@@ -40,34 +43,27 @@ pub(super) struct Column<'a> {
     /// The legend's label after the controller's name.
     pub label: String,
     /// One value per sample.
-    pub values: &'a [f64],
+    pub values: Cow<'a, [f64]>,
     /// `None`: the controller's colour.
     pub tint: Option<Rgba>,
     /// Lines between samples, or steps for piecewise-constant signals (q, θ).
     pub mode: InterpolationMode,
 }
 
-/// Every scalar signal the recording plots, in order.
+/// Every scalar signal the recording plots: the declared signals (`simulation::signals`) but the
+/// state, which `state` logs; θ_i and u_i in the colours of their index.
 pub(super) fn columns(trace: &Trace) -> Vec<Column<'_>> {
-    use InterpolationMode::{Linear, StepAfter};
-    let own = |leaf: &str, label: &str, values, mode| Column { leaf: leaf.into(), label: label.into(), values, tint: None, mode };
-    let mut out = vec![
-        own(V, "V", &trace.v[..], Linear),
-        own(Q, "q", &trace.q[..], StepAfter),
-        own("mu", "μ", &trace.mu[..], Linear),
-        own(DISTANCE, "distance", &trace.distance[..], Linear),
-        own("perturbation", "|d|", &trace.perturbation[..], Linear),
-    ];
-    for (i, theta) in trace.theta.iter().enumerate() {
-        out.push(Column { leaf: format!("{THETA}/{}", i + 1), label: format!("θ{}", i + 1), values: theta, tint: Some(INDEXED[i % INDEXED.len()]), mode: StepAfter });
-    }
-    for (i, u) in trace.u.iter().enumerate() {
-        out.push(Column { leaf: format!("u/{}", i + 1), label: format!("u{}", i + 1), values: u, tint: Some(INDEXED[i % INDEXED.len()]), mode: Linear });
-    }
-    if let Some(clearance) = &trace.clearance {
-        out.push(own(CLEARANCE, "clearance", &clearance[..], Linear));
-    }
-    out
+    of_trace(trace)
+        .into_iter()
+        .filter(|s| !matches!(s.signal, Signal::State(_)))
+        .map(|s| Column {
+            values: s.signal.values(trace),
+            tint: s.signal.index().map(|i| INDEXED[i % INDEXED.len()]),
+            mode: if s.step { InterpolationMode::StepAfter } else { InterpolationMode::Linear },
+            leaf: s.leaf,
+            label: s.label,
+        })
+        .collect()
 }
 
 /// Logs every column of `trace` on both timelines, each with its static style.
@@ -80,7 +76,7 @@ pub(super) fn log_series(rec: &RecordingStream, trace: &Trace, tint: Rgba) -> Re
             .with_names([format!("{c} {}", col.label)])
             .with_widths([2.0])
             .with_interpolation_mode(col.mode);
-        send_series(rec, &entity(c, &col.leaf), &times, col.values, &style)?;
+        send_series(rec, &entity(c, &col.leaf), &times, &col.values, &style)?;
     }
     Ok(())
 }

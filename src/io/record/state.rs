@@ -6,10 +6,9 @@
 use anyhow::{Result, bail};
 use rerun::{RecordingStream, Scalars, TimeColumn};
 
-use crate::trace::Trace;
+use crate::simulation::trace::Trace;
 
-/// Leaf of the state's series: `/<controller>/state/<i>`.
-pub const STATE: &str = "state";
+pub use crate::simulation::signals::STATE;
 
 /// Logs the state columns of `trace` on `times` (its rows); a trace without states (a test's
 /// synthetic run) logs none.

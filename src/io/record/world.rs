@@ -11,7 +11,7 @@ use rerun::{
     Transform3D, ViewCoordinates,
 };
 
-use crate::scene::{Rgba, Scene, SceneDim, SceneItem};
+use crate::example::scene::{Rgba, Scene, SceneDim, SceneItem};
 
 /// 2D draw orders (higher is drawn on top): fills under curves under paths under markers.
 const ORDER_FILL: f32 = 5.0;

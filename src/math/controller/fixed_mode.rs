@@ -16,8 +16,8 @@ pub const NAME: &str = "fixed-mode";
 
 #[cfg(test)]
 mod tests {
-    use crate::controller::Law;
-    use crate::trace::EventKind;
+    use crate::math::controller::Law;
+    use crate::simulation::trace::EventKind;
 
     /// From the maximum of V_1 on S1 (μ(p, 1) = 1.1 > δ, where the hybrid law jumps at t = 0) and
     /// with θ switching, fixed-mode never jumps in q: every event of its run is a θ switch and its
@@ -26,8 +26,8 @@ mod tests {
     fn fixed_mode_never_jumps_in_q() {
         // The maximum of V_1 (angle about 5.548 rad): the circle-escape start.
         let sets = ["p0=[0.7416198487095663, -0.6708203932499369]".to_string(), "q0=1".to_string()];
-        let source = crate::scenario::load(Some("circle"), None, &sets).unwrap();
-        let p = crate::scenario::prepare(source).unwrap();
+        let source = crate::simulation::scenario::load(Some("circle"), None, &sets).unwrap();
+        let p = crate::simulation::scenario::prepare(source).unwrap();
         let fixed = p.run(Law::FixedMode).trace;
         assert!(fixed.events.iter().all(|e| matches!(e.kind, EventKind::ThetaSwitch { .. })), "{:?}", fixed.events);
         assert!(fixed.events.len() >= 5, "θ switched {} times", fixed.events.len());

@@ -6,7 +6,7 @@
 use nalgebra::Vector2;
 
 use super::Oscillator;
-use crate::plant::MAX_INPUTS;
+use crate::math::plant::MAX_INPUTS;
 
 /// How input i is driven: by oscillator `oscillator`, either η_k itself or S η_k (quadrature, used
 /// when one oscillator drives two inputs, Section 4.2), or by a constant (u_2 = 2π/ε, Section 4.5).

@@ -12,9 +12,11 @@
 //!   potential V_{q0}, q never jumps. It tells "the warp helps" from "the switching helps".
 
 mod fixed_mode;
+mod gradient;
 mod minimum_seeking;
 mod oscillator;
 
+pub use gradient::{averaged_inputs, synergistic_inputs};
 pub use minimum_seeking::{Drive, Drives, EsInput, MinimumSeeking};
 pub use oscillator::{Oscillator, StageEtas};
 

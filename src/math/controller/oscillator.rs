@@ -7,8 +7,8 @@
 
 use nalgebra::Vector2;
 
-use crate::manifold::exp_as;
-use crate::plant::MAX_INPUTS;
+use crate::math::manifold::exp_as;
+use crate::math::plant::MAX_INPUTS;
 
 /// One oscillator η_i with its period T_i (in units of ε², i.e. its true period is T_i ε²).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -385,9 +385,9 @@ mod tests {
     use nalgebra::{Vector1, Vector2};
 
     use super::*;
-    use crate::hybrid::NoObserver;
-    use crate::hybrid::test_models::{BouncingBall, DecayTimer, Harmonic, Switched, TextbookBall};
-    use crate::hybrid::HybridArc;
+    use crate::math::hybrid::NoObserver;
+    use crate::math::hybrid::test_models::{BouncingBall, DecayTimer, Harmonic, Switched, TextbookBall};
+    use crate::math::hybrid::HybridArc;
 
     /// Records jump times.
     #[derive(Default)]

@@ -84,7 +84,7 @@ mod tests {
     use nalgebra::{Vector2, Vector3, Vector5};
 
     use super::*;
-    use crate::manifold::{Cylinder, Sphere};
+    use crate::math::manifold::{Cylinder, Sphere};
 
     #[test]
     fn blocks_act_alone_as_on_each_factor() {

@@ -5,7 +5,7 @@
 use nalgebra::{RealField, SVector, Vector2};
 
 use super::{PotentialFamily, c};
-use crate::manifold::exp_as;
+use crate::math::manifold::exp_as;
 
 /// {V_1, V_2} on S1 with target p*.
 #[derive(Debug, Clone, Copy)]
@@ -56,8 +56,8 @@ mod tests {
     use std::f64::consts::PI;
 
     use super::*;
-    use crate::manifold::{Manifold, Sphere};
-    use crate::synergy::{grad_v_q, mu, verify::gradient_error};
+    use crate::math::manifold::{Manifold, Sphere};
+    use crate::math::synergy::{grad_v_q, mu, verify::gradient_error};
 
     fn family() -> CircleFamily {
         CircleFamily { target: Vector2::new(0.0, 1.0) }

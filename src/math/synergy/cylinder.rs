@@ -49,9 +49,9 @@ mod tests {
     use nalgebra::{Vector3, Vector5};
 
     use super::*;
-    use crate::manifold::{Cylinder, Manifold};
-    use crate::synergy::verify::{gradient_error, synergy_gap};
-    use crate::synergy::grad_v_q;
+    use crate::math::manifold::{Cylinder, Manifold};
+    use crate::math::synergy::verify::{gradient_error, synergy_gap};
+    use crate::math::synergy::grad_v_q;
 
     /// The paper's vehicles: z* = (0, 2) around the unit disk at 0, so ρ* = 0 and ϑ* = (0, 1).
     fn family() -> CylinderFamily {

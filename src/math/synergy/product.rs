@@ -13,7 +13,7 @@
 use nalgebra::{RealField, SVector};
 
 use super::PotentialFamily;
-use crate::manifold::product::split;
+use crate::math::manifold::product::split;
 
 /// {V1_q1 + V2_q2} on M1 × M2; mode q ∈ 1..=|Q1| |Q2| stands for the pair
 /// (q1, q2) = ((q - 1) / |Q2| + 1, (q - 1) % |Q2| + 1), see [`ProductFamily::modes_of`].
@@ -96,9 +96,9 @@ mod tests {
     use nalgebra::{Vector2, Vector4};
 
     use super::*;
-    use crate::manifold::{Product, Sphere};
-    use crate::synergy::verify::{gradient_error, synergy_gap_on, tangent_basis};
-    use crate::synergy::{CircleFamily, best_mode, mu};
+    use crate::math::manifold::{Product, Sphere};
+    use crate::math::synergy::verify::{gradient_error, synergy_gap_on, tangent_basis};
+    use crate::math::synergy::{CircleFamily, best_mode, mu};
 
     fn at(a: f64) -> Vector2<f64> {
         Vector2::new(a.cos(), a.sin())
@@ -113,10 +113,10 @@ mod tests {
     struct Scaled(CircleFamily, f64);
     impl PotentialFamily<2> for Scaled {
         fn v_q<T: RealField + Copy>(&self, p: &SVector<T, 2>, q: usize) -> T {
-            self.0.v_q(p, q) * crate::synergy::c::<T>(self.1)
+            self.0.v_q(p, q) * crate::math::synergy::c::<T>(self.1)
         }
         fn w<T: RealField + Copy>(&self, p: &SVector<T, 2>) -> T {
-            self.0.w(p) * crate::synergy::c::<T>(self.1)
+            self.0.w(p) * crate::math::synergy::c::<T>(self.1)
         }
         fn delta_range(&self) -> (f64, f64) {
             (0.0, self.1)
@@ -156,7 +156,7 @@ mod tests {
 
         // The critical points of each V_(q1, q2) are the pairs of the factors' critical points
         // (their own and the target): count them, and check μ = μ1 + μ2 at each.
-        let crit = |target: Vector2<f64>, gap: &crate::synergy::verify::SynergyGap<2>, q: usize| -> Vec<Vector2<f64>> {
+        let crit = |target: Vector2<f64>, gap: &crate::math::synergy::verify::SynergyGap<2>, q: usize| -> Vec<Vector2<f64>> {
             std::iter::once(target).chain(gap.points.iter().filter(|c| c.q == q).map(|c| c.p)).collect()
         };
         for q in 1..=4 {

@@ -60,10 +60,10 @@ mod tests {
     use nalgebra::Rotation3;
 
     use super::*;
-    use crate::manifold::rotation::{hat, unvec, vec};
-    use crate::manifold::{Manifold, Rotations};
-    use crate::synergy::verify::{gradient_error, synergy_gap};
-    use crate::uncertainty::Rng;
+    use crate::math::manifold::rotation::{hat, unvec, vec};
+    use crate::math::manifold::{Manifold, Rotations};
+    use crate::math::synergy::verify::{gradient_error, synergy_gap};
+    use crate::math::uncertainty::Rng;
 
     fn family() -> RotationFamily {
         RotationFamily::from_weights(Vector3::new(11.0, 12.0, 13.0))

@@ -46,8 +46,8 @@ impl PotentialFamily<3> for SphereFamily {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::manifold::{Manifold, Sphere};
-    use crate::synergy::verify::{gradient_error, synergy_gap};
+    use crate::math::manifold::{Manifold, Sphere};
+    use crate::math::synergy::verify::{gradient_error, synergy_gap};
 
     fn family() -> SphereFamily {
         SphereFamily { target: Vector3::z(), perp: Vector3::y() }

@@ -14,7 +14,7 @@
 use nalgebra::{DMatrix, DVector, SVector};
 
 use super::{PotentialFamily, grad_v_q, mu};
-use crate::manifold::Manifold;
+use crate::math::manifold::Manifold;
 
 /// A critical point of one V_q and its synergy gap there.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -102,7 +102,7 @@ fn values(theta0: &[i8], switching: &[bool]) -> Vec<Vec<i8>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::uncertainty::check_bounds;
+    use crate::math::uncertainty::check_bounds;
 
     fn params(r: usize) -> AutomatonParams {
         AutomatonParams {

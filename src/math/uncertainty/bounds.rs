@@ -146,7 +146,7 @@ mod tests {
 
     #[test]
     fn the_one_pass_dwell_check_finds_the_worst_pair_of_the_quadratic_one() {
-        let mut rng = crate::uncertainty::Rng::new(3);
+        let mut rng = crate::math::uncertainty::Rng::new(3);
         for _ in 0..200 {
             let n = 2 + rng.below(30);
             let mut t = 0.0;

@@ -41,8 +41,8 @@ use nalgebra::{SVector, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::Rng;
-use crate::manifold::rotation::{hat, unvec, vec};
-use crate::obstacle::Diffeomorphism;
+use crate::math::manifold::rotation::{hat, unvec, vec};
+use crate::math::obstacle::Diffeomorphism;
 
 /// Which noise: random in the ball, or the maximiser of μ over it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -408,9 +408,9 @@ impl HeldNoise {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::manifold::{Manifold, Rotations, Sphere};
-    use crate::synergy::{CircleFamily, PotentialFamily, SphereFamily, mu};
-    use crate::manifold::sampler;
+    use crate::math::manifold::{Manifold, Rotations, Sphere};
+    use crate::math::synergy::{CircleFamily, PotentialFamily, SphereFamily, mu};
+    use crate::math::manifold::sampler;
 
     fn settings(kind: NoiseKind, b: f64) -> NoiseSettings {
         NoiseSettings { kind, logic: b, measurement: b / 2.0, hold: 0.02, seed: 7 }

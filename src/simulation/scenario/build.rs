@@ -7,12 +7,12 @@ use nalgebra::Vector2;
 
 use super::Built;
 use super::validate::num;
-use crate::checks::check_steps;
+use crate::simulation::checks::check_steps;
 use super::{Checker, ScenarioConfig, Source, validate_common};
-use crate::controller::{Law, MinimumSeeking, Oscillator};
+use crate::math::controller::{Law, MinimumSeeking, Oscillator};
 use crate::error::{InputError, refuse};
-use crate::hybrid::{Priority, SolverOptions};
-use crate::scene::Scene;
+use crate::math::hybrid::{Priority, SolverOptions};
+use crate::example::scene::Scene;
 use crate::simulation::{RunOutput, RunSettings, Runnable};
 
 /// A scenario ready to run.
@@ -42,7 +42,7 @@ impl Prepared {
     }
 
     /// Runs `law`, showing the trace so far to `watch` as it grows (see `simulation::run_watched`).
-    pub fn run_watched(&self, law: Law, watch: Option<&mut dyn FnMut(&crate::trace::Trace)>) -> RunOutput {
+    pub fn run_watched(&self, law: Law, watch: Option<&mut dyn FnMut(&crate::simulation::trace::Trace)>) -> RunOutput {
         self.example.run_watched(law, &self.settings, watch)
     }
 
@@ -127,7 +127,7 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
         samples_per_second: s.samples_per_second,
         // Every run stops on the process's interrupt flag, which only the binary's signal
         // handler sets (see `interrupt`).
-        interrupt: Some(&crate::interrupt::INTERRUPTED),
+        interrupt: Some(&crate::simulation::interrupt::INTERRUPTED),
     };
     Ok(Prepared { config: source.config.clone(), origin: source.origin.clone(), example, settings, registry: source.registry.clone() })
 }

@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::controller::Law;
+use crate::math::controller::Law;
 
 /// Everything a scenario file may say. Unknown keys are refused.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -61,7 +61,7 @@ pub struct ScenarioConfig {
     pub perturbation: PerturbationConfig,
     /// Measurement noise (`uncertainty::noise`); absent: none.
     #[serde(default)]
-    pub noise: Option<crate::uncertainty::noise::NoiseConfig>,
+    pub noise: Option<crate::math::uncertainty::noise::NoiseConfig>,
     #[serde(default)]
     /// Numerical settings (defaults if absent).
     pub solver: SolverConfig,

@@ -17,7 +17,7 @@ pub use registration::system_params;
 pub use registry::{Built, Registration, Registry};
 pub use selection::Selection;
 pub use overrides::apply_overrides;
-pub use validate::{Checker, Shape, validate_common};
+pub use validate::{Checker, Dimensions, validate_common};
 
 use std::path::Path;
 
@@ -191,7 +191,7 @@ impl Source {
         self
     }
     /// The controllers run side by side.
-    pub fn controllers(mut self, laws: &[crate::controller::Law]) -> Self {
+    pub fn controllers(mut self, laws: &[crate::math::controller::Law]) -> Self {
         self.config.controllers = laws.to_vec();
         self
     }

@@ -6,12 +6,12 @@ use std::sync::Arc;
 
 use serde::de::DeserializeOwned;
 
-use super::{Checker, ScenarioConfig, Shape};
+use super::{Checker, ScenarioConfig, Dimensions};
 use crate::error::InputError;
 use crate::example::StudyExample;
-use crate::plant::{MAX_INPUTS, Plant};
+use crate::math::plant::{MAX_INPUTS, Plant};
 use crate::simulation::{Runnable, Typed};
-use crate::synergy::PotentialFamily;
+use crate::math::synergy::PotentialFamily;
 
 /// The builder of a registration: checks the example's own table (`[system]`) of a scenario and
 /// builds the example.
@@ -51,7 +51,7 @@ pub struct Built {
     /// The example, of whatever dimension.
     pub example: Arc<dyn Runnable>,
     /// Its numbers of directions, oscillators and modes, and the family's δ range.
-    pub shape: Shape,
+    pub shape: Dimensions,
 }
 
 impl Built {
@@ -75,14 +75,14 @@ impl Built {
         let oscillators = es_inputs
             .iter()
             .filter_map(|i| match i {
-                crate::controller::EsInput::Dither { oscillator, .. } => Some(oscillator + 1),
-                crate::controller::EsInput::Constant(_) => None,
+                crate::math::controller::EsInput::Dither { oscillator, .. } => Some(oscillator + 1),
+                crate::math::controller::EsInput::Constant(_) => None,
             })
             .max()
             .unwrap_or(0);
         let directions = example.plant().directions();
         let family = example.family();
-        let shape = Shape {
+        let shape = Dimensions {
             directions,
             switching: vec![true; directions],
             oscillators,

@@ -9,9 +9,9 @@ use super::validate::num;
 use super::{Checker, ScenarioConfig};
 use crate::error::{InputError, refuse};
 use crate::example::Example;
-use crate::manifold::Manifold;
-use crate::plant::Plant;
-use crate::uncertainty::noise::NoiseSettings;
+use crate::math::manifold::Manifold;
+use crate::math::plant::Plant;
+use crate::math::uncertainty::noise::NoiseSettings;
 
 /// `perturbation.toward` as a state of the example: written as `p0` is (a unit vector on S1 and
 /// S2, R row by row on SO(3), a position in the plane outside the obstacle's bounding ball for the
@@ -45,8 +45,8 @@ pub fn noise(ck: &Checker, c: &ScenarioConfig, steps: &[(&str, f64)]) -> Result<
             return refuse(ck.origin, "noise.hold", format!("must be a positive multiple of the solver step {} s ({what}), so that the noise changes on step boundaries; got {} s ({} steps)", num(*step), num(hold), num(ratio)));
         }
     }
-    if c.t_end / hold > crate::checks::MAX_SAMPLES {
-        return refuse(ck.origin, "noise.hold", format!("t_end / hold = {} noise intervals; at most {:e} are allowed (a longer hold)", num(c.t_end / hold), crate::checks::MAX_SAMPLES));
+    if c.t_end / hold > crate::simulation::checks::MAX_SAMPLES {
+        return refuse(ck.origin, "noise.hold", format!("t_end / hold = {} noise intervals; at most {:e} are allowed (a longer hold)", num(c.t_end / hold), crate::simulation::checks::MAX_SAMPLES));
     }
     if logic == 0.0 && measurement == 0.0 {
         return Ok(None);
@@ -60,7 +60,7 @@ pub fn noise(ck: &Checker, c: &ScenarioConfig, steps: &[(&str, f64)]) -> Result<
 pub fn critical_point<const N: usize, E: Example<N>>(e: &E, q: usize, start: &SVector<f64, N>, basis: &dyn Fn(&SVector<f64, N>) -> Vec<SVector<f64, N>>) -> Option<SVector<f64, N>> {
     let m = e.plant().manifold();
     let grad = |p: &SVector<f64, N>| {
-        let g = m.project_tangent(p, &crate::synergy::grad_v_q(e.family(), p, q));
+        let g = m.project_tangent(p, &crate::math::synergy::grad_v_q(e.family(), p, q));
         nalgebra::DVector::from_iterator(basis(p).len(), basis(p).iter().map(|b| b.dot(&g)))
     };
     let mut p = m.retract(start);
@@ -89,7 +89,7 @@ mod tests {
     use nalgebra::{SVector, Vector3};
 
     use super::*;
-    use crate::manifold::rotation::{hat, unvec};
+    use crate::math::manifold::rotation::{hat, unvec};
 
     /// An orthonormal basis of T_pM for each escape scenario's space.
     fn sphere_basis<const N: usize>(p: &SVector<f64, N>) -> Vec<SVector<f64, N>> {
@@ -112,7 +112,7 @@ mod tests {
 
     fn body_basis(p: &SVector<f64, 9>) -> Vec<SVector<f64, 9>> {
         let r = unvec(p);
-        [Vector3::x(), Vector3::y(), Vector3::z()].iter().map(|e| crate::manifold::rotation::vec(&(r * hat(e))) / 2f64.sqrt()).collect()
+        [Vector3::x(), Vector3::y(), Vector3::z()].iter().map(|e| crate::math::manifold::rotation::vec(&(r * hat(e))) / 2f64.sqrt()).collect()
     }
 
     /// (ρ, ϑ) of R × S1 (and the heading, fixed: V does not depend on it).
@@ -129,14 +129,14 @@ mod tests {
     /// is not the target, μ(p0, q0) > δ (the hybrid law must jump), the pull sits at p0, and Newton
     /// from a start 0.05 away converges back to it (the file's numbers are the critical point, not
     /// just a point of small slope).
-    fn check<const N: usize, E: Example<N>>(name: &str, e: &E, p: &crate::scenario::Prepared, basis: &dyn Fn(&SVector<f64, N>) -> Vec<SVector<f64, N>>) {
+    fn check<const N: usize, E: Example<N>>(name: &str, e: &E, p: &crate::simulation::scenario::Prepared, basis: &dyn Fn(&SVector<f64, N>) -> Vec<SVector<f64, N>>) {
         let q0 = p.settings.q0;
         let p0 = e.initial();
         let m = e.plant().manifold();
-        let g = m.project_tangent(&p0, &crate::synergy::grad_v_q(e.family(), &p0, q0));
+        let g = m.project_tangent(&p0, &crate::math::synergy::grad_v_q(e.family(), &p0, q0));
         assert!(g.norm() < 1e-9, "{name}: |grad V_{q0}| = {:e} at p0", g.norm());
         assert!(e.distance(&p0) > 0.5, "{name}: p0 is not the target");
-        let mu = crate::synergy::mu(e.family(), &p0, q0);
+        let mu = crate::math::synergy::mu(e.family(), &p0, q0);
         assert!(mu > p.settings.delta, "{name}: mu(p0, {q0}) = {mu} must exceed delta = {}", p.settings.delta);
         let toward = p.settings.toward.as_ref().expect("the pull has a `toward`");
         assert!((SVector::<f64, N>::from_column_slice(toward) - p0).norm() < 1e-12, "{name}: the pull sits at p0");
@@ -148,7 +148,7 @@ mod tests {
     #[test]
     fn every_escape_start_is_a_critical_point_of_v_q0_with_mu_above_delta() {
         for name in ["circle-escape", "sphere-escape", "so3-escape", "holonomic-escape", "nonholonomic-escape"] {
-            let p = crate::scenario::prepare(crate::scenario::load(Some(name), None, &[]).unwrap()).unwrap();
+            let p = crate::simulation::scenario::prepare(crate::simulation::scenario::load(Some(name), None, &[]).unwrap()).unwrap();
             use crate::example::{Circle, Holonomic, Nonholonomic, RigidBody, Sphere2};
             use crate::simulation::Typed;
             let any = p.example.as_any();
@@ -172,17 +172,17 @@ mod tests {
     fn toward_and_noise_are_checked_with_their_field_named() {
         let bad = |sets: &[&str]| {
             let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-            crate::scenario::prepare(crate::scenario::load(Some("circle"), None, &sets).unwrap()).unwrap_err()
+            crate::simulation::scenario::prepare(crate::simulation::scenario::load(Some("circle"), None, &sets).unwrap()).unwrap_err()
         };
         assert!(bad(&["perturbation.toward=[0.5, 0.5]"]).context.ends_with("perturbation.toward"));
         assert!(bad(&["perturbation.toward=[0, 1, 0]"]).context.ends_with("perturbation.toward"));
         let e = bad(&["noise.logic=0.1", "noise.hold=0.0001"]);
         assert!(e.context.ends_with("noise.hold") && e.message.contains("multiple"), "{e}");
         assert!(bad(&["noise.logic=-0.1"]).context.ends_with("noise.logic"));
-        let vehicle = crate::scenario::prepare(crate::scenario::load(Some("holonomic"), None, &["perturbation.toward=[0.2, 0.3]".into()]).unwrap()).unwrap_err();
+        let vehicle = crate::simulation::scenario::prepare(crate::simulation::scenario::load(Some("holonomic"), None, &["perturbation.toward=[0.2, 0.3]".into()]).unwrap()).unwrap_err();
         assert!(vehicle.context.ends_with("perturbation.toward") && vehicle.message.contains("outside"), "{vehicle}");
         // Accepted: the pull moves, and a [noise] table with the default hold (one sample period).
-        let ok = crate::scenario::prepare(crate::scenario::load(Some("circle"), None, &["perturbation.toward=[1, 0]".into(), "noise.logic=0.05".into()]).unwrap()).unwrap();
+        let ok = crate::simulation::scenario::prepare(crate::simulation::scenario::load(Some("circle"), None, &["perturbation.toward=[1, 0]".into(), "noise.logic=0.05".into()]).unwrap()).unwrap();
         assert_eq!(ok.settings.toward, Some(vec![1.0, 0.0]));
         assert_eq!(ok.settings.noise.as_ref().map(|n| n.hold), Some(0.02));
     }

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use super::{Registry, Source};
-use crate::controller::Law;
+use crate::math::controller::Law;
 use crate::error::InputError;
 
 /// The scenarios of a request and their overrides.

@@ -1,15 +1,15 @@
 //! The checks every scenario passes before anything runs. Each refusal names the file, the field
-//! and the allowed range (issue: bad input gets a clear error and loses nothing).
+//! and the allowed range.
 
 use super::ScenarioConfig;
-use crate::checks;
-pub use crate::checks::{Checker, MAX_SWITCHES, num};
+use crate::simulation::checks;
+pub use crate::simulation::checks::{Checker, MAX_SWITCHES, num};
 use crate::error::{InputError, refuse};
-use crate::uncertainty::{AutomatonParams, Schedule, check_bounds, generate};
+use crate::math::uncertainty::{AutomatonParams, Schedule, check_bounds, generate};
 
 /// What an example needs the common checks to know.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Shape {
+pub struct Dimensions {
     /// Number of unknown directions r.
     pub directions: usize,
     /// Which directions the automaton may switch.
@@ -25,7 +25,7 @@ pub struct Shape {
 }
 
 /// Checks the fields every example shares and returns the θ schedule (generated or given).
-pub fn validate_common(c: &ScenarioConfig, origin: &str, shape: &Shape) -> Result<Schedule, InputError> {
+pub fn validate_common(c: &ScenarioConfig, origin: &str, shape: &Dimensions) -> Result<Schedule, InputError> {
     let ck = Checker { origin };
     ck.positive("gamma", c.gamma)?;
     ck.positive("kappa", c.kappa)?;

@@ -5,8 +5,8 @@ use serde::Deserialize;
 use super::unit;
 use crate::error::InputError;
 use crate::example::Circle;
-use crate::scenario::{Built, Checker, Registration, ScenarioConfig, system_params};
-use crate::synergy::CircleFamily;
+use crate::simulation::scenario::{Built, Checker, Registration, ScenarioConfig, system_params};
+use crate::math::synergy::CircleFamily;
 
 /// The circle's `[system]`: p(0) and p*, unit vectors of R².
 #[derive(Debug, Deserialize)]

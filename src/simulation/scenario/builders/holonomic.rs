@@ -4,7 +4,7 @@
 use super::{VehicleParams, vehicle};
 use crate::error::{InputError, refuse};
 use crate::example::Holonomic;
-use crate::scenario::{Built, Checker, Registration, ScenarioConfig, system_params};
+use crate::simulation::scenario::{Built, Checker, Registration, ScenarioConfig, system_params};
 
 /// The holonomic vehicle's registration, with its two scenario files.
 pub fn registration() -> Registration {

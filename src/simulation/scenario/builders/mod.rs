@@ -14,9 +14,9 @@ use super::validate::num;
 use super::{Checker, Registration};
 use crate::error::{InputError, refuse};
 use crate::example::Vehicle;
-use crate::manifold::{Manifold, Rotations, Sphere};
-use crate::obstacle::Obstacle;
-use crate::obstacle::ShapeConfig;
+use crate::math::manifold::{Manifold, Rotations, Sphere};
+use crate::math::obstacle::Obstacle;
+use crate::math::obstacle::ShapeConfig;
 
 /// The paper's five examples, each with its scenario files, in the order `synseek list` shows them.
 pub fn paper() -> Vec<Registration> {
@@ -33,9 +33,9 @@ pub fn unit<const N: usize>(ck: &Checker, field: &str, v: &[f64]) -> Result<SVec
 /// A rotation given as 9 numbers, row by row, within 1e-6 of SO(3), then projected onto it.
 pub fn rotation(ck: &Checker, field: &str, v: &[f64]) -> Result<Matrix3<f64>, InputError> {
     let r = Matrix3::from_row_slice(&ck.vector(field, v, 9)?);
-    let p = crate::manifold::rotation::vec(&r);
+    let p = crate::math::manifold::rotation::vec(&r);
     ck.on_manifold(field, Rotations.distance_to(&p), "SO(3) (R^T R = I, det R = 1)")?;
-    Ok(crate::manifold::rotation::unvec(&Rotations.retract(&p)))
+    Ok(crate::math::manifold::rotation::unvec(&Rotations.retract(&p)))
 }
 
 /// The vehicles' own keys of `[system]`: the obstacle, the vehicle's radius, the start and the

@@ -6,8 +6,8 @@ use serde::Deserialize;
 use super::{VehicleParams, unit, vehicle};
 use crate::error::InputError;
 use crate::example::Nonholonomic;
-use crate::obstacle::ShapeConfig;
-use crate::scenario::{Built, Checker, Registration, ScenarioConfig, system_params};
+use crate::math::obstacle::ShapeConfig;
+use crate::simulation::scenario::{Built, Checker, Registration, ScenarioConfig, system_params};
 
 /// The unicycle's `[system]`: the vehicles' keys and the heading.
 #[derive(Debug, Deserialize)]

@@ -6,8 +6,8 @@ use serde::Deserialize;
 use super::rotation;
 use crate::error::{InputError, refuse};
 use crate::example::RigidBody;
-use crate::scenario::{Built, Checker, Registration, ScenarioConfig, system_params};
-use crate::synergy::RotationFamily;
+use crate::simulation::scenario::{Built, Checker, Registration, ScenarioConfig, system_params};
+use crate::math::synergy::RotationFamily;
 
 /// The rigid body's `[system]`: R(0) and R* row by row, and w~ of the family.
 #[derive(Debug, Deserialize)]

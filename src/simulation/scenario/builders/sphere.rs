@@ -5,8 +5,8 @@ use serde::Deserialize;
 use super::unit;
 use crate::error::{InputError, refuse};
 use crate::example::Sphere2;
-use crate::scenario::{Built, Checker, Registration, ScenarioConfig, system_params};
-use crate::synergy::SphereFamily;
+use crate::simulation::scenario::{Built, Checker, Registration, ScenarioConfig, system_params};
+use crate::math::synergy::SphereFamily;
 
 /// The sphere's `[system]`: p(0), p* and p*_⊥, unit vectors of R³.
 #[derive(Debug, Deserialize)]
