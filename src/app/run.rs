@@ -8,13 +8,13 @@ use std::path::PathBuf;
 use anyhow::Context;
 use rayon::prelude::*;
 
-use crate::controller::Law;
+use crate::math::controller::Law;
 use crate::error::InputError;
-use crate::files::{create_dir, write_json};
-use crate::record::{RecordOptions, write_recording};
-use crate::scenario::{self, Prepared, Selection};
+use crate::io::files::{create_dir, write_json};
+use crate::io::record::{RecordOptions, write_recording};
+use crate::simulation::scenario::{self, Prepared, Selection};
 use crate::simulation::RunOutput;
-use crate::summary::{ScenarioSummary, summarize, table};
+use crate::simulation::summary::{ScenarioSummary, summarize, table};
 
 /// What `run` is asked to do.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,7 +28,7 @@ pub struct RunRequest {
     /// Also stream every run, while it proceeds, to the Rerun viewer at this URL.
     pub connect: Option<String>,
     /// Also write every run as a hybrid arc in this format (see `export`).
-    pub export: Option<crate::export::Format>,
+    pub export: Option<crate::io::export::Format>,
     /// Write the recordings to standard output (one stream) instead of files.
     pub stdout: bool,
 }
@@ -73,7 +73,27 @@ pub fn list(registry: &scenario::Registry) -> Result<String, InputError> {
 
 /// Loads and checks every scenario of `selection`.
 pub fn prepare_all(selection: &Selection) -> Result<Vec<Prepared>, InputError> {
-    selection.load_all()?.into_iter().map(scenario::prepare).collect()
+    let prepared: Vec<Prepared> = selection.load_all()?.into_iter().map(scenario::prepare).collect::<Result<_, _>>()?;
+    distinct_names(&prepared)?;
+    Ok(prepared)
+}
+
+/// Two scenarios of one command with one name would write the same files (`<name>.rrd`,
+/// `<name>.summary.json`, their arcs) and one would overwrite or corrupt the other: refused before
+/// anything runs, naming both.
+fn distinct_names(prepared: &[Prepared]) -> Result<(), InputError> {
+    for (k, p) in prepared.iter().enumerate() {
+        if let Some((i, first)) = prepared[..k].iter().enumerate().find(|(_, q)| q.name() == p.name()) {
+            return Err(InputError::new(
+                "scenarios",
+                format!(
+                    "scenario {} ({}) and scenario {} ({}) are both named `{}`, so both would write {}.rrd and {}.summary.json; run them separately or give one another name (--set name=...)",
+                    i + 1, first.origin, k + 1, p.origin, p.name(), p.name(), p.name()
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Runs every controller of every scenario (in parallel) and returns the outputs in order.
@@ -97,26 +117,29 @@ pub fn run(request: &RunRequest) -> anyhow::Result<(String, Outcome)> {
     let args = request;
     if let Some(url) = connect {
         // First: `--connect circle` takes the scenario for the URL, which the message explains.
-        crate::live::proxy_address(url)?;
+        crate::io::live::proxy_address(url)?;
+    }
+    if args.stdout && !args.record {
+        return Err(InputError::new("--stdout", "writes the recordings to standard output, and --no-record writes none: give one of them").into());
     }
     if args.stdout && args.record && std::io::IsTerminal::is_terminal(&std::io::stdout()) {
         return Err(InputError::new("--stdout", "standard output is a terminal; pipe it (`| rerun -`, `| synseek inspect -`) or redirect it to a file").into());
     }
     let prepared = prepare_all(&args.selection)?;
     if let Some(url) = connect {
-        crate::live::check_viewer(url)?;
+        crate::io::live::check_viewer(url)?;
     }
     create_dir(&args.out)?;
-    let sink = connect.map(|url| crate::live::Sink::Viewer(url.to_string()));
-    let lives: Vec<Option<crate::record::LiveRecording>> =
-        prepared.iter().map(|p| sink.as_ref().map(|s| crate::live::open(s, p)).transpose()).collect::<anyhow::Result<_>>()?;
+    let sink = connect.map(|url| crate::io::live::Sink::Viewer(url.to_string()));
+    let lives: Vec<Option<crate::io::record::LiveRecording>> =
+        prepared.iter().map(|p| sink.as_ref().map(|s| crate::io::live::open(s, p)).transpose()).collect::<anyhow::Result<_>>()?;
     let streamed = std::sync::Mutex::new(Ok(()));
-    let done: Vec<anyhow::Result<(ScenarioSummary, Option<Vec<crate::trace::Trace>>)>> = prepared
+    let done: Vec<anyhow::Result<(ScenarioSummary, Option<Vec<crate::simulation::trace::Trace>>)>> = prepared
         .par_iter()
         .zip(&lives)
         .map(|(p, live)| {
-            let (outputs, stream) = crate::live::run_scenario(p, live.as_ref());
-            let stream = stream.and_then(|()| live.as_ref().map_or(Ok(()), |l| l.finish(outputs.iter().flat_map(|o| &o.trace.position), crate::live::DELIVERY_TIMEOUT)));
+            let (outputs, stream) = crate::io::live::run_scenario(p, live.as_ref());
+            let stream = stream.and_then(|()| live.as_ref().map_or(Ok(()), |l| l.finish(outputs.iter().flat_map(|o| &o.trace.position), crate::io::live::DELIVERY_TIMEOUT)));
             if let Err(e) = stream {
                 let mut first = streamed.lock().unwrap_or_else(|e| e.into_inner());
                 if first.is_ok() {
@@ -126,7 +149,7 @@ pub fn run(request: &RunRequest) -> anyhow::Result<(String, Outcome)> {
             let summary = scenario_summary(p, &outputs);
             if let Some(format) = args.export {
                 let traces: Vec<_> = outputs.iter().map(|o| &o.trace).collect();
-                crate::export::write_arcs(&args.out, &crate::export::arcs_of_runs(p.name(), p.config.seed, &traces), format)?;
+                crate::io::export::write_arcs(&args.out, &crate::io::export::arcs_of_runs(p.name(), p.config.seed, &traces), format)?;
             }
             let traces: Vec<_> = outputs.into_iter().map(|o| o.trace).collect();
             let mut piped = None;
@@ -141,9 +164,9 @@ pub fn run(request: &RunRequest) -> anyhow::Result<(String, Outcome)> {
             Ok((summary, piped))
         })
         .collect();
-    let done: Vec<(ScenarioSummary, Option<Vec<crate::trace::Trace>>)> = done.into_iter().collect::<anyhow::Result<_>>()?;
+    let done: Vec<(ScenarioSummary, Option<Vec<crate::simulation::trace::Trace>>)> = done.into_iter().collect::<anyhow::Result<_>>()?;
     if args.stdout && args.record {
-        let mut pipe = crate::record::Pipe::new(std::io::BufWriter::new(std::io::stdout().lock()))?;
+        let mut pipe = crate::io::record::Pipe::new(std::io::BufWriter::new(std::io::stdout().lock()))?;
         for (p, (_, traces)) in prepared.iter().zip(&done) {
             pipe.append(p.name(), &p.scene(), traces.as_deref().unwrap_or_default(), &RecordOptions { seed: p.config.seed, ..RecordOptions::default() })?;
         }

@@ -86,11 +86,11 @@ pub fn sweep_monte_carlo(request: &MonteCarloRequest) -> anyhow::Result<String> 
     let source = if request.selection.controllers.is_some() { loaded } else { monte_carlo::with_ablation(&loaded) };
     let prepared = scenario::prepare(source.clone())?;
     let shard = request.shard;
-    if request.threads == Some(0) {
-        return Err(InputError::new("--threads", "must be at least 1").into());
-    }
+    check_threads(request.threads)?;
+    monte_carlo::check_runs(request.runs)?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(request.threads.unwrap_or(0)).build()?;
-    let todo = (0..request.runs).filter(|i| i % shard.count == shard.index - 1).count() as u64;
+    // Initial states i < runs with i mod count = index - 1.
+    let todo = ((request.runs + shard.count - shard.index) / shard.count) as u64;
     let bar = crate::app::progress::bar(todo);
     let start = std::time::Instant::now();
     let mc = pool.install(|| monte_carlo::monte_carlo(&source, request.runs, shard, &|| bar.inc(1)))?;
@@ -121,6 +121,20 @@ pub fn sweep_merge(files: &[PathBuf], out: &Path) -> anyhow::Result<String> {
     create_dir(out)?;
     write_outputs(out, &format!("{}.monte-carlo", mc.scenario), &mc, None)?;
     Ok(monte_carlo::table(&mc))
+}
+
+/// The most worker threads a study takes: more than a few per core only costs memory (each
+/// thread has its own stack) and time to start them.
+pub fn max_threads() -> usize {
+    8 * std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// `--threads`: at least 1, at most [`max_threads`].
+fn check_threads(threads: Option<usize>) -> Result<(), InputError> {
+    match threads {
+        Some(k) if k == 0 || k > max_threads() => Err(InputError::new("--threads", format!("must be in 1..={} (8 per core of this machine), got {k}", max_threads()))),
+        _ => Ok(()),
+    }
 }
 
 /// A study whose runs a signal cut short would report wrong rates and errors: write nothing.

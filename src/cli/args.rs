@@ -81,6 +81,10 @@ pub enum Command {
         /// Output folder (default: the recording's own folder; `.` for standard input).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Export what a recording that is not complete (cut short, without its footer) holds,
+        /// instead of refusing it.
+        #[arg(long)]
+        salvage: bool,
     },
 }
 
@@ -100,8 +104,9 @@ pub struct ScenarioArgs {
     /// synergistic, fixed-mode); default: the scenario's.
     #[arg(long, value_delimiter = ',')]
     pub controllers: Option<Vec<String>>,
-    /// Seed of the theta schedule generator (and of a study's draws).
-    #[arg(long)]
+    /// Seed of the theta schedule generator (and of a study's draws), in 0..=2^63 - 1 (a TOML
+    /// integer).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(0..=i64::MAX as u64))]
     pub seed: Option<u64>,
     /// Horizon in seconds.
     #[arg(long = "t-end")]

@@ -85,6 +85,10 @@ where
     }
 }
 
+/// The markers of the README's block that `bench --readme` replaces.
+const BENCH_BEGIN: &str = "<!-- bench:begin (output of synseek bench) -->";
+const BENCH_END: &str = "<!-- bench:end -->";
+
 /// Standard output, as an error rather than a panic if it is closed (`synseek list | head -0`).
 fn say(text: &str) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
@@ -157,9 +161,15 @@ fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
             Ok(0)
         }
         Command::Bench { repeats, readme } => {
+            if repeats == 0 {
+                return Err(InputError::new("--repeats", "must be at least 1 (each figure is the fastest of that many runs)").into());
+            }
+            if let Some(readme) = &readme {
+                crate::app::report::check_block(readme, BENCH_BEGIN, BENCH_END)?;
+            }
             let md = crate::app::bench::bench(repeats)?;
             if let Some(readme) = readme {
-                crate::app::report::replace_block(&readme, "<!-- bench:begin (output of synseek bench) -->", "<!-- bench:end -->", &md)?;
+                crate::app::report::replace_block(&readme, BENCH_BEGIN, BENCH_END, &md)?;
             }
             say(&md)?;
             Ok(0)
@@ -172,7 +182,7 @@ fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
                     Ok(info) if json => infos.push(serde_json::json!({"file": f.display().to_string(), "recording": info})),
                     Ok(info) => say(&format!("{}\n{info}\n", f.display()))?,
                     Err(e) => {
-                        say_err(&format!("synseek: {} does not decode as a recording: {e:#}", f.display()));
+                        say_err(&format!("synseek: {} does not decode as a whole recording: {e:#}", f.display()));
                         code = 1;
                     }
                 }
@@ -182,13 +192,13 @@ fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
             }
             Ok(code)
         }
-        Command::Export { files, format, out } => {
+        Command::Export { files, format, out, salvage } => {
             for f in files {
                 let dir = out.clone().unwrap_or_else(|| match f.parent() {
                     Some(p) if !p.as_os_str().is_empty() && f != std::path::Path::new("-") => p.to_path_buf(),
                     _ => ".".into(),
                 });
-                for written in crate::io::export::export_recording(&f, format, &dir)? {
+                for written in crate::io::export::export_recording(&f, format, &dir, salvage)? {
                     say(&format!("wrote {}\n", written.display()))?;
                 }
             }

@@ -208,8 +208,13 @@ impl<const N: usize, E: Example<N>> Observer<N, Mode> for Sampler<'_, '_, N, E> 
         }
     }
 
+    /// HyEQ's convention: one pre-jump row (j) and one post-jump row (j + 1) per jump. The pre-jump
+    /// row is not written again where the last sample is already at (t, j) (a jump at t = 0 from
+    /// the start, or at a sample instant).
     fn jump(&mut self, time: HybridTime, before: &State<N, Mode>, after: &State<N, Mode>) {
-        self.sample(time, before);
+        if self.trace.t.last() != Some(&time.t) || self.trace.j.last() != Some(&(time.j as i64)) {
+            self.sample(time, before);
+        }
         let after_time = HybridTime { t: time.t, j: time.j + 1 };
         self.sample(after_time, after);
         let kind = if after.d.k != before.d.k {

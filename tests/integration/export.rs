@@ -21,7 +21,7 @@ fn both_ways(name: &str, sets: &[&str], dir: &Path) -> (Vec<ArcTable>, Vec<ArcTa
     let refs: Vec<_> = traces.iter().collect();
     let mut direct = export::arcs_of_runs(name, p.config.seed, &refs);
     direct.sort_by(|a, b| a.controller.cmp(&b.controller));
-    let recorded = export::arcs_from_rrd(&mut std::fs::File::open(&path).unwrap()).unwrap();
+    let recorded = export::arcs_from_rrd(&mut std::fs::File::open(&path).unwrap(), false).unwrap();
     (direct, recorded, traces)
 }
 

@@ -7,6 +7,7 @@ mod examples;
 mod export;
 mod faults;
 mod golden;
+mod hostile;
 mod live;
 mod load;
 mod noise;

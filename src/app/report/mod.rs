@@ -55,6 +55,9 @@ pub fn report(registry: &Registry, out: &Path, seeds: &[u64], readme: Option<&Pa
 /// [`report`], telling `progress` how many runs there are (once, with `Some(total)`) and then
 /// after each run (`None`), for a progress bar.
 pub fn report_with(registry: &Registry, out: &Path, seeds: &[u64], readme: Option<&Path>, progress: &(dyn Fn(Option<u64>) + Sync)) -> anyhow::Result<String> {
+    if let Some(readme) = readme {
+        check_block(readme, BEGIN, END)?;
+    }
     let names = registry.scenario_names();
     let sources: Vec<_> = names.iter().map(|n| registry.load(Some(n), None, &[])).collect::<Result<_, _>>()?;
     // Every (scenario, seed) prepared up front: bad input fails before any run.
@@ -165,6 +168,18 @@ fn replace_results(readme: &Path, table: &str, seeds: &str) -> anyhow::Result<()
 }
 
 /// Replaces the text between the lines `begin` and `end` of a generated block in `readme`.
+/// Checks, before any work, that `readme` can be read and has the block between `begin` and
+/// `end` that the work will replace: a bad `--readme` is bad input (exit 2), found at once.
+pub fn check_block(readme: &Path, begin: &str, end: &str) -> Result<(), InputError> {
+    let field = format!("--readme {}", readme.display());
+    let text = std::fs::read_to_string(readme).map_err(|e| InputError::new(&field, format!("cannot be read: {e}")))?;
+    if !(text.contains(begin) && text.contains(end)) {
+        return Err(InputError::new(&field, format!("has no generated block to replace (a line `{begin}`, then `{end}`)")));
+    }
+    Ok(())
+}
+
+/// Replaces the block between `begin` and `end` of `readme` by `body`.
 pub fn replace_block(readme: &Path, begin: &str, end: &str, body: &str) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(readme).with_context(|| format!("cannot read {}", readme.display()))?;
     let (Some(a), Some(b)) = (text.find(begin), text.find(end)) else {

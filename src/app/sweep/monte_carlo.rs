@@ -106,6 +106,28 @@ pub struct MonteCarlo {
     /// `sweep merge` can name missing and duplicated shards.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<Shard>,
+    /// Everything that defines the study, as dotted keys: every value of the resolved scenario
+    /// (`scenario.<key>`), the number of initial states and synseek's version, so that
+    /// `sweep merge` refuses parts of different studies, naming the first key that differs.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub study: BTreeMap<String, serde_json::Value>,
+}
+
+/// The fingerprint of the study of `config` with `runs` initial states (see [`MonteCarlo::study`]).
+pub fn fingerprint(config: &crate::simulation::scenario::ScenarioConfig, runs: usize) -> BTreeMap<String, serde_json::Value> {
+    fn flatten(prefix: &str, v: &serde_json::Value, out: &mut BTreeMap<String, serde_json::Value>) {
+        match v {
+            serde_json::Value::Object(map) => map.iter().for_each(|(k, v)| flatten(&format!("{prefix}.{k}"), v, out)),
+            other => {
+                out.insert(prefix.to_string(), other.clone());
+            }
+        }
+    }
+    let mut out = BTreeMap::new();
+    flatten("scenario", &serde_json::to_value(config).unwrap_or_default(), &mut out);
+    out.insert("initial_states".into(), runs.into());
+    out.insert("synseek".into(), env!("CARGO_PKG_VERSION").into());
+    out
 }
 
 /// Which part of a study to run: initial states i with i mod count == index - 1.
@@ -138,6 +160,18 @@ impl Shard {
     }
 }
 
+/// The most initial states one Monte Carlo study may have (its results are kept in memory and in
+/// its JSON, a row per run); a larger study is split into shards on a cluster.
+pub const MAX_RUNS: usize = 10_000_000;
+
+/// `--runs`: in 1..=[`MAX_RUNS`].
+pub fn check_runs(runs: usize) -> Result<(), InputError> {
+    if runs == 0 || runs > MAX_RUNS {
+        return Err(InputError::new("--runs", format!("must be in 1..={MAX_RUNS} initial states (each keeps a result row per controller), got {runs}")));
+    }
+    Ok(())
+}
+
 /// The seed of initial state i of a study with seed `seed` (SplitMix64's increment, so that
 /// nearby studies do not share draws).
 pub fn run_seed(seed: u64, i: usize) -> u64 {
@@ -163,15 +197,15 @@ pub fn with_ablation(source: &Source) -> Source {
 /// Runs `runs` initial states (those of `shard`), every controller from each; `progress` is called
 /// after each initial state.
 pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn Fn() + Sync)) -> Result<MonteCarlo, InputError> {
-    if runs == 0 {
-        return Err(InputError::new("--runs", "must be at least 1"));
-    }
+    check_runs(runs)?;
     let seed = source.config.seed;
     let base = crate::simulation::scenario::prepare(source.clone())?;
     let indices: Vec<usize> = (0..runs).filter(|i| shard.contains(*i)).collect();
     // Draw and check every variant first, so that a bad scenario fails before any run.
     let variants: Vec<_> = indices
         .iter()
+        // A signal stops the set-up too (the study then writes nothing, see `study`).
+        .take_while(|_| !crate::simulation::interrupt::requested())
         .map(|&i| {
             let s = run_seed(seed, i);
             let (init, q0) = draw_initial(&base, &mut Rng::new(s));
@@ -220,6 +254,7 @@ pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn F
     let controllers: Vec<String> = source.config.controllers.iter().map(|l| l.name().to_string()).collect();
     let mut mc = summarise(&source.config.name, seed, runs, &controllers, rows.into_iter().flatten().collect());
     mc.shard = (shard != Shard::WHOLE).then_some(shard);
+    mc.study = fingerprint(&source.config, runs);
     Ok(mc)
 }
 
@@ -253,7 +288,7 @@ pub fn summarise(scenario: &str, seed: u64, initial_states: usize, controllers: 
             }
         })
         .collect();
-    MonteCarlo { scenario: scenario.to_string(), seed, initial_states, controllers: stats, runs, shard: None }
+    MonteCarlo { scenario: scenario.to_string(), seed, initial_states, controllers: stats, runs, shard: None, study: BTreeMap::new() }
 }
 
 /// Merges shards of one study; refuses parts of different studies and overlapping shards.
@@ -276,7 +311,9 @@ pub fn merge(parts: &[MonteCarlo]) -> Result<MonteCarlo, InputError> {
             runs.push(r.clone());
         }
     }
-    Ok(summarise(&first.scenario, first.seed, first.initial_states, &controllers, runs))
+    let mut merged = summarise(&first.scenario, first.seed, first.initial_states, &controllers, runs);
+    merged.study = first.study.clone();
+    Ok(merged)
 }
 
 /// One CSV row per run.

@@ -125,11 +125,14 @@ pub struct NoiseRequest {
     pub hold: Option<f64>,
 }
 
+/// The most runs per (δ, level) cell of a noise sweep.
+pub const MAX_CELL_RUNS: usize = 1_000_000;
+
 /// The sweep's result, and the hybrid trace of run 0 at the largest level for each δ (for the
 /// recording).
 pub fn noise_sweep(source: &Source, req: &NoiseRequest) -> Result<(NoiseSweep, Vec<Trace>), InputError> {
-    if req.runs == 0 {
-        return Err(InputError::new("--runs", "must be at least 1"));
+    if req.runs == 0 || req.runs > MAX_CELL_RUNS {
+        return Err(InputError::new("--runs", format!("must be in 1..={MAX_CELL_RUNS} runs per (delta, level), got {}", req.runs)));
     }
     if req.levels.is_empty() || req.deltas.is_empty() {
         return Err(InputError::new("--levels", "give at least one noise level and one delta"));

@@ -20,7 +20,10 @@ pub fn shard_from_slurm(var: impl Fn(&str) -> Option<String>) -> Result<Option<S
     let count = number("SLURM_ARRAY_TASK_COUNT", var("SLURM_ARRAY_TASK_COUNT"))?;
     let min = number("SLURM_ARRAY_TASK_MIN", var("SLURM_ARRAY_TASK_MIN"))?;
     let step = match var("SLURM_ARRAY_TASK_STEP") {
-        Some(s) => number("SLURM_ARRAY_TASK_STEP", Some(s))?.max(1),
+        Some(s) => match number("SLURM_ARRAY_TASK_STEP", Some(s))? {
+            0 => return Err(InputError::new("SLURM_ARRAY_TASK_STEP", "is 0, which no job array has (its step is at least 1); give --shard K/N")),
+            step => step,
+        },
         None => 1,
     };
     let offset = id.checked_sub(min).ok_or_else(|| InputError::new("SLURM_ARRAY_TASK_ID", format!("{id} is below SLURM_ARRAY_TASK_MIN {min}")))?;
@@ -37,8 +40,19 @@ pub fn shard_from_slurm(var: impl Fn(&str) -> Option<String>) -> Result<Option<S
 /// Checks that `parts` (named by their files) are the shards of one whole study: the same split,
 /// each shard once, none missing, and every initial state run by every controller.
 pub fn check_complete(parts: &[(String, MonteCarlo)]) -> Result<(), InputError> {
-    let Some((_, first)) = parts.first() else { return Ok(()) };
+    let Some((first_file, first)) = parts.first() else { return Ok(()) };
     let field = "sweep merge";
+    for (file, p) in &parts[1..] {
+        if let Some(key) = first_difference(&first.study, &p.study) {
+            let show = |m: &BTreeMap<String, serde_json::Value>| m.get(&key).map_or("(absent: written by a synseek without fingerprints)".to_string(), |v| v.to_string());
+            return Err(InputError::new(field, format!("{file} and {first_file} are parts of different studies: {key} is {} in one and {} in the other", show(&p.study), show(&first.study))));
+        }
+    }
+    let whole: Vec<&str> = parts.iter().filter(|(_, p)| p.shard.is_none()).map(|(f, _)| f.as_str()).collect();
+    if let (Some(w), true) = (whole.first(), parts.len() > 1) {
+        let other = parts.iter().map(|(f, _)| f.as_str()).find(|f| f != w).unwrap_or_default();
+        return Err(InputError::new(field, format!("overlapping: {w} is a whole study (or a merged one), and {other} is a part of it too; merge only the shards")));
+    }
     let mut by_shard: BTreeMap<usize, Vec<&str>> = BTreeMap::new();
     let mut count = None;
     for (file, p) in parts {
@@ -70,6 +84,11 @@ pub fn check_complete(parts: &[(String, MonteCarlo)]) -> Result<(), InputError> 
         return Err(InputError::new(field, format!("{} of the {} initial states were not run (the first: {i}); give every shard", absent.len(), first.initial_states)));
     }
     Ok(())
+}
+
+/// The first key (in order) whose value differs between two fingerprints, or that only one has.
+fn first_difference(a: &BTreeMap<String, serde_json::Value>, b: &BTreeMap<String, serde_json::Value>) -> Option<String> {
+    a.keys().chain(b.keys()).collect::<BTreeSet<_>>().into_iter().find(|k| a.get(*k) != b.get(*k)).cloned()
 }
 
 #[cfg(test)]

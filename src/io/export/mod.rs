@@ -46,7 +46,7 @@ impl std::str::FromStr for Format {
         match s {
             "csv" => Ok(Format::Csv),
             "parquet" => Ok(Format::Parquet),
-            other => Err(InputError::new("--format", format!("unknown format `{other}`; choose csv or parquet"))),
+            other => Err(InputError::new("format", format!("unknown format `{other}`; choose csv or parquet"))),
         }
     }
 }
@@ -80,16 +80,23 @@ pub fn arcs_of_runs(scenario: &str, seed: u64, traces: &[&Trace]) -> Vec<ArcTabl
     traces.iter().map(|t| ArcTable::from_trace(scenario, seed, t)).collect()
 }
 
-/// `synseek export`: the arcs of the recording at `path` (`-` for standard input), written to
-/// `out`; returns the paths written.
-pub fn export_recording(path: &Path, format: Format, out: &Path) -> Result<Vec<PathBuf>> {
+/// `synseek export`: the arcs of every recording at `path` (`-` for standard input), written to
+/// `out`; returns the paths written. A recording that is not complete is refused unless
+/// `salvage`.
+pub fn export_recording(path: &Path, format: Format, out: &Path, salvage: bool) -> Result<Vec<PathBuf>> {
     use anyhow::Context as _;
     let arcs = if path == Path::new("-") {
-        arcs_from_rrd(&mut std::io::stdin().lock()).context("standard input")?
+        arcs_from_rrd(&mut std::io::stdin().lock(), salvage).context("standard input")?
     } else {
         let mut file = std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
-        arcs_from_rrd(&mut file).with_context(|| format!("{}", path.display()))?
+        arcs_from_rrd(&mut file, salvage).with_context(|| format!("{}", path.display()))?
     };
+    let mut names = std::collections::BTreeSet::new();
+    for a in &arcs {
+        if !names.insert((a.scenario.clone(), a.controller.clone())) {
+            anyhow::bail!("{}: two recordings hold run {} of scenario {}; export them one file each", path.display(), a.controller, a.scenario);
+        }
+    }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create the output folder {}", out.display()))?;
     write_arcs(out, &arcs, format)
 }

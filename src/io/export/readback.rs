@@ -16,10 +16,29 @@ use crate::simulation::signals::{STATE, signals};
 /// One series of the recording: its rows' (row id, t in ns, j, value).
 type Rows = Vec<(RowId, i64, i64, f64)>;
 
-/// Every run's arc in the recording read from `reader`, by controller name.
-pub fn arcs_from_rrd(reader: &mut dyn Read) -> Result<Vec<ArcTable>> {
-    let stores = ChunkStore::from_rrd_reader(&ChunkStoreConfig::ALL_DISABLED, reader).context("not a readable Rerun recording")?;
-    let (id, store) = stores.iter().find(|(id, _)| id.is_recording()).context("the file holds no recording")?;
+/// Every run's arc of every recording read from `reader` (a file, or a stream of several
+/// recordings such as `run --stdout` writes), by recording and controller. A stream that is not
+/// complete (see `record::check_complete`) is refused unless `salvage` asks for what it holds.
+pub fn arcs_from_rrd(reader: &mut dyn Read, salvage: bool) -> Result<Vec<ArcTable>> {
+    let mut bytes = Vec::new();
+    reader.read_to_end(&mut bytes).context("cannot read it")?;
+    let stores = ChunkStore::from_rrd_reader(&ChunkStoreConfig::ALL_DISABLED, &mut bytes.as_slice()).context("not a readable Rerun recording")?;
+    if !salvage {
+        crate::io::record::check_complete(&bytes, &stores).context("nothing was exported (`--salvage` exports the runs it holds as far as they go)")?;
+    }
+    let recordings: Vec<_> = stores.iter().filter(|(id, _)| id.is_recording()).collect();
+    if recordings.is_empty() {
+        bail!("the file holds no recording");
+    }
+    let mut arcs = Vec::new();
+    for (id, store) in recordings {
+        arcs.extend(arcs_of_store(id, store)?);
+    }
+    Ok(arcs)
+}
+
+/// The arcs of one recording store.
+fn arcs_of_store(id: &rerun::StoreId, store: &ChunkStore) -> Result<Vec<ArcTable>> {
     let recording_id = id.recording_id().to_string();
     let (scenario, seed) = recording_id
         .rsplit_once("-seed-")

@@ -72,11 +72,15 @@ pub fn inspect(path: &Path) -> Result<RecordingInfo> {
     inspect_reader(&mut file, &path.display().to_string())
 }
 
-/// Decodes the recording read from `reader` (named `name` in messages).
+/// Decodes the recording read from `reader` (named `name` in messages), and checks that it is
+/// complete (see [`super::check_complete`]): a file cut short is an error, not a smaller recording.
 pub fn inspect_reader(reader: &mut dyn std::io::Read, name: &str) -> Result<RecordingInfo> {
     let path = std::path::Path::new(name);
-    let stores = ChunkStore::from_rrd_reader(&ChunkStoreConfig::DEFAULT, reader)
+    let mut bytes = Vec::new();
+    reader.read_to_end(&mut bytes).with_context(|| format!("cannot read {}", path.display()))?;
+    let stores = ChunkStore::from_rrd_reader(&ChunkStoreConfig::DEFAULT, &mut bytes.as_slice())
         .with_context(|| format!("{} is not a readable Rerun recording", path.display()))?;
+    super::check_complete(&bytes, &stores)?;
     let mut recordings = stores.iter().filter(|(id, _)| id.is_recording());
     let (id, store) = recordings
         .next()

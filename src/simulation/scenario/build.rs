@@ -15,6 +15,11 @@ use crate::math::hybrid::{Priority, SolverOptions};
 use crate::example::scene::Scene;
 use crate::simulation::{RunOutput, RunSettings, Runnable};
 
+/// The longest scenario name: its outputs' names (the longest, a Monte Carlo shard's temporary
+/// file `.NAME.monte-carlo.shard-K-of-N.json.tmp-PID-K`, adds at most 105 characters) must stay
+/// within the 255 bytes of a file name.
+pub const MAX_NAME: usize = 128;
+
 /// A scenario ready to run.
 #[derive(Debug, Clone)]
 pub struct Prepared {
@@ -62,8 +67,11 @@ impl Prepared {
 pub fn prepare(source: Source) -> Result<Prepared, InputError> {
     let c = &source.config;
     let ck = Checker { origin: &source.origin };
+    if c.name.len() > MAX_NAME {
+        return refuse(&source.origin, "name", format!("has {} characters; at most {MAX_NAME} are allowed, because the outputs' file names add up to {} more (e.g. `.NAME.monte-carlo.shard-K-of-N.json.tmp-PID-K`) and file systems allow 255", c.name.len(), 255 - MAX_NAME));
+    }
     if c.name.is_empty() || !c.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_') {
-        return refuse(&source.origin, "name", format!("must be a non-empty file name of letters, digits, '-' and '_', got {:?}", c.name));
+        return refuse(&source.origin, "name", format!("must be a non-empty file name of ASCII letters and digits, '-' and '_' (no accents, spaces or other characters), got {:?}", c.name));
     }
     let registration = source.registry.find(&c.example).map_err(|why| InputError::new(format!("{}: example", source.origin), why))?;
     let Built { example, shape } = (registration.build)(c, &ck).map_err(|e| {

@@ -103,6 +103,20 @@ pub fn load(name: Option<&str>, file: Option<&Path>, sets: &[String]) -> Result<
 /// field. If the text is not refused the same way, the field is the top-level key without which
 /// the table is accepted or only misses that key.
 fn refused_field<T: serde::de::DeserializeOwned>(table: &toml::Table, message: &str) -> Option<String> {
+    let found = refused_field_at::<T>(table, message);
+    // A missing field is not at any line: its name is in the message, in the table the span
+    // points at (a `[table]` header), or at the top level.
+    if let Some(missing) = message.strip_prefix("missing field `").and_then(|m| m.split('`').next()) {
+        return Some(match found.as_deref().and_then(|f| f.rsplit_once('.')).map(|(t, _)| t) {
+            Some(t) if table.get(t.split('.').next().unwrap_or(t)).is_some_and(toml::Value::is_table) => format!("{t}.{missing}"),
+            _ => missing.to_string(),
+        });
+    }
+    found
+}
+
+/// The field of [`refused_field`] from the error's position in the table's text.
+fn refused_field_at<T: serde::de::DeserializeOwned>(table: &toml::Table, message: &str) -> Option<String> {
     let doc = toml::to_string(table).ok()?;
     if let Err(e) = toml::from_str::<T>(&doc)
         && e.message() == message
@@ -215,7 +229,7 @@ impl Source {
         let sets: Vec<String> = sets.iter().map(|s| moved_set(s)).collect();
         let mut table = table;
         apply_overrides(&mut table, &sets)?;
-        let config = parse_config(&table, &format!("{} (with --set)", self.origin))?;
+        let config = parse_config(&table, &format!("{} (with overrides)", self.origin))?;
         Ok(Source { config, ..self })
     }
     /// Checks the scenario and builds it (see [`prepare`]).

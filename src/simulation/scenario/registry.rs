@@ -111,7 +111,7 @@ impl Registry {
         };
         let sets: Vec<String> = sets.iter().map(|s| super::moved_set(s)).collect();
         apply_overrides(&mut table, &sets)?;
-        let what = if sets.is_empty() { origin.clone() } else { format!("{origin} (with --set)") };
+        let what = if sets.is_empty() { origin.clone() } else { format!("{origin} (with the command line's overrides)") };
         let config = parse_config(&table, &what)?;
         Ok(Source { config, origin, registry: self.clone() })
     }

@@ -149,7 +149,7 @@ fn user_schedule(ck: &Checker, rows: &[Vec<f64>], r: usize, switching: &[bool], 
                 return refuse(ck.origin, &name, "a switch must change theta (theta+ in E minus {theta})");
             }
             if t >= t_end {
-                break;
+                return refuse(ck.origin, &name, format!("is at t = {}, not before t_end = {}: a schedule's switches lie within the horizon (remove the row or raise t_end)", num(t), num(t_end)));
             }
             s.times.push(t);
         }

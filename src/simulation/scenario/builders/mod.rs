@@ -26,6 +26,9 @@ pub fn paper() -> Vec<Registration> {
 /// A point of S^{N-1} given in R^N, within 1e-6 of the sphere, then normalised.
 pub fn unit<const N: usize>(ck: &Checker, field: &str, v: &[f64]) -> Result<SVector<f64, N>, InputError> {
     let p = SVector::<f64, N>::from_column_slice(&ck.vector(field, v, N)?);
+    if p.norm() == 0.0 {
+        return refuse(ck.origin, field, "is the origin, which is not on the unit sphere and has no nearest point on it; give a unit vector");
+    }
     ck.on_manifold(field, Manifold::<N>::distance_to(&Sphere, &p), "the unit sphere")?;
     Ok(Manifold::<N>::retract(&Sphere, &p))
 }
