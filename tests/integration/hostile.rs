@@ -206,3 +206,55 @@ fn a_jump_at_t_0_has_one_pre_jump_and_one_post_jump_row() {
     let at_zero: Vec<&str> = csv.lines().skip(1).filter(|l| l.starts_with("0.000000000,") || l.starts_with("0,")).map(|l| l.split(',').nth(1).unwrap()).collect();
     assert_eq!(at_zero, ["0", "1"], "rows at t = 0: {at_zero:?}");
 }
+
+mod pairs {
+    //! Random pairs of scenarios and names run into one folder: the folder then holds only whole
+    //! files (every recording complete, every JSON parsed, no temporary file), or the command was
+    //! refused with exit 2 and wrote nothing.
+    use proptest::prelude::*;
+
+    use super::{BIN, stderr};
+
+    const SCENARIOS: &[&str] = &["circle", "sphere", "so3", "holonomic", "circle-escape"];
+    const NAMES: &[Option<&str>] = &[None, Some("a"), Some("b")];
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 8, ..ProptestConfig::default() })]
+        #[test]
+        fn a_pair_writes_whole_files_or_is_refused_and_writes_nothing(
+            first in prop::sample::select(SCENARIOS), second in prop::sample::select(SCENARIOS),
+            name in prop::sample::select(NAMES), export in any::<bool>(),
+        ) {
+            let dir = tempfile::tempdir().unwrap();
+            let mut args = vec!["run", first, second, "--t-end", "0.5", "--out", "o"];
+            let set = name.map(|n| format!("name=\"{n}\""));
+            if let Some(set) = &set {
+                args.extend(["--set", set.as_str()]);
+            }
+            if export {
+                args.extend(["--export", "csv"]);
+            }
+            let o = std::process::Command::new(BIN).args(&args).current_dir(dir.path()).output().unwrap();
+            let out = dir.path().join("o");
+            let same_name = first == second || name.is_some();
+            if same_name {
+                prop_assert_eq!(o.status.code(), Some(2), "{:?}: {}", args, stderr(&o));
+                prop_assert!(!out.exists(), "{:?}: a refused command writes nothing", args);
+            } else {
+                prop_assert_eq!(o.status.code(), Some(0), "{:?}: {}", args, stderr(&o));
+                for entry in std::fs::read_dir(&out).unwrap() {
+                    let path = entry.unwrap().path();
+                    let f = path.file_name().unwrap().to_string_lossy().to_string();
+                    prop_assert!(!f.starts_with('.'), "{:?}: a temporary file is left: {}", args, f);
+                    if f.ends_with(".rrd") {
+                        prop_assert!(synseek::record::inspect(&path).is_ok(), "{:?}: {} is not whole", args, f);
+                    } else if f.ends_with(".json") {
+                        prop_assert!(serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(&path).unwrap()).is_ok(), "{:?}: {}", args, f);
+                    }
+                }
+                let recordings = std::fs::read_dir(&out).unwrap().filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "rrd")).count();
+                prop_assert_eq!(recordings, 2);
+            }
+        }
+    }
+}
