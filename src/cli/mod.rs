@@ -76,13 +76,37 @@ where
             } else if let Some(stop) = e.downcast_ref::<Interrupted>() {
                 say_err(&format!("synseek: {stop}"));
                 interrupt::EXIT_CODE
+            } else if closed_pipe(&e) {
+                // The reader went away (`| head`): end quietly, with the status of a process that
+                // SIGPIPE would have ended (128 + 13).
+                141
             } else {
-                say_err(&format!("synseek: error: {e:#}"));
+                say_err(&format!("synseek: error: {}", one_line(&e)));
                 1
             }
         }
         Err(_) => 1, // the hook has said what happened
     }
+}
+
+/// The error and its causes in one line, each said once: a context that repeats its cause's
+/// words ("Broken pipe (os error 32): Broken pipe (os error 32)") is left out.
+fn one_line(e: &anyhow::Error) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        match parts.last_mut() {
+            Some(last) if last.ends_with(&text) => {}
+            Some(last) if text.ends_with(last.as_str()) || text.contains(last.as_str()) => *last = text,
+            _ => parts.push(text),
+        }
+    }
+    parts.join(": ")
+}
+
+/// Whether `e` is a write to standard output whose reader has gone (EPIPE).
+fn closed_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe) || c.to_string().contains("os error 32"))
 }
 
 /// The markers of the README's block that `bench --readme` replaces.

@@ -8,7 +8,13 @@ use rerun::external::re_log;
 /// The level without `RUST_LOG`.
 pub const DEFAULT_LEVEL: &str = "warn";
 
-/// Installs the logger once for the process (later calls do nothing).
+/// Installs the logger once for the process (later calls do nothing). Colours only on a terminal:
+/// the SDK's formatter honours `NO_COLOR`, which is set here when standard error is a file or a
+/// pipe (and the user did not set it).
 pub fn install() {
+    if !std::io::IsTerminal::is_terminal(&std::io::stderr()) && std::env::var_os("NO_COLOR").is_none() {
+        // SAFETY: called from `cli::main` before any thread is started.
+        unsafe { std::env::set_var("NO_COLOR", "1") };
+    }
     re_log::setup_logging_with_filter(&re_log::log_filter_from_env_or_default(DEFAULT_LEVEL));
 }

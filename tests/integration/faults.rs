@@ -313,6 +313,6 @@ fn a_closed_standard_output_is_not_a_panic() {
     let mut child = Command::new(BIN).arg("list").stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
     drop(child.stdout.take());
     let o = child.wait_with_output().unwrap();
-    assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
+    assert!(matches!(o.status.code(), Some(0 | 141)), "a closed pipe ends quietly with 141 (or 0 if it was written first): {}", stderr(&o));
     assert_no_panic(&o);
 }

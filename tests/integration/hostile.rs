@@ -258,3 +258,36 @@ mod pairs {
         }
     }
 }
+
+/// Failures are one line: no colour codes when standard error is not a terminal, no cause said
+/// twice; a reader that closes standard output early (`| head -c 1000`) ends the command quietly
+/// with the status SIGPIPE gives (141).
+#[test]
+fn failures_are_one_plain_line_and_a_closed_pipe_ends_quietly() {
+    use std::io::Read as _;
+    let dir = tempfile::tempdir().unwrap();
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let o = Command::new(BIN).args(["run", "circle", "--t-end", "2", "--stdout", "--out", "p"]).current_dir(dir.path()).stdout(full).output().unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(!e.contains('\u{1b}'), "no colour codes in a file: {e:?}");
+    assert_eq!(e.lines().count(), 1, "one line: {e}");
+    let last = e.lines().last().unwrap_or_default();
+    assert!(last.starts_with("synseek: error:"), "{e}");
+    let parts: Vec<&str> = last.split(": ").collect();
+    for w in parts.windows(2) {
+        assert_ne!(w[0], w[1], "a cause said twice: {last}");
+    }
+    let mut child = Command::new(BIN)
+        .args(["run", "circle", "sphere", "--t-end", "5", "--stdout", "--out", "p"])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut head = [0u8; 1000];
+    child.stdout.take().unwrap().read_exact(&mut head).unwrap(); // then the pipe is closed
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(141), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("error"), "quiet: {}", stderr(&o));
+}

@@ -14,13 +14,40 @@ use crate::simulation::trace::Trace;
 
 /// An RRD stream being written to `W`.
 pub struct Pipe<W: Write> {
-    encoder: Encoder<W>,
+    encoder: Encoder<Reader<W>>,
+}
+
+/// The pipe's writer: after its first error (the reader has gone, the disk is full) that error is
+/// returned once and later writes are dropped, so that the encoder closing the stream on drop
+/// says nothing more: the command reports the failure itself, in one line.
+struct Reader<W: Write> {
+    inner: W,
+    failed: Option<std::io::ErrorKind>,
+}
+
+impl<W: Write> Reader<W> {
+    fn guard<T>(&mut self, done: T, op: impl FnOnce(&mut W) -> std::io::Result<T>) -> std::io::Result<T> {
+        if self.failed.is_some() {
+            return Ok(done);
+        }
+        op(&mut self.inner).inspect_err(|e| self.failed = Some(e.kind()))
+    }
+}
+
+impl<W: Write> Write for Reader<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.guard(buf.len(), |w| w.write(buf))
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.guard((), |w| w.flush())
+    }
 }
 
 impl<W: Write> Pipe<W> {
     /// Starts the stream (its header) on `writer`.
     pub fn new(writer: W) -> Result<Self> {
-        Ok(Pipe { encoder: Encoder::new_eager(CrateVersion::LOCAL, EncodingOptions::PROTOBUF_COMPRESSED, writer)? })
+        let reader = Reader { inner: writer, failed: None };
+        Ok(Pipe { encoder: Encoder::new_eager(CrateVersion::LOCAL, EncodingOptions::PROTOBUF_COMPRESSED, reader)? })
     }
 
     /// Appends the recording of `scenario` (its layout, scene and runs).
@@ -44,6 +71,10 @@ impl<W: Write> Pipe<W> {
     pub fn finish(mut self) -> Result<()> {
         self.encoder.finish().context("cannot write the recording to the pipe")?;
         let mut w = self.encoder.into_inner().context("cannot write the recording to the pipe")?;
-        w.flush().context("cannot write the recording to the pipe")
+        w.flush().context("cannot write the recording to the pipe")?;
+        if let Some(kind) = w.failed {
+            anyhow::bail!(std::io::Error::from(kind));
+        }
+        Ok(())
     }
 }

@@ -107,9 +107,21 @@ fn refused_field<T: serde::de::DeserializeOwned>(table: &toml::Table, message: &
     // A missing field is not at any line: its name is in the message, in the table the span
     // points at (a `[table]` header), or at the top level.
     if let Some(missing) = message.strip_prefix("missing field `").and_then(|m| m.split('`').next()) {
-        return Some(match found.as_deref().and_then(|f| f.rsplit_once('.')).map(|(t, _)| t) {
-            Some(t) if table.get(t.split('.').next().unwrap_or(t)).is_some_and(toml::Value::is_table) => format!("{t}.{missing}"),
-            _ => missing.to_string(),
+        let is_table = |path: &str| {
+            let mut node = Some(table);
+            for part in path.split('.') {
+                node = node.and_then(|t| t.get(part)).and_then(toml::Value::as_table);
+            }
+            node.is_some()
+        };
+        let f = found.unwrap_or_default();
+        return Some(if !f.is_empty() && is_table(&f) {
+            format!("{f}.{missing}")
+        } else {
+            match f.rsplit_once('.') {
+                Some((parent, _)) if is_table(parent) => format!("{parent}.{missing}"),
+                _ => missing.to_string(),
+            }
         });
     }
     found
