@@ -6,7 +6,7 @@ use nalgebra::Vector2;
 
 use super::RunSettings;
 use crate::simulation::checks::Checker;
-use crate::math::controller::{EsInput, MinimumSeeking, Oscillator};
+use crate::math::controller::{MinimumSeeking, Oscillator, oscillators_used};
 use crate::error::InputError;
 use crate::example::Example;
 use crate::math::hybrid::SolverOptions;
@@ -127,7 +127,7 @@ impl RunSettingsBuilder {
     pub fn build<const N: usize, E: Example<N>>(self, example: &E) -> Result<RunSettings, InputError> {
         let ck = Checker { origin: super::validate::ORIGIN };
         let inputs = example.es_inputs();
-        let count = inputs.iter().filter_map(|i| if let EsInput::Dither { oscillator, .. } = i { Some(oscillator + 1) } else { None }).max().unwrap_or(0);
+        let count = oscillators_used(&inputs);
         let periods = self.periods.unwrap_or_else(|| (1..=count).map(|k| k as f64).collect());
         let oscillators = periods.iter().map(|&t| Oscillator::new(t, self.epsilon, Vector2::new(1.0, 0.0))).collect();
         let es = MinimumSeeking { gamma: self.gamma, kappa: self.kappa, epsilon: self.epsilon, oscillators, inputs };
@@ -137,14 +137,9 @@ impl RunSettingsBuilder {
         ck.positive("chi_1", chi_1)?;
         ck.open("chi_2", chi_2, 0.0, 1.0)?;
         ck.positive("t_0", t_0)?;
-        if chi_1 * t_end > crate::simulation::checks::MAX_SWITCHES {
-            return crate::error::refuse(ck.origin, "chi_1", format!("chi_1 × t_end = {}: the schedule would switch up to that many times; at most {:e} are allowed", crate::simulation::checks::num(chi_1 * t_end), crate::simulation::checks::MAX_SWITCHES));
-        }
+        ck.switches(chi_1, t_end)?;
         let r = example.plant().directions();
-        let theta0 = self.theta0.unwrap_or_else(|| vec![1; r]);
-        if theta0.len() != r || theta0.iter().any(|x| !(-1..=1).contains(x)) {
-            return crate::error::refuse(ck.origin, "theta0", format!("must be {r} entries in {{-1, 0, 1}}, got {theta0:?}"));
-        }
+        let theta0 = ck.theta0(self.theta0.as_deref(), r)?;
         let params = AutomatonParams { chi_1, chi_2, t_0, theta0, switching: vec![true; r] };
         let schedule = generate(&params, t_end, self.seed);
         check_bounds(&schedule, chi_1, chi_2, t_0, t_end).map_err(|e| InputError::new(format!("{}: schedule", ck.origin), e.to_string()))?;

@@ -67,6 +67,28 @@ impl Checker<'_> {
         Ok(v.to_vec())
     }
 
+    /// θ(0): `given` (r entries in {-1, 0, 1}) or all ones.
+    pub fn theta0(&self, given: Option<&[i8]>, r: usize) -> Result<Vec<i8>, InputError> {
+        match given {
+            Some(t) if t.len() != r || t.iter().any(|x| !(-1..=1).contains(x)) => refuse(self.origin, "theta0", format!("must be {r} entries in {{-1, 0, 1}}, got {t:?}")),
+            Some(t) => Ok(t.to_vec()),
+            None => Ok(vec![1; r]),
+        }
+    }
+
+    /// At most [`MAX_SWITCHES`] switches of a generated schedule, about χ1 t_end.
+    pub fn switches(&self, chi_1: f64, t_end: f64) -> Result<(), InputError> {
+        let switches = chi_1 * t_end;
+        if switches > MAX_SWITCHES {
+            return refuse(
+                self.origin,
+                "chi_1",
+                format!("chi_1 × t_end = {} × {} = {}: the generated schedule would switch up to that many times; at most {MAX_SWITCHES:e} are allowed (lower chi_1 or t_end)", num(chi_1), num(t_end), num(switches)),
+            );
+        }
+        Ok(())
+    }
+
     /// A distance from the manifold at most 1e-6.
     pub fn on_manifold(&self, field: &str, off: f64, manifold: &str) -> Result<(), InputError> {
         if off <= 1e-6 {

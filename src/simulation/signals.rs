@@ -9,6 +9,16 @@ use super::trace::Trace;
 
 /// Leaf of the state's series: `/<controller>/state/<i>`.
 pub const STATE: &str = "state";
+/// Leaves of the signals that views and plots name (the others are only listed here).
+pub const V: &str = "V";
+/// The logic mode's leaf.
+pub const Q: &str = "q";
+/// The distance's leaf.
+pub const DISTANCE: &str = "distance";
+/// The clearance's leaf.
+pub const CLEARANCE: &str = "clearance";
+/// The leaf of θ's components, `theta/<i>`.
+pub const THETA: &str = "theta";
 
 /// Which value of a run a signal is (indices 0-based).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -85,21 +95,21 @@ pub fn signals(states: usize, directions: usize, inputs: usize, clearance: bool)
     let mut out: Vec<SignalInfo> = (0..states)
         .map(|i| one(Signal::State(i), format!("{STATE}/{}", i + 1), format!("x{}", i + 1), format!("x{}", i + 1), format!("state component {} (the example's ambient coordinates)", i + 1), false))
         .collect();
-    out.push(named(Signal::Q, "q", "q", "logic mode q of the q-logic (19)", true));
+    out.push(named(Signal::Q, Q, "q", "logic mode q of the q-logic (19)", true));
     out.extend((0..directions).map(|i| {
         let k = i + 1;
-        one(Signal::Theta(i), format!("theta/{k}"), format!("theta_{k}"), format!("θ{k}"), format!("unknown control direction θ_{k} ∈ {{-1, 0, 1}} (automaton (14))"), true)
+        one(Signal::Theta(i), format!("{THETA}/{k}"), format!("theta_{k}"), format!("θ{k}"), format!("unknown control direction θ_{k} ∈ {{-1, 0, 1}} (automaton (14))"), true)
     }));
-    out.push(named(Signal::V, "V", "V", "measured potential V_q(p) (hybrid) or W(p) (non-hybrid)", false));
+    out.push(named(Signal::V, V, "V", "measured potential V_q(p) (hybrid) or W(p) (non-hybrid)", false));
     out.push(named(Signal::Mu, "mu", "μ", "synergy gap μ(p, q) of (19)", false));
     out.extend((0..inputs).map(|i| {
         let k = i + 1;
         one(Signal::U(i), format!("u/{k}"), format!("u_{k}"), format!("u{k}"), format!("input u_{k} of the law (11)"), false)
     }));
     out.push(named(Signal::Perturbation, "perturbation", "|d|", "|d(p)|, magnitude of the adversarial pull towards p#", false));
-    out.push(named(Signal::Distance, "distance", "distance", "distance to the target (chord on S1/S2, |R - I|_F on SO(3), Euclidean in the plane)", false));
+    out.push(named(Signal::Distance, DISTANCE, "distance", "distance to the target (chord on S1/S2, |R - I|_F on SO(3), Euclidean in the plane)", false));
     if clearance {
-        out.push(named(Signal::Clearance, "clearance", "clearance", "distance between the vehicle's disk and the obstacle's true shape", false));
+        out.push(named(Signal::Clearance, CLEARANCE, "clearance", "distance between the vehicle's disk and the obstacle's true shape", false));
     }
     out
 }

@@ -11,7 +11,7 @@ use rerun::log::RowId;
 use rerun::{ChunkStore, ChunkStoreConfig, TimelineName};
 
 use super::arc::{ArcTable, Column};
-use crate::simulation::signals::{STATE, signals};
+use crate::simulation::signals::{STATE, THETA, signals};
 
 /// One series of the recording: its rows' (row id, t in ns, j, value).
 type Rows = Vec<(RowId, i64, i64, f64)>;
@@ -20,12 +20,8 @@ type Rows = Vec<(RowId, i64, i64, f64)>;
 /// recordings such as `run --stdout` writes), by recording and controller. A stream that is not
 /// complete (see `record::check_complete`) is refused unless `salvage` asks for what it holds.
 pub fn arcs_from_rrd(reader: &mut dyn Read, salvage: bool) -> Result<Vec<ArcTable>> {
-    let mut bytes = Vec::new();
-    reader.read_to_end(&mut bytes).context("cannot read it")?;
-    let stores = ChunkStore::from_rrd_reader(&ChunkStoreConfig::ALL_DISABLED, &mut bytes.as_slice()).context("not a readable Rerun recording")?;
-    if !salvage {
-        crate::io::record::check_complete(&bytes, &stores).context("nothing was exported (`--salvage` exports the runs it holds as far as they go)")?;
-    }
+    let stores = crate::io::record::decode(reader, &ChunkStoreConfig::ALL_DISABLED, salvage)
+        .context("nothing was exported (`--salvage` exports the runs a recording that is not complete holds, as far as they go)")?;
     let recordings: Vec<_> = stores.iter().filter(|(id, _)| id.is_recording()).collect();
     if recordings.is_empty() {
         bail!("the file holds no recording");
@@ -84,7 +80,7 @@ fn arc(series: &BTreeMap<String, Rows>, scenario: &str, seed: u64, controller: &
     let clearance = series.contains_key(&format!("/{controller}/clearance"));
     let reference = &series[&format!("/{controller}/V")];
     let mut columns = Vec::new();
-    for l in signals(count(STATE), count("theta"), count("u"), clearance) {
+    for l in signals(count(STATE), count(THETA), count("u"), clearance) {
         let path = format!("/{controller}/{}", l.leaf);
         let rows = series.get(&path).with_context(|| format!("{path} is missing"))?;
         if rows.len() != reference.len() || rows.iter().zip(reference).any(|(a, b)| (a.1, a.2) != (b.1, b.2)) {

@@ -5,9 +5,21 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use rerun::external::re_log_encoding::RawRrdManifest;
-use rerun::{ChunkStore, StoreId};
+use rerun::{ChunkStore, ChunkStoreConfig, StoreId};
+
+/// Every store of the RRD stream read from `reader`, decoded with `config`; the stream is checked
+/// to be complete ([`check_complete`]) unless `salvage` asks for what it holds as far as it goes.
+pub fn decode(reader: &mut dyn std::io::Read, config: &ChunkStoreConfig, salvage: bool) -> Result<BTreeMap<StoreId, ChunkStore>> {
+    let mut bytes = Vec::new();
+    reader.read_to_end(&mut bytes).context("cannot read it")?;
+    let stores = ChunkStore::from_rrd_reader(config, &mut bytes.as_slice()).context("not a readable Rerun recording")?;
+    if !salvage {
+        check_complete(&bytes, &stores)?;
+    }
+    Ok(stores)
+}
 
 /// Checks that `bytes`, decoded as `stores`, is a complete recording stream.
 pub fn check_complete(bytes: &[u8], stores: &BTreeMap<StoreId, ChunkStore>) -> Result<()> {

@@ -23,7 +23,7 @@ pub(crate) mod world;
 
 pub use arc::{arc_layout, log_arc, write_arc};
 pub use blueprint::layout;
-pub use complete::check_complete;
+pub use complete::{check_complete, decode};
 pub use live::{LiveRecording, LiveRun, live_builder, live_recording_id};
 pub use pipe::Pipe;
 pub use readback::{BlueprintInfo, EntityInfo, RecordingInfo, inspect, inspect_reader};

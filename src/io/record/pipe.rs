@@ -14,18 +14,18 @@ use crate::simulation::trace::Trace;
 
 /// An RRD stream being written to `W`.
 pub struct Pipe<W: Write> {
-    encoder: Encoder<Reader<W>>,
+    encoder: Encoder<FailOnce<W>>,
 }
 
 /// The pipe's writer: after its first error (the reader has gone, the disk is full) that error is
 /// returned once and later writes are dropped, so that the encoder closing the stream on drop
 /// says nothing more: the command reports the failure itself, in one line.
-struct Reader<W: Write> {
+struct FailOnce<W: Write> {
     inner: W,
     failed: Option<std::io::ErrorKind>,
 }
 
-impl<W: Write> Reader<W> {
+impl<W: Write> FailOnce<W> {
     fn guard<T>(&mut self, done: T, op: impl FnOnce(&mut W) -> std::io::Result<T>) -> std::io::Result<T> {
         if self.failed.is_some() {
             return Ok(done);
@@ -34,7 +34,7 @@ impl<W: Write> Reader<W> {
     }
 }
 
-impl<W: Write> Write for Reader<W> {
+impl<W: Write> Write for FailOnce<W> {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
         self.guard(buf.len(), |w| w.write(buf))
     }
@@ -46,8 +46,8 @@ impl<W: Write> Write for Reader<W> {
 impl<W: Write> Pipe<W> {
     /// Starts the stream (its header) on `writer`.
     pub fn new(writer: W) -> Result<Self> {
-        let reader = Reader { inner: writer, failed: None };
-        Ok(Pipe { encoder: Encoder::new_eager(CrateVersion::LOCAL, EncodingOptions::PROTOBUF_COMPRESSED, reader)? })
+        let writer = FailOnce { inner: writer, failed: None };
+        Ok(Pipe { encoder: Encoder::new_eager(CrateVersion::LOCAL, EncodingOptions::PROTOBUF_COMPRESSED, writer)? })
     }
 
     /// Appends the recording of `scenario` (its layout, scene and runs).

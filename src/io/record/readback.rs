@@ -76,11 +76,7 @@ pub fn inspect(path: &Path) -> Result<RecordingInfo> {
 /// complete (see [`super::check_complete`]): a file cut short is an error, not a smaller recording.
 pub fn inspect_reader(reader: &mut dyn std::io::Read, name: &str) -> Result<RecordingInfo> {
     let path = std::path::Path::new(name);
-    let mut bytes = Vec::new();
-    reader.read_to_end(&mut bytes).with_context(|| format!("cannot read {}", path.display()))?;
-    let stores = ChunkStore::from_rrd_reader(&ChunkStoreConfig::DEFAULT, &mut bytes.as_slice())
-        .with_context(|| format!("{} is not a readable Rerun recording", path.display()))?;
-    super::check_complete(&bytes, &stores)?;
+    let stores = super::decode(reader, &ChunkStoreConfig::DEFAULT, false).with_context(|| path.display().to_string())?;
     let mut recordings = stores.iter().filter(|(id, _)| id.is_recording());
     let (id, store) = recordings
         .next()

@@ -13,12 +13,9 @@ use crate::example::scene::Rgba;
 use crate::simulation::signals::{Signal, of_trace};
 use crate::simulation::trace::Trace;
 
-/// Series leaf names, shared with the blueprint that plots them.
-pub(super) const V: &str = "V";
-pub(super) const Q: &str = "q";
-pub(super) const DISTANCE: &str = "distance";
-pub(super) const CLEARANCE: &str = "clearance";
-pub(super) const THETA: &str = "theta";
+/// Series leaf names, shared with the blueprint that plots them: the signals' own, and the θ
+/// switch markers'.
+pub(super) use crate::simulation::signals::{CLEARANCE, DISTANCE, Q, THETA, V};
 pub(super) const THETA_SWITCH: &str = "theta_switch";
 
 /// Colours of the components theta_i and u_i, by index.

@@ -23,6 +23,12 @@ pub enum EsInput {
     Constant(f64),
 }
 
+/// The number of oscillators `inputs` use: one more than the largest index a dither names (0 if
+/// none does).
+pub fn oscillators_used(inputs: &[EsInput]) -> usize {
+    inputs.iter().filter_map(|i| if let EsInput::Dither { oscillator, .. } = i { Some(oscillator + 1) } else { None }).max().unwrap_or(0)
+}
+
 /// Input i of (11a) with its gain worked out: u_i = gain <exp(-κVS) e1, η_k> (or S η_k), or a
 /// constant.
 #[derive(Debug, Clone, Copy, PartialEq)]

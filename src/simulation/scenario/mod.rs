@@ -82,9 +82,12 @@ fn moved_set(set: &str) -> String {
     if MOVED_TO_SYSTEM.contains(&first) { format!("system.{}", set.trim_start()) } else { set.to_string() }
 }
 
-/// The scenario of `table`, parsed; `what` names it in messages.
-fn parse_config(table: &toml::Table, what: &str) -> Result<ScenarioConfig, InputError> {
-    toml::Value::Table(table.clone()).try_into().map_err(|e: toml::de::Error| match refused_field::<ScenarioConfig>(table, e.message()) {
+/// `table` with the `--set`-style overrides `sets` (old keys written as their `[system]` keys),
+/// parsed; `what` names it in messages.
+fn overridden(mut table: toml::Table, sets: &[impl AsRef<str>], what: &str) -> Result<ScenarioConfig, InputError> {
+    let sets: Vec<String> = sets.iter().map(|s| moved_set(s.as_ref())).collect();
+    apply_overrides(&mut table, &sets)?;
+    toml::Value::Table(table.clone()).try_into().map_err(|e: toml::de::Error| match refused_field::<ScenarioConfig>(&table, e.message()) {
         Some(field) => InputError::new(format!("{what}: {field}"), e.message().to_string()),
         None => InputError::new(what, e.message().to_string()),
     })
@@ -234,14 +237,10 @@ impl Source {
     }
     /// `--set`-style overrides (`key=value`, TOML values, dotted keys), for scripts.
     pub fn set(self, sets: &[&str]) -> Result<Self, InputError> {
-        let table = match toml::Value::try_from(&self.config) {
-            Ok(toml::Value::Table(t)) => t,
-            _ => return Err(InputError::new(&self.origin, "the scenario cannot be written as TOML")),
+        let Ok(toml::Value::Table(table)) = toml::Value::try_from(&self.config) else {
+            return Err(InputError::new(&self.origin, "the scenario cannot be written as TOML"));
         };
-        let sets: Vec<String> = sets.iter().map(|s| moved_set(s)).collect();
-        let mut table = table;
-        apply_overrides(&mut table, &sets)?;
-        let config = parse_config(&table, &format!("{} (with overrides)", self.origin))?;
+        let config = overridden(table, sets, &format!("{} (with overrides)", self.origin))?;
         Ok(Source { config, ..self })
     }
     /// Checks the scenario and builds it (see [`prepare`]).

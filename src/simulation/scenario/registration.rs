@@ -71,15 +71,7 @@ impl Built {
                 format!("its plant on {manifold} has {inputs} inputs; synseek's law (11) drives at most {MAX_INPUTS} (MAX_INPUTS)"),
             ));
         }
-        let es_inputs = example.es_inputs();
-        let oscillators = es_inputs
-            .iter()
-            .filter_map(|i| match i {
-                crate::math::controller::EsInput::Dither { oscillator, .. } => Some(oscillator + 1),
-                crate::math::controller::EsInput::Constant(_) => None,
-            })
-            .max()
-            .unwrap_or(0);
+        let oscillators = crate::math::controller::oscillators_used(&example.es_inputs());
         let directions = example.plant().directions();
         let family = example.family();
         let shape = Dimensions {

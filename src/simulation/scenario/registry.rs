@@ -6,7 +6,7 @@
 use std::path::Path;
 use std::sync::{Arc, LazyLock};
 
-use super::{Prepared, Source, apply_overrides, builders, migrate_moved_keys, parse_config, parse_table};
+use super::{Prepared, Source, builders, migrate_moved_keys, overridden, parse_table};
 pub use super::registration::{Built, Registration};
 use crate::error::InputError;
 
@@ -104,15 +104,13 @@ impl Registry {
     /// Loads a scenario (a built-in by name, or the file `file`), applies `--set` overrides, parses
     /// it. The source remembers this registry, so that [`super::prepare`] finds its example.
     pub fn load(&self, name: Option<&str>, file: Option<&Path>, sets: &[String]) -> Result<Source, InputError> {
-        let (mut table, origin) = match (file, name) {
+        let (table, origin) = match (file, name) {
             (Some(path), _) => (super::file_table(path)?, path.display().to_string()),
             (None, Some(name)) => (self.scenario_table(name)?, format!("built-in scenario {name}")),
             (None, None) => return Err(InputError::new("scenario", "name a scenario or give --config FILE")),
         };
-        let sets: Vec<String> = sets.iter().map(|s| super::moved_set(s)).collect();
-        apply_overrides(&mut table, &sets)?;
         let what = if sets.is_empty() { origin.clone() } else { format!("{origin} (with the command line's overrides)") };
-        let config = parse_config(&table, &what)?;
+        let config = overridden(table, sets, &what)?;
         Ok(Source { config, origin, registry: self.clone() })
     }
 

@@ -3,7 +3,7 @@
 
 use super::ScenarioConfig;
 use crate::simulation::checks;
-pub use crate::simulation::checks::{Checker, MAX_SWITCHES, num};
+pub use crate::simulation::checks::{Checker, num};
 use crate::error::{InputError, refuse};
 use crate::math::uncertainty::{AutomatonParams, Schedule, check_bounds, generate};
 
@@ -85,26 +85,11 @@ pub fn validate_common(c: &ScenarioConfig, origin: &str, shape: &Dimensions) -> 
         return refuse(origin, "solver.priority", format!("must be \"jump\" or \"flow\", got {:?}", s.priority));
     }
     let r = shape.directions;
-    let theta0 = match &c.theta0 {
-        Some(t) => {
-            if t.len() != r || t.iter().any(|x| !(-1..=1).contains(x)) {
-                return refuse(origin, "theta0", format!("must be {r} entries in {{-1, 0, 1}}, got {t:?}"));
-            }
-            t.clone()
-        }
-        None => vec![1; r],
-    };
+    let theta0 = ck.theta0(c.theta0.as_deref(), r)?;
     let schedule = match &c.schedule {
         Some(rows) => user_schedule(&ck, rows, r, &shape.switching, &theta0, c.t_end)?,
         None => {
-            let switches = c.chi_1 * c.t_end;
-            if switches > MAX_SWITCHES {
-                return refuse(
-                    origin,
-                    "chi_1",
-                    format!("chi_1 × t_end = {} × {} = {}: the generated schedule would switch up to that many times; at most {MAX_SWITCHES:e} are allowed (lower chi_1 or t_end)", num(c.chi_1), num(c.t_end), num(switches)),
-                );
-            }
+            ck.switches(c.chi_1, c.t_end)?;
             let params = AutomatonParams { chi_1: c.chi_1, chi_2: c.chi_2, t_0: c.t_0, theta0, switching: shape.switching.clone() };
             generate(&params, c.t_end, c.seed)
         }
