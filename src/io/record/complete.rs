@@ -15,6 +15,9 @@ pub fn decode(reader: &mut dyn std::io::Read, config: &ChunkStoreConfig, salvage
     let mut bytes = Vec::new();
     reader.read_to_end(&mut bytes).context("cannot read it")?;
     let stores = ChunkStore::from_rrd_reader(config, &mut bytes.as_slice()).context("not a readable Rerun recording")?;
+    if stores.is_empty() {
+        bail!("not a Rerun recording: it holds no store");
+    }
     if !salvage {
         check_complete(&bytes, &stores)?;
     }
