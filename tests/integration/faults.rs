@@ -93,6 +93,9 @@ fn summary(dir: &Path, name: &str) -> serde_json::Value {
 fn every_exit_code() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("file"), b"a regular file").unwrap();
+    // A port that cannot be listened on: one this test holds.
+    let held = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let taken = held.local_addr().unwrap().port().to_string();
     let cases: &[(&[&str], i32)] = &[
         (&["run", "circle", "--t-end", "1", "--out", "ok"], 0),
         (&["--help"], 0),
@@ -105,6 +108,7 @@ fn every_exit_code() {
         (&["run", "circle", "--t-end", "1", "--set", "gamma=1e9", "--out", "abnormal"], 3),
         (&["run", "circle", "--t-end", "1", "--out", "file/sub"], 1),
         (&["inspect", "file"], 1),
+        (&["serve", "circle", "--t-end", "1", "--port", taken.as_str()], 1),
     ];
     for (args, code) in cases {
         let o = synseek(args, dir.path());
@@ -269,6 +273,10 @@ fn a_file_size_limit_is_an_error_and_leaves_no_partial_file() {
     assert!(stderr(&o).contains("cannot write the recording o/circle.rrd"), "{}", stderr(&o));
     assert_no_panic(&o);
     assert_eq!(names(&dir.path().join("o")), Vec::<String>::new());
+    // One line: the SDK's encoder retries its footer when it is dropped after the failure, and
+    // its warnings about that same failure are not printed.
+    assert_eq!(stderr(&o).lines().count(), 1, "one line: {}", stderr(&o));
+    assert!(!stderr(&o).contains("WARN"), "{}", stderr(&o));
 }
 
 /// A real full disk: a 256 KiB tmpfs (needs root; skipped, saying so, where it cannot be mounted).

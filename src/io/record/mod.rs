@@ -5,6 +5,7 @@
 mod arc;
 mod blueprint;
 mod complete;
+mod fail_once;
 #[cfg(test)]
 mod fixtures;
 mod live;

@@ -9,6 +9,7 @@ use rerun::RecordingStreamBuilder;
 use rerun::external::re_log_encoding::{CrateVersion, Encoder, EncodingOptions};
 
 use super::RecordOptions;
+use super::fail_once::FailOnce;
 use crate::example::scene::Scene;
 use crate::simulation::trace::Trace;
 
@@ -17,36 +18,10 @@ pub struct Pipe<W: Write> {
     encoder: Encoder<FailOnce<W>>,
 }
 
-/// The pipe's writer: after its first error (the reader has gone, the disk is full) that error is
-/// returned once and later writes are dropped, so that the encoder closing the stream on drop
-/// says nothing more: the command reports the failure itself, in one line.
-struct FailOnce<W: Write> {
-    inner: W,
-    failed: Option<std::io::ErrorKind>,
-}
-
-impl<W: Write> FailOnce<W> {
-    fn guard<T>(&mut self, done: T, op: impl FnOnce(&mut W) -> std::io::Result<T>) -> std::io::Result<T> {
-        if self.failed.is_some() {
-            return Ok(done);
-        }
-        op(&mut self.inner).inspect_err(|e| self.failed = Some(e.kind()))
-    }
-}
-
-impl<W: Write> Write for FailOnce<W> {
-    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.guard(buf.len(), |w| w.write(buf))
-    }
-    fn flush(&mut self) -> std::io::Result<()> {
-        self.guard((), |w| w.flush())
-    }
-}
-
 impl<W: Write> Pipe<W> {
     /// Starts the stream (its header) on `writer`.
     pub fn new(writer: W) -> Result<Self> {
-        let writer = FailOnce { inner: writer, failed: None };
+        let writer = FailOnce::new(writer);
         Ok(Pipe { encoder: Encoder::new_eager(CrateVersion::LOCAL, EncodingOptions::PROTOBUF_COMPRESSED, writer)? })
     }
 
@@ -72,9 +47,7 @@ impl<W: Write> Pipe<W> {
         self.encoder.finish().context("cannot write the recording to the pipe")?;
         let mut w = self.encoder.into_inner().context("cannot write the recording to the pipe")?;
         w.flush().context("cannot write the recording to the pipe")?;
-        if let Some(kind) = w.failed {
-            anyhow::bail!(std::io::Error::from(kind));
-        }
+        w.into_result()?;
         Ok(())
     }
 }

@@ -29,7 +29,7 @@ pub fn save_atomically(path: &Path, application_id: &str, recording_id: &str, bl
     std::fs::rename(tmp.path(), path).with_context(|| format!("cannot rename {} to {}", tmp.path().display(), path.display()))
 }
 
-type Encoder = rerun::external::re_log_encoding::Encoder<std::io::BufWriter<std::fs::File>>;
+type Encoder = rerun::external::re_log_encoding::Encoder<super::fail_once::FailOnce<std::io::BufWriter<std::fs::File>>>;
 
 /// The file a recording is written to, reporting its write errors. rerun's own file sink writes
 /// in a thread that can only log an error (a full disk, say), and a flush queued just before that
@@ -45,7 +45,7 @@ struct Writer {
 impl CheckedFile {
     fn create(path: &Path) -> Result<Self> {
         use rerun::external::re_log_encoding::{CrateVersion, EncodingOptions};
-        let file = std::io::BufWriter::new(std::fs::File::create(path)?);
+        let file = super::fail_once::FailOnce::new(std::io::BufWriter::new(std::fs::File::create(path)?));
         let encoder = Encoder::new_eager(CrateVersion::LOCAL, EncodingOptions::PROTOBUF_COMPRESSED, file)?;
         Ok(CheckedFile(std::sync::Arc::new(std::sync::Mutex::new(Writer { encoder: Some(encoder), error: None }))))
     }
@@ -58,7 +58,7 @@ impl CheckedFile {
         }
         let mut encoder = w.encoder.take().context("the recording was already finished")?;
         encoder.finish()?;
-        let file = encoder.into_inner()?.into_inner().map_err(|e| e.into_error())?;
+        let file = encoder.into_inner()?.into_result()?.into_inner().map_err(|e| e.into_error())?;
         file.sync_all()?;
         Ok(())
     }
