@@ -22,3 +22,18 @@ impl InputError {
 pub fn refuse<T>(context: &str, field: &str, message: impl Into<String>) -> Result<T, InputError> {
     Err(InputError::new(format!("{context}: {field}"), message))
 }
+
+/// The error and its causes in one line, each said once: a context that repeats its cause's
+/// words ("Broken pipe (os error 32): Broken pipe (os error 32)") is left out.
+pub fn one_line(e: &anyhow::Error) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        match parts.last_mut() {
+            Some(last) if last.ends_with(&text) => {}
+            Some(last) if text.ends_with(last.as_str()) || text.contains(last.as_str()) => *last = text,
+            _ => parts.push(text),
+        }
+    }
+    parts.join(": ")
+}

@@ -7,7 +7,6 @@ use crate::io::files::{create_dir, write_atomically, write_json};
 use crate::io::record::{RecordOptions, write_recording};
 use crate::simulation::scenario::{self, Selection};
 use crate::app::study::{StudyOutput, stopped_early};
-use crate::math::uncertainty::noise::NoiseKind;
 
 /// `sweep noise`: the q-logic's hysteresis under measurement noise.
 #[derive(Debug, Clone)]
@@ -20,13 +19,11 @@ pub struct NoiseStudyRequest {
     pub output: StudyOutput,
 }
 
+pub use crate::math::uncertainty::noise::NoiseKind;
+
 /// `uniform` or `adversarial`, as `--kind` spells them.
 pub fn parse_kind(text: &str) -> Result<NoiseKind, InputError> {
-    match text {
-        "uniform" => Ok(NoiseKind::Uniform),
-        "adversarial" => Ok(NoiseKind::Adversarial),
-        other => Err(InputError::new("--kind", format!("must be `uniform` or `adversarial`, got `{other}`"))),
-    }
+    NoiseKind::parse(text).ok_or_else(|| InputError::new("--kind", format!("must be `uniform` or `adversarial`, got `{text}`")))
 }
 
 /// Runs a noise sweep, writes its outputs, and returns its table.

@@ -195,3 +195,34 @@ pub fn scenario_summary(p: &Prepared, outputs: &[RunOutput]) -> ScenarioSummary 
         runs: outputs.iter().map(|o| summarize(&o.trace, p.config.t_end, p.config.tolerance, o.wall_seconds)).collect(),
     }
 }
+
+/// One scenario run in memory, without files (the Python front's `run`): the scenario as
+/// prepared, its summary and every controller's trace, in the scenario's order.
+#[derive(Debug, Clone)]
+pub struct InMemory {
+    /// The scenario as checked and prepared.
+    pub prepared: Prepared,
+    /// Its summary, as `<name>.summary.json` holds it.
+    pub summary: ScenarioSummary,
+    /// Every controller's run.
+    pub traces: Vec<crate::simulation::trace::Trace>,
+}
+
+/// Runs the one scenario of `selection` (its controllers in parallel) and keeps everything in
+/// memory; `record` also writes its recording there, whole or not at all, as `run` does.
+pub fn run_in_memory(selection: &Selection, record: Option<&std::path::Path>) -> anyhow::Result<InMemory> {
+    let prepared = scenario::prepare(selection.load_one("run")?)?;
+    if let Some(path) = record {
+        // Checked before the work, as `run` checks its folder.
+        let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+        create_dir(dir)?;
+    }
+    let outputs = simulate_all(std::slice::from_ref(&prepared)).remove(0);
+    let summary = scenario_summary(&prepared, &outputs);
+    let traces: Vec<_> = outputs.into_iter().map(|o| o.trace).collect();
+    if let Some(path) = record {
+        write_recording(path, prepared.name(), &prepared.scene(), &traces, &RecordOptions { seed: prepared.config.seed, ..RecordOptions::default() })
+            .with_context(|| format!("cannot write the recording {}", path.display()))?;
+    }
+    Ok(InMemory { prepared, summary, traces })
+}

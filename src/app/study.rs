@@ -81,21 +81,11 @@ pub fn sweep_eps(request: &EpsRequest) -> anyhow::Result<String> {
 /// Runs a Monte Carlo study (or one shard of it), writes its JSON, CSV and recording, and returns
 /// its table.
 pub fn sweep_monte_carlo(request: &MonteCarloRequest) -> anyhow::Result<String> {
-    let loaded = request.selection.load_one("sweep monte-carlo")?;
-    // The ablation joins the scenario's own controllers; an explicit `--controllers` is taken as is.
-    let source = if request.selection.controllers.is_some() { loaded } else { monte_carlo::with_ablation(&loaded) };
-    let prepared = scenario::prepare(source.clone())?;
     let shard = request.shard;
-    check_threads(request.threads)?;
-    monte_carlo::check_runs(request.runs)?;
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(request.threads.unwrap_or(0)).build()?;
-    // Initial states i < runs with i mod count = index - 1.
-    let todo = ((request.runs + shard.count - shard.index) / shard.count) as u64;
-    let bar = crate::app::progress::bar(todo);
+    let bar = crate::app::progress::bar(shard.len(request.runs) as u64);
     let start = std::time::Instant::now();
-    let mc = pool.install(|| monte_carlo::monte_carlo(&source, request.runs, shard, &|| bar.inc(1)))?;
+    let (mc, prepared) = monte_carlo_study(&request.selection, request.runs, request.threads, shard, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    stopped_early()?;
     let secs = start.elapsed().as_secs_f64();
     let out = &request.output.out;
     create_dir(out)?;
@@ -103,6 +93,23 @@ pub fn sweep_monte_carlo(request: &MonteCarloRequest) -> anyhow::Result<String> 
     let record = request.output.record.then(|| prepared.scene());
     write_outputs(out, &stem, &mc, record)?;
     Ok(format!("{}took {secs:.2} s\n", monte_carlo::table(&mc)))
+}
+
+/// The Monte Carlo study of `sweep monte-carlo` without its files (what the Python front calls):
+/// the scenario's controllers and the ablation (an explicit controller list is taken as is), on
+/// `threads` workers (`None`: every core); `progress` is called after each initial state. Returns
+/// the study and the prepared scenario (for its scene), or [`Interrupted`](crate::simulation::interrupt::Interrupted)
+/// if a signal cut it short.
+pub fn monte_carlo_study(selection: &Selection, runs: usize, threads: Option<usize>, shard: Shard, progress: &(dyn Fn() + Sync)) -> anyhow::Result<(MonteCarlo, scenario::Prepared)> {
+    let loaded = selection.load_one("sweep monte-carlo")?;
+    let source = if selection.controllers.is_some() { loaded } else { monte_carlo::with_ablation(&loaded) };
+    let prepared = scenario::prepare(source.clone())?;
+    check_threads(threads)?;
+    monte_carlo::check_runs(runs)?;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build()?;
+    let mc = pool.install(|| monte_carlo::monte_carlo(&source, runs, shard, progress))?;
+    stopped_early()?;
+    Ok((mc, prepared))
 }
 
 /// Merges Monte Carlo shards (their JSON files) into the study's result in `out`; returns its table.
@@ -139,6 +146,12 @@ fn check_threads(threads: Option<usize>) -> Result<(), InputError> {
 
 /// A study whose runs a signal cut short would report wrong rates and errors: write nothing.
 pub(crate) fn stopped_early() -> anyhow::Result<()> {
+    check_not_interrupted()
+}
+
+/// [`Interrupted`](crate::simulation::interrupt::Interrupted) if a signal cut the runs of a study
+/// short (its rates and errors would be wrong).
+pub fn check_not_interrupted() -> anyhow::Result<()> {
     if crate::simulation::interrupt::requested() {
         return Err(crate::simulation::interrupt::Interrupted("the study's runs were stopped early, so nothing was written".into()).into());
     }

@@ -119,6 +119,7 @@ impl ScenarioArgs {
             registry: registry.clone(),
             names: self.scenarios.clone(),
             config: self.config.clone(),
+            config_text: None,
             sets: self.sets.clone(),
             seed: self.seed,
             t_end: self.t_end,

@@ -81,7 +81,7 @@ where
                 // SIGPIPE would have ended (128 + 13).
                 141
             } else {
-                say_err(&format!("synseek: error: {}", one_line(&e)));
+                say_err(&format!("synseek: error: {}", crate::error::one_line(&e)));
                 1
             }
         }
@@ -89,20 +89,6 @@ where
     }
 }
 
-/// The error and its causes in one line, each said once: a context that repeats its cause's
-/// words ("Broken pipe (os error 32): Broken pipe (os error 32)") is left out.
-fn one_line(e: &anyhow::Error) -> String {
-    let mut parts: Vec<String> = Vec::new();
-    for cause in e.chain() {
-        let text = cause.to_string();
-        match parts.last_mut() {
-            Some(last) if last.ends_with(&text) => {}
-            Some(last) if text.ends_with(last.as_str()) || text.contains(last.as_str()) => *last = text,
-            _ => parts.push(text),
-        }
-    }
-    parts.join(": ")
-}
 
 /// Whether `e` is a write to standard output whose reader has gone (EPIPE).
 fn closed_pipe(e: &anyhow::Error) -> bool {

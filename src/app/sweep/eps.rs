@@ -175,6 +175,19 @@ pub fn tracking_error(a: &Trace, b: &Trace, until: f64, planar: bool) -> (Vec<f6
     (ts, es)
 }
 
+/// One row per factor as an Arrow batch (the JSON's `rows`, in their order).
+pub fn batch(s: &EpsSweep) -> crate::io::export::arrow::RecordBatch {
+    let r = &s.rows;
+    crate::io::export::arrow::Columns::default()
+        .f64("factor", r.iter().map(|r| r.factor))
+        .f64("epsilon", r.iter().map(|r| r.epsilon))
+        .f64("error", r.iter().map(|r| r.error))
+        .f64("interval", r.iter().map(|r| r.interval))
+        .u64("hybrid_steps", r.iter().map(|r| r.hybrid_steps))
+        .f64("wall_seconds", r.iter().map(|r| r.wall_seconds))
+        .finish([("synseek.scenario".into(), s.scenario.clone()), ("synseek.seed".into(), s.seed.to_string())].into())
+}
+
 /// The table printed by `sweep eps`.
 pub fn table(s: &EpsSweep) -> String {
     let mut out = format!(

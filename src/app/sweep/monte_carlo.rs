@@ -154,7 +154,12 @@ impl Shard {
         Ok(Shard { index, count })
     }
 
-    /// Whether initial state `i` belongs to this shard.
+    /// How many of the initial states `0..runs` are in this shard.
+    pub fn len(&self, runs: usize) -> usize {
+        (runs + self.count - self.index) / self.count
+    }
+
+    /// Whether initial state `i` is in this shard.
     pub fn contains(&self, i: usize) -> bool {
         i % self.count == self.index - 1
     }
@@ -330,6 +335,26 @@ pub fn csv(mc: &MonteCarlo) -> String {
         );
     }
     out
+}
+
+/// One row per run as an Arrow batch: the columns of [`csv`], in its order, at full precision
+/// (`p0` a list); the schema's metadata names the scenario and the seed.
+pub fn batch(mc: &MonteCarlo) -> crate::io::export::arrow::RecordBatch {
+    let r = &mc.runs;
+    crate::io::export::arrow::Columns::default()
+        .u64("index", r.iter().map(|r| r.index as u64))
+        .u64("seed", r.iter().map(|r| r.seed))
+        .u64("q0", r.iter().map(|r| r.q0 as u64))
+        .list_f64("p0", r.iter().map(|r| r.p0.as_slice()))
+        .str("controller", r.iter().map(|r| &r.controller))
+        .bool("success", r.iter().map(|r| r.success))
+        .f64("final_distance", r.iter().map(|r| r.final_distance))
+        .opt_f64("time_to_target", r.iter().map(|r| r.time_to_target))
+        .opt_f64("min_clearance", r.iter().map(|r| r.min_clearance))
+        .str("termination", r.iter().map(|r| &r.termination))
+        .u64("steps", r.iter().map(|r| r.steps))
+        .u64("q_jumps", r.iter().map(|r| r.q_jumps as u64))
+        .finish([("synseek.scenario".into(), mc.scenario.clone()), ("synseek.seed".into(), mc.seed.to_string())].into())
 }
 
 /// The table printed by `sweep monte-carlo`.

@@ -258,6 +258,41 @@ pub fn csv(s: &NoiseSweep) -> String {
     out
 }
 
+/// One row per cell as an Arrow batch: the columns of [`csv`], in its order, at full precision.
+pub fn cells_batch(s: &NoiseSweep) -> crate::io::export::arrow::RecordBatch {
+    let c = &s.cells;
+    crate::io::export::arrow::Columns::default()
+        .f64("delta", c.iter().map(|c| c.delta))
+        .f64("level", c.iter().map(|c| c.level))
+        .u64("runs", c.iter().map(|c| c.runs as u64))
+        .u64("successes", c.iter().map(|c| c.successes as u64))
+        .f64("success_rate", c.iter().map(|c| c.success_rate))
+        .f64("wilson_low", c.iter().map(|c| c.wilson_95.0))
+        .f64("wilson_high", c.iter().map(|c| c.wilson_95.1))
+        .f64("jumps_median", c.iter().map(|c| c.jumps_median))
+        .f64("jumps_p90", c.iter().map(|c| c.jumps_p90))
+        .f64("jumps_per_second_median", c.iter().map(|c| c.jumps_per_second_median))
+        .f64("jumps_per_second_p90", c.iter().map(|c| c.jumps_per_second_p90))
+        .str("abnormal", c.iter().map(|c| c.abnormal.iter().map(|(k, v)| format!("{k}: {v}")).collect::<Vec<_>>().join("; ")))
+        .finish([("synseek.scenario".into(), s.scenario.clone()), ("synseek.seed".into(), s.seed.to_string())].into())
+}
+
+/// One row per run as an Arrow batch (the JSON's `runs`).
+pub fn runs_batch(s: &NoiseSweep) -> crate::io::export::arrow::RecordBatch {
+    let r = &s.runs;
+    crate::io::export::arrow::Columns::default()
+        .f64("delta", r.iter().map(|r| r.delta))
+        .f64("level", r.iter().map(|r| r.level))
+        .u64("index", r.iter().map(|r| r.index as u64))
+        .u64("seed", r.iter().map(|r| r.seed))
+        .bool("success", r.iter().map(|r| r.success))
+        .f64("final_distance", r.iter().map(|r| r.final_distance))
+        .u64("q_jumps", r.iter().map(|r| r.q_jumps as u64))
+        .f64("jumps_per_second", r.iter().map(|r| r.jumps_per_second))
+        .str("termination", r.iter().map(|r| &r.termination))
+        .finish([("synseek.scenario".into(), s.scenario.clone()), ("synseek.seed".into(), s.seed.to_string())].into())
+}
+
 /// The table printed by `sweep noise` (Markdown, so that it can go into the README as it is).
 pub fn table(s: &NoiseSweep) -> String {
     let mut out = format!(

@@ -73,9 +73,10 @@ impl ArcTable {
         self.j.windows(2).filter(|w| w[1] > w[0]).count()
     }
 
-    /// `t` of row `k` in seconds.
+    /// `t` of row `k` in seconds: `t_ns / 1e9`, correctly rounded (the nanoseconds are exact in
+    /// an f64 below 2^53 ns, about 104 days), so it equals the CSV's nine-decimal `t` parsed.
     pub fn t(&self, k: usize) -> f64 {
-        self.t_ns[k] as f64 * 1e-9
+        self.t_ns[k] as f64 / 1e9
     }
 
     /// What the sidecar file says about the arc.

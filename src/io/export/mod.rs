@@ -6,6 +6,7 @@
 //! both give the same files.
 
 pub mod arc;
+pub mod arrow;
 mod csv;
 mod parquet;
 mod readback;

@@ -63,6 +63,11 @@ impl NoiseKind {
             NoiseKind::Adversarial => "adversarial",
         }
     }
+
+    /// The kind named `name` ([`NoiseKind::name`]), if there is one.
+    pub fn parse(name: &str) -> Option<NoiseKind> {
+        [NoiseKind::Uniform, NoiseKind::Adversarial].into_iter().find(|k| k.name() == name)
+    }
 }
 
 /// A scenario's `[noise]` table (absent: no noise).

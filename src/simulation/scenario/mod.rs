@@ -43,9 +43,13 @@ pub fn builtin_names() -> Vec<&'static str> {
 pub fn file_table(path: &Path) -> Result<toml::Table, InputError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| InputError::new(path.display().to_string(), format!("cannot read the scenario file: {e}")))?;
-    let origin = path.display().to_string();
-    let mut table = parse_table(&text, &origin)?;
-    migrate_moved_keys(&mut table, &origin)?;
+    text_table(&text, &path.display().to_string())
+}
+
+/// The TOML table of a scenario given as text; `origin` names it in messages.
+pub fn text_table(text: &str, origin: &str) -> Result<toml::Table, InputError> {
+    let mut table = parse_table(text, origin)?;
+    migrate_moved_keys(&mut table, origin)?;
     Ok(table)
 }
 

@@ -109,6 +109,17 @@ impl Registry {
             (None, Some(name)) => (self.scenario_table(name)?, format!("built-in scenario {name}")),
             (None, None) => return Err(InputError::new("scenario", "name a scenario or give --config FILE")),
         };
+        self.source(table, origin, sets)
+    }
+
+    /// A scenario given as TOML text (the format of a scenario file), with `sets` applied; messages
+    /// call it "the scenario text".
+    pub fn load_text(&self, text: &str, sets: &[String]) -> Result<Source, InputError> {
+        let origin = TEXT_ORIGIN.to_string();
+        self.source(super::text_table(text, &origin)?, origin, sets)
+    }
+
+    fn source(&self, table: toml::Table, origin: String, sets: &[String]) -> Result<Source, InputError> {
         let what = if sets.is_empty() { origin.clone() } else { format!("{origin} (with the command line's overrides)") };
         let config = overridden(table, sets, &what)?;
         Ok(Source { config, origin, registry: self.clone() })
@@ -124,6 +135,9 @@ impl Registry {
         super::prepare(self.load(Some(name), None, &[])?)
     }
 }
+
+/// How messages name a scenario given as text ([`Registry::load_text`]).
+pub const TEXT_ORIGIN: &str = "the scenario text";
 
 impl std::fmt::Debug for Registry {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {

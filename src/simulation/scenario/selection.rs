@@ -17,6 +17,8 @@ pub struct Selection {
     pub names: Vec<String>,
     /// A scenario file that replaces the built-in defaults.
     pub config: Option<PathBuf>,
+    /// A scenario as TOML text, in place of a file (the library's and Python's `config=`).
+    pub config_text: Option<String>,
     /// `key=value` overrides in TOML syntax (dotted keys for tables).
     pub sets: Vec<String>,
     /// The seed of the θ generator (and of a study).
@@ -59,6 +61,12 @@ impl Selection {
     /// order), or the file.
     pub fn load_all(&self) -> Result<Vec<Source>, InputError> {
         let sets = self.overrides()?;
+        if let Some(text) = &self.config_text {
+            if self.config.is_some() || !self.names.is_empty() {
+                return Err(InputError::new("config", "give one of: scenario names, a scenario file, a scenario text"));
+            }
+            return Ok(vec![self.registry.load_text(text, &sets)?]);
+        }
         match (&self.config, self.names.as_slice()) {
             (Some(path), []) => Ok(vec![self.registry.load(None, Some(path), &sets)?]),
             (Some(_), _) => Err(InputError::new("--config", "give either scenario names or --config FILE, not both")),
@@ -73,6 +81,7 @@ impl Selection {
     /// Loads the one scenario a study names (`command` is named in the message otherwise).
     pub fn load_one(&self, command: &str) -> Result<Source, InputError> {
         let one = match (&self.config, self.names.as_slice()) {
+            _ if self.config_text.is_some() => true,
             (Some(_), []) => true,
             (Some(_), _) => return Err(InputError::new("--config", "give either a scenario name or --config FILE, not both")),
             (None, [name]) => name != "all",

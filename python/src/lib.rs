@@ -1,0 +1,164 @@
+//! `synseek._synseek`: the library's calls for Python. Each takes a scenario as the command line
+//! does (a built-in name, a file or TOML text, `key=value` overrides, seed, horizon, controllers),
+//! runs with the GIL released (see `detached`), and hands its tables over as Arrow streams (see
+//! `stream`) and its summaries as JSON text. The Python package `synseek` wraps these in keyword
+//! arguments, dicts and pyarrow tables.
+
+mod detached;
+mod stream;
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use synseek::error::{InputError, one_line};
+use synseek::scenario::Selection;
+use synseek::simulation::interrupt::Interrupted;
+use synseek::sweep::monte_carlo::Shard;
+
+use stream::ArrowStream;
+
+pyo3::create_exception!(_synseek, ScenarioError, PyValueError, "Bad input: a scenario, a field, a value out of its range. The message names the file, the field and what is allowed, as the command line's does.");
+
+/// A failure as Python sees it: bad input is a `ScenarioError` (a `ValueError`), an interrupted
+/// study a `KeyboardInterrupt`, anything else a `RuntimeError`; the message is the command line's
+/// one line.
+fn py_err(e: anyhow::Error) -> PyErr {
+    if e.downcast_ref::<InputError>().is_some() {
+        ScenarioError::new_err(one_line(&e))
+    } else if e.downcast_ref::<Interrupted>().is_some() {
+        PyKeyboardInterrupt::new_err(one_line(&e))
+    } else {
+        PyRuntimeError::new_err(one_line(&e))
+    }
+}
+
+fn json<T: serde::Serialize>(value: &T) -> String {
+    serde_json::to_string(value).expect("plain JSON values")
+}
+
+/// The scenario of a call, as the command line's options give it.
+#[allow(clippy::too_many_arguments)]
+fn selection(scenario: Option<String>, config: Option<String>, config_text: Option<String>, set: Vec<String>, seed: Option<u64>, t_end: Option<f64>, controllers: Option<Vec<String>>) -> Selection {
+    Selection { names: scenario.into_iter().collect(), config: config.map(PathBuf::from), config_text, sets: set, seed, t_end, controllers, ..Selection::default() }
+}
+
+/// Every built-in scenario (name, description, example, controllers) as JSON, `synseek list --json`.
+#[pyfunction]
+fn scenarios_json() -> PyResult<String> {
+    synseek::run::list_json(&synseek::scenario::Registry::builtin()).map_err(|e| py_err(e.into()))
+}
+
+/// Runs one scenario; returns its summary (JSON) and each controller's hybrid arc.
+#[pyfunction]
+#[pyo3(signature = (scenario = None, *, config = None, config_text = None, set = Vec::new(), seed = None, t_end = None, controllers = None, record = None))]
+#[allow(clippy::too_many_arguments)]
+fn run(py: Python<'_>, scenario: Option<String>, config: Option<String>, config_text: Option<String>, set: Vec<String>, seed: Option<u64>, t_end: Option<f64>, controllers: Option<Vec<String>>, record: Option<PathBuf>) -> PyResult<(String, Vec<(String, ArrowStream)>)> {
+    let selection = selection(scenario, config, config_text, set, seed, t_end, controllers);
+    detached::run(py, None, move || run_arcs(&selection, record.as_deref()))?.map_err(py_err)
+}
+
+/// The work of [`run`] without Python: what the speed comparison times on its Rust side.
+fn run_arcs(selection: &Selection, record: Option<&std::path::Path>) -> anyhow::Result<(String, Vec<(String, ArrowStream)>)> {
+    let done = synseek::run::run_in_memory(selection, record)?;
+    let p = &done.prepared;
+    let arcs = done.traces.iter().map(|t| synseek::export::ArcTable::from_trace(p.name(), p.config.seed, t)).map(|a| (a.controller.clone(), ArrowStream::new(synseek::export::arrow::arc_batch(a)))).collect();
+    Ok((json(&done.summary), arcs))
+}
+
+/// Seconds per call of the library's own run of `scenario` (everything [`run`] does but the
+/// Python boundary), `repeats` times: the reference of the speed comparison.
+#[pyfunction]
+fn library_run_seconds(py: Python<'_>, scenario: String, repeats: usize) -> PyResult<Vec<f64>> {
+    let selection = Selection::builtin(&scenario);
+    py.detach(move || {
+        (0..repeats)
+            .map(|_| {
+                let start = std::time::Instant::now();
+                let out = run_arcs(&selection, None);
+                let secs = start.elapsed().as_secs_f64();
+                out.map(|_| secs)
+            })
+            .collect::<anyhow::Result<Vec<f64>>>()
+    })
+    .map_err(py_err)
+}
+
+/// The Monte Carlo study of `sweep monte-carlo` (no files): its summary (JSON, without the runs)
+/// and its per-run table.
+#[pyfunction]
+#[pyo3(signature = (scenario, runs, *, config = None, config_text = None, set = Vec::new(), seed = None, t_end = None, controllers = None, threads = None, progress = None))]
+#[allow(clippy::too_many_arguments)]
+fn monte_carlo(py: Python<'_>, scenario: Option<String>, runs: usize, config: Option<String>, config_text: Option<String>, set: Vec<String>, seed: Option<u64>, t_end: Option<f64>, controllers: Option<Vec<String>>, threads: Option<usize>, progress: Option<Bound<'_, PyAny>>) -> PyResult<(String, ArrowStream)> {
+    let selection = selection(scenario, config, config_text, set, seed, t_end, controllers);
+    let done = AtomicUsize::new(0);
+    let counter = &done;
+    let watch = progress.as_ref().map(|callback| detached::Progress { callback, total: runs, done: counter });
+    let work = move || {
+        let (mut mc, _) = synseek::study::monte_carlo_study(&selection, runs, threads, Shard::WHOLE, &|| {
+            counter.fetch_add(1, Ordering::Relaxed);
+        })?;
+        let table = ArrowStream::new(synseek::sweep::monte_carlo::batch(&mc));
+        mc.runs.clear();
+        anyhow::Ok((json(&mc), table))
+    };
+    detached::run(py, watch, work)?.map_err(py_err)
+}
+
+/// The eps-sweep of `sweep eps` (no files): its summary (JSON) and one row per factor.
+#[pyfunction]
+#[pyo3(signature = (scenario, factors, *, config = None, config_text = None, set = Vec::new(), seed = None, t_end = None, progress = None))]
+#[allow(clippy::too_many_arguments)]
+fn sweep_eps(py: Python<'_>, scenario: Option<String>, factors: Vec<f64>, config: Option<String>, config_text: Option<String>, set: Vec<String>, seed: Option<u64>, t_end: Option<f64>, progress: Option<Bound<'_, PyAny>>) -> PyResult<(String, ArrowStream)> {
+    let selection = selection(scenario, config, config_text, set, seed, t_end, None);
+    let done = AtomicUsize::new(0);
+    let counter = &done;
+    let watch = progress.as_ref().map(|callback| detached::Progress { callback, total: 2 * factors.len(), done: counter });
+    let work = move || {
+        let source = selection.load_one("sweep eps")?;
+        synseek::scenario::prepare(source.clone())?;
+        let (result, _) = synseek::sweep::eps::eps_sweep_with(&source, &factors, &|| {
+            counter.fetch_add(1, Ordering::Relaxed);
+        })?;
+        synseek::study::check_not_interrupted()?;
+        anyhow::Ok((json(&result), ArrowStream::new(synseek::sweep::eps::batch(&result))))
+    };
+    detached::run(py, watch, work)?.map_err(py_err)
+}
+
+/// The noise sweep of `sweep noise` (no files): its summary (JSON, with the cells, without the
+/// runs), its per-cell table and its per-run table.
+#[pyfunction]
+#[pyo3(signature = (scenario, *, levels, deltas, runs, kind = "uniform".to_string(), hold = None, config = None, config_text = None, set = Vec::new(), seed = None, t_end = None))]
+#[allow(clippy::too_many_arguments)]
+fn sweep_noise(py: Python<'_>, scenario: Option<String>, levels: Vec<f64>, deltas: Vec<f64>, runs: usize, kind: String, hold: Option<f64>, config: Option<String>, config_text: Option<String>, set: Vec<String>, seed: Option<u64>, t_end: Option<f64>) -> PyResult<(String, ArrowStream, ArrowStream)> {
+    let selection = selection(scenario, config, config_text, set, seed, t_end, None);
+    let work = move || {
+        let kind = synseek::uncertainty::noise::NoiseKind::parse(&kind).ok_or_else(|| InputError::new("kind", format!("must be `uniform` or `adversarial`, got `{kind}`")))?;
+        let source = selection.load_one("sweep noise")?;
+        synseek::scenario::prepare(source.clone())?;
+        let request = synseek::sweep::noise::NoiseRequest { levels, deltas, runs, kind, hold };
+        let (mut result, _) = synseek::sweep::noise::noise_sweep(&source, &request)?;
+        synseek::study::check_not_interrupted()?;
+        let cells = ArrowStream::new(synseek::sweep::noise::cells_batch(&result));
+        let per_run = ArrowStream::new(synseek::sweep::noise::runs_batch(&result));
+        result.runs.clear();
+        anyhow::Ok((json(&result), cells, per_run))
+    };
+    detached::run(py, None, work)?.map_err(py_err)
+}
+
+#[pymodule]
+fn _synseek(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<ArrowStream>()?;
+    m.add_function(wrap_pyfunction!(scenarios_json, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(library_run_seconds, m)?)?;
+    m.add_function(wrap_pyfunction!(monte_carlo, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_eps, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_noise, m)?)?;
+    Ok(())
+}
