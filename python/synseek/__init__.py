@@ -23,13 +23,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
-import pyarrow as pa
+import pyarrow as pa  # type: ignore[import-untyped]
 
 from . import _synseek
 from ._synseek import ScenarioError, __version__
 
 if TYPE_CHECKING:
-    import pandas
+    import pandas  # type: ignore[import-untyped]
 
 __all__ = [
     "ARC_METADATA",
@@ -156,7 +156,7 @@ class _Bar:
     """A tqdm bar fed by ``callback(done, total)``."""
 
     def __init__(self, description: str) -> None:
-        from tqdm.auto import tqdm
+        from tqdm.auto import tqdm  # type: ignore[import-untyped]
 
         self._bar: Any = None
         self._tqdm = tqdm
@@ -176,11 +176,11 @@ def _progress(progress: ProgressArg, description: str) -> Tuple[Optional[Callabl
     """The callback for the extension, and what closes it."""
     if progress is False:
         return None, lambda: None
-    if callable(progress) and progress is not True:
+    if callable(progress):
         return progress, lambda: None
     if progress is None:
         try:
-            import tqdm  # noqa: F401
+            import tqdm  # type: ignore[import-untyped]  # noqa: F401
         except ImportError:
             return None, lambda: None
         if not (sys.stderr.isatty() or _in_notebook()):

@@ -1,11 +1,14 @@
 """Type stubs of the Rust extension `synseek._synseek` (checked against it by mypy's stubtest)."""
 
-from typing import Any, Callable, Optional
+from typing import Any, Callable, Optional, final
+
+__all__ = ["ScenarioError", "__version__", "ArrowStream", "scenarios_json", "run", "library_run_seconds", "monte_carlo", "sweep_eps", "sweep_noise"]
 
 __version__: str
 
 class ScenarioError(ValueError): ...
 
+@final
 class ArrowStream:
     def __arrow_c_stream__(self, requested_schema: Optional[object] = None) -> object: ...
     def __len__(self) -> int: ...
@@ -53,7 +56,7 @@ def sweep_noise(
     levels: list[float],
     deltas: list[float],
     runs: int,
-    kind: str = "uniform",
+    kind: str = ...,
     hold: Optional[float] = None,
     config: Optional[str] = None,
     config_text: Optional[str] = None,

@@ -1,0 +1,71 @@
+"""The studies' tables from Python are the command line's CSV files: the same rows in the same
+order, every value written as the CSV writes it."""
+
+import csv
+import math
+
+import synseek
+
+
+def _rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def _fixed(value, digits):
+    return "" if value is None else f"{value:.{digits}f}"
+
+
+def test_monte_carlo_table_equals_the_cli_csv(cli, tmp_path):
+    cli("sweep", "monte-carlo", "circle", "--runs", "24", "--t-end", "8", "--seed", "5", "--controllers", "hybrid,nonhybrid", "--no-record", "--out", "mc", cwd=tmp_path)
+    want = _rows(tmp_path / "mc" / "circle.monte-carlo.csv")
+    study = synseek.monte_carlo("circle", 24, t_end=8, seed=5, controllers=["hybrid", "nonhybrid"])
+    got = study.table.to_pylist()
+    assert len(got) == len(want) == 48
+    assert study.table.schema.names == list(want[0].keys())
+    for g, w in zip(got, want):
+        assert str(g["index"]) == w["index"] and str(g["seed"]) == w["seed"] and str(g["q0"]) == w["q0"]
+        assert " ".join(f"{x:.9f}" for x in g["p0"]) == w["p0"]
+        assert g["controller"] == w["controller"] and str(g["success"]).lower() == w["success"]
+        assert _fixed(g["final_distance"], 6) == w["final_distance"]
+        assert _fixed(g["time_to_target"], 4) == w["time_to_target"]
+        assert _fixed(g["min_clearance"], 6) == w["min_clearance"]
+        assert g["termination"] == w["termination"]
+        assert str(g["steps"]) == w["steps"] and str(g["q_jumps"]) == w["q_jumps"]
+    # The summary is the JSON's head: the per-controller statistics.
+    rates = {c["controller"]: c["success_rate"] for c in study.summary["controllers"]}
+    for c, rate in rates.items():
+        mine = [g for g in got if g["controller"] == c]
+        assert rate == sum(g["success"] for g in mine) / len(mine)
+
+
+def test_noise_sweep_cells_equal_the_cli_csv(cli, tmp_path):
+    args = ["--levels", "0,0.05", "--deltas", "0.25,0.05", "--runs", "3", "--t-end", "6"]
+    cli("sweep", "noise", "circle", *args, "--no-record", "--out", "noise", cwd=tmp_path)
+    want = _rows(tmp_path / "noise" / "circle.noise-sweep.csv")
+    study = synseek.sweep_noise("circle", levels=[0, 0.05], deltas=[0.25, 0.05], runs=3, t_end=6)
+    got = study.table.to_pylist()
+    assert study.table.schema.names == list(want[0].keys())
+    assert len(got) == len(want) == 4
+    for g, w in zip(got, want):
+        for name in ("delta", "level", "jumps_median", "jumps_p90"):
+            assert g[name] == float(w[name])
+        for name in ("runs", "successes"):
+            assert str(g[name]) == w[name]
+        for name in ("success_rate", "wilson_low", "wilson_high", "jumps_per_second_median", "jumps_per_second_p90"):
+            assert _fixed(g[name], 4) == w[name]
+        assert g["abnormal"] == w["abnormal"]
+    assert study.runs.num_rows == 4 * 3
+
+
+def test_eps_sweep_rows_equal_the_cli_json(cli, tmp_path):
+    import json
+
+    cli("sweep", "eps", "circle", "--factors", "1,0.5", "--t-end", "5", "--no-record", "--out", "eps", cwd=tmp_path)
+    with open(tmp_path / "eps" / "circle.eps-sweep.json") as f:
+        want = json.load(f)
+    study = synseek.sweep_eps("circle", [1, 0.5], t_end=5)
+    for g, w in zip(study.table.to_pylist(), want["rows"]):
+        for name in ("factor", "epsilon", "error", "interval", "hybrid_steps"):
+            assert g[name] == w[name], name
+    assert study.summary["slope"] == want["slope"]
