@@ -116,3 +116,32 @@ fn report_writes_a_table_row_per_example_and_controller_and_an_svg_per_example()
         }
     }
 }
+
+/// The studies' Arrow tables (what the Python front hands over) have the columns of their CSV
+/// files, in the same order, and one row per CSV row; a scenario given as TOML text runs as the
+/// file it came from.
+#[test]
+fn study_tables_have_the_columns_and_rows_of_their_csv() {
+    use synseek::sweep::{monte_carlo, noise};
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/circle.toml")).unwrap();
+    let selection = synseek::scenario::Selection { config_text: Some(text), t_end: Some(3.0), controllers: Some(vec!["hybrid".into()]), ..Default::default() };
+    let (mc, _) = synseek::study::monte_carlo_study(&selection, 6, Some(1), monte_carlo::Shard::WHOLE, &|| {}).unwrap();
+    let csv = monte_carlo::csv(&mc);
+    let batch = monte_carlo::batch(&mc);
+    let names: Vec<String> = batch.schema().fields().iter().map(|f| f.name().clone()).collect();
+    assert_eq!(names.join(","), csv.lines().next().unwrap());
+    assert_eq!(batch.num_rows(), csv.lines().count() - 1);
+    let source = scenario::load(Some("circle"), None, &["t_end=3.0".into()]).unwrap();
+    let request = noise::NoiseRequest { levels: vec![0.0, 0.05], deltas: vec![0.25], runs: 2, kind: synseek::uncertainty::noise::NoiseKind::Uniform, hold: None };
+    let (sweep, _) = noise::noise_sweep(&source, &request).unwrap();
+    let csv = noise::csv(&sweep);
+    let cells = noise::cells_batch(&sweep);
+    let names: Vec<String> = cells.schema().fields().iter().map(|f| f.name().clone()).collect();
+    assert_eq!(names.join(","), csv.lines().next().unwrap());
+    assert_eq!(cells.num_rows(), csv.lines().count() - 1);
+    assert_eq!(noise::runs_batch(&sweep).num_rows(), sweep.runs.len());
+    // The same study from the built-in name gives the same rows.
+    let named = synseek::scenario::Selection { t_end: Some(3.0), controllers: Some(vec!["hybrid".into()]), ..synseek::scenario::Selection::builtin("circle") };
+    let (again, _) = synseek::study::monte_carlo_study(&named, 6, Some(1), monte_carlo::Shard::WHOLE, &|| {}).unwrap();
+    assert_eq!(mc.runs, again.runs);
+}
