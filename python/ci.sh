@@ -15,6 +15,10 @@ start=$(date +%s)
 # The extension and the test tools; rerun-sdk of the crate's version reads the recordings back.
 "$venv/bin/pip" install --quiet ".[test]" "rerun-sdk==0.36.3"
 echo "pip install ./python[test] took $(( $(date +%s) - start )) s"
-(cd tests && SYNSEEK_BIN="$bin" "$venv/bin/python" -m pytest -q)
+# A user's system from Python: the arm's own extension, built with the same bindings.
+start=$(date +%s)
+"$venv/bin/pip" install --quiet ./examples/arm_extension
+echo "pip install ./python/examples/arm_extension took $(( $(date +%s) - start )) s"
+(cd tests && SYNSEEK_BIN="$bin" SYNSEEK_REQUIRE_ARM=1 "$venv/bin/python" -m pytest -q)
 "$venv/bin/python" examples/circle_comparison.py "$out/circle_comparison.png" --runs 100
 "$venv/bin/python" bench/bench.py "$bin"

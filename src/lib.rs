@@ -93,7 +93,7 @@ pub use simulation::{checks, closed_loop, interrupt, scenario, summary, trace};
 pub use nalgebra;
 
 /// The Rerun SDK synseek records with (pinned to 0.36.3), re-exported so that a user's own
-/// logging into synseek's recordings (as `examples/two_link_arm.rs` draws the arm) uses the same
+/// logging into synseek's recordings (as `examples/two_link_arm/arm.rs` draws the arm) uses the same
 /// version.
 pub use rerun;
 

@@ -6,7 +6,8 @@ and one run (ratios are only meaningful within a run):
    interleaved;
 2. `synseek.monte_carlo("circle", 1000, controllers=["hybrid", "nonhybrid"])` against
    `synseek sweep monte-carlo circle --runs 1000 --controllers hybrid,nonhybrid --no-record`,
-   median of 3, interleaved;
+   fastest of 5, interleaved (as `synseek bench` takes the fastest: the machine's own noise here
+   is ±15% from call to call, more than the 5% asked for, and only slows calls down);
 3. the Arrow hand-over of a 100,000-row arc (`pyarrow.table` of the extension's stream), median of 20.
 
     python bench/bench.py SYNSEEK_BINARY [--readme README.md]
@@ -56,10 +57,10 @@ def main() -> int:
     mc_args = ["sweep", "monte-carlo", "circle", "--runs", "1000", "--controllers", "hybrid,nonhybrid", "--no-record"]
     cli, py = [], []
     with tempfile.TemporaryDirectory() as out:
-        for _ in range(3):
+        for _ in range(5):
             cli.append(timed(lambda: subprocess.run([str(args.binary), *mc_args, "--out", out], check=True, capture_output=True)))
             py.append(timed(lambda: synseek.monte_carlo("circle", 1000, controllers=["hybrid", "nonhybrid"], progress=False)))
-    mc_ratio = statistics.median(py) / statistics.median(cli)
+    mc_ratio = min(py) / min(cli)
 
     _, arcs = _synseek.run("circle", controllers=["hybrid"], t_end=25.0, set=["solver.samples_per_second=4000"])
     stream = arcs[0][1]
@@ -70,8 +71,8 @@ def main() -> int:
         [
             "| measured (one run, this machine) | Python | reference | ratio | goal |",
             "|---|---|---|---|---|",
-            f"| `run(\"circle\")`, median of 20 | {statistics.median(python) * 1e3:.1f} ms | library {statistics.median(rust) * 1e3:.1f} ms | {run_ratio:.3f} | ≤ {GOALS['run']} |",
-            f"| `monte_carlo(\"circle\", 1000, hybrid + nonhybrid)`, median of 3 | {statistics.median(py):.2f} s | CLI {statistics.median(cli):.2f} s | {mc_ratio:.3f} | ≤ {GOALS['monte_carlo']} |",
+            f"| `run(\"circle\")`, median of 20 (fastest) | {statistics.median(python) * 1e3:.1f} ms ({min(python) * 1e3:.1f}) | library {statistics.median(rust) * 1e3:.1f} ms ({min(rust) * 1e3:.1f}) | {run_ratio:.3f} ({min(python) / min(rust):.3f}) | ≤ {GOALS['run']} (medians) |",
+            f"| `monte_carlo(\"circle\", 1000, hybrid + nonhybrid)`, fastest of 5 (median) | {min(py):.2f} s ({statistics.median(py):.2f}) | CLI {min(cli):.2f} s ({statistics.median(cli):.2f}) | {mc_ratio:.3f} ({statistics.median(py) / statistics.median(cli):.3f}) | ≤ {GOALS['monte_carlo']} (fastest) |",
             f"| Arrow hand-over of a {rows:,}-row arc, median of 20 | {handover:.3f} ms | | | < {GOALS['handover_ms']} ms |",
         ]
     )

@@ -3,6 +3,10 @@
 //! runs with the GIL released (see `detached`), and hands its tables over as Arrow streams (see
 //! `stream`) and its summaries as JSON text. The Python package `synseek` wraps these in keyword
 //! arguments, dicts and pyarrow tables.
+//!
+//! The calls work on one [`Registry`]: the paper's examples in `synseek._synseek`, or a user's
+//! own, for a crate that builds its own extension module with [`init_module`] (see
+//! `python/examples/arm_extension`) and hands it to `synseek.use_extension`.
 
 mod detached;
 mod stream;
@@ -13,7 +17,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use synseek::error::{InputError, one_line};
-use synseek::scenario::Selection;
+use synseek::scenario::{Registry, Selection};
 use synseek::simulation::interrupt::Interrupted;
 use synseek::sweep::monte_carlo::Shard;
 
@@ -34,6 +38,13 @@ fn py_err(e: anyhow::Error) -> PyErr {
     }
 }
 
+/// The registry of this extension module (set once, by [`init_module`]).
+static REGISTRY: std::sync::OnceLock<Registry> = std::sync::OnceLock::new();
+
+fn registry() -> Registry {
+    REGISTRY.get().cloned().unwrap_or_default()
+}
+
 fn json<T: serde::Serialize>(value: &T) -> String {
     serde_json::to_string(value).expect("plain JSON values")
 }
@@ -41,13 +52,13 @@ fn json<T: serde::Serialize>(value: &T) -> String {
 /// The scenario of a call, as the command line's options give it.
 #[allow(clippy::too_many_arguments)]
 fn selection(scenario: Option<String>, config: Option<String>, config_text: Option<String>, set: Vec<String>, seed: Option<u64>, t_end: Option<f64>, controllers: Option<Vec<String>>) -> Selection {
-    Selection { names: scenario.into_iter().collect(), config: config.map(PathBuf::from), config_text, sets: set, seed, t_end, controllers, ..Selection::default() }
+    Selection { registry: registry(), names: scenario.into_iter().collect(), config: config.map(PathBuf::from), config_text, sets: set, seed, t_end, controllers }
 }
 
-/// Every built-in scenario (name, description, example, controllers) as JSON, `synseek list --json`.
+/// Every registered scenario (name, description, example, controllers) as JSON, `synseek list --json`.
 #[pyfunction]
 fn scenarios_json() -> PyResult<String> {
-    synseek::run::list_json(&synseek::scenario::Registry::builtin()).map_err(|e| py_err(e.into()))
+    synseek::run::list_json(&registry()).map_err(|e| py_err(e.into()))
 }
 
 /// Runs one scenario; returns its summary (JSON) and each controller's hybrid arc.
@@ -71,7 +82,7 @@ fn run_arcs(selection: &Selection, record: Option<&std::path::Path>) -> anyhow::
 /// Python boundary), `repeats` times: the reference of the speed comparison.
 #[pyfunction]
 fn library_run_seconds(py: Python<'_>, scenario: String, repeats: usize) -> PyResult<Vec<f64>> {
-    let selection = Selection::builtin(&scenario);
+    let selection = Selection { registry: registry(), ..Selection::builtin(&scenario) };
     py.detach(move || {
         (0..repeats)
             .map(|_| {
@@ -149,8 +160,22 @@ fn sweep_noise(py: Python<'_>, scenario: Option<String>, levels: Vec<f64>, delta
     detached::run(py, None, work)?.map_err(py_err)
 }
 
-#[pymodule]
-fn _synseek(m: &Bound<'_, PyModule>) -> PyResult<()> {
+/// Fills `m` with synseek's calls, working on `registry`: what a user's crate calls from its own
+/// `#[pymodule]` so that its registered systems are reachable from Python:
+///
+/// ```ignore
+/// #[pymodule]
+/// fn my_systems(m: &Bound<'_, PyModule>) -> PyResult<()> {
+///     let registry = Registry::builtin().with(my_registration()).map_err(|e| PyValueError::new_err(e.to_string()))?;
+///     _synseek::init_module(m, registry)
+/// }
+/// ```
+///
+/// and then, in Python, `synseek.use_extension(my_systems)`. One registry per extension module.
+pub fn init_module(m: &Bound<'_, PyModule>, registry: Registry) -> PyResult<()> {
+    if REGISTRY.get_or_init(|| registry.clone()) != &registry {
+        return Err(PyRuntimeError::new_err("synseek: this extension's registry is already set to another one"));
+    }
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<ArrowStream>()?;
@@ -161,4 +186,10 @@ fn _synseek(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep_eps, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_noise, m)?)?;
     Ok(())
+}
+
+/// The paper's examples.
+#[pymodule]
+fn _synseek(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    init_module(m, Registry::builtin())
 }

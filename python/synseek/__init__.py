@@ -43,6 +43,7 @@ __all__ = [
     "scenarios",
     "sweep_eps",
     "sweep_noise",
+    "use_extension",
 ]
 
 #: The schema metadata key under which an arc carries its sidecar (JSON), as the Parquet export.
@@ -59,6 +60,36 @@ Overrides = Union[Mapping[str, Value], Sequence[str], None]
 ProgressArg = Union[bool, Callable[[int, int], Any], None]
 
 
+#: The extension every call runs on: `synseek._synseek` (the paper's examples), or a user's own
+#: (see :func:`use_extension`).
+_backend: Any = _synseek
+
+
+def use_extension(module: Any) -> None:
+    """Makes every call of this package run on `module`: an extension module that a user's crate
+    built with ``_synseek::init_module(m, registry)`` (the crate of ``python/``), so that the
+    systems registered there are reachable by name beside the paper's. ``use_extension(synseek._synseek)``
+    goes back to the paper's examples. See ``python/examples/arm_extension``."""
+    missing = [name for name in _synseek.__all__ if not hasattr(module, name)]
+    if missing:
+        raise ImportError(f"{getattr(module, '__name__', module)!r} is not a synseek extension (it lacks {', '.join(missing)})")
+    if module.__version__ != __version__:
+        raise ImportError(f"{module.__name__} was built with synseek's Python calls {module.__version__}, this package is {__version__}: rebuild one of them")
+    global _backend
+    _backend = module
+
+
+def _call(name: str, *args: Any, **kwargs: Any) -> Any:
+    """`name` of the current extension; its bad-input error is this package's ScenarioError."""
+    backend = _backend
+    try:
+        return getattr(backend, name)(*args, **kwargs)
+    except backend.ScenarioError as e:
+        if isinstance(e, ScenarioError):
+            raise
+        raise ScenarioError(str(e)) from None
+
+
 @dataclass(frozen=True)
 class Scenario:
     """A built-in scenario, as ``synseek list`` shows it."""
@@ -70,8 +101,9 @@ class Scenario:
 
 
 def scenarios() -> List[Scenario]:
-    """The built-in scenarios, in the order ``synseek run all`` runs them."""
-    return [Scenario(s["name"], s["description"], s["example"], list(s["controllers"])) for s in json.loads(_synseek.scenarios_json())]
+    """The registered scenarios (the built-in ones, and a user's with :func:`use_extension`), in the
+    order ``synseek run all`` runs them."""
+    return [Scenario(s["name"], s["description"], s["example"], list(s["controllers"])) for s in json.loads(_call("scenarios_json"))]
 
 
 def _toml(value: Any, key: str) -> str:
@@ -259,7 +291,8 @@ def run(
     the Rerun viewer and in ``rerun-sdk==0.36.3``.
     """
     path = None if record is None else os.fspath(record)
-    summary, arcs = _synseek.run(
+    summary, arcs = _call(
+        "run",
         **_scenario(scenario, config), set=_sets(set), seed=_seed(seed), t_end=t_end, controllers=_controllers(controllers), record=path
     )
     return RunResult(json.loads(summary), {c: _table(s) for c, s in arcs}, None if path is None else Path(path))
@@ -282,7 +315,8 @@ def monte_carlo(
     `threads` (default: every core)."""
     callback, close = _progress(progress, "monte-carlo")
     try:
-        summary, table = _synseek.monte_carlo(
+        summary, table = _call(
+            "monte_carlo",
             **_scenario(scenario, config), runs=_count("runs", runs) or 0, set=_sets(set), seed=_seed(seed), t_end=t_end,
             controllers=_controllers(controllers), threads=_count("threads", threads), progress=callback,
         )
@@ -305,7 +339,8 @@ def sweep_eps(
     eps``): one row per factor, and the fitted slope in the summary."""
     callback, close = _progress(progress, "eps-sweep")
     try:
-        summary, table = _synseek.sweep_eps(
+        summary, table = _call(
+            "sweep_eps",
             **_scenario(scenario, config), factors=[float(f) for f in factors], set=_sets(set), seed=_seed(seed), t_end=t_end, progress=callback
         )
     finally:
@@ -328,7 +363,8 @@ def sweep_noise(
 ) -> StudyResult:
     """The q-logic's hysteresis under measurement noise (``synseek sweep noise``): ``table`` has one
     row per (δ, level) cell as its CSV, ``runs`` one row per run."""
-    summary, cells, per_run = _synseek.sweep_noise(
+    summary, cells, per_run = _call(
+        "sweep_noise",
         **_scenario(scenario, config), levels=[float(x) for x in levels], deltas=[float(x) for x in deltas], runs=_count("runs", runs) or 0,
         kind=kind, hold=hold, set=_sets(set), seed=_seed(seed), t_end=t_end,
     )

@@ -1,9 +1,9 @@
-//! The two-link arm of `examples/two_link_arm.rs`, a system that is not one of the paper's,
+//! The two-link arm of `examples/two_link_arm/arm.rs`, a system that is not one of the paper's,
 //! registered as a user's crate registers its own: its scenarios run through the registry, and
 //! every study, the report and the export run on it through the same command-line function
 //! (`synseek::cli::run`) that the binary calls.
 
-#[path = "../../examples/two_link_arm.rs"]
+#[path = "../../examples/two_link_arm/arm.rs"]
 #[allow(dead_code)]
 mod two_link_arm;
 

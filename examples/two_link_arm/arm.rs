@@ -14,13 +14,9 @@
 //! the torus's square chart; the runs are drawn by their end effector.
 //!
 //! The arm is registered as a user's crate would register its own system (a `Registration` with
-//! its builder and two scenario files, `arm` and `arm-escape`), and the whole command line is
-//! handed the registry, so that every command works on it:
-//!
-//!     cargo run --release --example two_link_arm -- list
-//!     cargo run --release --example two_link_arm -- run arm --out recordings
-//!     cargo run --release --example two_link_arm -- sweep monte-carlo arm --runs 200
-//!     cargo run --release --example two_link_arm -- serve arm --web
+//! its builder and two scenario files, `arm` and `arm-escape`). `main.rs` hands the registry to
+//! the whole command line; the integration tests and the Python extension of
+//! `python/examples/arm_extension` include this file for [`registry`].
 
 use std::f64::consts::PI;
 
@@ -194,15 +190,3 @@ pub fn registration() -> Registration {
 pub fn registry() -> Result<Registry, InputError> {
     Registry::builtin().with(registration())
 }
-
-#[allow(dead_code)] // the integration tests include this file for `registry`, not for `main`
-fn main() -> std::process::ExitCode {
-    match registry() {
-        Ok(registry) => synseek::cli::main(registry),
-        Err(e) => {
-            eprintln!("two_link_arm: {e}");
-            std::process::ExitCode::from(2)
-        }
-    }
-}
-
