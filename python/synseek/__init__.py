@@ -298,6 +298,16 @@ def run(
     return RunResult(json.loads(summary), {c: _table(s) for c, s in arcs}, None if path is None else Path(path))
 
 
+def _study(name: str, progress: ProgressArg, **kwargs: Any) -> StudyResult:
+    """Study `name` of the extension with its progress shown as asked."""
+    callback, close = _progress(progress, name.replace("_", "-"))
+    try:
+        summary, table = _call(name, progress=callback, **kwargs)
+    finally:
+        close()
+    return StudyResult(json.loads(summary), _table(table))
+
+
 def monte_carlo(
     scenario: Optional[str],
     runs: int,
@@ -313,16 +323,10 @@ def monte_carlo(
     """Success rates from `runs` uniformly drawn initial states (``synseek sweep monte-carlo``): the
     scenario's controllers and the ablation unless `controllers` is given; results do not depend on
     `threads` (default: every core)."""
-    callback, close = _progress(progress, "monte-carlo")
-    try:
-        summary, table = _call(
-            "monte_carlo",
-            **_scenario(scenario, config), runs=_count("runs", runs) or 0, set=_sets(set), seed=_seed(seed), t_end=t_end,
-            controllers=_controllers(controllers), threads=_count("threads", threads), progress=callback,
-        )
-    finally:
-        close()
-    return StudyResult(json.loads(summary), _table(table))
+    return _study(
+        "monte_carlo", progress, **_scenario(scenario, config), runs=_count("runs", runs) or 0, set=_sets(set), seed=_seed(seed),
+        t_end=t_end, controllers=_controllers(controllers), threads=_count("threads", threads),
+    )
 
 
 def sweep_eps(
@@ -337,15 +341,9 @@ def sweep_eps(
 ) -> StudyResult:
     """The ES runs against the averaged runs as ε = f ε_paper shrinks (Theorem 2, ``synseek sweep
     eps``): one row per factor, and the fitted slope in the summary."""
-    callback, close = _progress(progress, "eps-sweep")
-    try:
-        summary, table = _call(
-            "sweep_eps",
-            **_scenario(scenario, config), factors=[float(f) for f in factors], set=_sets(set), seed=_seed(seed), t_end=t_end, progress=callback
-        )
-    finally:
-        close()
-    return StudyResult(json.loads(summary), _table(table))
+    return _study(
+        "sweep_eps", progress, **_scenario(scenario, config), factors=[float(f) for f in factors], set=_sets(set), seed=_seed(seed), t_end=t_end
+    )
 
 
 def sweep_noise(
