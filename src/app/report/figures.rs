@@ -92,17 +92,17 @@ pub fn render(path: &Path, title: &str, kind: Projection, scene: &Scene, traces:
             .enumerate()
             .map(|(i, col)| (format!("θ{}", i + 1), [RGBColor(211, 54, 130), RGBColor(42, 161, 152), RGBColor(203, 75, 22)][i % 3], first.t.iter().copied().zip(col.iter().map(|v| v + 0.04 * i as f64)).collect()))
             .collect();
-        time_panel(&panels[0], "θ (every run)", t_end, (-1.3, 1.3), series).map_err(err)?;
+        time_panel(&panels[0], "θ (every run; θ_i drawn 0.04 (i - 1) higher to stay apart)", t_end, (-1.3, 2.0), series, SeriesLabelPosition::UpperRight).map_err(err)?;
     }
     let by_run = |f: &dyn Fn(&Trace) -> &Vec<f64>| -> Vec<(String, RGBColor, Vec<(f64, f64)>)> {
         traces.iter().map(|t| (t.controller.clone(), rgb(controller_color(&t.controller)), t.t.iter().copied().zip(f(t).iter().copied()).collect())).collect()
     };
     q_panel(&panels[1], t_end, traces).map_err(err)?;
     let v_max = traces.iter().flat_map(|t| t.v.iter().copied()).filter(|v| v.is_finite()).fold(0.0, f64::max).max(1e-6) * 1.05;
-    time_panel(&panels[2], "V", t_end, (0.0, v_max), by_run(&|t| &t.v)).map_err(err)?;
+    time_panel(&panels[2], "V", t_end, (0.0, v_max), by_run(&|t| &t.v), SeriesLabelPosition::MiddleRight).map_err(err)?;
     if pulled {
         let d_max = traces.iter().flat_map(|t| t.perturbation.iter().copied()).filter(|v| v.is_finite()).fold(0.0, f64::max).max(1e-6) * 1.1;
-        time_panel(&panels[3], "|d| (the pull)", t_end, (0.0, d_max), by_run(&|t| &t.perturbation)).map_err(err)?;
+        time_panel(&panels[3], "|d| (the pull)", t_end, (0.0, d_max), by_run(&|t| &t.perturbation), SeriesLabelPosition::MiddleRight).map_err(err)?;
     }
     root.present().map_err(err)?;
     Ok(())
@@ -110,10 +110,10 @@ pub fn render(path: &Path, title: &str, kind: Projection, scene: &Scene, traces:
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
 
-/// q over time, each run offset by 0.04 so that runs in the same mode stay apart, with a cyan
-/// marker at every q-jump (the recording's jump markers).
+/// q over time, each run offset by 0.04 so that runs in the same mode stay apart (the caption
+/// says so), with a cyan marker at every q-jump (the recording's jump markers).
 fn q_panel(area: &Area, t_end: f64, traces: &[Trace]) -> Result<(), DrawingAreaErrorKind<<SVGBackend<'static> as DrawingBackend>::ErrorType>> {
-    let mut chart = ChartBuilder::on(area).caption("q (cyan: q-jumps)", ("sans-serif", 16)).margin(10).x_label_area_size(24).y_label_area_size(34).build_cartesian_2d(0.0..t_end, 0.5..2.5)?;
+    let mut chart = ChartBuilder::on(area).caption("q (run k drawn 0.04 k higher to stay apart; cyan: q-jumps)", ("sans-serif", 16)).margin(10).x_label_area_size(24).y_label_area_size(34).build_cartesian_2d(0.0..t_end, 0.5..3.0)?;
     chart.configure_mesh().x_desc("t (s)").label_style(("sans-serif", 11)).draw()?;
     let cyan = RGBColor(0, 190, 220);
     for (k, t) in traces.iter().enumerate() {
@@ -124,17 +124,18 @@ fn q_panel(area: &Area, t_end: f64, traces: &[Trace]) -> Result<(), DrawingAreaE
         let jumps = t.events.iter().filter_map(|e| if let crate::simulation::trace::EventKind::QJump { to, .. } = e.kind { Some((e.t, to as f64 + dy)) } else { None });
         chart.draw_series(jumps.map(|p| Circle::new(p, 4, cyan.filled())))?;
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 11)).draw()?;
+    chart.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 11)).draw()?;
     Ok(())
 }
 
-fn time_panel(area: &Area, name: &str, t_end: f64, (lo, hi): (f64, f64), series: Vec<(String, RGBColor, Vec<(f64, f64)>)>) -> Result<(), DrawingAreaErrorKind<<SVGBackend<'static> as DrawingBackend>::ErrorType>> {
+/// A signal against time; `legend` says where its legend goes (where the data leave room).
+fn time_panel(area: &Area, name: &str, t_end: f64, (lo, hi): (f64, f64), series: Vec<(String, RGBColor, Vec<(f64, f64)>)>, legend: SeriesLabelPosition) -> Result<(), DrawingAreaErrorKind<<SVGBackend<'static> as DrawingBackend>::ErrorType>> {
     let mut chart = ChartBuilder::on(area).caption(name, ("sans-serif", 16)).margin(10).x_label_area_size(24).y_label_area_size(34).build_cartesian_2d(0.0..t_end, lo..hi)?;
     chart.configure_mesh().x_desc("t (s)").label_style(("sans-serif", 11)).draw()?;
     for (label, color, pts) in series {
         chart.draw_series(LineSeries::new(pts, color.stroke_width(2)))?.label(label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], color.stroke_width(2)));
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 11)).draw()?;
+    chart.configure_series_labels().position(legend).background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 11)).draw()?;
     Ok(())
 }
 

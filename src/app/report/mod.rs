@@ -145,16 +145,28 @@ fn results_table(rows: &[Row], sweeps: &[EpsSweep], seeds: &str) -> String {
     for r in rows {
         let n = r.runs.len();
         let ok = r.runs.iter().filter(|x| x.success).count();
-        let mean = r.runs.iter().map(|x| x.final_distance).sum::<f64>() / n as f64;
-        let worst = r.runs.iter().map(|x| x.final_distance).fold(f64::MIN, f64::max);
+        // An abnormal run (non-finite state, Zeno guard, left C ∪ D) has no final distance (NaN):
+        // it is left out of the mean and the worst value, said in the cell, and counted a failure.
+        let finished: Vec<f64> = r.runs.iter().filter(|x| x.termination_detail.is_normal()).map(|x| x.final_distance).collect();
+        let left_out = match n - finished.len() {
+            0 => String::new(),
+            1 => " (1 abnormal run left out)".into(),
+            k => format!(" ({k} abnormal runs left out)"),
+        };
+        let (mean, worst) = if finished.is_empty() {
+            ("-".to_string(), "-".to_string())
+        } else {
+            (format!("{:.4}{left_out}", finished.iter().sum::<f64>() / finished.len() as f64), format!("{:.4}", finished.iter().copied().fold(f64::MIN, f64::max)))
+        };
         let clear = r.runs.iter().filter_map(|x| x.min_clearance).reduce(f64::min).map_or("-".into(), |v| format!("{v:.3}"));
         let slope = if r.controller == "hybrid" {
             sweeps.iter().find(|s| s.scenario == r.scenario).map_or("-".into(), |s| format!("{:.2}", s.slope))
         } else {
             "-".into()
         };
-        t += &format!("| {} | {} | {ok}/{n} | {mean:.4} | {worst:.4} | {clear} | {slope} |\n", r.scenario, r.controller);
+        t += &format!("| {} | {} | {ok}/{n} | {mean} | {worst} | {clear} | {slope} |\n", r.scenario, r.controller);
     }
+    t += "\nMean and worst final distances are over the runs that reached their horizon; a run that ended abnormally has no final distance, is left out of both (the cell says how many) and counts as a failure.\n";
     t
 }
 
@@ -187,4 +199,40 @@ pub fn replace_block(readme: &Path, begin: &str, end: &str, body: &str) -> anyho
     };
     let new = format!("{}{begin}\n{body}{}", &text[..a], &text[b..]);
     write_atomically(readme, new.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::hybrid::Termination;
+
+    fn run(final_distance: f64, termination: Termination) -> RunSummary {
+        RunSummary {
+            controller: "synergistic".into(),
+            final_distance,
+            time_to_target: None,
+            success: false,
+            q_jumps: 0,
+            theta_switches: 0,
+            steps: 1,
+            wall_seconds: 0.0,
+            max_perturbation: 0.0,
+            termination: "t".into(),
+            min_clearance: None,
+            collisions: None,
+            termination_detail: termination,
+        }
+    }
+
+    /// An abnormal run's NaN final distance does not make the mean NaN: it is left out, and the
+    /// cell says how many were.
+    #[test]
+    fn an_abnormal_run_is_left_out_of_the_means_and_counted() {
+        let abnormal = Termination::NonFinite { t: 1.0 };
+        let rows = [Row { scenario: "holonomic".into(), controller: "synergistic".into(), runs: vec![run(2.0, Termination::TimeReached), run(f64::NAN, abnormal), run(4.0, Termination::TimeReached)] }];
+        let table = results_table(&rows, &[], "1..3");
+        let line = table.lines().find(|l| l.starts_with("| holonomic")).unwrap();
+        assert!(!line.contains("NaN"), "{line}");
+        assert!(line.contains("| 0/3 | 3.0000 (1 abnormal run left out) | 4.0000 |"), "{line}");
+    }
 }
