@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::InputError;
-use crate::io::files::{create_dir, write_atomically, write_json};
+use crate::io::files::{create_dir, write_json, write_streamed};
 use super::study_recordings::{write_eps_recording, write_mc_recording};
 use crate::simulation::scenario::{self, Selection};
 use crate::app::sweep::eps;
@@ -161,7 +161,7 @@ pub fn check_not_interrupted() -> anyhow::Result<()> {
 /// The study's JSON and CSV, and its recording if `record` gives the scene.
 fn write_outputs(out: &Path, stem: &str, mc: &MonteCarlo, record: Option<crate::example::scene::Scene>) -> anyhow::Result<()> {
     write_json(&out.join(format!("{stem}.json")), mc)?;
-    write_atomically(&out.join(format!("{stem}.csv")), monte_carlo::csv(mc).as_bytes())?;
+    write_streamed(&out.join(format!("{stem}.csv")), |w| monte_carlo::write_csv(mc, w))?;
     if let Some(scene) = record {
         write_mc_recording(&out.join(format!("{stem}.rrd")), mc, &scene)?;
     }

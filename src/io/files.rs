@@ -9,16 +9,30 @@ use anyhow::Context;
 
 use crate::simulation::interrupt::TemporaryFile;
 
-/// Writes `value` as pretty JSON to `path`, atomically (see [`write_atomically`]).
+/// Writes `value` as pretty JSON to `path`, atomically (see [`write_atomically`]), streamed: a
+/// large study is not held twice in memory, once as values and once as text.
 pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> anyhow::Result<()> {
-    let text = serde_json::to_string_pretty(value)?;
-    write_atomically(path, text.as_bytes())
+    write_streamed(path, |w| serde_json::to_writer_pretty(w, value).map_err(std::io::Error::from))
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same folder, then renames it.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    write_streamed(path, |w| w.write_all(bytes))
+}
+
+/// Writes what `write` writes to `path` through a temporary file in the same folder (buffered),
+/// then renames it; on any error the temporary file is removed and `path` is untouched.
+pub fn write_streamed(path: &Path, write: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>) -> anyhow::Result<()> {
+    use std::io::Write as _;
     let tmp = TemporaryFile::new(temporary_name(path));
-    std::fs::write(tmp.path(), bytes).and_then(|_| std::fs::rename(tmp.path(), path)).with_context(|| format!("cannot write {}", path.display()))
+    let written = std::fs::File::create(tmp.path()).and_then(|file| {
+        let mut w = std::io::BufWriter::new(file);
+        write(&mut w)?;
+        w.flush()?;
+        w.into_inner().map_err(|e| e.into_error())?;
+        std::fs::rename(tmp.path(), path)
+    });
+    written.with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// `.<name>.tmp-<pid>-<k>` beside `path`: hidden, and distinct per process and per write (k counts

@@ -205,29 +205,36 @@ pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn F
     check_runs(runs)?;
     let seed = source.config.seed;
     let base = crate::simulation::scenario::prepare(source.clone())?;
-    let indices: Vec<usize> = (0..runs).filter(|i| shard.contains(*i)).collect();
-    // Draw and check every variant first, so that a bad scenario fails before any run.
-    let variants: Vec<_> = indices
-        .iter()
+    // Every initial state is drawn first (a few numbers each) and every variant is checked before
+    // any run, so that a bad scenario fails first; the prepared variants are not kept, because
+    // each holds the whole scenario (about 4 KB) and 100,000 of them would hold 400 MB.
+    let draws: Vec<(usize, u64, Initial, usize)> = (0..runs)
+        .filter(|i| shard.contains(*i))
         // A signal stops the set-up too (the study then writes nothing, see `study`).
         .take_while(|_| !crate::simulation::interrupt::requested())
-        .map(|&i| {
+        .map(|i| {
             let s = run_seed(seed, i);
             let (init, q0) = draw_initial(&base, &mut Rng::new(s));
-            let p = variant(source, |c| {
-                c.set_system_vector("p0", &init.p0);
-                c.q0 = q0;
-                c.seed = s;
-                if let Some(psi0) = &init.psi0 {
-                    c.set_system_vector("psi0", psi0);
-                }
-            })?;
-            Ok((i, s, init.p0, q0, p))
+            (i, s, init, q0)
         })
-        .collect::<Result<_, InputError>>()?;
-    let rows: Vec<Vec<McRun>> = variants
+        .collect();
+    let prepare = |(_, s, init, q0): &(usize, u64, Initial, usize)| {
+        variant(source, |c| {
+            c.set_system_vector("p0", &init.p0);
+            c.q0 = *q0;
+            c.seed = *s;
+            if let Some(psi0) = &init.psi0 {
+                c.set_system_vector("psi0", psi0);
+            }
+        })
+    };
+    draws.par_iter().try_for_each(|d| if crate::simulation::interrupt::requested() { Ok(()) } else { prepare(d).map(drop) })?;
+    let rows: Vec<Vec<McRun>> = draws
         .par_iter()
-        .map(|(i, s, p0, q0, p)| {
+        .map(|d| {
+            let (i, s, init, q0) = d;
+            let p0 = &init.p0;
+            let p = prepare(d)?;
             let out: Vec<McRun> = p
                 .config
                 .controllers
@@ -253,11 +260,18 @@ pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn F
                 })
                 .collect();
             progress();
-            out
+            Ok(out)
         })
-        .collect();
+        .collect::<Result<_, InputError>>()?;
+    drop(draws);
+    // Flattened into a vector of the exact size, each state's rows freed as they move, so that
+    // the rows are not held twice at the peak.
+    let mut flat = Vec::with_capacity(rows.iter().map(Vec::len).sum());
+    for r in rows {
+        flat.extend(r);
+    }
     let controllers: Vec<String> = source.config.controllers.iter().map(|l| l.name().to_string()).collect();
-    let mut mc = summarise(&source.config.name, seed, runs, &controllers, rows.into_iter().flatten().collect());
+    let mut mc = summarise(&source.config.name, seed, runs, &controllers, flat);
     mc.shard = (shard != Shard::WHOLE).then_some(shard);
     mc.study = fingerprint(&source.config, runs);
     Ok(mc)
@@ -323,18 +337,26 @@ pub fn merge(parts: &[MonteCarlo]) -> Result<MonteCarlo, InputError> {
 
 /// One CSV row per run.
 pub fn csv(mc: &MonteCarlo) -> String {
-    let mut out = String::from("index,seed,q0,p0,controller,success,final_distance,time_to_target,min_clearance,termination,steps,q_jumps\n");
+    let mut out = Vec::new();
+    write_csv(mc, &mut out).expect("writing to memory");
+    String::from_utf8(out).expect("the rows are UTF-8")
+}
+
+/// [`csv`], written row by row to `w` (a large study is not held twice in memory).
+pub fn write_csv(mc: &MonteCarlo, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+    writeln!(w, "index,seed,q0,p0,controller,success,final_distance,time_to_target,min_clearance,termination,steps,q_jumps")?;
     for r in &mc.runs {
         let p0: Vec<String> = r.p0.iter().map(|x| format!("{x:.9}")).collect();
-        out += &format!(
-            "{},{},{},\"{}\",{},{},{:.6},{},{},{},{},{}\n",
+        writeln!(
+            w,
+            "{},{},{},\"{}\",{},{},{:.6},{},{},{},{},{}",
             r.index, r.seed, r.q0, p0.join(" "), r.controller, r.success, r.final_distance,
             r.time_to_target.map_or(String::new(), |t| format!("{t:.4}")),
             r.min_clearance.map_or(String::new(), |c| format!("{c:.6}")),
             r.termination, r.steps, r.q_jumps
-        );
+        )?;
     }
-    out
+    Ok(())
 }
 
 /// One row per run as an Arrow batch: the columns of [`csv`], in its order, at full precision
