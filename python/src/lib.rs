@@ -141,23 +141,28 @@ fn sweep_eps(py: Python<'_>, scenario: Option<String>, factors: Vec<f64>, config
 /// The noise sweep of `sweep noise` (no files): its summary (JSON, with the cells, without the
 /// runs), its per-cell table and its per-run table.
 #[pyfunction]
-#[pyo3(signature = (scenario, *, levels, deltas, runs, kind = "uniform".to_string(), hold = None, config = None, config_text = None, set = Vec::new(), seed = None, t_end = None))]
+#[pyo3(signature = (scenario, *, levels, deltas, runs, kind = "uniform".to_string(), hold = None, config = None, config_text = None, set = Vec::new(), seed = None, t_end = None, progress = None))]
 #[allow(clippy::too_many_arguments)]
-fn sweep_noise(py: Python<'_>, scenario: Option<String>, levels: Vec<f64>, deltas: Vec<f64>, runs: usize, kind: String, hold: Option<f64>, config: Option<String>, config_text: Option<String>, set: Vec<String>, seed: Option<u64>, t_end: Option<f64>) -> PyResult<(String, ArrowStream, ArrowStream)> {
+fn sweep_noise(py: Python<'_>, scenario: Option<String>, levels: Vec<f64>, deltas: Vec<f64>, runs: usize, kind: String, hold: Option<f64>, config: Option<String>, config_text: Option<String>, set: Vec<String>, seed: Option<u64>, t_end: Option<f64>, progress: Option<Bound<'_, PyAny>>) -> PyResult<(String, ArrowStream, ArrowStream)> {
     let selection = selection(scenario, config, config_text, set, seed, t_end, None);
+    let done = AtomicUsize::new(0);
+    let counter = &done;
+    let watch = progress.as_ref().map(|callback| detached::Progress { callback, total: levels.len() * deltas.len() * runs, done: counter });
     let work = move || {
         let kind = synseek::uncertainty::noise::NoiseKind::parse(&kind).ok_or_else(|| InputError::new("kind", format!("must be `uniform` or `adversarial`, got `{kind}`")))?;
         let source = selection.load_one("sweep noise")?;
         synseek::scenario::prepare(source.clone())?;
         let request = synseek::sweep::noise::NoiseRequest { levels, deltas, runs, kind, hold };
-        let (mut result, _) = synseek::sweep::noise::noise_sweep(&source, &request)?;
+        let (mut result, _) = synseek::sweep::noise::noise_sweep_with(&source, &request, &|| {
+            counter.fetch_add(1, Ordering::Relaxed);
+        })?;
         synseek::study::check_not_interrupted()?;
         let cells = ArrowStream::new(synseek::sweep::noise::cells_batch(&result));
         let per_run = ArrowStream::new(synseek::sweep::noise::runs_batch(&result));
         result.runs.clear();
         anyhow::Ok((json(&result), cells, per_run))
     };
-    detached::run(py, None, work)?.map_err(py_err)
+    detached::run(py, watch, work)?.map_err(py_err)
 }
 
 /// Fills `m` with synseek's calls, working on `registry`: what a user's crate calls from its own

@@ -302,10 +302,10 @@ def _study(name: str, progress: ProgressArg, **kwargs: Any) -> StudyResult:
     """Study `name` of the extension with its progress shown as asked."""
     callback, close = _progress(progress, name.replace("_", "-"))
     try:
-        summary, table = _call(name, progress=callback, **kwargs)
+        summary, *tables = _call(name, progress=callback, **kwargs)
     finally:
         close()
-    return StudyResult(json.loads(summary), _table(table))
+    return StudyResult(json.loads(summary), _table(tables[0]), _table(tables[1]) if len(tables) > 1 else None)
 
 
 def monte_carlo(
@@ -358,12 +358,11 @@ def sweep_noise(
     t_end: Optional[float] = None,
     set: Overrides = None,
     config: Union[str, "os.PathLike[str]", None] = None,
+    progress: ProgressArg = None,
 ) -> StudyResult:
     """The q-logic's hysteresis under measurement noise (``synseek sweep noise``): ``table`` has one
     row per (δ, level) cell as its CSV, ``runs`` one row per run."""
-    summary, cells, per_run = _call(
-        "sweep_noise",
-        **_scenario(scenario, config), levels=[float(x) for x in levels], deltas=[float(x) for x in deltas], runs=_count("runs", runs) or 0,
-        kind=kind, hold=hold, set=_sets(set), seed=_seed(seed), t_end=t_end,
+    return _study(
+        "sweep_noise", progress, **_scenario(scenario, config), levels=[float(x) for x in levels], deltas=[float(x) for x in deltas],
+        runs=_count("runs", runs) or 0, kind=kind, hold=hold, set=_sets(set), seed=_seed(seed), t_end=t_end,
     )
-    return StudyResult(json.loads(summary), _table(cells), _table(per_run))

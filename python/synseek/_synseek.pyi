@@ -63,4 +63,5 @@ def sweep_noise(
     set: list[str] = ...,
     seed: Optional[int] = None,
     t_end: Optional[float] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
 ) -> tuple[str, ArrowStream, ArrowStream]: ...

@@ -43,7 +43,9 @@ def test_noise_sweep_cells_equal_the_cli_csv(cli, tmp_path):
     args = ["--levels", "0,0.05", "--deltas", "0.25,0.05", "--runs", "3", "--t-end", "6"]
     cli("sweep", "noise", "circle", *args, "--no-record", "--out", "noise", cwd=tmp_path)
     want = _rows(tmp_path / "noise" / "circle.noise-sweep.csv")
-    study = synseek.sweep_noise("circle", levels=[0, 0.05], deltas=[0.25, 0.05], runs=3, t_end=6)
+    seen = []
+    study = synseek.sweep_noise("circle", levels=[0, 0.05], deltas=[0.25, 0.05], runs=3, t_end=6, progress=lambda done, total: seen.append((done, total)))
+    assert seen[-1] == (12, 12), seen
     got = study.table.to_pylist()
     assert study.table.schema.names == list(want[0].keys())
     assert len(got) == len(want) == 4

@@ -1,7 +1,7 @@
 //! `sweep noise` as a library call: run the noise sweep, write its JSON, CSV, SVG figure and
 //! recording (each written whole, through a temporary file), and return its table.
 
-use crate::app::sweep::noise::{self, NoiseRequest, noise_sweep};
+use crate::app::sweep::noise::{self, NoiseRequest, noise_sweep_with};
 use crate::error::InputError;
 use crate::io::files::{create_dir, write_atomically, write_json};
 use crate::io::record::{RecordOptions, write_recording};
@@ -31,7 +31,10 @@ pub fn sweep_noise(request: &NoiseStudyRequest) -> anyhow::Result<String> {
     let source = request.selection.load_one("sweep noise")?;
     let prepared = scenario::prepare(source.clone())?;
     let start = std::time::Instant::now();
-    let (result, traces) = noise_sweep(&source, &request.sweep)?;
+    let r = &request.sweep;
+    let bar = crate::app::progress::bar((r.deltas.len() * r.levels.len() * r.runs) as u64);
+    let (result, traces) = noise_sweep_with(&source, r, &|| bar.inc(1))?;
+    bar.finish_and_clear();
     stopped_early()?;
     let secs = start.elapsed().as_secs_f64();
     let out = &request.output.out;

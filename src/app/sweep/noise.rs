@@ -131,6 +131,11 @@ pub const MAX_CELL_RUNS: usize = 1_000_000;
 /// The sweep's result, and the hybrid trace of run 0 at the largest level for each δ (for the
 /// recording).
 pub fn noise_sweep(source: &Source, req: &NoiseRequest) -> Result<(NoiseSweep, Vec<Trace>), InputError> {
+    noise_sweep_with(source, req, &|| {})
+}
+
+/// [`noise_sweep`], calling `progress` after each of its `deltas × levels × runs` runs.
+pub fn noise_sweep_with(source: &Source, req: &NoiseRequest, progress: &(dyn Fn() + Sync)) -> Result<(NoiseSweep, Vec<Trace>), InputError> {
     if req.runs == 0 || req.runs > MAX_CELL_RUNS {
         return Err(InputError::new("--runs", format!("must be in 1..={MAX_CELL_RUNS} runs per (delta, level), got {}", req.runs)));
     }
@@ -185,6 +190,7 @@ pub fn noise_sweep(source: &Source, req: &NoiseRequest) -> Result<(NoiseSweep, V
                 t.controller = format!("delta-{}", format!("{delta}").replace('.', "_"));
                 t
             });
+            progress();
             (run, keep)
         })
         .collect();
