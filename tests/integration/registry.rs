@@ -213,3 +213,11 @@ mod five_inputs {
         assert!(e.context.contains("registration `five`") && e.message.contains("5 inputs") && e.message.contains("MAX_INPUTS"), "{e}");
     }
 }
+
+/// A table of `[system]` written as something else (`obstacle = []`, found by the property test of
+/// overrides): the refusal names the field inside it, `system.obstacle.shape`.
+#[test]
+fn a_missing_field_of_a_table_written_as_an_array_is_named_inside_it() {
+    let e = synseek::scenario::load(Some("holonomic"), None, &["obstacle=[]".into()]).and_then(synseek::scenario::prepare).unwrap_err();
+    assert!(e.to_string().contains("system.obstacle.shape: missing field `shape`"), "{e}");
+}

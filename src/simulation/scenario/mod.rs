@@ -121,8 +121,15 @@ fn refused_field<T: serde::de::DeserializeOwned>(table: &toml::Table, message: &
             }
             node.is_some()
         };
+        // A top-level key written as something else than a table (`obstacle = []`) whose table
+        // would miss the same field: the field is inside it.
+        let inside = |key: &str| {
+            let mut t = table.clone();
+            t.insert(key.to_string(), toml::Value::Table(toml::Table::new()));
+            matches!(toml::Value::Table(t).try_into::<T>(), Err(e) if e.message() == message)
+        };
         let f = found.unwrap_or_default();
-        return Some(if !f.is_empty() && is_table(&f) {
+        return Some(if !f.is_empty() && (is_table(&f) || (!f.contains('.') && inside(&f))) {
             format!("{f}.{missing}")
         } else {
             match f.rsplit_once('.') {
