@@ -74,7 +74,8 @@ fn run(py: Python<'_>, scenario: Option<String>, config: Option<String>, config_
 fn run_arcs(selection: &Selection, record: Option<&std::path::Path>) -> anyhow::Result<(String, Vec<(String, ArrowStream)>)> {
     let done = synseek::run::run_in_memory(selection, record)?;
     let p = &done.prepared;
-    let arcs = done.traces.iter().map(|t| synseek::export::ArcTable::from_trace(p.name(), p.config.seed, t)).map(|a| (a.controller.clone(), ArrowStream::new(synseek::export::arrow::arc_batch(a)))).collect();
+    let traces: Vec<_> = done.traces.iter().collect();
+    let arcs = synseek::export::arcs_of_runs(p.name(), p.config.seed, &traces).into_iter().map(|a| (a.controller.clone(), ArrowStream::new(synseek::export::arrow::arc_batch(a)))).collect();
     Ok((json(&done.summary), arcs))
 }
 
@@ -149,7 +150,7 @@ fn sweep_noise(py: Python<'_>, scenario: Option<String>, levels: Vec<f64>, delta
     let counter = &done;
     let watch = progress.as_ref().map(|callback| detached::Progress { callback, total: levels.len() * deltas.len() * runs, done: counter });
     let work = move || {
-        let kind = synseek::uncertainty::noise::NoiseKind::parse(&kind).ok_or_else(|| InputError::new("kind", format!("must be `uniform` or `adversarial`, got `{kind}`")))?;
+        let kind = synseek::sweep::noise::parse_kind(&kind)?;
         let source = selection.load_one("sweep noise")?;
         synseek::scenario::prepare(source.clone())?;
         let request = synseek::sweep::noise::NoiseRequest { levels, deltas, runs, kind, hold };

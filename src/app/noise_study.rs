@@ -2,7 +2,6 @@
 //! recording (each written whole, through a temporary file), and return its table.
 
 use crate::app::sweep::noise::{self, NoiseRequest, noise_sweep_with};
-use crate::error::InputError;
 use crate::io::files::{create_dir, write_atomically, write_json};
 use crate::io::record::{RecordOptions, write_recording};
 use crate::simulation::scenario::{self, Selection};
@@ -19,12 +18,7 @@ pub struct NoiseStudyRequest {
     pub output: StudyOutput,
 }
 
-pub use crate::math::uncertainty::noise::NoiseKind;
-
-/// `uniform` or `adversarial`, as `--kind` spells them.
-pub fn parse_kind(text: &str) -> Result<NoiseKind, InputError> {
-    NoiseKind::parse(text).ok_or_else(|| InputError::new("--kind", format!("must be `uniform` or `adversarial`, got `{text}`")))
-}
+pub use crate::app::sweep::noise::parse_kind;
 
 /// Runs a noise sweep, writes its outputs, and returns its table.
 pub fn sweep_noise(request: &NoiseStudyRequest) -> anyhow::Result<String> {

@@ -125,6 +125,11 @@ pub struct NoiseRequest {
     pub hold: Option<f64>,
 }
 
+/// `uniform` or `adversarial`, as `--kind` spells them (the Python front's `kind=` too).
+pub fn parse_kind(text: &str) -> Result<NoiseKind, InputError> {
+    NoiseKind::parse(text).ok_or_else(|| InputError::new("--kind", format!("must be `uniform` or `adversarial`, got `{text}`")))
+}
+
 /// The most runs per (δ, level) cell of a noise sweep.
 pub const MAX_CELL_RUNS: usize = 1_000_000;
 
