@@ -147,20 +147,11 @@ pub fn run(request: &RunRequest) -> anyhow::Result<(String, Outcome)> {
                 }
             }
             let summary = scenario_summary(p, &outputs);
-            if let Some(format) = args.export {
-                let traces: Vec<_> = outputs.iter().map(|o| &o.trace).collect();
-                crate::io::export::write_arcs(&args.out, &crate::io::export::arcs_of_runs(p.name(), p.config.seed, &traces), format)?;
-            }
             let traces: Vec<_> = outputs.into_iter().map(|o| o.trace).collect();
-            let mut piped = None;
-            if args.stdout && args.record {
-                piped = Some(traces); // written in the scenarios' order below, as one stream
-            } else if args.record {
-                let path = args.out.join(format!("{}.rrd", p.name()));
-                write_recording(&path, p.name(), &p.scene(), &traces, &RecordOptions { seed: p.config.seed, ..RecordOptions::default() })
-                    .with_context(|| format!("cannot write the recording {}", path.display()))?;
-            }
-            write_json(&args.out.join(format!("{}.summary.json", p.name())), &summary)?;
+            // With --stdout the recordings are written below, in the scenarios' order, as one stream.
+            let files = Files { recording: args.record && !args.stdout, export: args.export.into_iter().collect() };
+            write_files(&args.out, p, &summary, &traces, &files)?;
+            let piped = (args.stdout && args.record).then_some(traces);
             Ok((summary, piped))
         })
         .collect();
@@ -183,6 +174,30 @@ pub fn run(request: &RunRequest) -> anyhow::Result<(String, Outcome)> {
     }
     streamed.into_inner().unwrap_or_else(|e| e.into_inner())?;
     Ok((printed, outcome))
+}
+
+/// Which files [`write_files`] writes besides the summary.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Files {
+    /// The recording `<name>.rrd`.
+    pub recording: bool,
+    /// Every run's hybrid arc in these formats (`<name>.<controller>.arc.<ext>` and its sidecar).
+    pub export: Vec<crate::io::export::Format>,
+}
+
+/// Writes the files of one scenario's finished runs into `out`, each whole or not at all: the
+/// arcs, the recording, and the summary last (so a summary means that the rest is there).
+pub fn write_files(out: &std::path::Path, p: &Prepared, summary: &ScenarioSummary, traces: &[crate::simulation::trace::Trace], files: &Files) -> anyhow::Result<()> {
+    for &format in &files.export {
+        let traces: Vec<_> = traces.iter().collect();
+        crate::io::export::write_arcs(out, &crate::io::export::arcs_of_runs(p.name(), p.config.seed, &traces), format)?;
+    }
+    if files.recording {
+        let path = out.join(format!("{}.rrd", p.name()));
+        write_recording(&path, p.name(), &p.scene(), traces, &RecordOptions { seed: p.config.seed, ..RecordOptions::default() })
+            .with_context(|| format!("cannot write the recording {}", path.display()))?;
+    }
+    write_json(&out.join(format!("{}.summary.json", p.name())), summary)
 }
 
 /// The summary of one scenario's runs.

@@ -34,7 +34,7 @@ pub enum Command {
     },
     /// Run scenarios and write their recordings and summaries (and stream them to a viewer).
     Run(RunCommand),
-    /// Run scenarios and serve them over gRPC to Rerun viewers, until interrupted.
+    /// Serve runs to Rerun viewers over gRPC until interrupted; with --web, take runs from a page and an HTTP API.
     Serve(ServeCommand),
     /// Studies over many runs: the eps-sweep, Monte Carlo success rates, merging shards.
     #[command(subcommand)]
@@ -179,29 +179,58 @@ impl RunCommand {
     }
 }
 
-/// `serve`: the runs (as for `run`) and where to listen.
+/// `serve`: the runs to start with (as for `run`), where to listen, and the server's limits.
 #[derive(Debug, Args, Clone)]
 pub struct ServeCommand {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// Address to listen on: 127.0.0.1 (default) serves this machine only; 0.0.0.0 every interface.
+    /// Address to listen on: 127.0.0.1 (default) serves this machine only; any other address
+    /// needs a token for the page and the API (--token, or one is generated and printed).
     #[arg(long, default_value = "127.0.0.1")]
     pub bind: String,
-    /// Port to listen on (the viewer's default is 9876).
+    /// Port of the gRPC stream that Rerun viewers watch (the viewer's default is 9876).
     #[arg(long, default_value_t = 9876)]
     pub port: u16,
-    /// Also serve the Rerun web viewer over HTTP (on --web-port), so that a browser shows the runs.
+    /// Also serve a control page that takes runs, its JSON API and the Rerun web viewer over HTTP
+    /// (on --web-port).
     #[arg(long)]
     pub web: bool,
-    /// Port of the web viewer (with --web).
+    /// Port of the page, the API and the web viewer (with --web).
     #[arg(long = "web-port", default_value_t = crate::io::record::DEFAULT_WEB_PORT)]
     pub web_port: u16,
+    /// Token that the page and every API call must present (at least 16 letters, digits or - . _ ~).
+    #[arg(long)]
+    pub token: Option<String>,
+    /// Folder of the runs' folders (each run's recording, summary and arcs), kept across restarts.
+    #[arg(long, default_value = "recordings/served")]
+    pub out: PathBuf,
+    /// Runs at once (default: the cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Runs that may wait; one more is refused with 429.
+    #[arg(long, default_value_t = 64)]
+    pub queue: usize,
+    /// Finished runs kept in memory (older ones are read from their folders).
+    #[arg(long, default_value_t = 200)]
+    pub keep: usize,
+    /// Largest request body in bytes (a longer one is refused with 413).
+    #[arg(long = "body-limit", default_value_t = 1 << 20)]
+    pub body_limit: usize,
 }
 
 impl ServeCommand {
     /// The library's request.
     pub fn request(&self, registry: &Registry) -> ServeRequest {
-        ServeRequest { selection: self.scenario.selection(registry), bind: self.bind.clone(), port: self.port, web: self.web.then_some(self.web_port) }
+        let defaults = crate::app::serve::runs::Limits::defaults();
+        ServeRequest {
+            selection: self.scenario.selection(registry),
+            bind: self.bind.clone(),
+            port: self.port,
+            web: self.web.then_some(self.web_port),
+            token: self.token.clone(),
+            out: self.out.clone(),
+            limits: crate::app::serve::runs::Limits { jobs: self.jobs.unwrap_or(defaults.jobs), queue: self.queue, keep: self.keep, body: self.body_limit },
+        }
     }
 }
 

@@ -64,9 +64,18 @@ pub fn check_viewer(url: &str) -> Result<()> {
 
 /// Opens the live recording of `p` on `sink`: its layout, then its scene.
 pub fn open(sink: &Sink, p: &Prepared) -> Result<LiveRecording> {
+    open_as(sink, p, None)
+}
+
+/// The same, with the given recording id instead of the scenario's live id (a server's runs of
+/// one scenario and seed are distinct recordings in the viewer, so each has an id of its own).
+pub fn open_as(sink: &Sink, p: &Prepared, recording_id: Option<&str>) -> Result<LiveRecording> {
     let names: Vec<&str> = p.config.controllers.iter().map(|l| l.name()).collect();
     let options = RecordOptions { seed: p.config.seed, ..RecordOptions::default() };
-    let builder = live_builder(p.name(), &p.scene(), &names, p.has_obstacle(), &options)?;
+    let mut builder = live_builder(p.name(), &p.scene(), &names, p.has_obstacle(), &options)?;
+    if let Some(id) = recording_id {
+        builder = builder.recording_id(id);
+    }
     let rec = match sink {
         Sink::Viewer(url) => builder.connect_grpc_opts(url.as_str()).with_context(|| format!("cannot stream to {url}"))?,
         #[cfg(feature = "cli")]
@@ -84,17 +93,35 @@ pub fn open(sink: &Sink, p: &Prepared) -> Result<LiveRecording> {
 /// outputs come in the scenario's order; a streaming failure does not stop the runs, and is
 /// returned beside them.
 pub fn run_scenario(p: &Prepared, live: Option<&LiveRecording>) -> (Vec<RunOutput>, Result<()>) {
-    let Some(live) = live else {
-        return (p.config.controllers.par_iter().map(|&l| p.run(l)).collect(), Ok(()));
-    };
+    run_scenario_reporting(p, live, &|_, _| {})
+}
+
+/// The same, telling `reached(k, t)` the simulated time t that controller k has reached, as the
+/// run proceeds (every [`WATCH_PERIOD`](crate::simulation::WATCH_PERIOD)) and at its end: a
+/// server shows it as the run's progress. Watching does not change the runs.
+pub fn run_scenario_reporting(p: &Prepared, live: Option<&LiveRecording>, reached: &(dyn Fn(usize, f64) + Sync)) -> (Vec<RunOutput>, Result<()>) {
     let results: Vec<(RunOutput, Result<()>)> = p
         .config
         .controllers
         .par_iter()
-        .map(|&law| {
-            let mut run = live.run();
-            let out = p.run_watched(law, Some(&mut |tr| run.update(tr)));
-            let streamed = run.finish(&out.trace);
+        .enumerate()
+        .map(|(k, &law)| {
+            let mut run = live.map(|l| l.run());
+            let out = p.run_watched(
+                law,
+                Some(&mut |tr| {
+                    if let Some(&t) = tr.t.last() {
+                        reached(k, t);
+                    }
+                    if let Some(run) = run.as_mut() {
+                        run.update(tr);
+                    }
+                }),
+            );
+            if let Some(&t) = out.trace.t.last() {
+                reached(k, t);
+            }
+            let streamed = run.map_or(Ok(()), |run| run.finish(&out.trace));
             (out, streamed)
         })
         .collect();

@@ -155,7 +155,7 @@ impl RunSettingsBuilder {
             solver: SolverOptions { step, t_end, ..SolverOptions::default() },
             smooth_step: super::dividing(sample, self.smooth_step),
             samples_per_second: self.samples_per_second,
-            interrupt: None,
+            interrupt: crate::simulation::interrupt::Stop::default(),
         })
     }
 }

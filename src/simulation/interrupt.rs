@@ -10,8 +10,8 @@
 #[cfg(feature = "cli")]
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 
 /// Set by the first signal; polled by the solvers (through `RunSettings::interrupt`) and by the
 /// commands between their stages.
@@ -46,6 +46,32 @@ pub fn install() -> Result<(), ctrlc::Error> {
 /// Whether a signal asked the process to stop.
 pub fn requested() -> bool {
     INTERRUPTED.load(Ordering::SeqCst)
+}
+
+/// What a run polls between steps to stop early: the process's signal flag, and a flag of its own
+/// (a server cancels one run of many with it, `DELETE /api/runs/{id}`). Either one stops it.
+#[derive(Debug, Clone, Default)]
+pub struct Stop {
+    process: Option<&'static AtomicBool>,
+    own: Option<Arc<AtomicBool>>,
+}
+
+impl Stop {
+    /// Stops on the process's signal flag [`INTERRUPTED`] (what every prepared scenario does).
+    pub fn on_signal() -> Self {
+        Stop { process: Some(&INTERRUPTED), own: None }
+    }
+
+    /// The same, and also on `flag`.
+    pub fn or(mut self, flag: Arc<AtomicBool>) -> Self {
+        self.own = Some(flag);
+        self
+    }
+
+    /// Whether the run should stop now.
+    pub fn requested(&self) -> bool {
+        self.process.is_some_and(|f| f.load(Ordering::Relaxed)) || self.own.as_ref().is_some_and(|f| f.load(Ordering::Relaxed))
+    }
 }
 
 /// What a command returns when a signal stopped it before it had results to write: the

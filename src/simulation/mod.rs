@@ -53,8 +53,8 @@ pub struct RunSettings {
     pub smooth_step: f64,
     /// Samples per second of simulated time in the trace.
     pub samples_per_second: f64,
-    /// A flag the run polls between steps to stop early (the process's signal flag).
-    pub interrupt: Option<&'static std::sync::atomic::AtomicBool>,
+    /// What the run polls between steps to stop early (the process's signal flag, a server's cancel).
+    pub interrupt: crate::simulation::interrupt::Stop,
 }
 
 /// The largest step <= `h` that divides the sample period, so that every run's samples fall on
@@ -107,7 +107,7 @@ pub fn run_watched<const N: usize, E: Example<N>>(
         trace: Trace::new(law.name(), plant.inputs(), plant.directions()),
         period: 1.0 / settings.samples_per_second,
         next: 0.0,
-        interrupt: settings.interrupt,
+        interrupt: &settings.interrupt,
         clear: true,
         watch,
         watched: Instant::now(),
@@ -129,7 +129,7 @@ struct Sampler<'a, 'w, const N: usize, E: Example<N>> {
     trace: Trace,
     period: f64,
     next: f64,
-    interrupt: Option<&'static std::sync::atomic::AtomicBool>,
+    interrupt: &'a crate::simulation::interrupt::Stop,
     /// Whether the vehicle was clear of the obstacle at the last step.
     clear: bool,
     watch: Option<&'w mut dyn FnMut(&Trace)>,
@@ -233,6 +233,6 @@ impl<const N: usize, E: Example<N>> Observer<N, Mode> for Sampler<'_, '_, N, E> 
     }
 
     fn should_stop(&self) -> bool {
-        self.interrupt.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed))
+        self.interrupt.requested()
     }
 }

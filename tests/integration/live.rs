@@ -5,7 +5,6 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::net::{SocketAddr, TcpListener, TcpStream};
-use std::path::Path;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
@@ -179,12 +178,11 @@ fn connect_without_a_viewer_or_with_a_bad_url_fails_before_running() {
 
 /// `serve`: the child runs the circle and serves it on a loopback port; a gRPC client reads it
 /// back as a viewer would, even though it connects after the runs are done; SIGINT stops the
-/// server with exit code 0.
+/// (idle) server with exit code 0, and the run's files are in its folder.
 #[test]
 fn serve_serves_the_runs_to_a_viewer_that_connects_later_until_interrupted() {
     let port = free_port();
-    let dir = tempfile::tempdir().unwrap();
-    let (mut child, said) = crate::serve_until_done(&["circle", "--t-end", "4", "--port", &port.to_string()]);
+    let (mut child, said, out) = crate::serve_until_done(&["circle", "--t-end", "4", "--port", &port.to_string()]);
     assert!(said.contains(&format!("rerun --connect rerun+http://127.0.0.1:{port}/proxy")), "{said}");
 
     let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(1).enable_all().build().unwrap();
@@ -209,5 +207,10 @@ fn serve_serves_the_runs_to_a_viewer_that_connects_later_until_interrupted() {
         std::thread::sleep(Duration::from_millis(20));
     };
     assert_eq!(status.code(), Some(0));
-    assert!(Path::new(dir.path()).read_dir().unwrap().next().is_none(), "serve writes no file");
+    let run = out.path().join("r000001");
+    for f in ["circle.rrd", "circle.summary.json", "circle.hybrid.arc.csv", "circle.hybrid.arc.parquet", "status.json", "request.json"] {
+        assert!(run.join(f).is_file(), "{f} is written");
+    }
+    let status: serde_json::Value = serde_json::from_slice(&std::fs::read(run.join("status.json")).unwrap()).unwrap();
+    assert_eq!(status["status"], "done");
 }

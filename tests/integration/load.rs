@@ -36,8 +36,11 @@ fn total_memory_kib() -> u64 {
 fn thirty_two_clients_at_once_each_get_every_row_and_leavers_hurt_no_one() {
     let port = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port();
     let sets = ["t_end=400"];
+    let out = tempfile::tempdir().unwrap();
     let mut child = Command::new(BIN)
         .args(["serve", "circle", "--port", &port.to_string()])
+        .arg("--out")
+        .arg(out.path())
         .args(sets.iter().flat_map(|s| ["--set", s]))
         .stdout(Stdio::piped())
         .stderr(Stdio::null())

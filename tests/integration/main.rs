@@ -18,17 +18,21 @@ mod registry;
 mod settings;
 mod studies;
 mod vehicles;
+mod server;
 mod web;
 
 use synseek::scenario::{self, Prepared};
 
-/// Starts `synseek serve ARGS` and reads its standard output until its runs are done; returns
-/// the running server and what it said.
-pub fn serve_until_done(args: &[&str]) -> (std::process::Child, String) {
+/// Starts `synseek serve ARGS --out DIR` (a new temporary folder) and reads its standard output
+/// until its runs are done; returns the running server, what it said, and the folder.
+pub fn serve_until_done(args: &[&str]) -> (std::process::Child, String, tempfile::TempDir) {
     use std::io::BufRead as _;
+    let out = tempfile::tempdir().unwrap();
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_synseek"))
         .arg("serve")
         .args(args)
+        .arg("--out")
+        .arg(out.path())
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -41,7 +45,9 @@ pub fn serve_until_done(args: &[&str]) -> (std::process::Child, String) {
             None => panic!("serve stopped: {said}"),
         }
     }
-    (child, said)
+    // Keeps reading, so that a server that says more never blocks on a full pipe.
+    std::thread::spawn(move || for _ in lines {});
+    (child, said, out)
 }
 
 /// A built-in scenario with `--set` overrides, checked and ready to run.

@@ -42,14 +42,15 @@ fn get(port: u16, path: &str) -> (String, Vec<u8>) {
 #[test]
 fn serve_web_prints_the_viewer_url_and_serves_the_viewer_from_the_binary() {
     let (grpc, web) = (free_port(), free_port());
-    let (child, said) = crate::serve_until_done(&["circle", "--t-end", "2", "--web", "--port", &grpc.to_string(), "--web-port", &web.to_string()]);
-    let url = format!("http://127.0.0.1:{web}/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A{grpc}%2Fproxy");
+    let (child, said, _out) = crate::serve_until_done(&["circle", "--t-end", "2", "--web", "--port", &grpc.to_string(), "--web-port", &web.to_string()]);
+    let url = format!("http://127.0.0.1:{web}/viewer/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A{grpc}%2Fproxy");
     assert!(said.contains(&format!("web viewer: open {url} in a browser")), "{said}");
+    assert!(said.contains(&format!("control page: open http://127.0.0.1:{web}/ in a browser")), "{said}");
 
-    let (head, page) = get(web, "/");
+    let (head, page) = get(web, "/viewer/");
     assert!(head.starts_with("HTTP/1.") && head.contains(" 200"), "{head}");
     assert!(String::from_utf8_lossy(&page).contains("re_viewer.js"), "the page loads the viewer");
-    let (head, wasm) = get(web, "/re_viewer_bg.wasm");
+    let (head, wasm) = get(web, "/viewer/re_viewer_bg.wasm");
     assert!(head.contains(" 200"), "{head}");
     assert_eq!(&wasm[..4], b"\0asm", "the viewer's wasm module");
     assert!(wasm.len() > 1 << 20, "the whole viewer ({} bytes), embedded in the binary", wasm.len());
@@ -62,7 +63,7 @@ fn serve_web_prints_the_viewer_url_and_serves_the_viewer_from_the_binary() {
 #[test]
 fn serve_beyond_loopback_warns_in_one_line_that_there_is_no_authentication() {
     let grpc = free_port();
-    let (child, _) = crate::serve_until_done(&["circle", "--t-end", "1", "--controllers", "hybrid", "--bind", "0.0.0.0", "--port", &grpc.to_string()]);
+    let (child, _, _out) = crate::serve_until_done(&["circle", "--t-end", "1", "--controllers", "hybrid", "--bind", "0.0.0.0", "--port", &grpc.to_string()]);
     let (code, err) = stop(child);
     assert_eq!(code, Some(0), "{err}");
     let warnings: Vec<&str> = err.lines().filter(|l| l.contains("without authentication")).collect();

@@ -32,4 +32,4 @@ pub use recording::{RecordOptions, log_to_stream, write_recording};
 pub use state::STATE;
 pub use save::save_atomically;
 #[cfg(feature = "cli")]
-pub use web::{DEFAULT_WEB_PORT, WebViewer, exposure_warning, host as host_web_viewer};
+pub use web::{DEFAULT_WEB_PORT, exposure_warning, shown, viewer_path};

@@ -8,7 +8,7 @@ use nalgebra::Vector2;
 use super::Built;
 use super::validate::num;
 use crate::simulation::checks::check_steps;
-use super::{Checker, ScenarioConfig, Source, validate_common};
+use super::{Checker, Dimensions, ScenarioConfig, Source, validate_common};
 use crate::math::controller::{Law, MinimumSeeking, Oscillator};
 use crate::error::{InputError, refuse};
 use crate::math::hybrid::{Priority, SolverOptions};
@@ -33,6 +33,8 @@ pub struct Prepared {
     pub settings: RunSettings,
     /// The registry it was loaded from.
     pub registry: super::Registry,
+    /// The example's numbers of directions, oscillators and modes, and the family's δ range.
+    pub shape: Dimensions,
 }
 
 impl Prepared {
@@ -135,7 +137,7 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
         samples_per_second: s.samples_per_second,
         // Every run stops on the process's interrupt flag, which only the binary's signal
         // handler sets (see `interrupt`).
-        interrupt: Some(&crate::simulation::interrupt::INTERRUPTED),
+        interrupt: crate::simulation::interrupt::Stop::on_signal(),
     };
-    Ok(Prepared { config: source.config.clone(), origin: source.origin.clone(), example, settings, registry: source.registry.clone() })
+    Ok(Prepared { config: source.config.clone(), origin: source.origin.clone(), example, settings, registry: source.registry.clone(), shape })
 }

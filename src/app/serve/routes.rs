@@ -1,0 +1,261 @@
+//! What the server answers, as a function of the request alone (no socket): the control page,
+//! Rerun's web viewer, and the JSON API described by `assets/server/openapi.json`. Bad input is a
+//! `400` with the message `synseek run` would print, and nothing runs.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use serde_json::{Value, json};
+
+use super::auth;
+use super::runs::{Artifact, Refusal, Runs};
+use super::submit;
+use crate::error::InputError;
+use crate::io::export::Format;
+use crate::simulation::scenario::{self, Registry};
+
+/// The control page (plain HTML and a little JavaScript, no build step).
+pub const PAGE: &str = include_str!("../../../assets/server/index.html");
+/// The API's description, kept true by the tests.
+pub const OPENAPI: &str = include_str!("../../../assets/server/openapi.json");
+
+/// A request as the routes see it.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Request<'a> {
+    /// `GET`, `POST`, ...
+    pub method: &'a str,
+    /// The path, without the query.
+    pub path: &'a str,
+    /// The query (after `?`).
+    pub query: Option<&'a str>,
+    /// The `Authorization`, `Cookie` and `Content-Type` headers.
+    pub authorization: Option<&'a str>,
+    /// The `Cookie` header.
+    pub cookie: Option<&'a str>,
+    /// The `Content-Type` header.
+    pub content_type: Option<&'a str>,
+    /// The body (at most the body limit; the HTTP layer refuses longer ones).
+    pub body: &'a [u8],
+}
+
+/// What a reply carries.
+#[derive(Debug)]
+pub enum Body {
+    /// Bytes made for this reply.
+    Bytes(Vec<u8>),
+    /// Bytes of the binary (the page, the viewer).
+    Static(&'static [u8]),
+    /// A run's file.
+    File(PathBuf),
+    /// One file of Rerun's web viewer.
+    Viewer(Arc<re_web_viewer_server::WebViewerData>, fn(&re_web_viewer_server::WebViewerData) -> &[u8]),
+}
+
+/// A reply.
+#[derive(Debug)]
+pub struct Reply {
+    /// The HTTP status.
+    pub status: u16,
+    /// Its `Content-Type`.
+    pub content_type: &'static str,
+    /// Other headers.
+    pub headers: Vec<(String, String)>,
+    /// The body.
+    pub body: Body,
+}
+
+impl Reply {
+    /// A JSON reply.
+    pub fn json(status: u16, value: &Value) -> Reply {
+        Reply { status, content_type: "application/json", headers: Vec::new(), body: Body::Bytes(serde_json::to_vec_pretty(value).expect("plain JSON")) }
+    }
+
+    /// `{"error": message}`.
+    pub fn error(status: u16, message: impl std::fmt::Display) -> Reply {
+        Reply::json(status, &json!({ "error": message.to_string() }))
+    }
+
+    fn with(mut self, name: &str, value: impl Into<String>) -> Reply {
+        self.headers.push((name.to_string(), value.into()));
+        self
+    }
+}
+
+/// What the routes serve from.
+pub struct Api {
+    /// The runs.
+    pub runs: Arc<Runs>,
+    /// Where scenarios are looked up.
+    pub registry: Registry,
+    /// `GET /api/scenarios`, computed once.
+    pub catalogue: Value,
+    /// The gRPC stream's URL (`rerun+http://HOST:PORT/proxy`).
+    pub grpc_url: String,
+    /// The token every request must present, if any.
+    pub token: Option<String>,
+    /// Rerun's web viewer.
+    pub viewer: Arc<re_web_viewer_server::WebViewerData>,
+}
+
+impl Api {
+    /// The viewer's page pointed at the stream.
+    pub fn viewer_path(&self) -> String {
+        let encoded: String = self
+            .grpc_url
+            .bytes()
+            .map(|b| if b.is_ascii_alphanumeric() || b"-._~".contains(&b) { (b as char).to_string() } else { format!("%{b:02X}") })
+            .collect();
+        format!("/viewer/?url={encoded}")
+    }
+}
+
+/// Answers one request.
+pub fn handle(api: &Api, rq: &Request) -> Reply {
+    if let Some(token) = &api.token
+        && !auth::allows(token, &auth::Presented { authorization: rq.authorization, query: rq.query, cookie: rq.cookie })
+    {
+        return Reply::error(401, "this server needs its token: open the URL it printed (with ?token=...), or send `Authorization: Bearer TOKEN`")
+            .with("WWW-Authenticate", "Bearer");
+    }
+    let segments: Vec<&str> = rq.path.trim_start_matches('/').split('/').collect();
+    match segments.as_slice() {
+        [""] | ["index.html"] => only(rq, &["GET"], || page(api, rq)),
+        ["viewer"] => only(rq, &["GET"], || {
+            let to = format!("/viewer/{}", rq.query.map(|q| format!("?{q}")).unwrap_or_default());
+            Reply { status: 308, content_type: "text/plain", headers: vec![("Location".into(), to)], body: Body::Bytes(Vec::new()) }
+        }),
+        ["viewer", file] => only(rq, &["GET"], || viewer(api, file)),
+        ["signed-in"] => only(rq, &["GET"], || Reply { status: 200, content_type: "text/html", headers: Vec::new(), body: Body::Viewer(api.viewer.clone(), |v| v.signed_in_html()) }),
+        ["signed-out"] => only(rq, &["GET"], || Reply { status: 200, content_type: "text/html", headers: Vec::new(), body: Body::Viewer(api.viewer.clone(), |v| v.signed_out_html()) }),
+        ["api", "openapi.json"] => only(rq, &["GET"], || static_file("application/json", OPENAPI.as_bytes())),
+        ["api", "server"] => only(rq, &["GET"], || server_info(api)),
+        ["api", "scenarios"] => only(rq, &["GET"], || Reply::json(200, &api.catalogue)),
+        ["api", "runs"] => match rq.method {
+            "GET" => Reply::json(200, &json!({ "runs": api.runs.list() })),
+            "POST" => submit_run(api, rq),
+            _ => not_allowed(&["GET", "POST"]),
+        },
+        ["api", "runs", id] => match rq.method {
+            "GET" => refused(api.runs.get(id).map(|info| Reply::json(200, &json!(info)))),
+            "DELETE" => refused(api.runs.cancel(id).map(|info| Reply::json(202, &json!(info)))),
+            _ => not_allowed(&["GET", "DELETE"]),
+        },
+        ["api", "runs", id, "recording.rrd"] => only(rq, &["GET"], || file(api, id, &Artifact::Recording, "application/octet-stream")),
+        ["api", "runs", id, "summary.json"] => only(rq, &["GET"], || file(api, id, &Artifact::Summary, "application/json")),
+        ["api", "runs", id, "arcs", name] => only(rq, &["GET"], || {
+            let arc = |stem: &str, format| Artifact::Arc(stem.to_string(), format);
+            match (name.strip_suffix(".csv"), name.strip_suffix(".parquet")) {
+                (Some(c), _) => file(api, id, &arc(c, Format::Csv), "text/csv"),
+                (_, Some(c)) => file(api, id, &arc(c, Format::Parquet), "application/vnd.apache.parquet"),
+                _ => Reply::error(404, format!("an arc is CONTROLLER.csv or CONTROLLER.parquet, not {name}")),
+            }
+        }),
+        _ => Reply::error(404, format!("no such page or API path: {}", rq.path)),
+    }
+}
+
+/// Runs `answer` if the method is one of `methods`, else `405`.
+fn only(rq: &Request, methods: &[&str], answer: impl FnOnce() -> Reply) -> Reply {
+    if methods.contains(&rq.method) || (rq.method == "HEAD" && methods.contains(&"GET")) { answer() } else { not_allowed(methods) }
+}
+
+fn not_allowed(methods: &[&str]) -> Reply {
+    Reply::error(405, format!("allowed: {}", methods.join(", "))).with("Allow", methods.join(", "))
+}
+
+fn refused(result: Result<Reply, Refusal>) -> Reply {
+    result.unwrap_or_else(|r| match r {
+        Refusal::NotFound(why) => Reply::error(404, why),
+        Refusal::Conflict(why) => Reply::error(409, why),
+        Refusal::Full(waiting, after) => Reply::error(429, format!("the queue is full ({waiting} runs wait); try again in {after} s")).with("Retry-After", after.to_string()),
+    })
+}
+
+fn static_file(content_type: &'static str, bytes: &'static [u8]) -> Reply {
+    Reply { status: 200, content_type, headers: Vec::new(), body: Body::Static(bytes) }
+}
+
+/// The page; opened with a valid `?token=`, it also sets the cookie that its own requests (and
+/// the viewer's) carry from then on.
+fn page(api: &Api, rq: &Request) -> Reply {
+    let reply = Reply { status: 200, content_type: "text/html; charset=utf-8", headers: vec![("Cache-Control".into(), "no-store".into())], body: Body::Static(PAGE.as_bytes()) };
+    match (&api.token, auth::query_token(rq.query)) {
+        (Some(_), Some(given)) => reply.with("Set-Cookie", format!("{}={given}; HttpOnly; SameSite=Strict; Path=/", auth::COOKIE)),
+        _ => reply,
+    }
+}
+
+fn viewer(api: &Api, file: &str) -> Reply {
+    type Pick = fn(&re_web_viewer_server::WebViewerData) -> &[u8];
+    let (content_type, pick): (&'static str, Pick) = match file {
+        "" | "index.html" => ("text/html", |v| v.index_html()),
+        "favicon.ico" => ("image/x-icon", |v| v.favicon()),
+        "apple-touch-icon.png" => ("image/png", |v| v.apple_touch_icon()),
+        "sw.js" => ("text/javascript", |v| v.sw_js()),
+        "re_viewer.js" => ("text/javascript", |v| v.viewer_js()),
+        "re_viewer_bg.wasm" => ("application/wasm", |v| v.viewer_wasm()),
+        _ => return Reply::error(404, format!("the web viewer has no file {file}")),
+    };
+    let length = pick(&api.viewer).len();
+    Reply { status: 200, content_type, headers: Vec::new(), body: Body::Viewer(api.viewer.clone(), pick) }.with("rerun-final-length", length.to_string())
+}
+
+fn server_info(api: &Api) -> Reply {
+    let limits = api.runs.limits();
+    let (queued, running) = api.runs.load();
+    Reply::json(200, &json!({
+        "version": env!("CARGO_PKG_VERSION"),
+        "grpc_url": api.grpc_url,
+        "viewer": api.viewer_path(),
+        "jobs": limits.jobs,
+        "queue": limits.queue,
+        "keep": limits.keep,
+        "body_limit": limits.body,
+        "queued": queued,
+        "running": running,
+    }))
+}
+
+fn submit_run(api: &Api, rq: &Request) -> Reply {
+    let json_body = rq.content_type.is_some_and(|c| c.split(';').next().is_some_and(|m| m.trim().eq_ignore_ascii_case("application/json")));
+    if !json_body {
+        // Also what keeps another site's form from submitting runs with a visitor's cookie.
+        return Reply::error(415, "send the run as JSON with Content-Type: application/json");
+    }
+    let prepared = submit::parse(rq.body).and_then(|spec| {
+        let selection = submit::selection(&api.registry, &spec)?;
+        let prepared = scenario::prepare(selection.load_one("run")?)?;
+        Ok((spec, prepared))
+    });
+    let (spec, prepared) = match prepared {
+        Ok(x) => x,
+        Err(e) => return bad_input(&e),
+    };
+    let request = json!({
+        "scenario": prepared.name(),
+        "seed": prepared.config.seed,
+        "t_end": prepared.config.t_end,
+        "controllers": prepared.config.controllers,
+        "request": {"scenario": spec.scenario, "toml": spec.toml, "set": spec.set, "controllers": spec.controllers, "seed": spec.seed, "t_end": spec.t_end},
+    });
+    match api.runs.submit(prepared, &request, false) {
+        Ok(info) => Reply::json(202, &json!(info)).with("Location", info.urls.this.clone()),
+        Err(e) => match e.downcast::<Refusal>() {
+            Ok(r) => refused(Err(r)),
+            Err(e) => Reply::error(500, format!("the run could not be accepted: {}", crate::error::one_line(&e))),
+        },
+    }
+}
+
+/// `400` with the message `synseek run` prints for the same input.
+pub fn bad_input(e: &InputError) -> Reply {
+    Reply::error(400, format!("bad input: {e}"))
+}
+
+fn file(api: &Api, id: &str, which: &Artifact, content_type: &'static str) -> Reply {
+    refused(api.runs.artifact(id, which).map(|path| {
+        let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+        let disposition = format!("attachment; filename=\"{id}-{name}\"");
+        Reply { status: 200, content_type, headers: vec![("Content-Disposition".into(), disposition)], body: Body::File(path) }
+    }))
+}
