@@ -182,7 +182,7 @@ fn connect_without_a_viewer_or_with_a_bad_url_fails_before_running() {
 #[test]
 fn serve_serves_the_runs_to_a_viewer_that_connects_later_until_interrupted() {
     let port = free_port();
-    let (mut child, said, out) = crate::serve_until_done(&["circle", "--t-end", "4", "--port", &port.to_string()]);
+    let (child, said, out) = crate::serve_until_done(&["circle", "--t-end", "4", "--port", &port.to_string()]);
     assert!(said.contains(&format!("rerun --connect rerun+http://127.0.0.1:{port}/proxy")), "{said}");
 
     let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(1).enable_all().build().unwrap();
@@ -196,17 +196,8 @@ fn serve_serves_the_runs_to_a_viewer_that_connects_later_until_interrupted() {
     assert!(received.blueprints > 0);
     assert!(received.entities.contains("/world/S1"));
 
-    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    assert!(kill.success());
-    let start = Instant::now();
-    let status = loop {
-        if let Some(s) = child.try_wait().unwrap() {
-            break s;
-        }
-        assert!(start.elapsed() < Duration::from_secs(30), "serve did not stop");
-        std::thread::sleep(Duration::from_millis(20));
-    };
-    assert_eq!(status.code(), Some(0));
+    let (code, err) = crate::interrupt_and_wait(child);
+    assert_eq!(code, Some(0), "{err}");
     let run = out.path().join("r000001");
     for f in ["circle.rrd", "circle.summary.json", "circle.hybrid.arc.csv", "circle.hybrid.arc.parquet", "status.json", "request.json"] {
         assert!(run.join(f).is_file(), "{f} is written");

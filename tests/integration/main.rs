@@ -50,6 +50,24 @@ pub fn serve_until_done(args: &[&str]) -> (std::process::Child, String, tempfile
     (child, said, out)
 }
 
+/// Stops a child with SIGINT and waits for it (at most a minute): its exit code and standard error.
+pub fn interrupt_and_wait(mut child: std::process::Child) -> (Option<i32>, String) {
+    use std::io::Read as _;
+    assert!(std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+    let start = std::time::Instant::now();
+    loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            let mut err = String::new();
+            if let Some(mut e) = child.stderr.take() {
+                e.read_to_string(&mut err).unwrap();
+            }
+            return (s.code(), err);
+        }
+        assert!(start.elapsed() < std::time::Duration::from_secs(60), "the child did not stop");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
 /// A built-in scenario with `--set` overrides, checked and ready to run.
 pub fn prepared(name: &str, sets: &[&str]) -> Prepared {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();

@@ -82,18 +82,7 @@ impl Server {
 
     /// SIGINT, then the exit code and standard error.
     fn stop(mut self) -> (Option<i32>, String) {
-        let mut child = self.child.take().unwrap();
-        assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
-        let start = Instant::now();
-        loop {
-            if let Some(s) = child.try_wait().unwrap() {
-                let mut err = String::new();
-                child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
-                return (s.code(), err);
-            }
-            assert!(start.elapsed() < Duration::from_secs(60), "serve did not stop");
-            std::thread::sleep(Duration::from_millis(20));
-        }
+        crate::interrupt_and_wait(self.child.take().unwrap())
     }
 }
 
@@ -107,7 +96,7 @@ impl Drop for Server {
 }
 
 /// One HTTP/1.0 request on loopback: the status, the headers and the body.
-fn http(port: u16, method: &str, path: &str, headers: &[(&str, &str)], body: &[u8]) -> (u16, Vec<(String, String)>, Vec<u8>) {
+pub fn http(port: u16, method: &str, path: &str, headers: &[(&str, &str)], body: &[u8]) -> (u16, Vec<(String, String)>, Vec<u8>) {
     let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
     s.set_read_timeout(Some(Duration::from_secs(60))).unwrap();
     let mut head = format!("{method} {path} HTTP/1.0\r\nHost: 127.0.0.1\r\nContent-Length: {}\r\n", body.len());
@@ -228,12 +217,8 @@ fn every_endpoint_answers_as_described_and_the_files_equal_those_of_synseek_run(
     assert_eq!(code, 415, "a run is JSON (which also keeps other sites' forms out)");
     let (code, _) = server.json("POST", "/api/runs", Some(json!({"scenario": "circle", "set": {"name": "x".repeat(2 << 20)}})));
     assert_eq!(code, 413);
-    let (code, err) = stop_code(server);
+    let (code, err) = server.stop();
     assert_eq!(code, Some(0), "an idle server stops with 0 on SIGINT: {err}");
-}
-
-fn stop_code(server: Server) -> (Option<i32>, String) {
-    server.stop()
 }
 
 #[test]

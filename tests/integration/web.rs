@@ -2,10 +2,7 @@
 //! wasm come from the binary itself (nothing is fetched from elsewhere), and a bind address other
 //! than loopback is warned about in one line. The browser itself is tests/web/browser.sh.
 
-use std::io::{Read as _, Write as _};
-use std::net::TcpStream;
-use std::process::{Child, Command};
-use std::time::{Duration, Instant};
+use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_synseek");
 
@@ -14,29 +11,10 @@ fn free_port() -> u16 {
 }
 
 
-fn stop(mut child: Child) -> (Option<i32>, String) {
-    assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
-    let start = Instant::now();
-    loop {
-        if let Some(s) = child.try_wait().unwrap() {
-            let mut err = String::new();
-            child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
-            return (s.code(), err);
-        }
-        assert!(start.elapsed() < Duration::from_secs(30), "serve did not stop");
-        std::thread::sleep(Duration::from_millis(20));
-    }
-}
-
-/// An HTTP/1.0 GET of `path` on loopback `port`: the status line, the headers and the body.
-fn get(port: u16, path: &str) -> (String, Vec<u8>) {
-    let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
-    s.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
-    write!(s, "GET {path} HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n").unwrap();
-    let mut all = Vec::new();
-    s.read_to_end(&mut all).unwrap();
-    let split = all.windows(4).position(|w| w == b"\r\n\r\n").expect("an HTTP response");
-    (String::from_utf8_lossy(&all[..split]).to_string(), all[split + 4..].to_vec())
+/// An HTTP/1.0 GET of `path` on loopback `port`: the status line's code and the body.
+fn get(port: u16, path: &str) -> (u16, Vec<u8>) {
+    let (code, _, body) = crate::server::http(port, "GET", path, &[], b"");
+    (code, body)
 }
 
 #[test]
@@ -47,15 +25,15 @@ fn serve_web_prints_the_viewer_url_and_serves_the_viewer_from_the_binary() {
     assert!(said.contains(&format!("web viewer: open {url} in a browser")), "{said}");
     assert!(said.contains(&format!("control page: open http://127.0.0.1:{web}/ in a browser")), "{said}");
 
-    let (head, page) = get(web, "/viewer/");
-    assert!(head.starts_with("HTTP/1.") && head.contains(" 200"), "{head}");
+    let (code, page) = get(web, "/viewer/");
+    assert_eq!(code, 200);
     assert!(String::from_utf8_lossy(&page).contains("re_viewer.js"), "the page loads the viewer");
-    let (head, wasm) = get(web, "/viewer/re_viewer_bg.wasm");
-    assert!(head.contains(" 200"), "{head}");
+    let (code, wasm) = get(web, "/viewer/re_viewer_bg.wasm");
+    assert_eq!(code, 200);
     assert_eq!(&wasm[..4], b"\0asm", "the viewer's wasm module");
     assert!(wasm.len() > 1 << 20, "the whole viewer ({} bytes), embedded in the binary", wasm.len());
 
-    let (code, err) = stop(child);
+    let (code, err) = crate::interrupt_and_wait(child);
     assert_eq!(code, Some(0), "{err}");
     assert!(!err.contains("warning"), "loopback is not warned about: {err}");
 }
@@ -64,7 +42,7 @@ fn serve_web_prints_the_viewer_url_and_serves_the_viewer_from_the_binary() {
 fn serve_beyond_loopback_warns_in_one_line_that_there_is_no_authentication() {
     let grpc = free_port();
     let (child, _, _out) = crate::serve_until_done(&["circle", "--t-end", "1", "--controllers", "hybrid", "--bind", "0.0.0.0", "--port", &grpc.to_string()]);
-    let (code, err) = stop(child);
+    let (code, err) = crate::interrupt_and_wait(child);
     assert_eq!(code, Some(0), "{err}");
     let warnings: Vec<&str> = err.lines().filter(|l| l.contains("without authentication")).collect();
     assert_eq!(warnings.len(), 1, "{err}");

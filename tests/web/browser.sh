@@ -29,9 +29,10 @@ grpc=$(port); web=$(port)
 while [[ "$web" == "$grpc" ]]; do web=$(port); done
 t_end=20
 log=$(mktemp)
-"$bin" serve circle --web --port "$grpc" --web-port "$web" --t-end "$t_end" >"$log" 2>&1 &
+out=$(mktemp -d)
+"$bin" serve circle --web --port "$grpc" --web-port "$web" --t-end "$t_end" --out "$out" >"$log" 2>&1 &
 server=$!
-trap 'kill -INT $server 2>/dev/null || true; rm -f "$log"' EXIT
+trap 'kill -INT $server 2>/dev/null || true; rm -rf "$log" "$out"' EXIT
 for _ in $(seq 1 300); do
   grep -q "all runs done" "$log" && break
   kill -0 $server 2>/dev/null || { cat "$log"; echo "serve stopped"; exit 1; }
@@ -41,7 +42,7 @@ url=$(sed -n 's/^web viewer: open \(http[^ ]*\) in a browser$/\1/p' "$log")
 [[ -n "$url" ]] || { cat "$log"; echo "serve printed no web viewer URL"; exit 1; }
 echo "== $url"
 expected="rerun%2Bhttp%3A%2F%2F127.0.0.1%3A$grpc%2Fproxy"
-[[ "$url" == "http://127.0.0.1:$web/?url=$expected" ]] || { echo "unexpected URL $url"; exit 1; }
+[[ "$url" == "http://127.0.0.1:$web/viewer/?url=$expected" ]] || { echo "unexpected URL $url"; exit 1; }
 
 status=0
 "$venv/bin/python" "$here/viewer_check.py" "$url" "$shot" circle-seed-1-live- "$t_end" \
@@ -51,7 +52,7 @@ echo "== screenshot: $shot"
 kill -INT $server
 code=0
 wait $server || code=$?
-trap 'rm -f "$log"' EXIT
+trap 'rm -rf "$log" "$out"' EXIT
 [[ $code -eq 0 ]] || { cat "$log"; echo "serve exited with $code after Ctrl-C"; exit 1; }
 [[ $status -eq 0 ]] || exit 1
 echo "browser test: 1 passed, 0 failed"
