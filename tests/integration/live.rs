@@ -4,7 +4,7 @@
 //! with every row of the runs, and that a run is streamed in several pieces while it proceeds.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::net::{SocketAddr, TcpListener, TcpStream};
+use std::net::{SocketAddr, TcpStream};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
@@ -17,9 +17,7 @@ use crate::prepared;
 
 const BIN: &str = env!("CARGO_BIN_EXE_synseek");
 
-fn free_port() -> u16 {
-    TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
-}
+use crate::free_port;
 
 fn wait_listening(addr: SocketAddr) {
     let start = Instant::now();

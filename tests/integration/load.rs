@@ -117,3 +117,131 @@ fn thirty_two_clients_at_once_each_get_every_row_and_leavers_hurt_no_one() {
 }
 
 const BIN: &str = env!("CARGO_BIN_EXE_synseek");
+
+/// Load on the simulation server: 16 clients submit 200 short runs in all over HTTP (a full queue
+/// answers 429, and the client tries again after its Retry-After) while 8 gRPC viewers watch the
+/// stream. Every accepted run reaches `done`, every viewer receives every run (its recording with
+/// each controller's termination), `GET /api/runs/{id}` answers within 50 ms at the 99th
+/// percentile, and the server's peak resident memory stays below its stream's limit (a quarter of
+/// the machine's memory). The figures are printed for the README.
+#[test]
+fn sixteen_clients_submit_two_hundred_runs_while_eight_viewers_watch() {
+    const SUBMITTERS: usize = 16;
+    const RUNS: usize = 200;
+    const VIEWERS: usize = 8;
+    let (grpc, web) = (crate::free_port(), crate::free_port());
+    let out = tempfile::tempdir().unwrap();
+    let mut child = Command::new(BIN)
+        .args(["serve", "--web", "--port", &grpc.to_string(), "--web-port", &web.to_string(), "--jobs", "2", "--queue", "16"])
+        .arg("--out")
+        .arg(out.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+    while !lines.next().expect("serve says where it serves").unwrap().starts_with("web viewer") {}
+    std::thread::spawn(move || for _ in lines {});
+
+    let runtime = tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().unwrap();
+    let handle = re_async::AsyncRuntimeHandle::new_native(runtime.handle().clone());
+    let uri: re_uri::RedapUri = format!("rerun+http://127.0.0.1:{grpc}/proxy").parse().unwrap();
+    let re_uri::RedapUri::Proxy(uri) = uri else { panic!("a proxy URI") };
+    let laws = ["hybrid", "nonhybrid", "averaged"];
+    let watching = Instant::now();
+    // Each viewer: the recordings in which it saw every controller's termination, until it has
+    // seen all of them (or the deadline).
+    let viewers: Vec<_> = (0..VIEWERS)
+        .map(|_| {
+            let rx = re_grpc_client::read::stream(&handle, uri.clone());
+            std::thread::spawn(move || {
+                let mut ended: BTreeMap<String, usize> = BTreeMap::new();
+                while ended.values().filter(|n| **n >= laws.len()).count() < RUNS && watching.elapsed() < Duration::from_secs(600) {
+                    if let Ok(msg) = rx.recv_timeout(Duration::from_millis(100))
+                        && let Some(DataSourceMessage::LogMsg(LogMsg::ArrowMsg(store, arrow))) = msg.data()
+                    {
+                        let chunk = Chunk::from_arrow_msg(arrow).unwrap();
+                        if !store.is_blueprint() && laws.iter().any(|l| chunk.entity_path().to_string() == format!("/{l}/termination")) {
+                            *ended.entry(store.recording_id().to_string()).or_default() += 1;
+                        }
+                    }
+                }
+                ended.into_iter().filter(|(_, n)| *n >= laws.len()).count()
+            })
+        })
+        .collect();
+
+    let start = Instant::now();
+    let next = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    let clients: Vec<_> = (0..SUBMITTERS)
+        .map(|_| {
+            let next = next.clone();
+            std::thread::spawn(move || {
+                let (mut refused, mut latencies) = (0usize, Vec::new());
+                let mut ids = Vec::new();
+                while next.fetch_add(1, std::sync::atomic::Ordering::SeqCst) < RUNS {
+                    let body = serde_json::json!({"scenario": "circle", "t_end": 2}).to_string();
+                    loop {
+                        let (code, headers, reply) = crate::server::http(web, "POST", "/api/runs", &[("Content-Type", "application/json")], body.as_bytes());
+                        if code == 202 {
+                            ids.push(serde_json::from_slice::<serde_json::Value>(&reply).unwrap()["id"].as_str().unwrap().to_string());
+                            break;
+                        }
+                        assert_eq!(code, 429, "{}", String::from_utf8_lossy(&reply));
+                        refused += 1;
+                        let after: u64 = headers.iter().find(|(k, _)| k == "retry-after").unwrap().1.parse().unwrap();
+                        std::thread::sleep(Duration::from_secs(after).min(Duration::from_millis(500)));
+                    }
+                }
+                let mut statuses = Vec::new();
+                for id in &ids {
+                    loop {
+                        let asked = Instant::now();
+                        let (code, _, reply) = crate::server::http(web, "GET", &format!("/api/runs/{id}"), &[], b"");
+                        latencies.push(asked.elapsed());
+                        assert_eq!(code, 200);
+                        let status = serde_json::from_slice::<serde_json::Value>(&reply).unwrap()["status"].as_str().unwrap().to_string();
+                        if status != "queued" && status != "running" {
+                            statuses.push(status);
+                            break;
+                        }
+                        assert!(start.elapsed() < Duration::from_secs(600), "run {id} did not end");
+                        std::thread::sleep(Duration::from_millis(20));
+                    }
+                }
+                (ids, statuses, refused, latencies)
+            })
+        })
+        .collect();
+    let (mut ids, mut statuses, mut refused, mut latencies) = (Vec::new(), Vec::new(), 0, Vec::new());
+    for c in clients {
+        let (i, s, r, l) = c.join().expect("a client failed");
+        ids.extend(i);
+        statuses.extend(s);
+        refused += r;
+        latencies.extend(l);
+    }
+    let wall = start.elapsed();
+    assert_eq!(ids.len(), RUNS);
+    assert!(statuses.iter().all(|s| s == "done"), "every accepted run is done: {statuses:?}");
+    let seen: Vec<usize> = viewers.into_iter().map(|v| v.join().unwrap()).collect();
+    let (_, peak) = memory_kib(child.id());
+    latencies.sort();
+    let pct = |p: f64| latencies[((latencies.len() - 1) as f64 * p).round() as usize].as_secs_f64() * 1e3;
+    let limit = total_memory_kib() / 4;
+    eprintln!(
+        "server load: {RUNS} runs from {SUBMITTERS} clients in {:.1} s, {refused} answered 429 (then accepted), {} polls of GET /api/runs/{{id}}: p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms; {VIEWERS} viewers saw {seen:?} whole runs; server peak RSS {} MiB (limit {} MiB)",
+        wall.as_secs_f64(),
+        latencies.len(),
+        pct(0.5),
+        pct(0.99),
+        pct(1.0),
+        peak / 1024,
+        limit / 1024
+    );
+    assert!(seen.iter().all(|&n| n == RUNS), "every viewer saw every run: {seen:?}");
+    assert!(pct(0.99) < 50.0, "p99 {:.2} ms", pct(0.99));
+    assert!(peak < limit, "peak {peak} KiB, limit {limit} KiB");
+    let _ = child.kill();
+    let _ = child.wait();
+}

@@ -50,6 +50,11 @@ pub fn serve_until_done(args: &[&str]) -> (std::process::Child, String, tempfile
     (child, said, out)
 }
 
+/// A free loopback port (free when asked; a test binds it soon after).
+pub fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
+}
+
 /// Stops a child with SIGINT and waits for it (at most a minute): its exit code and standard error.
 pub fn interrupt_and_wait(mut child: std::process::Child) -> (Option<i32>, String) {
     use std::io::Read as _;

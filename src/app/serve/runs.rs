@@ -194,6 +194,8 @@ struct Table {
     /// Finished runs whose state is only on disk (beyond `keep`).
     evicted: Vec<u64>,
     queue: VecDeque<u64>,
+    /// Places in the queue taken by submissions whose folders are being made.
+    reserved: usize,
     next: u64,
     running: usize,
     closing: bool,
@@ -205,6 +207,8 @@ pub struct Runs {
     limits: Limits,
     sink: Option<Sink>,
     table: Mutex<Table>,
+    /// The threads that simulate, at a lower priority than those that answer requests.
+    pool: rayon::ThreadPool,
     /// Wakes the workers (a new run, or closing) and those waiting for runs to end.
     changed: Condvar,
 }
@@ -252,8 +256,8 @@ impl Runs {
             }
             table.evicted.push(n);
         }
-        let runs = Arc::new(Runs { out: out.to_path_buf(), limits, sink, table: Mutex::new(table), changed: Condvar::new() });
-        Ok(runs)
+        let pool = rayon::ThreadPoolBuilder::new().thread_name(|k| format!("synseek-sim-{k}")).start_handler(|_| lower_priority()).build()?;
+        Ok(Arc::new(Runs { out: out.to_path_buf(), limits, sink, table: Mutex::new(table), pool, changed: Condvar::new() }))
     }
 
     fn lock(&self) -> MutexGuard<'_, Table> {
@@ -270,7 +274,13 @@ impl Runs {
         (0..self.limits.jobs)
             .map(|k| {
                 let runs = Arc::clone(self);
-                std::thread::Builder::new().name(format!("synseek-run-{k}")).spawn(move || runs.work()).expect("a thread for a worker")
+                std::thread::Builder::new()
+                    .name(format!("synseek-run-{k}"))
+                    .spawn(move || {
+                        lower_priority();
+                        runs.work()
+                    })
+                    .expect("a thread for a worker")
             })
             .collect()
     }
@@ -282,16 +292,24 @@ impl Runs {
         if table.closing {
             return Err(Refusal::Conflict("the server is stopping; it takes no more runs".into()).into());
         }
-        if !force && table.queue.len() >= self.limits.queue {
-            // A guess at when a place frees: one mean run time of the runs in progress, at least 1 s.
-            return Err(Refusal::Full(table.queue.len(), 1 + (table.queue.len() / self.limits.jobs.max(1)) as u64).into());
+        let waiting = table.queue.len() + table.reserved;
+        if !force && waiting >= self.limits.queue {
+            // A guess at when a place frees, not a promise: a second per run ahead per job.
+            return Err(Refusal::Full(waiting, 1 + (waiting / self.limits.jobs.max(1)) as u64).into());
         }
+        // The number is taken now; the folder is made without holding the table, so that the
+        // answers to others do not wait for the disk.
         let n = table.next;
+        table.next += 1;
+        table.reserved += 1;
+        drop(table);
         let id = id_of(n);
         let dir = self.out.join(&id);
-        create_dir(&dir)?;
-        write_json(&dir.join("request.json"), request)?;
-        table.next += 1;
+        let made = create_dir(&dir).and_then(|()| write_json(&dir.join("request.json"), request));
+        let mut table = self.lock();
+        table.reserved -= 1;
+        drop(table);
+        made?;
         let controllers: Vec<String> = prepared.config.controllers.iter().map(|l| l.name().to_string()).collect();
         let info = RunInfo {
             id: id.clone(),
@@ -310,6 +328,7 @@ impl Runs {
             controllers,
         };
         let reached = Arc::new(info.controllers.iter().map(|_| AtomicU64::new(0f64.to_bits())).collect());
+        let mut table = self.lock();
         table.entries.insert(n, Entry { info: info.clone(), prepared: Some(prepared), cancel: Arc::new(AtomicBool::new(false)), reached });
         table.queue.push_back(n);
         drop(table);
@@ -471,7 +490,7 @@ impl Runs {
             e.info.started = Some(now());
             let (cancel, reached) = (e.cancel.clone(), e.reached.clone());
             drop(table);
-            let info = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.execute(n, prepared, cancel, &reached)))
+            let info = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.pool.install(|| self.execute(n, prepared, cancel, &reached))))
                 .unwrap_or_else(|_| Err(anyhow::anyhow!("internal error while running (this is a bug; the message is on the server's standard error)")));
             let mut table = self.lock();
             table.running -= 1;
@@ -551,6 +570,17 @@ impl Runs {
             table.entries.remove(&n);
             table.evicted.push(n);
         }
+    }
+}
+
+/// Simulating yields to answering: the workers and their pool run at nice 10, so that a poll of a
+/// run's state is answered at once even when every core simulates (measured by the load test).
+fn lower_priority() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: setpriority only reads its arguments; on Linux, PRIO_PROCESS with 0 is the calling
+    // thread (threads have nice values of their own). A failure leaves the priority as it was.
+    unsafe {
+        libc::setpriority(libc::PRIO_PROCESS, 0, 10);
     }
 }
 
