@@ -4,7 +4,7 @@
 //! drives both inputs in quadrature (u_1 from η, u_2 from S η), which the paper's "π/2 phase shift"
 //! is and which makes the Lie-bracket cross terms cancel (NOTES).
 
-use nalgebra::SVector;
+use nalgebra::{SVector, Vector2};
 
 use super::{Example, Initial, StudyExample, TrackingMetric, Vehicle};
 use crate::math::controller::EsInput;
@@ -84,6 +84,10 @@ impl Example<3> for Holonomic {
     }
     fn display(&self, p: &SVector<f64, 3>) -> [f32; 3] {
         self.vehicle.display(p.as_slice())
+    }
+    /// μ = φ(z) (eq. (24)): the level sets of V_q are drawn in the plane through it.
+    fn from_display(&self, xy: [f64; 2]) -> Option<SVector<f64, 3>> {
+        self.vehicle.state_at(Vector2::new(xy[0], xy[1]))
     }
     fn scene(&self) -> Scene {
         Scene { dim: SceneDim::Two, items: self.vehicle.scene_items(), rigid_body: false }

@@ -97,6 +97,18 @@ pub trait Example<const N: usize>: Sync {
         None
     }
 
+    /// The state drawn at point `xy` of the plane, for examples drawn in the plane: the report's
+    /// level sets of V_q are computed through it. By default a state of R^2 that `display` shows
+    /// at `xy` itself (so a user's planar system has them without writing this); `None` otherwise.
+    fn from_display(&self, xy: [f64; 2]) -> Option<SVector<f64, N>> {
+        if N != 2 {
+            return None;
+        }
+        let p = SVector::<f64, N>::from_column_slice(&xy);
+        let shown = self.display(&p);
+        ((shown[0] as f64 - xy[0]).abs() + (shown[1] as f64 - xy[1]).abs() < 1e-5 * (1.0 + xy[0].abs() + xy[1].abs())).then_some(p)
+    }
+
     /// How the law (11) drives each input: by default input i by oscillator i.
     fn es_inputs(&self) -> Vec<EsInput> {
         (0..self.plant().inputs()).map(|i| EsInput::Dither { oscillator: i, quadrature: false }).collect()

@@ -135,6 +135,10 @@ impl Example<5> for Nonholonomic {
     fn display(&self, p: &SVector<f64, 5>) -> [f32; 3] {
         self.vehicle.display(p.as_slice())
     }
+    /// (φ(z), ψ(0)): V_q depends on μ = φ(z) alone, so the heading is any.
+    fn from_display(&self, xy: [f64; 2]) -> Option<SVector<f64, 5>> {
+        self.vehicle.state_at(Vector2::new(xy[0], xy[1])).map(|m| SVector::<f64, 5>::new(m[0], m[1], m[2], self.psi0[0], self.psi0[1]))
+    }
     /// ψ in the plane.
     fn heading(&self, p: &SVector<f64, 5>) -> Option<[f32; 3]> {
         Some([p[3] as f32, p[4] as f32, 0.0])

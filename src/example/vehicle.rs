@@ -55,6 +55,11 @@ impl Vehicle {
         self.chart.phi_inv(&Vector3::new(p[0], p[1], p[2]))
     }
 
+    /// μ = φ(z) for a point z of the plane outside the bounding ball (inside it, no state).
+    pub fn state_at(&self, z: Vector2<f64>) -> Option<Vector3<f64>> {
+        ((z - self.obstacle.center).norm() > self.obstacle.radius).then(|| self.chart.phi(&z))
+    }
+
     /// |z - z*| in the plane (NOTES: Euclidean distance for vehicles).
     pub fn distance(&self, p: &[f64]) -> f64 {
         (self.position(p) - self.target).norm()

@@ -4,10 +4,12 @@
 //! solver; [`manifold`] the spaces; [`synergy`] the synergistic potentials V_q and the q-logic μ;
 //! [`obstacle`] parry's shapes and the chart φ of eq. (24); [`uncertainty`] the unknown directions
 //! θ (the automaton (14)) and measurement noise; [`plant`] the plants of eq. (16); [`perturbation`]
-//! the adversarial pull; [`controller`] the laws; [`rng`] the seeded random source of every draw.
+//! the adversarial pull; [`controller`] the laws; [`rng`] the seeded random source of every draw;
+//! [`level_sets`] the level sets of a function of the plane (the figures' contours of V_q).
 
 pub mod controller;
 pub mod hybrid;
+pub mod level_sets;
 pub mod manifold;
 pub mod obstacle;
 pub mod perturbation;

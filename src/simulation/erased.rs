@@ -44,6 +44,12 @@ pub trait Runnable: Send + Sync + Debug {
     fn initial_state(&self) -> Vec<f64>;
     /// An estimate of the Lipschitz constant of μ along `trace` (the largest difference quotient of μ along the run's samples).
     fn mu_lipschitz(&self, trace: &Trace) -> f64;
+    /// The target p* in the state's coordinates.
+    fn target_state(&self) -> Vec<f64>;
+    /// V_q at the states drawn at the grid's points (`xs` by `ys`, row k is `ys[k]`), for examples
+    /// drawn in the plane (see [`Example::from_display`](crate::example::Example::from_display));
+    /// `None` for the others. A point with no state (inside an obstacle) is NaN.
+    fn potential_grid(&self, q: usize, xs: &[f64], ys: &[f64]) -> Option<Vec<f64>>;
     /// The typed example, for code that knows which it is (`downcast_ref::<Typed<N, E>>()`).
     fn as_any(&self) -> &dyn Any;
 }
@@ -97,6 +103,17 @@ where
     }
     fn mu_lipschitz(&self, trace: &Trace) -> f64 {
         lipschitz_along(&self.0, &trace.state, &trace.q)
+    }
+    fn target_state(&self) -> Vec<f64> {
+        self.0.target().as_slice().to_vec()
+    }
+    fn potential_grid(&self, q: usize, xs: &[f64], ys: &[f64]) -> Option<Vec<f64>> {
+        use crate::math::synergy::PotentialFamily as _;
+        let e = &self.0;
+        // Planar at all: the target has a state in the plane.
+        let t = e.display(&e.target());
+        e.from_display([t[0] as f64, t[1] as f64])?;
+        Some(ys.iter().flat_map(|&y| xs.iter().map(move |&x| e.from_display([x, y]).map_or(f64::NAN, |p| e.family().v_q(&p, q)))).collect())
     }
     fn as_any(&self) -> &dyn Any {
         self

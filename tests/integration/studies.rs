@@ -114,6 +114,45 @@ fn report_writes_a_table_row_per_example_and_controller_and_an_svg_per_example()
             let paths = doc.descendants().filter(|n| n.tag_name().name() == "polyline" && n.attribute("stroke").is_some_and(|s| s.eq_ignore_ascii_case(&stroke))).count();
             assert!(paths >= 1, "{name}.svg: no path of {law} (stroke {stroke})");
         }
+        paper_figure_has_its_structure(&dir.path().join(format!("rep/figures/{name}.paper.svg")), &p, &md);
+    }
+}
+
+/// The figure "as in the paper" of `p`: its number in the title and in REPORT.md, the hybrid law
+/// red and its baseline blue, the wireframes or the dashed level sets of its layout, the θ series
+/// in their colours, and time on an axis.
+fn paper_figure_has_its_structure(path: &std::path::Path, p: &scenario::Prepared, md: &str) {
+    use synseek::report::paper_figure::{BLUE, GREY, Layout, RED, THETA, hex, layout};
+    let svg = std::fs::read_to_string(path).unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{}: not XML: {e}", path.display()));
+    let name = p.name();
+    let lines = |c| doc.descendants().filter(|n| n.tag_name().name() == "polyline" && n.attribute("stroke").is_some_and(|s| s.eq_ignore_ascii_case(&hex(c)))).count();
+    let texts: Vec<String> = doc.descendants().filter(|n| n.tag_name().name() == "text").filter_map(|n| n.text().map(|t| t.trim().to_string())).collect();
+    let (number, kind, _) = layout(p);
+    let n = number.expect("a paper example");
+    assert!(texts.iter().any(|t| t.starts_with(&format!("As Fig. {n} of the paper: {name}"))), "{name}: title {texts:?}");
+    assert!(md.contains(&format!("As Fig. {n} of the paper draws it")) && md.contains(&format!("figures/{name}.paper.svg")), "{name}: REPORT.md");
+    assert!(lines(RED) >= 1, "{name}: no red (hybrid) path");
+    assert!(lines(BLUE) >= 1, "{name}: no blue (baseline) path");
+    assert!(texts.iter().any(|t| t == "t (s)"), "{name}: no time axis");
+    let thetas = if matches!(kind, Layout::Sphere | Layout::Columns) { 3 } else { 1 };
+    for (i, c) in THETA.iter().enumerate().take(thetas) {
+        assert!(lines(*c) >= 1, "{name}: no θ{} series", i + 1);
+    }
+    let grey = lines(GREY);
+    match kind {
+        // Dashes of the level sets: many short pieces.
+        Layout::Plane => assert!(grey > 100, "{name}: {grey} grey pieces; the level sets of V are missing"),
+        // 5 latitudes and 6 meridians per sphere.
+        Layout::Sphere => assert!(grey >= 11, "{name}: {grey} wireframe lines"),
+        Layout::Columns => {
+            assert!(grey >= 33, "{name}: {grey} wireframe lines for three spheres");
+            for k in 1..=3 {
+                assert!(texts.iter().any(|t| t.starts_with(&format!("column {k} of R"))), "{name}: column {k}");
+            }
+        }
+        // The cylinder's 5 rings and 8 rulings.
+        Layout::Cylinder => assert!(grey >= 13, "{name}: {grey} cylinder lines"),
     }
 }
 

@@ -15,7 +15,7 @@ use plotters::prelude::*;
 use crate::example::scene::{Projection, Scene, SceneItem, controller_color};
 use crate::simulation::trace::Trace;
 
-fn rgb(c: [u8; 4]) -> RGBColor {
+pub(super) fn rgb(c: [u8; 4]) -> RGBColor {
     RGBColor(c[0], c[1], c[2])
 }
 
@@ -28,7 +28,7 @@ fn project(kind: Projection, p: &[f32; 3]) -> (f64, f64) {
 }
 
 /// The figure's square window: the sphere projection's disk, or the scene's extent in the plane.
-fn window(kind: Projection, scene: &Scene, traces: &[Trace]) -> (f64, f64, f64, f64) {
+pub(super) fn window(kind: Projection, scene: &Scene, traces: &[Trace]) -> (f64, f64, f64, f64) {
     if kind == Projection::SphereSide {
         return (-1.15, 1.15, -1.15, 1.15);
     }
@@ -108,7 +108,7 @@ pub fn render(path: &Path, title: &str, kind: Projection, scene: &Scene, traces:
     Ok(())
 }
 
-type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+pub(super) type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
 
 /// q over time, each run offset by 0.04 so that runs in the same mode stay apart (the caption
 /// says so), with a cyan marker at every q-jump (the recording's jump markers).
@@ -139,7 +139,7 @@ fn time_panel(area: &Area, name: &str, t_end: f64, (lo, hi): (f64, f64), series:
     Ok(())
 }
 
-fn draw_scene<DB: DrawingBackend>(chart: &mut ChartContext<DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>, kind: Projection, scene: &Scene) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+pub(super) fn draw_scene<DB: DrawingBackend>(chart: &mut ChartContext<DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>, kind: Projection, scene: &Scene) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let grey = RGBColor(150, 150, 150);
     if kind == Projection::SphereSide {
         let circle = |r: f64| (0..=200).map(move |k| {

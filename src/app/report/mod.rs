@@ -5,6 +5,7 @@
 
 pub mod figures;
 pub mod noise_figure;
+pub mod paper_figure;
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -96,6 +97,7 @@ pub fn report_with(registry: &Registry, out: &Path, seeds: &[u64], readme: Optio
             let traces: Vec<_> = outs.iter().map(|o| o.trace.clone()).collect();
             let title = format!("{} (seed {seed}): {}", p.name(), p.config.description);
             figures::render(&figures.join(format!("{}.svg", p.name())), &title, p.example.projection(), &p.scene(), &traces)?;
+            paper_figure::render(&figures.join(format!("{}.paper.svg", p.name())), &title, p, &traces)?;
         }
         for o in outs {
             let s = summarize(&o.trace, p.config.t_end, p.config.tolerance, o.wall_seconds);
@@ -129,7 +131,12 @@ pub fn report_with(registry: &Registry, out: &Path, seeds: &[u64], readme: Optio
         }
         writeln!(md, "\nThe eps-sweep (`synseek sweep eps {} --factors 1,0.5,0.25`, seed {}): {}; slope of log e against log eps = {:.3}.\n", c.name, sweep.seed,
             sweep.rows.iter().map(|r| format!("e({}) = {:.4} over {:.1} s", r.factor, r.error, r.interval)).collect::<Vec<_>>().join(", "), sweep.slope)?;
-        writeln!(md, "![{}](figures/{}.svg)\n", c.name, c.name)?;
+        writeln!(md, "Every controller side by side:\n\n![{}](figures/{}.svg)\n", c.name, c.name)?;
+        if let Some((_, _, p)) = jobs.iter().find(|(_, seed, p)| p.name() == c.name && *seed == seeds[0]) {
+            let (number, _, caption) = paper_figure::layout(p);
+            let what = number.map_or("As the paper would draw it".to_string(), |n| format!("As Fig. {n} of the paper draws it"));
+            writeln!(md, "{what} (hybrid law red, its baseline blue): {caption}\n\n![{} as in the paper](figures/{}.paper.svg)\n", c.name, c.name)?;
+        }
     }
     md += &crate::app::sweep::noise::report_section(out);
     write_atomically(&out.join("REPORT.md"), md.as_bytes())?;
