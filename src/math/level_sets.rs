@@ -72,6 +72,9 @@ impl Grid {
                 }
             }
         }
+        // A grid point exactly on the level gives segments of no length; nothing to draw.
+        let tiny = 1e-12 * self.xs.iter().chain(&self.ys).fold(1.0_f64, |m, v| m.max(v.abs()));
+        segments.retain(|[a, b]| (a.0 - b.0).abs() + (a.1 - b.1).abs() > tiny);
         segments
     }
 
