@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use crate::math::controller::Law;
 use crate::error::InputError;
 use crate::io::files::{create_dir, write_json};
-use crate::io::record::{RecordOptions, write_recording};
+use crate::io::record::write_recording;
 use crate::simulation::scenario::{self, Prepared, Selection};
 use crate::simulation::RunOutput;
 use crate::simulation::summary::{ScenarioSummary, summarize, table};
@@ -159,7 +159,7 @@ pub fn run(request: &RunRequest) -> anyhow::Result<(String, Outcome)> {
     if args.stdout && args.record {
         let mut pipe = crate::io::record::Pipe::new(std::io::BufWriter::new(std::io::stdout().lock()))?;
         for (p, (_, traces)) in prepared.iter().zip(&done) {
-            pipe.append(p.name(), &p.scene(), traces.as_deref().unwrap_or_default(), &RecordOptions { seed: p.config.seed, ..RecordOptions::default() })?;
+            pipe.append(p.name(), &p.scene(), traces.as_deref().unwrap_or_default(), &p.record_options())?;
         }
         pipe.finish()?;
     }
@@ -194,7 +194,7 @@ pub fn write_files(out: &std::path::Path, p: &Prepared, summary: &ScenarioSummar
     }
     if files.recording {
         let path = out.join(format!("{}.rrd", p.name()));
-        write_recording(&path, p.name(), &p.scene(), traces, &RecordOptions { seed: p.config.seed, ..RecordOptions::default() })
+        write_recording(&path, p.name(), &p.scene(), traces, &p.record_options())
             .with_context(|| format!("cannot write the recording {}", path.display()))?;
     }
     write_json(&out.join(format!("{}.summary.json", p.name())), summary)
@@ -236,7 +236,7 @@ pub fn run_in_memory(selection: &Selection, record: Option<&std::path::Path>) ->
     let summary = scenario_summary(&prepared, &outputs);
     let traces: Vec<_> = outputs.into_iter().map(|o| o.trace).collect();
     if let Some(path) = record {
-        write_recording(path, prepared.name(), &prepared.scene(), &traces, &RecordOptions { seed: prepared.config.seed, ..RecordOptions::default() })
+        write_recording(path, prepared.name(), &prepared.scene(), &traces, &prepared.record_options())
             .with_context(|| format!("cannot write the recording {}", path.display()))?;
     }
     Ok(InMemory { prepared, summary, traces })

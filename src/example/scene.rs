@@ -72,6 +72,50 @@ pub enum Projection {
     SphereSide,
 }
 
+/// How the paper draws an example (Section 4): the report's figure "as in the paper" and the
+/// recordings' tab of that name are laid out so.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PaperLayout {
+    /// Fig. 1: the runs on the cylinder S1 × [0, T], time upwards.
+    Cylinder,
+    /// Figs. 2 and 5: both paths in the plane over the level sets of V_q.
+    Plane,
+    /// Fig. 3: both trajectories on one sphere.
+    Sphere,
+    /// Fig. 4: one sphere per column of R.
+    Columns,
+}
+
+/// What the recordings' "as in the paper" tab shows beyond the runs themselves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PaperView {
+    /// Its layout.
+    pub layout: PaperLayout,
+    /// The level sets of V_{q(0)} in the plane (for `Plane`, where the example has planar states),
+    /// as polylines.
+    pub level_sets: Vec<Vec<[f32; 3]>>,
+    /// p(0) and p* in the state's coordinates (the columns of R for `Columns`; the target's line for `Cylinder`).
+    pub initial: Vec<f64>,
+    /// p*.
+    pub target: Vec<f64>,
+    /// p* as displayed.
+    pub target_shown: [f32; 3],
+}
+
+/// The two runs the paper draws in an example's figure, and in its colours: the hybrid law red,
+/// and its baseline blue: the model-based synergistic feedback where the runs have it (Fig. 2),
+/// else the non-hybrid law.
+pub fn paper_pair(controllers: &[&str]) -> Vec<(String, Rgba)> {
+    let has = |c: &str| controllers.contains(&c);
+    let baseline = if has("synergistic") { Some("synergistic") } else if has("nonhybrid") { Some("nonhybrid") } else { None };
+    has("hybrid").then(|| ("hybrid".to_string(), PAPER_RED)).into_iter().chain(baseline.map(|b| (b.to_string(), PAPER_BLUE))).collect()
+}
+
+/// The paper's red (its hybrid law).
+pub const PAPER_RED: Rgba = [220, 50, 47, 255];
+/// The paper's blue (the law it compares with).
+pub const PAPER_BLUE: Rgba = [38, 139, 210, 255];
+
 /// The static scene of a scenario.
 #[derive(Debug, Clone)]
 pub struct Scene {

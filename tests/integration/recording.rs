@@ -44,3 +44,46 @@ fn a_file_that_is_not_a_recording_is_an_error() {
     std::fs::write(&path, b"not a recording at all").unwrap();
     assert!(inspect(&path).is_err());
 }
+
+/// Every paper example's recording (as `synseek run` writes it) has the tab "as in the paper"
+/// beside the side-by-side one, each view of the tab named, and the entities the tab draws: the
+/// cylinder with both runs (Fig. 1), the level sets of V_q (Figs. 2 and 5), three column spheres
+/// with both runs and the initial and target columns (Fig. 4); the sphere of Fig. 3 overlays the
+/// runs' own entities.
+#[test]
+fn recordings_have_the_tab_as_in_the_paper_and_its_entities() {
+    use synseek::record::PAPER_TAB;
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&str, &str, &[&str]); 5] = [
+        ("circle", "S1 × [0, T], time upwards", &["/paper/cylinder/frame", "/paper/cylinder/target", "/paper/cylinder/hybrid", "/paper/cylinder/nonhybrid"]),
+        ("holonomic", "the plane over the level sets of V_q", &["/paper/level_sets"]),
+        ("nonholonomic", "the plane over the level sets of V_q", &["/paper/level_sets"]),
+        ("sphere", "S2, both runs", &[]),
+        ("so3", "column 3 of R", &["/paper/column_1/sphere", "/paper/column_2/hybrid", "/paper/column_3/nonhybrid", "/paper/column_1/initial", "/paper/column_3/target"]),
+    ];
+    for (name, view, entities) in cases {
+        let p = prepared(name, &["t_end=3"]);
+        let traces: Vec<_> = p.config.controllers.iter().map(|&l| p.run(l).trace).collect();
+        let path = dir.path().join(format!("{name}.rrd"));
+        write_recording(&path, name, &p.scene(), &traces, &p.record_options()).unwrap();
+        let info = inspect(&path).unwrap();
+        let names = &info.blueprint.as_ref().unwrap().names;
+        for tab in [PAPER_TAB, "side by side", view, "θ"] {
+            assert!(names.iter().any(|n| n == tab), "{name}: no view or tab {tab:?} in {names:?}");
+        }
+        for e in entities {
+            assert!(info.entity(e).is_some(), "{name}: no {e}");
+        }
+        // Nothing of another layout's: the entities under /paper/ share the prefix of the listed ones.
+        let own = ["/paper/cylinder/", "/paper/level_sets", "/paper/column_"].into_iter().find(|pre| entities.iter().any(|e| e.starts_with(pre)));
+        assert!(info.entities.iter().all(|e| !e.path.starts_with("/paper/") || own.is_some_and(|pre| e.path.starts_with(pre))), "{name}: only its own layout's entities");
+    }
+    // Without the paper's view (a library user's `RecordOptions::default()`), one layout only.
+    let p = prepared("circle", &["t_end=1"]);
+    let traces = vec![p.run(synseek::controller::Law::Hybrid).trace];
+    let path = dir.path().join("plain.rrd");
+    write_recording(&path, "circle", &p.scene(), &traces, &RecordOptions::default()).unwrap();
+    let info = inspect(&path).unwrap();
+    assert!(!info.blueprint.unwrap().names.iter().any(|n| n == PAPER_TAB));
+    assert!(info.entities.iter().all(|e| !e.path.starts_with("/paper/")));
+}

@@ -6,17 +6,23 @@
 use rerun::blueprint::components::{PanelState, PlayState};
 use rerun::blueprint::{
     Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial2DView,
-    Spatial3DView, TimePanel, TimeSeriesView, Vertical,
+    Spatial3DView, Tabs, TimePanel, TimeSeriesView, Vertical,
 };
 
 use super::run::entity;
 use super::series::{CLEARANCE, DISTANCE, Q, THETA, THETA_SWITCH, V};
-use crate::example::scene::{Scene, SceneDim};
+use crate::example::scene::{PaperLayout, PaperView, Scene, SceneDim, paper_pair};
 use crate::simulation::trace::Trace;
 
+/// The names of the two tabs of a recording with the paper's layout.
+pub const SIDE_BY_SIDE_TAB: &str = "side by side";
+/// The tab laid out as the paper's figure (see `paper`).
+pub const PAPER_TAB: &str = "as in the paper";
+
 /// The blueprint of a scenario's recording (send it with `RecordingStreamBuilder::with_blueprint`
-/// or `Blueprint::send`).
-pub fn layout(scene: &Scene, traces: &[Trace]) -> Blueprint {
+/// or `Blueprint::send`): the runs side by side, and with `paper` a second tab laid out as the
+/// paper's figure. The side-by-side tab comes first, so it is the one shown when the recording opens.
+pub fn layout(scene: &Scene, traces: &[Trace], paper: Option<&PaperView>) -> Blueprint {
     let mut runs: Vec<ContainerLike> = traces
         .iter()
         .map(|tr| {
@@ -48,8 +54,12 @@ pub fn layout(scene: &Scene, traces: &[Trace]) -> Blueprint {
         series.push(compare("clearance", CLEARANCE, traces));
     }
 
-    let root = Vertical::new([Horizontal::new(runs).into(), Horizontal::new(series).into()])
+    let side_by_side = Vertical::new([Horizontal::new(runs).into(), Horizontal::new(series).into()])
         .with_row_shares([3.0, 2.0]);
+    let root: ContainerLike = match paper {
+        Some(paper) => Tabs::new([side_by_side.with_name(SIDE_BY_SIDE_TAB).into(), paper_tab(paper, traces).into()]).into(),
+        None => side_by_side.into(),
+    };
     Blueprint::new(root)
         .with_time_panel(
             TimePanel::new()
@@ -59,6 +69,33 @@ pub fn layout(scene: &Scene, traces: &[Trace]) -> Blueprint {
         )
         .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
         .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
+}
+
+/// The tab laid out as the paper's figure: the hybrid law and its baseline together on the
+/// example's space (the entities of `paper.rs` where the runs' own do not suffice), and θ.
+fn paper_tab(paper: &PaperView, traces: &[Trace]) -> Vertical {
+    let names: Vec<&str> = traces.iter().map(|t| t.controller.as_str()).collect();
+    let pair: Vec<String> = paper_pair(&names).into_iter().map(|(c, _)| c).collect();
+    let runs = |with: &[&str]| -> Vec<String> { with.iter().map(|s| s.to_string()).chain(pair.iter().map(|c| format!("/{c}/**"))).collect() };
+    let space: Vec<ContainerLike> = match paper.layout {
+        PaperLayout::Cylinder => vec![Spatial3DView::new("S1 × [0, T], time upwards").with_origin("/paper/cylinder").with_contents(["/paper/cylinder/**"]).into()],
+        PaperLayout::Plane => vec![Spatial2DView::new("the plane over the level sets of V_q").with_origin("/").with_contents(runs(&["/world/**", "/paper/level_sets"])).into()],
+        PaperLayout::Sphere => vec![Spatial3DView::new("S2, both runs").with_origin("/").with_contents(runs(&["/world/**"])).into()],
+        PaperLayout::Columns => (1..=3)
+            .map(|k| Spatial3DView::new(format!("column {k} of R")).with_origin(format!("/paper/column_{k}")).with_contents([format!("/paper/column_{k}/**")]).into())
+            .collect(),
+    };
+    let theta: Vec<ContainerLike> = traces
+        .first()
+        .map(|first| TimeSeriesView::new("θ").with_contents([format!("/{}/{THETA}/**", first.controller)]).into())
+        .into_iter()
+        .collect();
+    let body: Vec<ContainerLike> = if paper.layout == PaperLayout::Columns {
+        vec![Horizontal::new(space).into(), Horizontal::new(theta).into()]
+    } else {
+        vec![Horizontal::new(space.into_iter().chain(theta)).with_column_shares([3.0, 1.0]).into()]
+    };
+    Vertical::new(body).with_name(PAPER_TAB)
 }
 
 /// A run's own view: the origin is the scene's, the contents the world and this run only, so the

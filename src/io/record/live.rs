@@ -49,7 +49,7 @@ pub fn live_builder(scenario: &str, scene: &Scene, controllers: &[&str], obstacl
     Ok(RecordingStreamBuilder::new(app)
         .recording_id(live_recording_id(scenario, options))
         .enabled(true) // streaming was asked for: ignore the RERUN environment variable
-        .with_blueprint(super::layout(scene, &stubs)))
+        .with_blueprint(super::layout(scene, &stubs, None)))
 }
 
 /// One scenario's live recording.

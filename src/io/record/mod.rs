@@ -11,6 +11,7 @@ mod fixtures;
 mod live;
 mod markers;
 mod motion;
+mod paper;
 mod pipe;
 mod readback;
 mod recording;
@@ -23,7 +24,7 @@ mod web;
 pub(crate) mod world;
 
 pub use arc::{arc_layout, log_arc, write_arc};
-pub use blueprint::layout;
+pub use blueprint::{PAPER_TAB, layout};
 pub use complete::{check_complete, decode};
 pub use live::{LiveRecording, LiveRun, live_builder, live_recording_id};
 pub use pipe::Pipe;

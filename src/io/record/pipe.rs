@@ -31,9 +31,12 @@ impl<W: Write> Pipe<W> {
         let (rec, storage) = RecordingStreamBuilder::new(app)
             .recording_id(options.recording_id(scenario))
             .enabled(true) // a stream was asked for: ignore the RERUN environment variable
-            .with_blueprint(super::layout(scene, traces))
+            .with_blueprint(super::layout(scene, traces, options.paper.as_ref()))
             .memory()?;
         super::log_to_stream(&rec, scenario, scene, traces)?;
+        if let Some(paper) = &options.paper {
+            super::paper::log_paper(&rec, paper, traces)?;
+        }
         rec.flush_blocking()?;
         drop(rec);
         for msg in storage.take() {

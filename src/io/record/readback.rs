@@ -52,6 +52,8 @@ pub struct BlueprintInfo {
     pub entity_count: usize,
     /// Its entity paths (`/viewport`, `/time_panel`, `/view/<id>`, `/container/<id>`, ...), sorted.
     pub entities: Vec<String>,
+    /// The names its views and containers show (a view's title, a tab's name), sorted.
+    pub names: Vec<String>,
 }
 
 impl RecordingInfo {
@@ -93,6 +95,7 @@ pub fn inspect_reader(reader: &mut dyn std::io::Read, name: &str) -> Result<Reco
             BlueprintInfo {
                 entity_count: entities.len(),
                 entities,
+                names: blueprint_names(bp),
             }
         });
     let range = |name: &'static str| {
@@ -115,6 +118,23 @@ pub fn inspect_reader(reader: &mut dyn std::io::Read, name: &str) -> Result<Reco
         j_range: range("j"),
         blueprint,
     })
+}
+
+/// Every string of a `*name` component in the blueprint store (views' and containers' names).
+fn blueprint_names(bp: &ChunkStore) -> Vec<String> {
+    use rerun::external::arrow::array::{Array as _, StringArray};
+    let mut names = BTreeSet::new();
+    for chunk in bp.iter_physical_chunks() {
+        for d in chunk.component_descriptors() {
+            if !d.component.to_string().ends_with("name") {
+                continue;
+            }
+            if let Some(strings) = chunk.raw_component_array(d.component).and_then(|a| a.as_any().downcast_ref::<StringArray>()) {
+                names.extend(strings.iter().flatten().map(str::to_string));
+            }
+        }
+    }
+    names.into_iter().collect()
 }
 
 fn entities(store: &ChunkStore) -> Vec<EntityInfo> {

@@ -12,12 +12,15 @@ use crate::example::scene::Scene;
 use crate::simulation::trace::Trace;
 
 /// How a recording is identified, so that viewers group and name it consistently.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RecordOptions {
     /// Rerun application id: recordings of one application share their blueprint in the viewer.
     pub application_id: String,
     /// Seed of the runs, part of the recording id so that reruns of the same inputs get the same id.
     pub seed: u64,
+    /// The "as in the paper" tab (`Prepared::paper_view`); without it the recording has the
+    /// side-by-side layout only.
+    pub paper: Option<crate::example::scene::PaperView>,
 }
 
 impl Default for RecordOptions {
@@ -25,6 +28,7 @@ impl Default for RecordOptions {
         RecordOptions {
             application_id: "synseek".to_string(),
             seed: 0,
+            paper: None,
         }
     }
 }
@@ -51,8 +55,11 @@ pub fn write_recording(
         path,
         &options.application_id,
         &options.recording_id(scenario),
-        super::layout(scene, traces),
-        |rec| log_to_stream(rec, scenario, scene, traces),
+        super::layout(scene, traces, options.paper.as_ref()),
+        |rec| {
+            log_to_stream(rec, scenario, scene, traces)?;
+            options.paper.as_ref().map_or(Ok(()), |paper| super::paper::log_paper(rec, paper, traces))
+        },
     )
 }
 

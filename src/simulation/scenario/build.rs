@@ -12,7 +12,7 @@ use super::{Checker, Dimensions, ScenarioConfig, Source, validate_common};
 use crate::math::controller::{Law, MinimumSeeking, Oscillator};
 use crate::error::{InputError, refuse};
 use crate::math::hybrid::{Priority, SolverOptions};
-use crate::example::scene::Scene;
+use crate::example::scene::{PaperLayout, PaperView, Scene};
 use crate::simulation::{RunOutput, RunSettings, Runnable};
 
 /// The longest scenario name: its outputs' names (the longest, a Monte Carlo shard's temporary
@@ -62,6 +62,67 @@ impl Prepared {
     pub fn scene(&self) -> Scene {
         self.example.scene()
     }
+
+    /// How the paper lays this example out: by its registered name for the paper's five, else by
+    /// what it draws (a rigid body, a sphere, the plane).
+    pub fn paper_layout(&self) -> PaperLayout {
+        match self.config.example.as_str() {
+            "circle" => PaperLayout::Cylinder,
+            "sphere" => PaperLayout::Sphere,
+            "so3" => PaperLayout::Columns,
+            "holonomic" | "nonholonomic" => PaperLayout::Plane,
+            _ if self.example.has_rigid_body() => PaperLayout::Columns,
+            _ => match self.example.projection() {
+                crate::example::scene::Projection::SphereSide => PaperLayout::Sphere,
+                crate::example::scene::Projection::Plane => PaperLayout::Plane,
+            },
+        }
+    }
+
+    /// What the recordings' "as in the paper" tab draws: its layout, and for the plane the level
+    /// sets of V_{q(0)} from the example's own family over the scene's extent (none if the example
+    /// has no planar states, see `Example::from_display`).
+    pub fn paper_view(&self) -> PaperView {
+        let layout = self.paper_layout();
+        let target = self.example.target_state();
+        let mut level_sets = Vec::new();
+        if layout == PaperLayout::Plane {
+            let ((x0, x1), (y0, y1)) = extent(&self.scene(), self.example.display(&self.example.initial_state()));
+            let grid = crate::math::level_sets::Grid::sample((x0, x1), (y0, y1), 120, |xs, ys| {
+                self.example.potential_grid(self.config.q0, xs, ys).unwrap_or_else(|| vec![f64::NAN; xs.len() * ys.len()])
+            });
+            for level in grid.levels(12, 0.6) {
+                level_sets.extend(crate::math::level_sets::polylines(&grid.level_set(level)).into_iter().map(|l| l.into_iter().map(|(x, y)| [x as f32, y as f32, 0.0]).collect()));
+            }
+        }
+        PaperView { layout, level_sets, initial: self.example.initial_state(), target_shown: self.example.display(&target), target }
+    }
+
+    /// How this scenario's recordings are identified and laid out (with the "as in the paper" tab).
+    pub fn record_options(&self) -> crate::io::record::RecordOptions {
+        crate::io::record::RecordOptions { seed: self.config.seed, paper: Some(self.paper_view()), ..Default::default() }
+    }
+}
+
+/// A square window around the scene's items and the start, with room around them (the paths
+/// swing wider than the scene).
+fn extent(scene: &Scene, start: [f32; 3]) -> ((f64, f64), (f64, f64)) {
+    use crate::example::scene::SceneItem;
+    let mut pts: Vec<[f32; 3]> = vec![start];
+    for item in &scene.items {
+        match item {
+            SceneItem::Curve { points, .. } | SceneItem::Polygon { points, .. } => pts.extend(points),
+            SceneItem::Marker { position, .. } => pts.push(*position),
+            SceneItem::Sphere { .. } => {}
+        }
+    }
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for p in pts.iter().filter(|p| p[0].is_finite() && p[1].is_finite()) {
+        (x0, x1, y0, y1) = (x0.min(p[0] as f64), x1.max(p[0] as f64), y0.min(p[1] as f64), y1.max(p[1] as f64));
+    }
+    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+    let half = ((x1 - x0).max(y1 - y0) * 0.8).max(1.0);
+    ((cx - half, cx + half), (cy - half, cy + half))
 }
 
 /// Checks a parsed scenario and builds it: the example's own checks (its registered builder),
