@@ -91,7 +91,7 @@ pub struct RunInfo {
     pub seed: u64,
     /// Its horizon (s).
     pub t_end: f64,
-    /// Simulated seconds reached by its slowest controller.
+    /// Simulated seconds reached by the least advanced of its controllers that have started.
     pub t: f64,
     /// When it was accepted, started and ended (Unix seconds).
     pub submitted: f64,
@@ -327,7 +327,8 @@ impl Runs {
             error: None,
             controllers,
         };
-        let reached = Arc::new(info.controllers.iter().map(|_| AtomicU64::new(0f64.to_bits())).collect());
+        // NaN: not started (the controllers of a run share the cores, so some wait).
+        let reached = Arc::new(info.controllers.iter().map(|_| AtomicU64::new(f64::NAN.to_bits())).collect());
         let mut table = self.lock();
         table.entries.insert(n, Entry { info: info.clone(), prepared: Some(prepared), cancel: Arc::new(AtomicBool::new(false)), reached });
         table.queue.push_back(n);
@@ -593,9 +594,11 @@ fn view(e: &Entry) -> RunInfo {
     info
 }
 
-/// The simulated time that every controller has reached.
+/// The least simulated time reached among the controllers that have started (0 before any has).
 fn slowest(reached: &[AtomicU64]) -> f64 {
-    reached.iter().map(|r| f64::from_bits(r.load(Ordering::Relaxed))).fold(f64::INFINITY, f64::min).min(f64::MAX).max(0.0)
+    let started = reached.iter().map(|r| f64::from_bits(r.load(Ordering::Relaxed))).filter(|t| !t.is_nan());
+    let least = started.fold(f64::INFINITY, f64::min);
+    if least.is_finite() { least.max(0.0) } else { 0.0 }
 }
 
 /// The state of a run whose folder has no `status.json`: a server stopped before the run ended
@@ -617,7 +620,7 @@ fn unfinished(dir: &Path, n: u64) -> RunInfo {
         finished: Some(now()),
         summary: None,
         outcome: None,
-        error: Some("the server stopped (it was killed) before this run ended; its partial files were removed and it was not resumed".into()),
+        error: Some("the server stopped (it was killed) before this run ended; it was not resumed, its temporary files were removed, and the files it had finished are left in its folder but not served".into()),
         urls: Urls::of(&id, &[]),
     }
 }
