@@ -111,6 +111,40 @@ pub fn paper_pair(controllers: &[&str]) -> Vec<(String, Rgba)> {
     has("hybrid").then(|| ("hybrid".to_string(), PAPER_RED)).into_iter().chain(baseline.map(|b| (b.to_string(), PAPER_BLUE))).collect()
 }
 
+/// A unit sphere's 5 latitudes and 6 meridians (z up), as polylines: the wireframe of Figs. 3 and 4.
+pub fn sphere_wireframe() -> Vec<Vec<[f32; 3]>> {
+    let tau = std::f32::consts::TAU;
+    let mut lines: Vec<Vec<[f32; 3]>> = (1..6)
+        .map(|k| {
+            let z = -1.0 + 2.0 * k as f32 / 6.0;
+            let r = (1.0 - z * z).sqrt();
+            (0..=72).map(|i| [r * (tau * i as f32 / 72.0).cos(), r * (tau * i as f32 / 72.0).sin(), z]).collect()
+        })
+        .collect();
+    lines.extend((0..6).map(|k| {
+        let a = tau * k as f32 / 12.0;
+        (0..=72)
+            .map(|i| {
+                let b = tau * i as f32 / 72.0;
+                [b.cos() * a.cos(), b.cos() * a.sin(), b.sin()]
+            })
+            .collect()
+    }));
+    lines
+}
+
+/// The cylinder S1 × [0, `height`] of Fig. 1 (z up): 5 rings and 8 rulings.
+pub fn cylinder_wireframe(height: f32) -> Vec<Vec<[f32; 3]>> {
+    let tau = std::f32::consts::TAU;
+    let ring = |h: f32| (0..=72).map(|k| [(tau * k as f32 / 72.0).cos(), (tau * k as f32 / 72.0).sin(), h]).collect::<Vec<_>>();
+    let mut lines: Vec<Vec<[f32; 3]>> = (0..=4).map(|k| ring(height * k as f32 / 4.0)).collect();
+    lines.extend((0..8).map(|k| {
+        let a = tau * k as f32 / 8.0;
+        vec![[a.cos(), a.sin(), 0.0], [a.cos(), a.sin(), height]]
+    }));
+    lines
+}
+
 /// The paper's red (its hybrid law).
 pub const PAPER_RED: Rgba = [220, 50, 47, 255];
 /// The paper's blue (the law it compares with).

@@ -10,15 +10,15 @@ use anyhow::{Result, anyhow};
 use plotters::prelude::*;
 
 use super::figures::{Area, draw_scene, window};
-use crate::example::scene::Projection;
+use crate::example::scene::{PAPER_BLUE, PAPER_RED, Projection, cylinder_wireframe, paper_pair, sphere_wireframe};
 use crate::math::level_sets::{Grid, polylines};
 use crate::simulation::scenario::Prepared;
 use crate::simulation::trace::Trace;
 
 /// The paper's red, for the hybrid law.
-pub const RED: RGBColor = RGBColor(220, 50, 47);
+pub const RED: RGBColor = RGBColor(PAPER_RED[0], PAPER_RED[1], PAPER_RED[2]);
 /// The paper's blue, for the baseline it is compared with.
-pub const BLUE: RGBColor = RGBColor(38, 139, 210);
+pub const BLUE: RGBColor = RGBColor(PAPER_BLUE[0], PAPER_BLUE[1], PAPER_BLUE[2]);
 /// The level sets of V_q and the wireframes.
 pub const GREY: RGBColor = RGBColor(150, 150, 150);
 /// θ_1, θ_2, θ_3 (Fig. 3's three colours).
@@ -29,42 +29,31 @@ pub fn hex(c: RGBColor) -> String {
     format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
 }
 
-/// Which of the paper's figures an example's is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Layout {
-    /// Fig. 1: S1 × [0, T] as a cylinder.
-    Cylinder,
-    /// Fig. 2 (holonomic) and Fig. 5 (nonholonomic, with the heading and |d|): the plane.
-    Plane,
-    /// Fig. 3: a wireframe sphere.
-    Sphere,
-    /// Fig. 4: three spheres, one per column of R.
-    Columns,
-}
+pub use crate::example::scene::PaperLayout as Layout;
 
-/// The paper's figure number, layout and caption (in our words) of an example, by its registered
-/// name; other examples get the layout of their projection and no number.
+/// The paper's figure number (for the paper's five examples), layout and caption (in our words)
+/// of an example's figure; the layout is the one its recordings' tab has (`Prepared::paper_layout`).
 pub fn layout(p: &Prepared) -> (Option<u8>, Layout, &'static str) {
-    match p.config.example.as_str() {
-        "circle" => (Some(1), Layout::Cylinder, "Global stabilization of p* on S1 under an unknown switching control direction: both trajectories on the cylinder S1 × [0, T] (hybrid law red, non-hybrid law blue, the target's line dashed), and θ1 against time beside it."),
-        "holonomic" => (Some(2), Layout::Plane, "Target seeking around an obstacle with unknown control gains: both paths in the plane over the level sets of V_q (dashed), arrows in the direction of travel; θ1 against time beside it (θ2 = 1 is constant)."),
-        "sphere" => (Some(3), Layout::Sphere, "Global stabilization of p* = (0, 0, 1) on S2 under persistently switching unknown directions: both trajectories on the sphere, and θ1, θ2, θ3 against time beside it."),
-        "so3" => (Some(4), Layout::Columns, "The rigid body on SO(3): one sphere per column of R with both trajectories of that column, the initial and target columns as arrows; θ1, θ2, θ3 against time below."),
-        "nonholonomic" => (Some(5), Layout::Plane, "The nonholonomic vehicle around the obstacle: both paths over the level sets of V_q, arrows along the heading; θ1 and the pull's magnitude |d| against time beside it."),
-        _ if p.example.has_rigid_body() => (None, Layout::Columns, "The columns of R on three spheres; θ against time below."),
-        _ => match p.example.projection() {
-            Projection::SphereSide => (None, Layout::Sphere, "Both trajectories on the sphere; θ against time beside it."),
-            Projection::Plane => (None, Layout::Plane, "Both paths in the plane (over the level sets of V_q where the example has them); θ against time beside it."),
-        },
-    }
+    let kind = p.paper_layout();
+    let (number, caption) = match p.config.example.as_str() {
+        "circle" => (Some(1), "Global stabilization of p* on S1 under an unknown switching control direction: both trajectories on the cylinder S1 × [0, T] (hybrid law red, non-hybrid law blue, the target's line dashed), and θ1 against time beside it."),
+        "holonomic" => (Some(2), "Target seeking around an obstacle with unknown control gains: both paths in the plane over the level sets of V_q (dashed), arrows in the direction of travel; θ1 against time beside it (θ2 = 1 is constant)."),
+        "sphere" => (Some(3), "Global stabilization of p* = (0, 0, 1) on S2 under persistently switching unknown directions: both trajectories on the sphere, and θ1, θ2, θ3 against time beside it."),
+        "so3" => (Some(4), "The rigid body on SO(3): one sphere per column of R with both trajectories of that column, the initial and target columns as arrows; θ1, θ2, θ3 against time below."),
+        "nonholonomic" => (Some(5), "The nonholonomic vehicle around the obstacle: both paths over the level sets of V_q, arrows along the heading; θ1 and the pull's magnitude |d| against time beside it."),
+        _ => (None, match kind {
+            Layout::Columns => "The columns of R on three spheres; θ against time below.",
+            Layout::Sphere => "Both trajectories on the sphere; θ against time beside it.",
+            _ => "Both paths in the plane (over the level sets of V_q where the example has them); θ against time beside it.",
+        }),
+    };
+    (number, kind, caption)
 }
 
-/// The two runs the paper draws: the hybrid law and its baseline (the model-based synergistic
-/// feedback where the scenario runs it, as in Fig. 2, else the non-hybrid law), with their colours.
+/// The two runs the paper draws, with its colours (see `scene::paper_pair`).
 fn pair(traces: &[Trace]) -> Vec<(&Trace, RGBColor)> {
-    let find = |name: &str| traces.iter().find(|t| t.controller == name);
-    let baseline = find("synergistic").or_else(|| find("nonhybrid"));
-    find("hybrid").map(|t| (t, RED)).into_iter().chain(baseline.map(|t| (t, BLUE))).collect()
+    let names: Vec<&str> = traces.iter().map(|t| t.controller.as_str()).collect();
+    paper_pair(&names).into_iter().filter_map(|(c, [r, g, b, _])| traces.iter().find(|t| t.controller == c).map(|t| (t, RGBColor(r, g, b)))).collect()
 }
 
 type Err = DrawingAreaErrorKind<<SVGBackend<'static> as DrawingBackend>::ErrorType>;
@@ -137,16 +126,9 @@ fn cylinder(area: &Area, runs: &[(&Trace, RGBColor)], p: &Prepared, t_end: f64) 
         pb.into_matrix()
     });
     chart.configure_axes().label_style(("sans-serif", 11)).max_light_lines(0).draw()?;
-    let ring = |t: f64| (0..=72).map(move |k| {
-        let a = 2.0 * std::f64::consts::PI * k as f64 / 72.0;
-        (a.cos(), t, a.sin())
-    });
-    for k in 0..=4 {
-        chart.draw_series(LineSeries::new(ring(t_end * k as f64 / 4.0), GREY.stroke_width(1)))?;
-    }
-    for k in 0..8 {
-        let a = 2.0 * std::f64::consts::PI * k as f64 / 8.0;
-        chart.draw_series(LineSeries::new(vec![(a.cos(), 0.0, a.sin()), (a.cos(), t_end, a.sin())], GREY.mix(0.5).stroke_width(1)))?;
+    // The wireframe has z up to 1; the chart's second axis is time.
+    for line in cylinder_wireframe(1.0) {
+        chart.draw_series(LineSeries::new(line.iter().map(|q| (q[0] as f64, q[2] as f64 * t_end, q[1] as f64)), GREY.stroke_width(1)))?;
     }
     let target = p.example.display(&p.example.target_state());
     let (tx, ty) = (target[0] as f64, target[1] as f64);
@@ -219,18 +201,8 @@ fn sphere(area: &Area, caption: &str, paths: &[(String, RGBColor, Vec<(f64, f64,
         pb.into_matrix()
     });
     chart.configure_axes().label_style(("sans-serif", 10)).max_light_lines(0).draw()?;
-    let tau = 2.0 * std::f64::consts::PI;
-    for k in 1..6 {
-        let z: f64 = -1.0 + 2.0 * k as f64 / 6.0;
-        let r = (1.0 - z * z).sqrt();
-        chart.draw_series(LineSeries::new((0..=72).map(|i| (r * (tau * i as f64 / 72.0).cos(), z, r * (tau * i as f64 / 72.0).sin())), GREY.mix(0.6).stroke_width(1)))?;
-    }
-    for k in 0..6 {
-        let a = tau * k as f64 / 12.0;
-        chart.draw_series(LineSeries::new((0..=72).map(|i| {
-            let b = tau * i as f64 / 72.0;
-            (b.cos() * a.cos(), b.sin(), b.cos() * a.sin())
-        }), GREY.mix(0.6).stroke_width(1)))?;
+    for line in sphere_wireframe() {
+        chart.draw_series(LineSeries::new(line.iter().map(|q| (q[0] as f64, q[2] as f64, q[1] as f64)), GREY.mix(0.6).stroke_width(1)))?;
     }
     for (name, c, pts) in paths {
         let c = *c;

@@ -147,16 +147,18 @@ pub fn serve(args: &ServeRequest) -> Result<Outcome> {
     // A signal: the running runs stop at their next step (they poll it) and write what they
     // have; the queued ones end cancelled; then the workers end.
     drop(http);
-    let (_, running) = runs.load();
+    let running = runs.running_ids();
     let queued = runs.close();
     for w in workers {
         let _ = w.join();
     }
+    // A run that was only writing its files when the signal came ends done, not cut.
+    let cut = running.iter().filter(|id| runs.get(id).is_ok_and(|i| i.status == runs::Status::Cancelled)).count();
     drop(runs);
     drop(sink); // the last handle on the gRPC server: it shuts down
-    if running + queued > 0 {
+    if cut + queued > 0 {
         return Err(Interrupted(format!(
-            "{running} running run(s) stopped and {queued} queued run(s) cancelled; what they computed is written under {}",
+            "{cut} running run(s) stopped and {queued} queued run(s) cancelled; what they computed is written under {}",
             args.out.display()
         ))
         .into());

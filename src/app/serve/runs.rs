@@ -369,6 +369,11 @@ impl Runs {
         all.into_iter().filter_map(|(n, info)| info.or_else(|| self.read_status(n).ok())).collect()
     }
 
+    /// The ids of the runs running now.
+    pub fn running_ids(&self) -> Vec<String> {
+        self.lock().entries.values().filter(|e| e.info.status == Status::Running).map(|e| e.info.id.clone()).collect()
+    }
+
     /// How many runs wait and how many run.
     pub fn load(&self) -> (usize, usize) {
         let table = self.lock();

@@ -9,7 +9,7 @@ use rerun::components::Radius;
 use rerun::{Arrows3D, RecordingStream};
 
 use super::world::{color, log_strips};
-use crate::example::scene::{PaperLayout, PaperView, SceneDim, paper_pair};
+use crate::example::scene::{PaperLayout, PaperView, SceneDim, cylinder_wireframe, paper_pair, sphere_wireframe};
 use crate::simulation::trace::Trace;
 
 /// The cylinder's height for the whole horizon, in the units of its radius 1: time runs upwards.
@@ -37,16 +37,7 @@ pub fn log_paper(rec: &RecordingStream, paper: &PaperView, traces: &[Trace]) -> 
         PaperLayout::Cylinder => {
             let t_end = traces.iter().filter_map(|t| t.t.last().copied()).fold(0.0, f64::max).max(1e-9);
             let lift = |t: f64, p: &[f32; 3]| [p[0], p[1], (t / t_end) as f32 * CYLINDER_HEIGHT];
-            let ring = |h: f32| (0..=72).map(|k| {
-                let a = std::f32::consts::TAU * k as f32 / 72.0;
-                [a.cos(), a.sin(), h]
-            }).collect::<Vec<_>>();
-            let mut frame: Vec<Vec<[f32; 3]>> = (0..=4).map(|k| ring(CYLINDER_HEIGHT * k as f32 / 4.0)).collect();
-            frame.extend((0..8).map(|k| {
-                let a = std::f32::consts::TAU * k as f32 / 8.0;
-                vec![[a.cos(), a.sin(), 0.0], [a.cos(), a.sin(), CYLINDER_HEIGHT]]
-            }));
-            log_strips(rec, "/paper/cylinder/frame", SceneDim::Three, &frame, thin, color(GREY), 0.0)?;
+            log_strips(rec, "/paper/cylinder/frame", SceneDim::Three, &cylinder_wireframe(CYLINDER_HEIGHT), thin, color(GREY), 0.0)?;
             let [x, y, _] = paper.target_shown;
             log_strips(rec, "/paper/cylinder/target", SceneDim::Three, &[vec![[x, y, 0.0], [x, y, CYLINDER_HEIGHT]]], path, color([0, 0, 0, 255]), 0.0)?;
             for (t, rgba) in drawn(traces) {
@@ -58,7 +49,7 @@ pub fn log_paper(rec: &RecordingStream, paper: &PaperView, traces: &[Trace]) -> 
             let column = |s: &[f64], k: usize| [s[3 * k] as f32, s[3 * k + 1] as f32, s[3 * k + 2] as f32];
             for k in 0..3 {
                 let base = format!("/paper/column_{}", k + 1);
-                log_strips(rec, &format!("{base}/sphere"), SceneDim::Three, &wireframe(), thin, color(GREY), 0.0)?;
+                log_strips(rec, &format!("{base}/sphere"), SceneDim::Three, &sphere_wireframe(), thin, color(GREY), 0.0)?;
                 for (t, rgba) in drawn(traces) {
                     let pts: Vec<[f32; 3]> = t.state.iter().filter(|s| s.len() >= 9).map(|s| column(s, k)).filter(|p| p.iter().all(|v| v.is_finite())).collect();
                     log_strips(rec, &format!("{base}/{}", t.controller), SceneDim::Three, &[pts], path, color(rgba), 0.0)?;
@@ -72,24 +63,4 @@ pub fn log_paper(rec: &RecordingStream, paper: &PaperView, traces: &[Trace]) -> 
         }
     }
     Ok(())
-}
-
-/// A unit sphere's latitudes and meridians.
-fn wireframe() -> Vec<Vec<[f32; 3]>> {
-    let tau = std::f32::consts::TAU;
-    let mut lines: Vec<Vec<[f32; 3]>> = (1..6)
-        .map(|k| {
-            let z = -1.0 + 2.0 * k as f32 / 6.0;
-            let r = (1.0 - z * z).sqrt();
-            (0..=72).map(|i| [r * (tau * i as f32 / 72.0).cos(), r * (tau * i as f32 / 72.0).sin(), z]).collect()
-        })
-        .collect();
-    lines.extend((0..6).map(|k| {
-        let a = tau * k as f32 / 12.0;
-        (0..=72).map(|i| {
-            let b = tau * i as f32 / 72.0;
-            [b.cos() * a.cos(), b.cos() * a.sin(), b.sin()]
-        }).collect()
-    }));
-    lines
 }
