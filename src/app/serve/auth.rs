@@ -65,7 +65,8 @@ mod tests {
         assert!(allows(&t, &Presented { query: Some(&query), ..Default::default() }));
         assert!(allows(&t, &Presented { cookie: Some(&cookie), ..Default::default() }));
         assert!(!allows(&t, &Presented::default()));
-        let almost = format!("{}0", &t[..47]);
+        // The same but for its last digit (a token that ends in 0 gets a 1).
+        let almost = format!("{}{}", &t[..47], if t.ends_with('0') { '1' } else { '0' });
         let wrong = format!("Bearer {almost}");
         assert!(!allows(&t, &Presented { authorization: Some(&wrong), query: Some("token="), cookie: Some("synseek_token_x=1") }));
         assert!(!allows(&t, &Presented { authorization: Some(&t), ..Default::default() }), "without `Bearer `");
