@@ -3,7 +3,7 @@
 //! found by linear interpolation along the edge. The figures draw the level sets of V_q of the
 //! planar examples with it (the paper's Figs. 2 and 5).
 
-/// A function sampled on the grid `xs` × `ys`: `values[k * xs.len() + i]` = f(xs[i], ys[k]); NaN
+/// A function sampled on the grid `xs` × `ys`: `values[k * xs.len() + i]` = `f(xs[i], ys[k])`; NaN
 /// where it has no value (inside an obstacle), and cells touching a NaN are left out.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
