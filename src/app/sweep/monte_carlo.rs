@@ -232,6 +232,11 @@ pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn F
     let rows: Vec<Vec<McRun>> = draws
         .par_iter()
         .map(|d| {
+            // After a signal the study is discarded (see `study`): the states left are not even
+            // prepared, so that it stops at once rather than after preparing each of them.
+            if crate::simulation::interrupt::requested() {
+                return Ok(Vec::new());
+            }
             let (i, s, init, q0) = d;
             let p0 = &init.p0;
             let p = prepare(d)?;
