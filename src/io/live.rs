@@ -67,14 +67,14 @@ pub fn open(sink: &Sink, p: &Prepared) -> Result<LiveRecording> {
     open_as(sink, p, None)
 }
 
-/// The same, with the given recording id instead of the scenario's live id (a server's runs of
-/// one scenario and seed are distinct recordings in the viewer, so each has an id of its own).
-pub fn open_as(sink: &Sink, p: &Prepared, recording_id: Option<&str>) -> Result<LiveRecording> {
+/// The same, with `tag` appended to the scenario's live recording id (a server's runs of one
+/// scenario and seed are distinct recordings in the viewer, so each is tagged with its run's id).
+pub fn open_as(sink: &Sink, p: &Prepared, tag: Option<&str>) -> Result<LiveRecording> {
     let names: Vec<&str> = p.config.controllers.iter().map(|l| l.name()).collect();
     let options = RecordOptions { seed: p.config.seed, ..RecordOptions::default() };
     let mut builder = live_builder(p.name(), &p.scene(), &names, p.has_obstacle(), &options)?;
-    if let Some(id) = recording_id {
-        builder = builder.recording_id(id);
+    if let Some(tag) = tag {
+        builder = builder.recording_id(format!("{}-{tag}", crate::io::record::live_recording_id(p.name(), &options)));
     }
     let rec = match sink {
         Sink::Viewer(url) => builder.connect_grpc_opts(url.as_str()).with_context(|| format!("cannot stream to {url}"))?,

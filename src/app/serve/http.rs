@@ -92,9 +92,8 @@ fn answer(api: &Api, mut rq: tiny_http::Request, body_limit: usize) {
             }
         }
     };
-    let head = method == "HEAD";
     // A client that went away is no failure of the server.
-    let _ = respond(rq, reply, head);
+    let _ = respond(rq, reply);
 }
 
 fn too_large(limit: usize) -> Reply {
@@ -103,8 +102,9 @@ fn too_large(limit: usize) -> Reply {
     r
 }
 
-/// Writes `reply`, with its length (never chunked, so that a download knows its size).
-fn respond(rq: tiny_http::Request, reply: Reply, head: bool) -> std::io::Result<()> {
+/// Writes `reply`, with its length (never chunked, so that a download knows its size); tiny_http
+/// leaves the body out of an answer to `HEAD`.
+fn respond(rq: tiny_http::Request, reply: Reply) -> std::io::Result<()> {
     let mut headers = vec![header("Content-Type", reply.content_type), header("X-Content-Type-Options", "nosniff")];
     headers.extend(reply.headers.iter().map(|(k, v)| header(k, v)));
     let (reader, length): (Box<dyn std::io::Read + Send>, usize) = match reply.body {
@@ -121,11 +121,10 @@ fn respond(rq: tiny_http::Request, reply: Reply, head: bool) -> std::io::Result<
             Ok((f, n)) => (Box::new(f), n),
             Err(e) => {
                 let r = Reply::error(404, format!("cannot read {}: {e}", path.display()));
-                return respond(rq, r, head);
+                return respond(rq, r);
             }
         },
     };
-    let reader: Box<dyn std::io::Read + Send> = if head { Box::new(std::io::empty()) } else { reader };
     let response = tiny_http::Response::new(tiny_http::StatusCode(reply.status), headers, reader, Some(length), None).with_chunked_threshold(usize::MAX);
     rq.respond(response)
 }

@@ -123,8 +123,7 @@ pub fn serve(args: &ServeRequest) -> Result<Outcome> {
     // The runs named at the start: accepted whatever the queue's limit, run in order.
     let mut ids = Vec::new();
     for p in prepared {
-        let request = serde_json::json!({"scenario": p.name(), "seed": p.config.seed, "t_end": p.config.t_end, "controllers": p.config.controllers, "request": "the command line"});
-        ids.push(runs.submit(p, &request, true)?.id);
+        ids.push(runs.submit(p, serde_json::json!("the command line"), true)?.id);
     }
     let mut outcome = Outcome::Completed;
     if !ids.is_empty() {

@@ -100,12 +100,7 @@ pub struct Api {
 impl Api {
     /// The viewer's page pointed at the stream.
     pub fn viewer_path(&self) -> String {
-        let encoded: String = self
-            .grpc_url
-            .bytes()
-            .map(|b| if b.is_ascii_alphanumeric() || b"-._~".contains(&b) { (b as char).to_string() } else { format!("%{b:02X}") })
-            .collect();
-        format!("/viewer/?url={encoded}")
+        crate::io::record::viewer_path(&self.grpc_url)
     }
 }
 
@@ -125,8 +120,9 @@ pub fn handle(api: &Api, rq: &Request) -> Reply {
             Reply { status: 308, content_type: "text/plain", headers: vec![("Location".into(), to)], body: Body::Bytes(Vec::new()) }
         }),
         ["viewer", file] => only(rq, &["GET"], || viewer(api, file)),
-        ["signed-in"] => only(rq, &["GET"], || Reply { status: 200, content_type: "text/html", headers: Vec::new(), body: Body::Viewer(api.viewer.clone(), |v| v.signed_in_html()) }),
-        ["signed-out"] => only(rq, &["GET"], || Reply { status: 200, content_type: "text/html", headers: Vec::new(), body: Body::Viewer(api.viewer.clone(), |v| v.signed_out_html()) }),
+        // The viewer asks for these two at the root.
+        ["signed-in"] => only(rq, &["GET"], || viewer_file(api, "text/html", |v| v.signed_in_html())),
+        ["signed-out"] => only(rq, &["GET"], || viewer_file(api, "text/html", |v| v.signed_out_html())),
         ["api", "openapi.json"] => only(rq, &["GET"], || static_file("application/json", OPENAPI.as_bytes())),
         ["api", "server"] => only(rq, &["GET"], || server_info(api)),
         ["api", "scenarios"] => only(rq, &["GET"], || Reply::json(200, &api.catalogue)),
@@ -185,8 +181,10 @@ fn page(api: &Api, rq: &Request) -> Reply {
     }
 }
 
+/// Picks one file of the viewer's data.
+type Pick = fn(&re_web_viewer_server::WebViewerData) -> &[u8];
+
 fn viewer(api: &Api, file: &str) -> Reply {
-    type Pick = fn(&re_web_viewer_server::WebViewerData) -> &[u8];
     let (content_type, pick): (&'static str, Pick) = match file {
         "" | "index.html" => ("text/html", |v| v.index_html()),
         "favicon.ico" => ("image/x-icon", |v| v.favicon()),
@@ -196,6 +194,11 @@ fn viewer(api: &Api, file: &str) -> Reply {
         "re_viewer_bg.wasm" => ("application/wasm", |v| v.viewer_wasm()),
         _ => return Reply::error(404, format!("the web viewer has no file {file}")),
     };
+    viewer_file(api, content_type, pick)
+}
+
+/// One file of the viewer, with the length header its page reads.
+fn viewer_file(api: &Api, content_type: &'static str, pick: Pick) -> Reply {
     let length = pick(&api.viewer).len();
     Reply { status: 200, content_type, headers: Vec::new(), body: Body::Viewer(api.viewer.clone(), pick) }.with("rerun-final-length", length.to_string())
 }
@@ -231,14 +234,8 @@ fn submit_run(api: &Api, rq: &Request) -> Reply {
         Ok(x) => x,
         Err(e) => return bad_input(&e),
     };
-    let request = json!({
-        "scenario": prepared.name(),
-        "seed": prepared.config.seed,
-        "t_end": prepared.config.t_end,
-        "controllers": prepared.config.controllers,
-        "request": {"scenario": spec.scenario, "toml": spec.toml, "set": spec.set, "controllers": spec.controllers, "seed": spec.seed, "t_end": spec.t_end},
-    });
-    match api.runs.submit(prepared, &request, false) {
+    let asked = json!({"scenario": spec.scenario, "toml": spec.toml, "set": spec.set, "controllers": spec.controllers, "seed": spec.seed, "t_end": spec.t_end});
+    match api.runs.submit(prepared, asked, false) {
         Ok(info) => Reply::json(202, &json!(info)).with("Location", info.urls.this.clone()),
         Err(e) => match e.downcast::<Refusal>() {
             Ok(r) => refused(Err(r)),

@@ -70,6 +70,17 @@ pub enum Status {
 }
 
 impl Status {
+    /// Its name, as the API writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Queued => "queued",
+            Status::Running => "running",
+            Status::Done => "done",
+            Status::Failed => "failed",
+            Status::Cancelled => "cancelled",
+        }
+    }
+
     /// Whether the run has ended (its state will not change again).
     pub fn is_final(self) -> bool {
         matches!(self, Status::Done | Status::Failed | Status::Cancelled)
@@ -127,7 +138,7 @@ impl RunInfo {
     /// One line for a terminal: the run, its state, and each controller's verdict and final
     /// distance once it has them.
     pub fn line(&self) -> String {
-        let status = serde_json::to_value(self.status).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default();
+        let status = self.status.name();
         let verdicts: Vec<String> = self.summary.as_ref().and_then(|s| s["runs"].as_array().cloned()).unwrap_or_default().iter().map(|r| {
             let mark = if r["success"].as_bool() == Some(true) { "reached" } else { "missed" };
             format!("{} {mark} (final distance {})", r["controller"].as_str().unwrap_or("?"), r["final_distance"].as_f64().map_or("-".into(), |d| format!("{d:.4}")))
@@ -197,7 +208,6 @@ struct Table {
     /// Places in the queue taken by submissions whose folders are being made.
     reserved: usize,
     next: u64,
-    running: usize,
     closing: bool,
 }
 
@@ -285,9 +295,11 @@ impl Runs {
             .collect()
     }
 
-    /// Queues `prepared` (checked); `request` is kept beside its files. A full queue refuses it
-    /// unless `force` (the runs named on the command line).
-    pub fn submit(&self, prepared: Prepared, request: &serde_json::Value, force: bool) -> Result<RunInfo, anyhow::Error> {
+    /// Queues `prepared` (checked); `asked` (the request as it came) is kept beside its files in
+    /// `request.json`, with the scenario, seed, horizon and controllers it resolved to (what a
+    /// restart says of a run that never ended). A full queue refuses it unless `force` (the runs
+    /// named on the command line).
+    pub fn submit(&self, prepared: Prepared, asked: serde_json::Value, force: bool) -> Result<RunInfo, anyhow::Error> {
         let mut table = self.lock();
         if table.closing {
             return Err(Refusal::Conflict("the server is stopping; it takes no more runs".into()).into());
@@ -305,7 +317,9 @@ impl Runs {
         drop(table);
         let id = id_of(n);
         let dir = self.out.join(&id);
-        let made = create_dir(&dir).and_then(|()| write_json(&dir.join("request.json"), request));
+        let c = &prepared.config;
+        let request = serde_json::json!({"scenario": prepared.name(), "seed": c.seed, "t_end": c.t_end, "controllers": c.controllers, "request": asked});
+        let made = create_dir(&dir).and_then(|()| write_json(&dir.join("request.json"), &request));
         let mut table = self.lock();
         table.reserved -= 1;
         drop(table);
@@ -377,7 +391,7 @@ impl Runs {
     /// How many runs wait and how many run.
     pub fn load(&self) -> (usize, usize) {
         let table = self.lock();
-        (table.queue.len(), table.running)
+        (table.queue.len(), table.entries.values().filter(|e| e.info.status == Status::Running).count())
     }
 
     /// Cancels a run: a queued one ends `cancelled` at once, a running one stops at its next step
@@ -394,12 +408,7 @@ impl Runs {
         match e.info.status {
             Status::Queued => {
                 table.queue.retain(|k| *k != n);
-                let e = table.entries.get_mut(&n).expect("present");
-                e.prepared = None;
-                e.info.status = Status::Cancelled;
-                e.info.finished = Some(now());
-                e.info.error = Some("cancelled before it started".into());
-                let info = e.info.clone();
+                let info = cancel_queued(table.entries.get_mut(&n).expect("present"), "cancelled before it started");
                 drop(table);
                 self.persist(&info);
                 self.changed.notify_all();
@@ -409,7 +418,7 @@ impl Runs {
                 e.cancel.store(true, Ordering::SeqCst);
                 Ok(view(e))
             }
-            _ => Err(Refusal::Conflict(format!("run {id} has already ended ({})", serde_json::to_value(e.info.status).unwrap_or_default().as_str().unwrap_or("?")))),
+            status => Err(Refusal::Conflict(format!("run {id} has already ended ({})", status.name()))),
         }
     }
 
@@ -446,11 +455,7 @@ impl Runs {
         let mut ended = Vec::new();
         for n in queued {
             if let Some(e) = table.entries.get_mut(&n) {
-                e.prepared = None;
-                e.info.status = Status::Cancelled;
-                e.info.finished = Some(now());
-                e.info.error = Some("cancelled before it started: the server stopped".into());
-                ended.push(e.info.clone());
+                ended.push(cancel_queued(e, "cancelled before it started: the server stopped"));
             }
         }
         drop(table);
@@ -489,7 +494,6 @@ impl Runs {
                 }
                 table = self.changed.wait(table).unwrap_or_else(|e| e.into_inner());
             };
-            table.running += 1;
             let e = table.entries.get_mut(&n).expect("a queued run is in the table");
             let prepared = e.prepared.take().expect("a queued run keeps its scenario");
             e.info.status = Status::Running;
@@ -499,7 +503,6 @@ impl Runs {
             let info = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.pool.install(|| self.execute(n, prepared, cancel, &reached))))
                 .unwrap_or_else(|_| Err(anyhow::anyhow!("internal error while running (this is a bug; the message is on the server's standard error)")));
             let mut table = self.lock();
-            table.running -= 1;
             let e = table.entries.get_mut(&n).expect("a running run is in the table");
             e.info.t = slowest(&reached);
             e.info.finished = Some(now());
@@ -534,11 +537,8 @@ impl Runs {
         p.settings.interrupt = Stop::on_signal().or(cancel.clone());
         // The viewer is a convenience: a stream that cannot be opened or delivered is said on
         // standard error, and the run and its files go on.
-        // The scenario's live id and the run's, so that two runs of one scenario and seed are two
-        // recordings in the viewer.
-        let options = crate::io::record::RecordOptions { seed: p.config.seed, ..Default::default() };
-        let recording_id = format!("{}-{id}", crate::io::record::live_recording_id(p.name(), &options));
-        let live = self.sink.as_ref().and_then(|sink| match open_as(sink, &p, Some(&recording_id)) {
+        // Tagged with the run's id: two runs of one scenario and seed are two recordings in the viewer.
+        let live = self.sink.as_ref().and_then(|sink| match open_as(sink, &p, Some(&id)) {
             Ok(live) => Some(live),
             Err(e) => {
                 eprintln!("synseek: run {id}: not streamed: {}", crate::error::one_line(&e));
@@ -577,6 +577,15 @@ impl Runs {
             table.evicted.push(n);
         }
     }
+}
+
+/// Ends a queued run `cancelled` with `why`; returns its state.
+fn cancel_queued(e: &mut Entry, why: &str) -> RunInfo {
+    e.prepared = None;
+    e.info.status = Status::Cancelled;
+    e.info.finished = Some(now());
+    e.info.error = Some(why.to_string());
+    e.info.clone()
 }
 
 /// Simulating yields to answering: the workers and their pool run at nice 10, so that a poll of a
