@@ -188,9 +188,12 @@ pub struct Files {
 /// Writes the files of one scenario's finished runs into `out`, each whole or not at all: the
 /// arcs, the recording, and the summary last (so a summary means that the rest is there).
 pub fn write_files(out: &std::path::Path, p: &Prepared, summary: &ScenarioSummary, traces: &[crate::simulation::trace::Trace], files: &Files) -> anyhow::Result<()> {
-    for &format in &files.export {
-        let traces: Vec<_> = traces.iter().collect();
-        crate::io::export::write_arcs(out, &crate::io::export::arcs_of_runs(p.name(), p.config.seed, &traces), format)?;
+    if !files.export.is_empty() {
+        // Built once, written in each format.
+        let arcs = crate::io::export::arcs_of_runs(p.name(), p.config.seed, &traces.iter().collect::<Vec<_>>());
+        for &format in &files.export {
+            crate::io::export::write_arcs(out, &arcs, format)?;
+        }
     }
     if files.recording {
         let path = out.join(format!("{}.rrd", p.name()));

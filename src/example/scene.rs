@@ -133,16 +133,18 @@ pub fn sphere_wireframe() -> Vec<Vec<[f32; 3]>> {
     lines
 }
 
-/// The cylinder S1 × [0, `height`] of Fig. 1 (z up): 5 rings and 8 rulings.
-pub fn cylinder_wireframe(height: f32) -> Vec<Vec<[f32; 3]>> {
+/// The cylinder S1 × [0, `height`] of Fig. 1 (z up): 5 rings, and 8 rulings.
+pub fn cylinder_wireframe(height: f32) -> (Vec<Vec<[f32; 3]>>, Vec<Vec<[f32; 3]>>) {
     let tau = std::f32::consts::TAU;
     let ring = |h: f32| (0..=72).map(|k| [(tau * k as f32 / 72.0).cos(), (tau * k as f32 / 72.0).sin(), h]).collect::<Vec<_>>();
-    let mut lines: Vec<Vec<[f32; 3]>> = (0..=4).map(|k| ring(height * k as f32 / 4.0)).collect();
-    lines.extend((0..8).map(|k| {
-        let a = tau * k as f32 / 8.0;
-        vec![[a.cos(), a.sin(), 0.0], [a.cos(), a.sin(), height]]
-    }));
-    lines
+    let rings = (0..=4).map(|k| ring(height * k as f32 / 4.0)).collect();
+    let rulings = (0..8)
+        .map(|k| {
+            let a = tau * k as f32 / 8.0;
+            vec![[a.cos(), a.sin(), 0.0], [a.cos(), a.sin(), height]]
+        })
+        .collect();
+    (rings, rulings)
 }
 
 /// The paper's red (its hybrid law).
@@ -161,11 +163,35 @@ pub struct Scene {
     pub rigid_body: bool,
 }
 
+impl Scene {
+    /// The points its items are drawn through (curves' and polygons' vertices, markers), for the
+    /// extent of a view.
+    pub fn points(&self) -> impl Iterator<Item = [f32; 3]> + '_ {
+        self.items.iter().flat_map(|item| match item {
+            SceneItem::Curve { points, .. } | SceneItem::Polygon { points, .. } => points.clone(),
+            SceneItem::Marker { position, .. } => vec![*position],
+            SceneItem::Sphere { .. } => Vec::new(),
+        })
+    }
+}
+
+/// The square (x0, x1, y0, y1) around the finite ones of `points` in the plane, `margin` times
+/// their extent wide, and at least `2 min_half`.
+pub fn square_window(points: impl Iterator<Item = [f32; 3]>, margin: f64, min_half: f64) -> (f64, f64, f64, f64) {
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for p in points.filter(|p| p[0].is_finite() && p[1].is_finite()) {
+        (x0, x1, y0, y1) = (x0.min(p[0] as f64), x1.max(p[0] as f64), y0.min(p[1] as f64), y1.max(p[1] as f64));
+    }
+    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+    let half = ((x1 - x0).max(y1 - y0) / 2.0 * margin).max(min_half);
+    (cx - half, cx + half, cy - half, cy + half)
+}
+
 /// Colour of each controller's path, the same in every view and series.
 pub fn controller_color(controller: &str) -> Rgba {
     match controller {
-        "hybrid" => [220, 50, 47, 255],       // red, as in the paper's figures
-        "nonhybrid" => [38, 139, 210, 255],   // blue, as in the paper's figures
+        "hybrid" => PAPER_RED,
+        "nonhybrid" => PAPER_BLUE,
         "averaged" => [133, 153, 0, 255],     // green: the ideal reference
         "synergistic" => [108, 113, 196, 255], // violet: the model-based baseline
         "fixed-mode" => [211, 54, 130, 255],  // magenta: the ablation of the q-logic

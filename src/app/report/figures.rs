@@ -12,7 +12,7 @@ use std::path::Path;
 use anyhow::{Result, anyhow};
 use plotters::prelude::*;
 
-use crate::example::scene::{Projection, Scene, SceneItem, controller_color};
+use crate::example::scene::{Projection, Scene, SceneItem, controller_color, square_window};
 use crate::simulation::trace::Trace;
 
 pub(super) fn rgb(c: [u8; 4]) -> RGBColor {
@@ -28,29 +28,12 @@ fn project(kind: Projection, p: &[f32; 3]) -> (f64, f64) {
 }
 
 /// The figure's square window: the sphere projection's disk, or the scene's extent in the plane.
-pub(super) fn window(kind: Projection, scene: &Scene, traces: &[Trace]) -> (f64, f64, f64, f64) {
+pub(super) fn window<'a>(kind: Projection, scene: &Scene, traces: impl IntoIterator<Item = &'a Trace>) -> (f64, f64, f64, f64) {
     if kind == Projection::SphereSide {
         return (-1.15, 1.15, -1.15, 1.15);
     }
-    let mut pts: Vec<(f64, f64)> = traces.iter().flat_map(|t| t.position.iter().map(|p| (p[0] as f64, p[1] as f64))).collect();
-    for item in &scene.items {
-        match item {
-            SceneItem::Curve { points, .. } | SceneItem::Polygon { points, .. } => pts.extend(points.iter().map(|p| (p[0] as f64, p[1] as f64))),
-            SceneItem::Marker { position, .. } => pts.push((position[0] as f64, position[1] as f64)),
-            SceneItem::Sphere { .. } => {}
-        }
-    }
-    let finite = pts.iter().filter(|p| p.0.is_finite() && p.1.is_finite());
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for &(x, y) in finite {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
-    }
-    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
-    let half = ((x1 - x0).max(y1 - y0) / 2.0 * 1.1).max(0.5);
-    (cx - half, cx + half, cy - half, cy + half)
+    let paths = traces.into_iter().flat_map(|t| t.position.iter().copied());
+    square_window(paths.chain(scene.points()), 1.1, 0.5)
 }
 
 /// Writes the figure of one example's runs to `path`.

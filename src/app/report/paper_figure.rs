@@ -11,7 +11,6 @@ use plotters::prelude::*;
 
 use super::figures::{Area, draw_scene, window};
 use crate::example::scene::{PAPER_BLUE, PAPER_RED, Projection, cylinder_wireframe, paper_pair, sphere_wireframe};
-use crate::math::level_sets::{Grid, polylines};
 use crate::simulation::scenario::Prepared;
 use crate::simulation::trace::Trace;
 
@@ -127,8 +126,13 @@ fn cylinder(area: &Area, runs: &[(&Trace, RGBColor)], p: &Prepared, t_end: f64) 
     });
     chart.configure_axes().label_style(("sans-serif", 11)).max_light_lines(0).draw()?;
     // The wireframe has z up to 1; the chart's second axis is time.
-    for line in cylinder_wireframe(1.0) {
-        chart.draw_series(LineSeries::new(line.iter().map(|q| (q[0] as f64, q[2] as f64 * t_end, q[1] as f64)), GREY.stroke_width(1)))?;
+    let (rings, rulings) = cylinder_wireframe(1.0);
+    let lift = |line: &Vec<[f32; 3]>| line.iter().map(|q| (q[0] as f64, q[2] as f64 * t_end, q[1] as f64)).collect::<Vec<_>>();
+    for line in &rings {
+        chart.draw_series(LineSeries::new(lift(line), GREY.stroke_width(1)))?;
+    }
+    for line in &rulings {
+        chart.draw_series(LineSeries::new(lift(line), GREY.mix(0.5).stroke_width(1)))?;
     }
     let target = p.example.display(&p.example.target_state());
     let (tx, ty) = (target[0] as f64, target[1] as f64);
@@ -146,9 +150,8 @@ fn cylinder(area: &Area, runs: &[(&Trace, RGBColor)], p: &Prepared, t_end: f64) 
 /// and the target, arrows along each path (the heading where the trace has one, else the
 /// direction of travel).
 fn plane(area: &Area, runs: &[(&Trace, RGBColor)], p: &Prepared) -> Result<(), Err> {
-    let traces: Vec<Trace> = runs.iter().map(|(t, _)| (*t).clone()).collect();
     let scene = p.scene();
-    let (x0, x1, y0, y1) = window(Projection::Plane, &scene, &traces);
+    let (x0, x1, y0, y1) = window(Projection::Plane, &scene, runs.iter().map(|(t, _)| *t));
     let q0 = p.config.q0;
     let mut chart = ChartBuilder::on(area)
         .caption(format!("the plane; dashed: level sets of V_{q0}"), ("sans-serif", 16))
@@ -158,11 +161,8 @@ fn plane(area: &Area, runs: &[(&Trace, RGBColor)], p: &Prepared) -> Result<(), E
         .build_cartesian_2d(x0..x1, y0..y1)?;
     chart.configure_mesh().disable_mesh().x_desc("z1").y_desc("z2").light_line_style(TRANSPARENT).label_style(("sans-serif", 11)).draw()?;
     // The level sets, from the example's own family (none if it has no planar states).
-    let grid = Grid::sample((x0, x1), (y0, y1), 140, |xs, ys| p.example.potential_grid(q0, xs, ys).unwrap_or_else(|| vec![f64::NAN; xs.len() * ys.len()]));
-    for level in grid.levels(12, 0.6) {
-        for line in polylines(&grid.level_set(level)) {
-            chart.draw_series(DashedLineSeries::new(line, 5, 4, GREY.stroke_width(1)))?;
-        }
+    for line in p.level_sets((x0, x1), (y0, y1), 140) {
+        chart.draw_series(DashedLineSeries::new(line, 5, 4, GREY.stroke_width(1)))?;
     }
     draw_scene(&mut chart, Projection::Plane, &scene)?;
     let arrow = (x1 - x0) * 0.025;

@@ -37,7 +37,9 @@ pub fn log_paper(rec: &RecordingStream, paper: &PaperView, traces: &[Trace]) -> 
         PaperLayout::Cylinder => {
             let t_end = traces.iter().filter_map(|t| t.t.last().copied()).fold(0.0, f64::max).max(1e-9);
             let lift = |t: f64, p: &[f32; 3]| [p[0], p[1], (t / t_end) as f32 * CYLINDER_HEIGHT];
-            log_strips(rec, "/paper/cylinder/frame", SceneDim::Three, &cylinder_wireframe(CYLINDER_HEIGHT), thin, color(GREY), 0.0)?;
+            let (mut frame, rulings) = cylinder_wireframe(CYLINDER_HEIGHT);
+            frame.extend(rulings);
+            log_strips(rec, "/paper/cylinder/frame", SceneDim::Three, &frame, thin, color(GREY), 0.0)?;
             let [x, y, _] = paper.target_shown;
             log_strips(rec, "/paper/cylinder/target", SceneDim::Three, &[vec![[x, y, 0.0], [x, y, CYLINDER_HEIGHT]]], path, color([0, 0, 0, 255]), 0.0)?;
             for (t, rgba) in drawn(traces) {

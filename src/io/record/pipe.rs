@@ -33,10 +33,7 @@ impl<W: Write> Pipe<W> {
             .enabled(true) // a stream was asked for: ignore the RERUN environment variable
             .with_blueprint(super::layout(scene, traces, options.paper.as_ref()))
             .memory()?;
-        super::log_to_stream(&rec, scenario, scene, traces)?;
-        if let Some(paper) = &options.paper {
-            super::paper::log_paper(&rec, paper, traces)?;
-        }
+        super::log_to_stream(&rec, scenario, scene, traces, options.paper.as_ref())?;
         rec.flush_blocking()?;
         drop(rec);
         for msg in storage.take() {

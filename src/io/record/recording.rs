@@ -56,20 +56,19 @@ pub fn write_recording(
         &options.application_id,
         &options.recording_id(scenario),
         super::layout(scene, traces, options.paper.as_ref()),
-        |rec| {
-            log_to_stream(rec, scenario, scene, traces)?;
-            options.paper.as_ref().map_or(Ok(()), |paper| super::paper::log_paper(rec, paper, traces))
-        },
+        |rec| log_to_stream(rec, scenario, scene, traces, options.paper.as_ref()),
     )
 }
 
-/// Logs the scene and every run to `rec`, whatever its sink (file, live viewer, memory), so that
-/// saving and streaming share one description of the recording. The blueprint is not sent here.
+/// Logs the scene and every run to `rec`, whatever its sink (file, pipe, memory), so that saving
+/// and streaming share one description of the recording; with `paper`, also what the tab "as in
+/// the paper" draws. The blueprint is not sent here.
 pub fn log_to_stream(
     rec: &RecordingStream,
     scenario: &str,
     scene: &Scene,
     traces: &[Trace],
+    paper: Option<&crate::example::scene::PaperView>,
 ) -> Result<()> {
     for (k, trace) in traces.iter().enumerate() {
         check(trace).with_context(|| format!("scenario {scenario}: trace {k} is inconsistent"))?;
@@ -85,7 +84,7 @@ pub fn log_to_stream(
         log_trace(rec, scene, trace)
             .with_context(|| format!("scenario {scenario}: logging {}", trace.controller))?;
     }
-    Ok(())
+    paper.map_or(Ok(()), |paper| super::paper::log_paper(rec, paper, traces))
 }
 
 /// Every column of a trace must have one value per sample, or the recorded rows would be shifted.
@@ -234,7 +233,7 @@ mod tests {
         let mut tr = arc_trace("hybrid", 10, 0.0, 1.0);
         tr.q.pop();
         let (rec, _storage) = rerun::RecordingStreamBuilder::new("synseek").memory().unwrap();
-        let err = log_to_stream(&rec, "circle", &circle_scene(), &[tr]).unwrap_err();
+        let err = log_to_stream(&rec, "circle", &circle_scene(), &[tr], None).unwrap_err();
         assert!(
             format!("{err:#}").contains("column q has 9 values for 10 samples"),
             "{err:#}"
@@ -243,7 +242,7 @@ mod tests {
             arc_trace("hybrid", 10, 0.0, 1.0),
             arc_trace("hybrid", 10, 0.0, 1.0),
         ];
-        assert!(log_to_stream(&rec, "circle", &circle_scene(), &twice).is_err());
+        assert!(log_to_stream(&rec, "circle", &circle_scene(), &twice, None).is_err());
     }
 
     #[test]

@@ -12,7 +12,7 @@ use super::{Checker, Dimensions, ScenarioConfig, Source, validate_common};
 use crate::math::controller::{Law, MinimumSeeking, Oscillator};
 use crate::error::{InputError, refuse};
 use crate::math::hybrid::{Priority, SolverOptions};
-use crate::example::scene::{PaperLayout, PaperView, Scene};
+use crate::example::scene::{PaperLayout, PaperView, Scene, square_window};
 use crate::simulation::{RunOutput, RunSettings, Runnable};
 
 /// The longest scenario name: its outputs' names (the longest, a Monte Carlo shard's temporary
@@ -87,15 +87,22 @@ impl Prepared {
         let target = self.example.target_state();
         let mut level_sets = Vec::new();
         if layout == PaperLayout::Plane {
-            let ((x0, x1), (y0, y1)) = extent(&self.scene(), self.example.display(&self.example.initial_state()));
-            let grid = crate::math::level_sets::Grid::sample((x0, x1), (y0, y1), 120, |xs, ys| {
-                self.example.potential_grid(self.config.q0, xs, ys).unwrap_or_else(|| vec![f64::NAN; xs.len() * ys.len()])
-            });
-            for level in grid.levels(12, 0.6) {
-                level_sets.extend(crate::math::level_sets::polylines(&grid.level_set(level)).into_iter().map(|l| l.into_iter().map(|(x, y)| [x as f32, y as f32, 0.0]).collect()));
-            }
+            // Around the scene and the start, with room for paths that swing wider.
+            let start = self.example.display(&self.example.initial_state());
+            let (x0, x1, y0, y1) = square_window(self.scene().points().chain([start]), 1.6, 1.0);
+            level_sets = self.level_sets((x0, x1), (y0, y1), 120).into_iter().map(|l| l.into_iter().map(|(x, y)| [x as f32, y as f32, 0.0]).collect()).collect();
         }
         PaperView { layout, level_sets, initial: self.example.initial_state(), target_shown: self.example.display(&target), target }
+    }
+
+    /// The level sets of V_{q(0)} over [x0, x1] × [y0, y1] in the plane, sampled `n` × `n`, as
+    /// polylines: 12 levels up to the 60% quantile of V there (none if the example has no planar
+    /// states, see `Example::from_display`).
+    pub fn level_sets(&self, x: (f64, f64), y: (f64, f64), n: usize) -> Vec<Vec<(f64, f64)>> {
+        let grid = crate::math::level_sets::Grid::sample(x, y, n, |xs, ys| {
+            self.example.potential_grid(self.config.q0, xs, ys).unwrap_or_else(|| vec![f64::NAN; xs.len() * ys.len()])
+        });
+        grid.levels(12, 0.6).into_iter().flat_map(|level| crate::math::level_sets::polylines(&grid.level_set(level))).collect()
     }
 
     /// How this scenario's recordings are identified and laid out (with the "as in the paper" tab).
@@ -104,26 +111,6 @@ impl Prepared {
     }
 }
 
-/// A square window around the scene's items and the start, with room around them (the paths
-/// swing wider than the scene).
-fn extent(scene: &Scene, start: [f32; 3]) -> ((f64, f64), (f64, f64)) {
-    use crate::example::scene::SceneItem;
-    let mut pts: Vec<[f32; 3]> = vec![start];
-    for item in &scene.items {
-        match item {
-            SceneItem::Curve { points, .. } | SceneItem::Polygon { points, .. } => pts.extend(points),
-            SceneItem::Marker { position, .. } => pts.push(*position),
-            SceneItem::Sphere { .. } => {}
-        }
-    }
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for p in pts.iter().filter(|p| p[0].is_finite() && p[1].is_finite()) {
-        (x0, x1, y0, y1) = (x0.min(p[0] as f64), x1.max(p[0] as f64), y0.min(p[1] as f64), y1.max(p[1] as f64));
-    }
-    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
-    let half = ((x1 - x0).max(y1 - y0) * 0.8).max(1.0);
-    ((cx - half, cx + half), (cy - half, cy + half))
-}
 
 /// Checks a parsed scenario and builds it: the example's own checks (its registered builder),
 /// then the checks every example shares.
