@@ -13,8 +13,7 @@ pub mod test_models;
 
 pub use arc::{ArcRow, HybridArc};
 pub use observer::{NoObserver, Observer};
-pub use solver::{Priority, Solution, SolverOptions, simulate};
-pub(crate) use solver::rk4_step;
+pub use solver::{FlowStep, Next, Priority, Solution, SolverOptions, Stepper, rk4_step, simulate};
 pub use termination::Termination;
 
 use nalgebra::SVector;

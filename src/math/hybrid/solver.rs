@@ -144,112 +144,192 @@ where
     H: HybridSystem<N>,
     O: Observer<N, H::Discrete>,
 {
-    let mut time = HybridTime { t: 0.0, j: 0 };
-    let mut s = State { x: sys.retract(&s0.x), d: s0.d };
-    let mut steps = 0u64;
-    let mut recent_jumps: VecDeque<f64> = VecDeque::with_capacity(opts.zeno_jumps + 1);
-    let mut cached: Option<(f64, f64)> = None;
-    // The jump decided at the end of the last flow step (a located crossing): its image and the
-    // image's guards, so that neither is computed twice.
-    let mut located: Option<(State<N, H::Discrete>, (f64, f64))> = None;
-    // `next_scheduled` as last asked, with the jump count it was asked at.
-    let mut scheduled: Option<(u64, Option<f64>)> = None;
-    observer.start(time, &s);
-
-    let termination = loop {
-        if observer.should_stop() {
-            break Termination::Interrupted { t: time.t };
-        }
-        if !is_finite(&s.x, opts.divergence_bound) {
-            break Termination::NonFinite { t: time.t };
-        }
-        let pending = located.take();
-        // The guards at the end of the last flow step are those of this state: reuse them.
-        let (g_c, g_d) = cached.take().unwrap_or_else(|| sys.guards(time.t, &s));
-        let (in_c, in_d) = (g_c >= 0.0, g_d >= 0.0);
-        if pending.is_some() || (in_d && (opts.priority == Priority::Jump || !in_c)) {
-            if time.j >= opts.j_max {
-                break Termination::JumpsReached;
+    let mut run = Stepper::start(sys, s0, observer);
+    loop {
+        match run.advance(sys, opts, observer) {
+            Next::Flow(step) => {
+                let x = rk4_step(sys, step.t, &run.state().x, &run.state().d, step.h);
+                let guards = sys.guards(step.t_next, &State { x, d: run.state().d });
+                run.flowed(sys, opts, observer, x, guards);
             }
-            let (after, after_guards) = match pending {
-                Some((after, g)) => (after, Some(g)),
-                None => (sys.jump_map(time.t, &s), None),
-            };
-            observer.jump(time, &s, &after);
-            s = after;
-            time.j += 1;
-            cached = after_guards;
-            recent_jumps.push_back(time.t);
-            if recent_jumps.len() > opts.zeno_jumps {
-                let oldest = recent_jumps.pop_front().unwrap_or(time.t);
-                if time.t - oldest <= opts.zeno_window {
-                    break Termination::Zeno {
-                        t: time.t,
-                        jumps: opts.zeno_jumps,
-                        window: opts.zeno_window,
-                    };
+            Next::Done(solution) => return solution,
+        }
+    }
+}
+
+/// A flow step that [`Stepper::advance`] asks for: RK4 of length `h` from the current state at
+/// `t`, ending at `t_next` (which `t + h` need not equal to the last bit). `begin_step(t, h)` has
+/// been called.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlowStep {
+    /// The step's start.
+    pub t: f64,
+    /// Its length.
+    pub h: f64,
+    /// Its end, where the guards are evaluated.
+    pub t_next: f64,
+}
+
+/// What a solution in progress needs next.
+#[derive(Debug, Clone)]
+pub enum Next<const N: usize, Dsc> {
+    /// A flow step, to be computed and handed to [`Stepper::flowed`].
+    Flow(FlowStep),
+    /// The solution has ended.
+    Done(Solution<N, Dsc>),
+}
+
+/// [`simulate`] as a machine that stops before each plain flow step, so that the steps of many
+/// solutions can be computed together (the ensembles of `simulation::lanes`, one solution per
+/// SIMD lane) while everything else, jumps and their location included, runs here, the same for
+/// all. Fed with `rk4_step` and `guards` of the step it asks for, it is [`simulate`] exactly.
+#[derive(Debug, Clone)]
+pub struct Stepper<const N: usize, Dsc> {
+    time: HybridTime,
+    s: State<N, Dsc>,
+    steps: u64,
+    recent_jumps: VecDeque<f64>,
+    /// The guards at the end of the last flow step, which are those of the current state.
+    cached: Option<(f64, f64)>,
+    /// The jump decided at the end of the last flow step (a located crossing): its image and the
+    /// image's guards, so that neither is computed twice.
+    located: Option<(State<N, Dsc>, (f64, f64))>,
+    /// `next_scheduled` as last asked, with the jump count it was asked at.
+    scheduled: Option<(u64, Option<f64>)>,
+    /// The step asked for: it, whether it starts in D, whether it ends on a scheduled instant.
+    asked: Option<(FlowStep, bool, bool)>,
+}
+
+impl<const N: usize, Dsc: Copy + PartialEq + std::fmt::Debug> Stepper<N, Dsc> {
+    /// A solution of `sys` from `s0` at (0, 0) (retracted onto the manifold), started on `observer`.
+    pub fn start<H, O>(sys: &H, s0: State<N, Dsc>, observer: &mut O) -> Self
+    where
+        H: HybridSystem<N, Discrete = Dsc>,
+        O: Observer<N, Dsc>,
+    {
+        let time = HybridTime { t: 0.0, j: 0 };
+        let s = State { x: sys.retract(&s0.x), d: s0.d };
+        observer.start(time, &s);
+        Stepper { time, s, steps: 0, recent_jumps: VecDeque::new(), cached: None, located: None, scheduled: None, asked: None }
+    }
+
+    /// The current state.
+    pub fn state(&self) -> &State<N, Dsc> {
+        &self.s
+    }
+
+    /// Takes the jumps that are due and checks the termination causes, up to the next flow step
+    /// (after `begin_step`) or the end.
+    pub fn advance<H, O>(&mut self, sys: &H, opts: &SolverOptions, observer: &mut O) -> Next<N, Dsc>
+    where
+        H: HybridSystem<N, Discrete = Dsc>,
+        O: Observer<N, Dsc>,
+    {
+        assert!(self.asked.is_none(), "the last flow step asked for was not handed back");
+        let (time, s) = (&mut self.time, &mut self.s);
+        let termination = loop {
+            if observer.should_stop() {
+                break Termination::Interrupted { t: time.t };
+            }
+            if !is_finite(&s.x, opts.divergence_bound) {
+                break Termination::NonFinite { t: time.t };
+            }
+            let pending = self.located.take();
+            // The guards at the end of the last flow step are those of this state: reuse them.
+            let (g_c, g_d) = self.cached.take().unwrap_or_else(|| sys.guards(time.t, s));
+            let (in_c, in_d) = (g_c >= 0.0, g_d >= 0.0);
+            if pending.is_some() || (in_d && (opts.priority == Priority::Jump || !in_c)) {
+                if time.j >= opts.j_max {
+                    break Termination::JumpsReached;
+                }
+                let (after, after_guards) = match pending {
+                    Some((after, g)) => (after, Some(g)),
+                    None => (sys.jump_map(time.t, s), None),
+                };
+                observer.jump(*time, s, &after);
+                *s = after;
+                time.j += 1;
+                self.cached = after_guards;
+                self.recent_jumps.push_back(time.t);
+                if self.recent_jumps.len() > opts.zeno_jumps {
+                    let oldest = self.recent_jumps.pop_front().unwrap_or(time.t);
+                    if time.t - oldest <= opts.zeno_window {
+                        break Termination::Zeno { t: time.t, jumps: opts.zeno_jumps, window: opts.zeno_window };
+                    }
+                }
+                continue;
+            }
+            if !in_c {
+                break Termination::LeftDomain { t: time.t };
+            }
+            if time.t >= opts.t_end {
+                break Termination::TimeReached;
+            }
+
+            // One flow step to the next point k·h of the global grid (so that runs with the same
+            // step sample at the same instants even after a jump inside a step), cut short to
+            // land exactly on t_end or on the next scheduled change.
+            let mut t_next = grid_after(time.t, opts.step).min(opts.t_end);
+            let mut on_schedule = false;
+            // The next scheduled instant only changes once it is reached, or with a jump.
+            if self.scheduled.is_none_or(|(since, ts)| since != time.j || ts.is_some_and(|ts| time.t >= ts)) {
+                self.scheduled = Some((time.j, sys.next_scheduled(time.t)));
+            }
+            if let Some((_, Some(ts))) = self.scheduled {
+                if ts <= t_next {
+                    t_next = ts;
+                    on_schedule = true;
                 }
             }
-            continue;
-        }
-        if !in_c {
-            break Termination::LeftDomain { t: time.t };
-        }
-        if time.t >= opts.t_end {
-            break Termination::TimeReached;
-        }
+            let h = t_next - time.t;
+            sys.begin_step(time.t, h);
+            let step = FlowStep { t: time.t, h, t_next };
+            self.asked = Some((step, in_d, on_schedule));
+            return Next::Flow(step);
+        };
+        observer.finish(*time, s, &termination);
+        Next::Done(Solution { time: *time, state: *s, termination, steps: self.steps })
+    }
 
-        // One flow step to the next point k·h of the global grid (so that runs with the same step
-        // sample at the same instants even after a jump inside a step), cut short to land exactly
-        // on t_end or on the next scheduled change.
-        let mut t_next = grid_after(time.t, opts.step).min(opts.t_end);
-        let mut on_schedule = false;
-        // The next scheduled instant only changes once it is reached, or with a jump.
-        if scheduled.is_none_or(|(since, ts)| since != time.j || ts.is_some_and(|ts| time.t >= ts)) {
-            scheduled = Some((time.j, sys.next_scheduled(time.t)));
-        }
-        if let Some((_, Some(ts))) = scheduled {
-            if ts <= t_next {
-                t_next = ts;
-                on_schedule = true;
-            }
-        }
-        let h = t_next - time.t;
-        sys.begin_step(time.t, h);
-        let mut x_next = rk4_step(sys, time.t, &s.x, &s.d, h);
-        steps += 1;
+    /// Ends the flow step [`Self::advance`] asked for, given its RK4 result `x_next` and the
+    /// guards `end` there: locates a jump inside the step, if the flow entered D.
+    pub fn flowed<H, O>(&mut self, sys: &H, opts: &SolverOptions, observer: &mut O, mut x_next: SVector<f64, N>, end: (f64, f64))
+    where
+        H: HybridSystem<N, Discrete = Dsc>,
+        O: Observer<N, Dsc>,
+    {
+        let (FlowStep { h, mut t_next, .. }, in_d, on_schedule) = self.asked.take().expect("a flow step was asked for");
+        let (time, s) = (&mut self.time, &mut self.s);
+        self.steps += 1;
         let next = State { x: x_next, d: s.d };
-        let end = sys.guards(t_next, &next);
-        cached = Some(end);
+        self.cached = Some(end);
         // A step cut at a scheduled instant ends in D by the schedule alone unless the state
         // entered D too: only then is there a crossing inside the step to locate. (Locating it
         // anyway ends on the step's end after some 35 trial steps, with the same jump.)
         let entered = end.1 >= 0.0 && !in_d && (!on_schedule || sys.state_jump_guard(t_next, &next) >= 0.0);
         if entered {
             // The flow entered D inside this step: move to the crossing.
-            let (sigma_a, sigma_b) = locate_crossing(sys, time.t, &s, h, opts.event_tolerance);
+            let (sigma_a, sigma_b) = locate_crossing(sys, time.t, s, h, opts.event_tolerance);
             if sigma_b < h {
                 t_next = time.t + sigma_b;
                 x_next = rk4_step(sys, time.t, &s.x, &s.d, sigma_b);
-                cached = None;
+                self.cached = None;
             }
             let b = State { x: x_next, d: s.d };
-            let guards_b = cached.unwrap_or_else(|| sys.guards(t_next, &b));
-            cached = Some(guards_b);
+            let guards_b = self.cached.unwrap_or_else(|| sys.guards(t_next, &b));
+            self.cached = Some(guards_b);
             if guards_b.1 >= 0.0 && (opts.priority == Priority::Jump || guards_b.0 < 0.0) {
-                let jump = place_jump(sys, time.t, &s, (sigma_a, sigma_b), (t_next, b, guards_b));
+                let jump = place_jump(sys, time.t, s, (sigma_a, sigma_b), (t_next, b, guards_b));
                 t_next = jump.t;
                 x_next = jump.before.x;
-                cached = Some(jump.before_guards);
-                located = Some((jump.after, jump.after_guards));
+                self.cached = Some(jump.before_guards);
+                self.located = Some((jump.after, jump.after_guards));
             }
         }
         time.t = t_next;
         s.x = x_next;
-        observer.flow_step(time, &s);
-    };
-    observer.finish(time, &s, &termination);
-    Solution { time, state: s, termination, steps }
+        observer.flow_step(*time, s);
+    }
 }
 
 /// Whether guards (flow, jump) put a state in C ∪ D.
