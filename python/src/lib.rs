@@ -108,7 +108,7 @@ fn monte_carlo(py: Python<'_>, scenario: Option<String>, runs: usize, config: Op
     let counter = &done;
     let watch = progress.as_ref().map(|callback| detached::Progress { callback, total: runs, done: counter });
     let work = move || {
-        let (mut mc, _) = synseek::study::monte_carlo_study(&selection, runs, threads, Shard::WHOLE, &|| {
+        let (mut mc, _) = synseek::study::monte_carlo_study(&selection, runs, threads, synseek::simulation::lanes::LaneChoice::auto(), Shard::WHOLE, &|| {
             counter.fetch_add(1, Ordering::Relaxed);
         })?;
         let table = ArrowStream::new(synseek::sweep::monte_carlo::batch(&mc));

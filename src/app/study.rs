@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use crate::error::InputError;
 use crate::io::files::{create_dir, write_json, write_streamed};
 use super::study_recordings::{write_eps_recording, write_mc_recording};
+use crate::simulation::lanes::LaneChoice;
 use crate::simulation::scenario::{self, Selection};
 use crate::app::sweep::eps;
 use crate::app::sweep::monte_carlo::{self, MonteCarlo, Shard};
@@ -39,6 +40,8 @@ pub struct MonteCarloRequest {
     pub runs: usize,
     /// Worker threads (`None`: every core); results do not depend on it.
     pub threads: Option<usize>,
+    /// SIMD lanes per ensemble; results do not depend on it.
+    pub lanes: LaneChoice,
     /// The part of the study to run.
     pub shard: Shard,
     /// Where the results go.
@@ -84,7 +87,7 @@ pub fn sweep_monte_carlo(request: &MonteCarloRequest) -> anyhow::Result<String> 
     let shard = request.shard;
     let bar = crate::app::progress::bar(shard.len(request.runs) as u64);
     let start = std::time::Instant::now();
-    let (mc, prepared) = monte_carlo_study(&request.selection, request.runs, request.threads, shard, &|| bar.inc(1))?;
+    let (mc, prepared) = monte_carlo_study(&request.selection, request.runs, request.threads, request.lanes, shard, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
     let out = &request.output.out;
@@ -97,17 +100,17 @@ pub fn sweep_monte_carlo(request: &MonteCarloRequest) -> anyhow::Result<String> 
 
 /// The Monte Carlo study of `sweep monte-carlo` without its files (what the Python front calls):
 /// the scenario's controllers and the ablation (an explicit controller list is taken as is), on
-/// `threads` workers (`None`: every core); `progress` is called after each initial state. Returns
+/// `threads` workers (`None`: every core) in `lanes`; `progress` is called after each initial state. Returns
 /// the study and the prepared scenario (for its scene), or [`Interrupted`](crate::simulation::interrupt::Interrupted)
 /// if a signal cut it short.
-pub fn monte_carlo_study(selection: &Selection, runs: usize, threads: Option<usize>, shard: Shard, progress: &(dyn Fn() + Sync)) -> anyhow::Result<(MonteCarlo, scenario::Prepared)> {
+pub fn monte_carlo_study(selection: &Selection, runs: usize, threads: Option<usize>, lanes: LaneChoice, shard: Shard, progress: &(dyn Fn() + Sync)) -> anyhow::Result<(MonteCarlo, scenario::Prepared)> {
     let loaded = selection.load_one("sweep monte-carlo")?;
     let source = if selection.controllers.is_some() { loaded } else { monte_carlo::with_ablation(&loaded) };
     let prepared = scenario::prepare(source.clone())?;
     check_threads(threads)?;
     monte_carlo::check_runs(runs)?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build()?;
-    let mc = pool.install(|| monte_carlo::monte_carlo(&source, runs, shard, progress))?;
+    let mc = pool.install(|| monte_carlo::monte_carlo_in(&source, runs, shard, lanes, progress))?;
     stopped_early()?;
     Ok((mc, prepared))
 }

@@ -263,6 +263,10 @@ pub enum SweepCommand {
         /// Worker threads (default: every core); results do not depend on it.
         #[arg(long)]
         threads: Option<usize>,
+        /// Runs stepped together in SIMD lanes: 1 (each alone), 2, 4, 8 or 16 (default: two
+        /// registers of the CPU's widest, 16 with AVX-512); results do not depend on it.
+        #[arg(long)]
+        lanes: Option<usize>,
         /// Run only the K-th of N disjoint parts (initial states i with i mod N = K - 1); default
         /// inside a Slurm job array: the task's own part (SLURM_ARRAY_TASK_ID, _COUNT, _MIN).
         #[arg(long, value_name = "K/N")]
@@ -308,12 +312,13 @@ pub fn eps_request(registry: &Registry, scenario: &ScenarioArgs, output: &Output
 
 /// The Monte Carlo study's request (`--shard K/N` parsed; without it, inside a Slurm job array,
 /// the task's own shard).
-pub fn monte_carlo_request(registry: &Registry, scenario: &ScenarioArgs, output: &OutputArgs, runs: usize, threads: Option<usize>, shard: Option<&str>) -> Result<MonteCarloRequest, InputError> {
+pub fn monte_carlo_request(registry: &Registry, scenario: &ScenarioArgs, output: &OutputArgs, runs: usize, threads: Option<usize>, lanes: Option<usize>, shard: Option<&str>) -> Result<MonteCarloRequest, InputError> {
     let shard = match shard {
         Some(text) => Shard::parse(text)?,
         None => crate::app::sweep::shards::shard_from_slurm(|k| std::env::var(k).ok())?.unwrap_or(Shard::WHOLE),
     };
-    Ok(MonteCarloRequest { selection: scenario.selection(registry), runs, threads, shard, output: output.study() })
+    let lanes = crate::simulation::lanes::LaneChoice::from_option(lanes)?;
+    Ok(MonteCarloRequest { selection: scenario.selection(registry), runs, threads, lanes, shard, output: output.study() })
 }
 
 /// The noise sweep's request (`--kind` parsed).

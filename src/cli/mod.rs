@@ -148,8 +148,8 @@ fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
                 SweepCommand::Eps { scenario, output, factors, seeds: Some(seeds) } => {
                     crate::app::study::sweep_eps_seeds(&args::eps_request(registry, &scenario, &output, &factors), &crate::app::report::parse_seeds(&seeds)?)?
                 }
-                SweepCommand::MonteCarlo { scenario, output, runs, threads, shard } => {
-                    crate::app::study::sweep_monte_carlo(&args::monte_carlo_request(registry, &scenario, &output, runs, threads, shard.as_deref())?)?
+                SweepCommand::MonteCarlo { scenario, output, runs, threads, lanes, shard } => {
+                    crate::app::study::sweep_monte_carlo(&args::monte_carlo_request(registry, &scenario, &output, runs, threads, lanes, shard.as_deref())?)?
                 }
                 SweepCommand::Noise { scenario, output, levels, deltas, runs, kind, hold } => {
                     crate::app::noise_study::sweep_noise(&args::noise_request(registry, &scenario, &output, &levels, &deltas, runs, &kind, hold)?)?

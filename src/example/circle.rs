@@ -9,6 +9,10 @@ use crate::math::plant::Plant;
 use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
 use crate::math::uncertainty::Rng;
 use crate::math::synergy::CircleFamily;
+use crate::math::lanes::Real;
+use crate::math::perturbation::ambient_lanes;
+use crate::math::plant::MAX_INPUTS;
+use crate::simulation::lanes::{Ensemble, LaneModel, MAX_CONSTANTS};
 
 /// The plant on S1: one input, b_1(p) = S p.
 #[derive(Debug, Clone, Copy)]
@@ -93,5 +97,40 @@ impl StudyExample<2> for Circle {
     }
     fn tracking_metric(&self) -> TrackingMetric {
         TrackingMetric::State
+    }
+    fn lanes(&self) -> Option<&dyn Ensemble<2>> {
+        Some(self)
+    }
+}
+
+/// The circle's closed loop in lanes: k = p*.
+impl LaneModel<2> for Circle {
+    fn constants(&self) -> [f64; MAX_CONSTANTS] {
+        let mut k = [0.0; MAX_CONSTANTS];
+        k[..2].copy_from_slice(self.family.target.as_slice());
+        k
+    }
+    /// b_1(p) w_1 = S p w_1 (eq. (21)), added to zero as `plant::drive` does.
+    #[inline(always)]
+    fn drive<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 2], w: &[R; MAX_INPUTS]) -> [R; 2] {
+        let zero = R::splat(0.0);
+        [zero + p[1] * w[0], zero + (-p[0]) * w[0]]
+    }
+    #[inline(always)]
+    fn w<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 2]) -> R {
+        CircleFamily::w_lanes(&[k[0], k[1]], p)
+    }
+    #[inline(always)]
+    fn value_and_min<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 2], q: R) -> (R, R) {
+        CircleFamily::value_and_min_lanes(&[k[0], k[1]], p, q)
+    }
+    /// The ambient pull projected on T_pS1 (`Example::disturbance_toward`'s default).
+    #[inline(always)]
+    fn pull<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 2], a: R, r: R, toward: &[R; 2]) -> [R; 2] {
+        Sphere::project_tangent_lanes(p, &ambient_lanes(p, a, r, toward))
+    }
+    #[inline(always)]
+    fn retract<R: Real>(p: &[R; 2]) -> [R; 2] {
+        Sphere::retract_lanes(p)
     }
 }

@@ -117,7 +117,7 @@ pub trait Example<const N: usize>: Sync {
 
 /// What the studies (Monte Carlo, the eps-sweep), the report and its figures need to know about
 /// an example beyond running it. Every example registered as a built-in implements it (the
-/// registration requires it), and none of its methods has a default.
+/// registration requires it); only `lanes` has a default (no ensembles in SIMD lanes).
 pub trait StudyExample<const N: usize>: Example<N> {
     /// A uniformly drawn start for Monte Carlo studies (global practical stability is checked
     /// by sampling), as the scenario file writes it.
@@ -128,6 +128,13 @@ pub trait StudyExample<const N: usize>: Example<N> {
 
     /// How the eps-sweep measures the distance between the ES run and the averaged run.
     fn tracking_metric(&self) -> TrackingMetric;
+
+    /// The example's ensembles in SIMD lanes, if it has a lane model
+    /// (`simulation::lanes::LaneModel`): `Some(self)` registers it. The studies then step many
+    /// runs at once, with the same results.
+    fn lanes(&self) -> Option<&dyn crate::simulation::lanes::Ensemble<N>> {
+        None
+    }
 }
 
 /// A drawn initial state, as scenario values.

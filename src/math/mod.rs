@@ -5,10 +5,12 @@
 //! [`obstacle`] parry's shapes and the chart φ of eq. (24); [`uncertainty`] the unknown directions
 //! θ (the automaton (14)) and measurement noise; [`plant`] the plants of eq. (16); [`perturbation`]
 //! the adversarial pull; [`controller`] the laws; [`rng`] the seeded random source of every draw;
-//! [`level_sets`] the level sets of a function of the plane (the figures' contours of V_q).
+//! [`level_sets`] the level sets of a function of the plane (the figures' contours of V_q);
+//! [`lanes`] arithmetic on one value or on a SIMD register of them, and the one sine both use.
 
 pub mod controller;
 pub mod hybrid;
+pub mod lanes;
 pub mod level_sets;
 pub mod manifold;
 pub mod obstacle;

@@ -5,7 +5,31 @@
 
 use nalgebra::SVector;
 
+use crate::math::lanes::{Real, dot};
 use crate::math::manifold::Manifold;
+
+/// [`Perturbation::ambient`] in lanes, operation for operation (its early returns become zeros
+/// chosen lane by lane, with the same comparisons, NaN included).
+#[inline(always)]
+pub fn ambient_lanes<R: Real, const N: usize>(p: &[R; N], amplitude: R, radius: R, toward: &[R; N]) -> [R; N] {
+    let (zero, one) = (R::splat(0.0), R::splat(1.0));
+    let mut offset = *p;
+    for n in 0..N {
+        offset[n] = p[n] - toward[n];
+    }
+    let squared = dot(&offset, &offset);
+    let s = squared.sqrt() / radius;
+    let left = one - s * s;
+    let gain = amplitude * (left * left);
+    let bound = radius * radius * R::splat(1.0 + 1e-9);
+    let mut out = offset;
+    for n in 0..N {
+        let v = (toward[n] - p[n]) * gain;
+        let v = R::select(one.lt(s), zero, R::select(s.eq(one), zero, v));
+        out[n] = R::select(amplitude.eq(zero), zero, R::select(bound.lt(squared), zero, v));
+    }
+    out
+}
 
 /// d(p) with amplitude a, radius r, towards p#.
 #[derive(Debug, Clone, Copy, PartialEq)]

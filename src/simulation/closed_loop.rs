@@ -105,13 +105,13 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
                 return v;
             }
         }
-        let v = if self.law.uses_family() { self.family.v_q(p, q) } else { self.family.w(p) };
+        let v = if self.law.uses_family() { self.family.value(p, q) } else { self.family.w(p) };
         self.v_memo.set(Some((*p, key, v)));
         v
     }
 
     /// η_k(t) for every oscillator (prepared for the current step's stage times).
-    fn etas(&self, t: f64) -> [Vector2<f64>; MAX_INPUTS] {
+    pub(crate) fn etas(&self, t: f64) -> [Vector2<f64>; MAX_INPUTS] {
         self.etas.borrow().at(t)
     }
 
@@ -124,8 +124,8 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     fn held(&self, k: u64, p: &SVector<f64, N>, q: usize) -> Option<crate::math::uncertainty::noise::Held> {
         // The adversary maximises g = V_q - min_{q' != q} V_q' (μ = max(g, 0), `uncertainty::noise`).
         let gap = |x: &SVector<f64, N>| {
-            let others = (1..=self.family.modes()).filter(|&m| m != q).map(|m| self.family.v_q(x, m)).fold(f64::INFINITY, f64::min);
-            self.family.v_q(x, q) - others
+            let others = (1..=self.family.modes()).filter(|&m| m != q).map(|m| self.family.value(x, m)).fold(f64::INFINITY, f64::min);
+            self.family.value(x, q) - others
         };
         self.noise.as_ref().map(|n| n.held(k, p, &gap))
     }
@@ -193,7 +193,34 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
         })
     }
 
-    fn schedule_guard(&self, t: f64, k: usize) -> f64 {
+    /// η_k at stage `i` of the prepared step (what `etas` gives at its stage times).
+    pub(crate) fn stage_etas(&self, i: usize) -> [Vector2<f64>; MAX_INPUTS] {
+        self.etas.borrow().stage(i)
+    }
+
+    /// The oscillators' chain (see `StageEtas::chain`).
+    pub(crate) fn etas_chain(&self) -> (u32, [(f64, [(f64, f64); MAX_INPUTS], [(f64, f64); MAX_INPUTS]); 2]) {
+        self.etas.borrow().chain()
+    }
+
+    /// Takes over chained oscillator steps (see `StageEtas::take_chained`).
+    pub(crate) fn take_chained_etas(&self, extra: u32, t: f64, h: f64, etas: [[Vector2<f64>; MAX_INPUTS]; 3]) {
+        self.etas.borrow_mut().take_chained(extra, t, h, etas)
+    }
+
+    /// The law's gains, worked out once.
+    pub(crate) fn drives(&self) -> &Drives {
+        &self.drives
+    }
+
+    /// The guards (C, D) from the θ schedule's part and the q-logic's part (`logic`, -∞ without
+    /// q-logic).
+    pub(crate) fn combine_guards(sched: f64, logic: f64) -> (f64, f64) {
+        ((-sched).min(-logic), sched.max(logic))
+    }
+
+    /// t minus the end of θ interval k (-∞ in the last one).
+    pub(crate) fn schedule_guard(&self, t: f64, k: usize) -> f64 {
         self.schedule.times.get(k).map_or(f64::NEG_INFINITY, |&ts| t - ts)
     }
 
@@ -248,8 +275,7 @@ impl<const N: usize, E: Example<N>> HybridSystem<N> for ClosedLoop<'_, N, E> {
 
     /// μ is computed once for both guards.
     fn guards(&self, t: f64, s: &State<N, Mode>) -> (f64, f64) {
-        let (sched, logic) = (self.schedule_guard(t, s.d.k), self.logic_guard(t, s));
-        ((-sched).min(-logic), sched.max(logic))
+        Self::combine_guards(self.schedule_guard(t, s.d.k), self.logic_guard(t, s))
     }
 
     /// The held noise of a step is that of its start; the oscillators are prepared at its stages.

@@ -6,6 +6,7 @@ use std::any::Any;
 use std::fmt::Debug;
 
 use super::reference::{Overhead, overhead};
+use super::lanes::LaneChoice;
 use super::{RunOutput, RunSettings, run_watched};
 use crate::math::controller::{EsInput, Law};
 use crate::error::InputError;
@@ -18,6 +19,13 @@ use crate::math::uncertainty::Rng;
 pub trait Runnable: Send + Sync + Debug {
     /// Runs `law` (see [`run_watched`]).
     fn run_watched(&self, law: Law, settings: &RunSettings, watch: Option<&mut dyn FnMut(&Trace)>) -> RunOutput;
+    /// Runs `law` from every job (each an example of this one's type with its settings), in SIMD
+    /// lanes where the example has a lane model and `lanes` is wider than one, else one after
+    /// another; the outputs, in job order, are those of `run_watched` bit for bit (wall-clock
+    /// seconds aside: a run in lanes reports its span in the ensemble).
+    fn run_many(&self, law: Law, jobs: &[(&dyn Runnable, &RunSettings)], lanes: LaneChoice) -> Vec<RunOutput>;
+    /// Whether this example steps its runs in SIMD lanes (`StudyExample::lanes`).
+    fn has_lanes(&self) -> bool;
     /// The static picture (see [`crate::example::Example::scene`]).
     fn scene(&self) -> Scene;
     /// How the law (11) drives each input (see [`crate::example::Example::es_inputs`]).
@@ -64,6 +72,20 @@ where
 {
     fn run_watched(&self, law: Law, settings: &RunSettings, watch: Option<&mut dyn FnMut(&Trace)>) -> RunOutput {
         run_watched(&self.0, law, settings, watch)
+    }
+    fn run_many(&self, law: Law, jobs: &[(&dyn Runnable, &RunSettings)], lanes: LaneChoice) -> Vec<RunOutput> {
+        if lanes.width > 1
+            && let Some(ensemble) = self.0.lanes()
+        {
+            let any: Vec<(&dyn Any, &RunSettings)> = jobs.iter().map(|(r, s)| (r.as_any(), *s)).collect();
+            if let Some(out) = ensemble.run_many(law, &any, lanes) {
+                return out;
+            }
+        }
+        jobs.iter().map(|(r, s)| r.run_watched(law, s, None)).collect()
+    }
+    fn has_lanes(&self) -> bool {
+        self.0.lanes().is_some()
     }
     fn scene(&self) -> Scene {
         self.0.scene()

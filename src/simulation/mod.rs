@@ -10,6 +10,7 @@ pub mod checks;
 pub mod closed_loop;
 mod erased;
 pub mod interrupt;
+pub mod lanes;
 pub mod reference;
 pub mod scenario;
 pub mod signals;
@@ -91,35 +92,36 @@ pub fn run_watched<const N: usize, E: Example<N>>(
     settings: &RunSettings,
     watch: Option<&mut dyn FnMut(&Trace)>,
 ) -> RunOutput {
-    let plant = example.plant();
+    let system = closed_loop(example, law, settings);
+    let solver = solver_options(law, settings);
+    let mut sampler = Sampler::new(&system, example, law, settings, watch);
+    let start = Instant::now();
+    let solution = simulate(&system, initial(example, settings), &solver, &mut sampler);
+    sampler.output(&solution, start.elapsed().as_secs_f64())
+}
+
+/// The closed loop of a run (with its pull and noise).
+fn closed_loop<'a, const N: usize, E: Example<N>>(example: &'a E, law: Law, settings: &'a RunSettings) -> ClosedLoop<'a, N, E> {
     let mut system = ClosedLoop::new(example, law, &settings.es, settings.delta, &settings.schedule, settings.perturbation);
     system.toward = settings.toward.as_deref().map(nalgebra::SVector::<f64, N>::from_column_slice);
     // An example without a displacement takes no noise (the scenario checks refuse it).
     system.noise = settings.noise.clone().zip(example.displacement()).map(|(n, d)| crate::math::uncertainty::noise::HeldNoise::new(n, d));
+    system
+}
+
+/// The solver's settings of a run: the dither's step, or the smooth laws' one.
+fn solver_options(law: Law, settings: &RunSettings) -> SolverOptions {
     let mut solver = settings.solver.clone();
     if !law.is_oscillatory() {
         // No dither to resolve: the averaged and model-based flows are smooth.
         solver.step = settings.smooth_step;
     }
-    let mut sampler = Sampler {
-        system: &system,
-        example,
-        trace: Trace::new(law.name(), plant.inputs(), plant.directions()),
-        period: 1.0 / settings.samples_per_second,
-        next: 0.0,
-        interrupt: &settings.interrupt,
-        clear: true,
-        watch,
-        watched: Instant::now(),
-    };
-    let start = Instant::now();
-    let s0 = State { x: example.initial(), d: Mode { q: settings.q0, k: 0 } };
-    let solution = simulate(&system, s0, &solver, &mut sampler);
-    let wall_seconds = start.elapsed().as_secs_f64();
-    let mut trace = sampler.trace;
-    trace.steps = solution.steps;
-    trace.termination = solution.termination;
-    RunOutput { trace, wall_seconds }
+    solver
+}
+
+/// (p(0), q(0)) at the start of the first θ interval.
+fn initial<const N: usize, E: Example<N>>(example: &E, settings: &RunSettings) -> State<N, Mode> {
+    State { x: example.initial(), d: Mode { q: settings.q0, k: 0 } }
 }
 
 /// Samples the closed loop at the display rate, and at every jump (before and after).
@@ -137,7 +139,37 @@ struct Sampler<'a, 'w, const N: usize, E: Example<N>> {
     watched: Instant,
 }
 
-impl<const N: usize, E: Example<N>> Sampler<'_, '_, N, E> {
+impl<'a, 'w, const N: usize, E: Example<N>> Sampler<'a, 'w, N, E> {
+    fn new(system: &'a ClosedLoop<'a, N, E>, example: &'a E, law: Law, settings: &'a RunSettings, watch: Option<&'w mut dyn FnMut(&Trace)>) -> Self {
+        let plant = example.plant();
+        Sampler {
+            system,
+            example,
+            trace: Trace::new(law.name(), plant.inputs(), plant.directions()),
+            period: 1.0 / settings.samples_per_second,
+            next: 0.0,
+            interrupt: &settings.interrupt,
+            clear: true,
+            watch,
+            watched: Instant::now(),
+        }
+    }
+
+    /// The time from which a flow step's end is sampled (the next sample instant, less the
+    /// slack of `flow_step`), and whether a flow step does anything else (a clearance to watch,
+    /// someone watching): the lanes take plain steps only where it does not.
+    fn quiet_until(&self, x: &nalgebra::SVector<f64, N>) -> Option<f64> {
+        (self.example.clearance(x).is_none() && self.watch.is_none()).then(|| self.next - 1e-9 * self.period)
+    }
+
+    /// The run's output once `solution` has ended it.
+    fn output(self, solution: &crate::math::hybrid::Solution<N, Mode>, wall_seconds: f64) -> RunOutput {
+        let mut trace = self.trace;
+        trace.steps = solution.steps;
+        trace.termination = solution.termination.clone();
+        RunOutput { trace, wall_seconds }
+    }
+
     /// Clearance is checked at every solver step, not only at samples, so that no collision
     /// between two samples goes unseen; a collision is an entry into penetration, kept as an event.
     fn watch_clearance(&mut self, time: HybridTime, x: &nalgebra::SVector<f64, N>) {

@@ -15,6 +15,7 @@ mod pipes;
 mod properties;
 mod recording;
 mod registry;
+mod lanes;
 mod settings;
 mod studies;
 mod vehicles;

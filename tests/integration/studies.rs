@@ -164,7 +164,7 @@ fn study_tables_have_the_columns_and_rows_of_their_csv() {
     use synseek::sweep::{monte_carlo, noise};
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/circle.toml")).unwrap();
     let selection = synseek::scenario::Selection { config_text: Some(text), t_end: Some(3.0), controllers: Some(vec!["hybrid".into()]), ..Default::default() };
-    let (mc, _) = synseek::study::monte_carlo_study(&selection, 6, Some(1), monte_carlo::Shard::WHOLE, &|| {}).unwrap();
+    let (mc, _) = synseek::study::monte_carlo_study(&selection, 6, Some(1), synseek::simulation::lanes::LaneChoice::auto(), monte_carlo::Shard::WHOLE, &|| {}).unwrap();
     let csv = monte_carlo::csv(&mc);
     let batch = monte_carlo::batch(&mc);
     let names: Vec<String> = batch.schema().fields().iter().map(|f| f.name().clone()).collect();
@@ -181,6 +181,6 @@ fn study_tables_have_the_columns_and_rows_of_their_csv() {
     assert_eq!(noise::runs_batch(&sweep).num_rows(), sweep.runs.len());
     // The same study from the built-in name gives the same rows.
     let named = synseek::scenario::Selection { t_end: Some(3.0), controllers: Some(vec!["hybrid".into()]), ..synseek::scenario::Selection::builtin("circle") };
-    let (again, _) = synseek::study::monte_carlo_study(&named, 6, Some(1), monte_carlo::Shard::WHOLE, &|| {}).unwrap();
+    let (again, _) = synseek::study::monte_carlo_study(&named, 6, Some(1), synseek::simulation::lanes::LaneChoice::auto(), monte_carlo::Shard::WHOLE, &|| {}).unwrap();
     assert_eq!(mc.runs, again.runs);
 }

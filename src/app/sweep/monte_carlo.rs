@@ -19,7 +19,9 @@ use super::variant;
 use crate::math::controller::Law;
 use crate::error::InputError;
 use crate::example::Initial;
+use crate::simulation::lanes::LaneChoice;
 use crate::simulation::scenario::{Prepared, Source};
+use crate::simulation::{RunOutput, RunSettings, Runnable};
 use crate::simulation::summary::summarize;
 use crate::math::uncertainty::Rng;
 
@@ -200,8 +202,14 @@ pub fn with_ablation(source: &Source) -> Source {
 }
 
 /// Runs `runs` initial states (those of `shard`), every controller from each; `progress` is called
-/// after each initial state.
+/// after each initial state. Runs are stepped in the CPU's widest SIMD lanes where the example
+/// has a lane model ([`monte_carlo_in`] chooses them).
 pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn Fn() + Sync)) -> Result<MonteCarlo, InputError> {
+    monte_carlo_in(source, runs, shard, LaneChoice::auto(), progress)
+}
+
+/// [`monte_carlo`] in the given lanes (the result is the same for every choice).
+pub fn monte_carlo_in(source: &Source, runs: usize, shard: Shard, lanes: LaneChoice, progress: &(dyn Fn() + Sync)) -> Result<MonteCarlo, InputError> {
     check_runs(runs)?;
     let seed = source.config.seed;
     let base = crate::simulation::scenario::prepare(source.clone())?;
@@ -229,43 +237,53 @@ pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn F
         })
     };
     draws.par_iter().try_for_each(|d| if crate::simulation::interrupt::requested() { Ok(()) } else { prepare(d).map(drop) })?;
+    // The states go in chunks of two ensembles' worth, each chunk's runs of one controller
+    // stepped together in SIMD lanes (`simulation::lanes`) where the example has a lane model.
+    let chunk = 2 * lanes.width.max(1);
     let rows: Vec<Vec<McRun>> = draws
-        .par_iter()
-        .map(|d| {
+        .par_chunks(chunk)
+        .map(|ds| {
             // After a signal the study is discarded (see `study`): the states left are not even
             // prepared, so that it stops at once rather than after preparing each of them.
             if crate::simulation::interrupt::requested() {
                 return Ok(Vec::new());
             }
-            let (i, s, init, q0) = d;
-            let p0 = &init.p0;
-            let p = prepare(d)?;
-            let out: Vec<McRun> = p
-                .config
-                .controllers
+            let prepared: Vec<Prepared> = ds.iter().map(prepare).collect::<Result<_, _>>()?;
+            let jobs: Vec<(&dyn Runnable, &RunSettings)> = prepared.iter().map(|p| (p.example.as_ref(), &p.settings)).collect();
+            let laws = &prepared[0].config.controllers;
+            let mut outputs: Vec<std::vec::IntoIter<RunOutput>> = laws.iter().map(|&law| prepared[0].example.run_many(law, &jobs, lanes).into_iter()).collect();
+            let rows: Vec<McRun> = ds
                 .iter()
-                .map(|&law| {
-                    let o = p.run(law);
-                    let r = summarize(&o.trace, p.config.t_end, p.config.tolerance, o.wall_seconds);
-                    McRun {
-                        index: *i,
-                        seed: *s,
-                        q0: *q0,
-                        p0: p0.clone(),
-                        controller: r.controller,
-                        success: r.success,
-                        final_distance: r.final_distance,
-                        time_to_target: r.time_to_target,
-                        min_clearance: r.min_clearance,
-                        termination: r.termination,
-                        steps: r.steps,
-                        q_jumps: r.q_jumps,
-                        start: p.example.display(&p.example.initial_state()),
-                    }
+                .zip(&prepared)
+                .flat_map(|((i, s, init, q0), p)| {
+                    let start = p.example.display(&p.example.initial_state());
+                    let out: Vec<McRun> = outputs
+                        .iter_mut()
+                        .map(|o| {
+                            let o = o.next().expect("one output per state");
+                            let r = summarize(&o.trace, p.config.t_end, p.config.tolerance, o.wall_seconds);
+                            McRun {
+                                index: *i,
+                                seed: *s,
+                                q0: *q0,
+                                p0: init.p0.clone(),
+                                controller: r.controller,
+                                success: r.success,
+                                final_distance: r.final_distance,
+                                time_to_target: r.time_to_target,
+                                min_clearance: r.min_clearance,
+                                termination: r.termination,
+                                steps: r.steps,
+                                q_jumps: r.q_jumps,
+                                start,
+                            }
+                        })
+                        .collect();
+                    progress();
+                    out
                 })
                 .collect();
-            progress();
-            Ok(out)
+            Ok(rows)
         })
         .collect::<Result<_, InputError>>()?;
     drop(draws);

@@ -70,6 +70,11 @@ pub struct Drives {
 }
 
 impl Drives {
+    /// The drives of the inputs, in order.
+    pub fn as_slice(&self) -> &[Drive] {
+        &self.drives[..self.count]
+    }
+
     /// Every u_i at once, given the phase of V and the oscillators' states.
     pub fn inputs(&self, phase: (f64, f64), etas: &[Vector2<f64>]) -> [f64; MAX_INPUTS] {
         let mut u = [0.0; MAX_INPUTS];
@@ -78,6 +83,14 @@ impl Drives {
         }
         u
     }
+}
+
+/// exp(-κ V S) e1 = (cos κV, sin κV) in lanes (κ per lane), with the sine that the scalar
+/// path uses too (`lanes::trig::sin_cos`), so that both give the same bits.
+#[inline(always)]
+pub fn phase<R: crate::math::lanes::Real>(kappa: R, v: R) -> (R, R) {
+    let (s, c) = crate::math::lanes::trig::sin_cos(kappa * v);
+    (c, s)
 }
 
 /// The law (11a) for all inputs.
@@ -105,8 +118,7 @@ impl MinimumSeeking {
     /// exp(-κ V S) e1 = (cos κV, sin κV): the measured value's part of (11a), the same for every
     /// input (computed once per evaluation of the law).
     pub fn phase(&self, v: f64) -> (f64, f64) {
-        let (s, c) = (self.kappa * v).sin_cos();
-        (c, s)
+        phase(self.kappa, v)
     }
 
     /// u_i given the phase of V and the oscillators' states η_k(t).

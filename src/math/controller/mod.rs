@@ -17,7 +17,7 @@ mod minimum_seeking;
 mod oscillator;
 
 pub use gradient::{averaged_inputs, synergistic_inputs};
-pub use minimum_seeking::{Drive, Drives, EsInput, MinimumSeeking, oscillators_used};
+pub use minimum_seeking::{Drive, Drives, EsInput, MinimumSeeking, oscillators_used, phase};
 pub use oscillator::{Oscillator, StageEtas};
 
 use serde::{Deserialize, Serialize};

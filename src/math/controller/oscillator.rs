@@ -139,6 +139,27 @@ impl StageEtas {
         self.h = h;
     }
 
+    /// How many steps have been chained since the closed form, and the two step rotations kept,
+    /// as (h, exp(ω h/2 S), exp(ω h S)) per oscillator, (cos, sin) each: what decides the next
+    /// `begin_step` (for the lanes of `simulation::lanes`, which take plain steps themselves).
+    pub fn chain(&self) -> (u32, [(f64, [(f64, f64); MAX_INPUTS], [(f64, f64); MAX_INPUTS]); 2]) {
+        (self.chained, self.rotations.map(|r| (r.h, r.half, r.full)))
+    }
+
+    /// Takes over `extra` more chained steps computed elsewhere, by the rotations `chain` gave
+    /// (so no rotation is new): the current step is from t by h, with stage values `etas`.
+    pub fn take_chained(&mut self, extra: u32, t: f64, h: f64, etas: [[Vector2<f64>; MAX_INPUTS]; 3]) {
+        self.chained += extra;
+        self.times = [t, t + 0.5 * h, t + h];
+        self.etas = etas;
+        self.h = h;
+    }
+
+    /// η_k at stage `i` (0: t, 1: t + h/2, 2: t + h) of the step `begin_step` prepared.
+    pub fn stage(&self, i: usize) -> [Vector2<f64>; MAX_INPUTS] {
+        self.etas[i]
+    }
+
     /// η_k(t): the prepared value at a stage time of the current step, else the closed form.
     pub fn at(&self, t: f64) -> [Vector2<f64>; MAX_INPUTS] {
         match self.times.iter().position(|&s| s == t) {

@@ -218,6 +218,25 @@ impl<const N: usize, Dsc: Copy + PartialEq + std::fmt::Debug> Stepper<N, Dsc> {
         &self.s
     }
 
+    /// The next scheduled instant as the solver last asked `next_scheduled` (what cuts its
+    /// steps), if any.
+    pub fn scheduled(&self) -> Option<f64> {
+        self.scheduled.and_then(|(_, ts)| ts)
+    }
+
+    /// Takes over `extra` plain flow steps computed elsewhere after the one asked for (the
+    /// lanes of `simulation::lanes`, which take them only where `advance` and `flowed` would
+    /// have done nothing but step: no jump, cut, sample or termination): the state is now `x` at
+    /// `step.t`, and `step` is the flow step asked for, whose start is in C \ D.
+    pub fn take_plain_steps(&mut self, extra: u64, x: SVector<f64, N>, step: FlowStep) {
+        assert!(self.asked.is_some(), "a flow step was asked for");
+        self.time.t = step.t;
+        self.s.x = x;
+        self.steps += extra;
+        self.cached = None;
+        self.asked = Some((step, false, false));
+    }
+
     /// Takes the jumps that are due and checks the termination causes, up to the next flow step
     /// (after `begin_step`) or the end.
     pub fn advance<H, O>(&mut self, sys: &H, opts: &SolverOptions, observer: &mut O) -> Next<N, Dsc>
@@ -452,7 +471,7 @@ fn locate_crossing<const N: usize, H: HybridSystem<N>>(
 
 /// The first grid point k·h after t (by more than a rounding error).
 fn grid_after(t: f64, h: f64) -> f64 {
-    let k = (t / h + 1e-9).floor();
+    let k = crate::math::lanes::floor(t / h + 1e-9);
     (k + 1.0) * h
 }
 

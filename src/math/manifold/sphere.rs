@@ -4,6 +4,7 @@
 use nalgebra::{RealField, SVector, Vector2};
 
 use super::Manifold;
+use crate::math::lanes::{Real, build, dot};
 
 /// exp(a S) p on R², with S = [[0, 1], [-1, 0]] (NOTES conventions), given (cos a, sin a): the
 /// rotation of S1 that the circle's family (22) and the oscillators of (11b) are written with.
@@ -14,6 +15,22 @@ pub fn exp_as<T: RealField + Copy>((c, s): (T, T), p: &SVector<T, 2>) -> SVector
 /// S^{N-1}, with T_pS = {v : <v, p> = 0}.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Sphere;
+
+impl Sphere {
+    /// `project_tangent` in lanes (operation for operation).
+    #[inline(always)]
+    pub fn project_tangent_lanes<R: Real, const N: usize>(p: &[R; N], v: &[R; N]) -> [R; N] {
+        let d = dot(p, v);
+        build(d, |n| v[n] - p[n] * d)
+    }
+
+    /// `retract` in lanes: p / |p|.
+    #[inline(always)]
+    pub fn retract_lanes<R: Real, const N: usize>(p: &[R; N]) -> [R; N] {
+        let norm = dot(p, p).sqrt();
+        build(norm, |n| p[n] / norm)
+    }
+}
 
 impl<const N: usize> Manifold<N> for Sphere {
     fn project_tangent(&self, p: &SVector<f64, N>, v: &SVector<f64, N>) -> SVector<f64, N> {

@@ -5,6 +5,7 @@
 use nalgebra::{RealField, SVector, Vector2};
 
 use super::{PotentialFamily, c};
+use crate::math::lanes::{Real, trig::sin_cos};
 use crate::math::manifold::exp_as;
 
 /// {V_1, V_2} on S1 with target p*.
@@ -20,6 +21,31 @@ impl CircleFamily {
         let a = c::<T>(1.5 - q as f64) * self.w(p);
         exp_as((a.cos(), a.sin()), p)
     }
+
+    /// W(p) = 1 - <p*, p> in lanes (`target` is p* per lane), as `w` computes it.
+    #[inline(always)]
+    pub fn w_lanes<R: Real>(target: &[R; 2], p: &[R; 2]) -> R {
+        R::splat(1.0) - (target[0] * p[0] + target[1] * p[1])
+    }
+
+    /// (V_q(p), min(V_1, V_2)(p)) in lanes, q per lane (1.0 or 2.0; anything else gives NaN for
+    /// V_q): V_1 and V_2 rotate by a = ±W/2, and sin(-a) = -sin a, cos(-a) = cos a exactly
+    /// (`sin_cos` is odd and even bit for bit), so one sine and cosine give both.
+    #[inline(always)]
+    pub fn value_and_min_lanes<R: Real>(target: &[R; 2], p: &[R; 2], q: R) -> (R, R) {
+        let a = R::splat(0.5) * Self::w_lanes(target, p);
+        let (s, c) = sin_cos(a);
+        let v1 = Self::w_lanes(target, &exp_as_lanes(c, s, p));
+        let v2 = Self::w_lanes(target, &exp_as_lanes(c, -s, p));
+        let vq = R::select(q.eq(R::splat(1.0)), v1, R::select(q.eq(R::splat(2.0)), v2, R::splat(f64::NAN)));
+        (vq, R::splat(f64::INFINITY).min(v1).min(v2))
+    }
+}
+
+/// exp(aS) p = (c p1 + s p2, -s p1 + c p2) in lanes, as `exp_as` computes it.
+#[inline(always)]
+fn exp_as_lanes<R: Real>(c: R, s: R, p: &[R; 2]) -> [R; 2] {
+    [c * p[0] + s * p[1], -s * p[0] + c * p[1]]
 }
 
 impl PotentialFamily<2> for CircleFamily {
@@ -27,19 +53,15 @@ impl PotentialFamily<2> for CircleFamily {
         self.w(&self.phi_q(p, q))
     }
 
-    /// V_1 and V_2 rotate by a = ±W/2: sin(-a) = -sin a and cos(-a) = cos a (exactly, in IEEE
-    /// arithmetic and in the math library), so one sine and cosine give both, bit for bit as
-    /// `v_q` gives them.
+    /// The lane formula for one value ([`CircleFamily::value_and_min_lanes`]).
+    fn value(&self, p: &SVector<f64, 2>, q: usize) -> f64 {
+        self.value_and_min(p, q).0
+    }
+
+    /// The lane formula for one value: one sine and cosine for both modes.
     fn value_and_min(&self, p: &SVector<f64, 2>, q: usize) -> (f64, f64) {
-        let a = 0.5 * self.w(p);
-        let (s, c) = (a.sin(), a.cos());
-        let (v1, v2) = (self.w(&exp_as((c, s), p)), self.w(&exp_as((c, -s), p)));
-        let vq = match q {
-            1 => v1,
-            2 => v2,
-            _ => f64::NAN,
-        };
-        (vq, f64::INFINITY.min(v1).min(v2))
+        let target = [self.target[0], self.target[1]];
+        Self::value_and_min_lanes(&target, &[p[0], p[1]], q as f64)
     }
 
     fn w<T: RealField + Copy>(&self, p: &SVector<T, 2>) -> T {
@@ -78,16 +100,21 @@ mod tests {
         }
     }
 
-    /// The shared sine and cosine give what each V_q gives alone, bit for bit.
+    /// The runs' values (one shared `lanes::trig::sin_cos` for both modes) are the formula (22)
+    /// with the math library's sine and cosine to within the rounding of a few operations (V is
+    /// at most 2 here, so 4 ulps of 2 is 1.8e-15), and the minimum is the smaller mode's.
     #[test]
-    fn value_and_min_equals_the_modes_one_by_one() {
+    fn the_runs_values_are_the_formula_with_the_math_library() {
         let f = family();
+        let mut worst = 0.0f64;
         for k in 0..1000 {
             let p = at(2.0 * PI * k as f64 / 1000.0 + 0.001);
-            let (v1, v2) = (f.v_q(&p, 1), f.v_q(&p, 2));
+            let (v1, v2) = (f.value(&p, 1), f.value(&p, 2));
+            worst = worst.max((v1 - f.v_q(&p, 1)).abs()).max((v2 - f.v_q(&p, 2)).abs());
             assert_eq!(f.value_and_min(&p, 1), (v1, v1.min(v2)));
             assert_eq!(f.value_and_min(&p, 2), (v2, v1.min(v2)));
         }
+        assert!(worst <= 4.0 * 2.0 * f64::EPSILON, "{worst:e}");
     }
 
     #[test]

@@ -73,13 +73,22 @@ pub trait PotentialFamily<const N: usize>: Sync {
     /// V_q(p), extended to a neighbourhood of M in R^N by the same formula.
     fn v_q<T: RealField + Copy>(&self, p: &SVector<T, N>, q: usize) -> T;
 
-    /// V_q(p) and min_q' V_q'(p) together (what μ of eq. (19) needs, at every solver step). By
-    /// default every V_q' once; a family whose potentials share work overrides it (the circle's
-    /// two rotations by ±W/2 share one sine and cosine).
+    /// V_q(p) as a run evaluates it (the law's measurement, μ, the reset q⁺): `v_q` by default. A
+    /// family whose runs can be stepped in SIMD lanes (`simulation::lanes`) overrides it with its
+    /// lane formula, whose sine is `lanes::trig::sin_cos` rather than the math library's, so that
+    /// a run in a lane and the same run alone agree bit for bit; `v_q` stays the formula for
+    /// gradients and pictures (the two differ by an ulp or so).
+    fn value(&self, p: &SVector<f64, N>, q: usize) -> f64 {
+        self.v_q(p, q)
+    }
+
+    /// V_q(p) and min_q' V_q'(p) together (what μ of eq. (19) needs, at every solver step), as
+    /// `value` gives them. By default every V_q' once; a family whose potentials share work
+    /// overrides it (the circle's two rotations by ±W/2 share one sine and cosine).
     fn value_and_min(&self, p: &SVector<f64, N>, q: usize) -> (f64, f64) {
         let (mut vq, mut min) = (f64::NAN, f64::INFINITY);
         for m in 1..=self.modes() {
-            let v = self.v_q(p, m);
+            let v = self.value(p, m);
             if m == q {
                 vq = v;
             }
@@ -108,14 +117,14 @@ pub fn mu<const N: usize, F: PotentialFamily<N>>(f: &F, p: &SVector<f64, N>, q: 
 
 /// min_q V_q(p).
 pub fn min_value<const N: usize, F: PotentialFamily<N>>(f: &F, p: &SVector<f64, N>) -> f64 {
-    (1..=f.modes()).map(|q| f.v_q(p, q)).fold(f64::INFINITY, f64::min)
+    (1..=f.modes()).map(|q| f.value(p, q)).fold(f64::INFINITY, f64::min)
 }
 
 /// The jump map of the q-logic, q⁺ ∈ argmin_q V_q(p); ties go to the smallest q.
 pub fn best_mode<const N: usize, F: PotentialFamily<N>>(f: &F, p: &SVector<f64, N>) -> usize {
-    let mut best = (1, f.v_q(p, 1));
+    let mut best = (1, f.value(p, 1));
     for q in 2..=f.modes() {
-        let v = f.v_q(p, q);
+        let v = f.value(p, q);
         if v < best.1 {
             best = (q, v);
         }

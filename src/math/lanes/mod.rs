@@ -1,0 +1,253 @@
+//! Arithmetic on one value ([`f64`]) or on W values at once ([`Lanes<W>`], one run of an
+//! ensemble per lane), written once in the [`Real`] trait: a formula generic over `R: Real` is the
+//! same sequence of IEEE operations in every lane as for a scalar, so a run stepped in a lane and
+//! the same run stepped alone agree bit for bit (nothing here fuses a multiply and an add, and
+//! the compiler may not contract them either).
+//!
+//! [`trig::sin_cos`] is the one sine and cosine both paths use; [`isa`] picks the widest lanes
+//! the CPU has at run time (AVX-512, AVX2, or SSE2 on any x86-64; two lanes elsewhere).
+
+pub mod isa;
+pub mod trig;
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// A number, or W numbers in lockstep: what lane-generic formulas are written in.
+pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self> {
+    /// The comparison result, one bool per lane.
+    type Mask: Copy;
+    /// The same value in every lane.
+    fn splat(x: f64) -> Self;
+    /// Lane l is f(l).
+    fn from_fn(f: impl FnMut(usize) -> f64) -> Self;
+    /// Lane l's value.
+    fn lane(self, l: usize) -> f64;
+    /// self < other, per lane.
+    fn lt(self, other: Self) -> Self::Mask;
+    /// self == other, per lane.
+    fn eq(self, other: Self) -> Self::Mask;
+    /// Where `m`, `a`, else `b`.
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// The square root (correctly rounded, as `f64::sqrt`).
+    fn sqrt(self) -> Self;
+    /// |self| (exact).
+    fn abs(self) -> Self;
+    /// The smaller, as `f64::min` (a NaN loses to a number).
+    fn min(self, other: Self) -> Self;
+    /// The larger, as `f64::max` (a NaN loses to a number).
+    fn max(self, other: Self) -> Self;
+}
+
+impl Real for f64 {
+    type Mask = bool;
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+        f(0)
+    }
+    #[inline(always)]
+    fn lane(self, _l: usize) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn lt(self, other: Self) -> bool {
+        self < other
+    }
+    #[inline(always)]
+    fn eq(self, other: Self) -> bool {
+        self == other
+    }
+    #[inline(always)]
+    fn select(m: bool, a: Self, b: Self) -> Self {
+        if m { a } else { b }
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        f64::min(self, other)
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        f64::max(self, other)
+    }
+}
+
+/// floor(v) for 0 <= v < 2^52, without a rounding instruction (SSE2 has none, and `f64::floor`
+/// is then a call into libm): adding and removing 2^52 rounds to the nearest integer, and one is
+/// taken off where that went up. Exact.
+#[inline(always)]
+pub fn floor_nonneg<R: Real>(v: R) -> R {
+    let big = R::splat(4_503_599_627_370_496.0);
+    let r = (v + big) - big;
+    r - R::select(v.lt(r), R::splat(1.0), R::splat(0.0))
+}
+
+/// `f64::floor`, by [`floor_nonneg`] where that is exact (the same value, cheaper on SSE2).
+#[inline]
+pub fn floor(v: f64) -> f64 {
+    if (0.0..4_503_599_627_370_496.0).contains(&v) { floor_nonneg(v) } else { v.floor() }
+}
+
+/// <a, b> summed as nalgebra sums a vector's dot product (and its squared norm) up to three
+/// components, left to right: (a1 b1 + a2 b2) + a3 b3.
+#[inline(always)]
+pub fn dot<R: Real, const N: usize>(a: &[R; N], b: &[R; N]) -> R {
+    assert!((1..=3).contains(&N), "nalgebra sums longer vectors in another order");
+    let mut acc = a[0] * b[0];
+    for n in 1..N {
+        acc = acc + a[n] * b[n];
+    }
+    acc
+}
+
+/// W values, one per lane, each operated on as an `f64` is (the loops below compile to SIMD
+/// instructions where the caller is built for a SIMD width, see [`isa`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(64))]
+pub struct Lanes<const W: usize>(pub [f64; W]);
+
+macro_rules! lanewise {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl<const W: usize> $tr for Lanes<W> {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, o: Self) -> Self {
+                let mut r = self.0;
+                for l in 0..W {
+                    r[l] = self.0[l] $op o.0[l];
+                }
+                Lanes(r)
+            }
+        }
+    };
+}
+lanewise!(Add, add, +);
+lanewise!(Sub, sub, -);
+lanewise!(Mul, mul, *);
+lanewise!(Div, div, /);
+
+impl<const W: usize> Neg for Lanes<W> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        let mut r = self.0;
+        for v in r.iter_mut() {
+            *v = -*v;
+        }
+        Lanes(r)
+    }
+}
+
+/// [f(0), ..., f(N - 1)], as a loop the compiler unrolls in the caller (`std::array::from_fn` is
+/// not always inlined, and a call out of a kernel compiled for AVX lands in code compiled for
+/// SSE2).
+#[inline(always)]
+pub fn build<T: Copy, const N: usize>(fill: T, mut f: impl FnMut(usize) -> T) -> [T; N] {
+    let mut r = [fill; N];
+    for (n, v) in r.iter_mut().enumerate() {
+        *v = f(n);
+    }
+    r
+}
+
+impl<const W: usize> Real for Lanes<W> {
+    type Mask = [bool; W];
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        Lanes([x; W])
+    }
+    #[inline(always)]
+    fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
+        Lanes(build(0.0, f))
+    }
+    #[inline(always)]
+    fn lane(self, l: usize) -> f64 {
+        self.0[l]
+    }
+    #[inline(always)]
+    fn lt(self, o: Self) -> [bool; W] {
+        build(false, |l| self.0[l] < o.0[l])
+    }
+    #[inline(always)]
+    fn eq(self, o: Self) -> [bool; W] {
+        build(false, |l| self.0[l] == o.0[l])
+    }
+    #[inline(always)]
+    fn select(m: [bool; W], a: Self, b: Self) -> Self {
+        Lanes(build(0.0, |l| if m[l] { a.0[l] } else { b.0[l] }))
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Lanes(build(0.0, |l| self.0[l].sqrt()))
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Lanes(build(0.0, |l| self.0[l].abs()))
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        Lanes(build(0.0, |l| f64::min(self.0[l], o.0[l])))
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        Lanes(build(0.0, |l| f64::max(self.0[l], o.0[l])))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each lane is the scalar operation on that lane's values, bit for bit (NaN and signed zeros
+    /// included).
+    #[test]
+    fn every_lane_is_the_scalar_operation() {
+        let xs = [1.5, -0.0, 0.0, f64::NAN, 1e300, -3.25, 7e-310, f64::INFINITY];
+        let ys = [0.1, 0.0, -0.0, 2.0, 1e10, -0.0, 3.0, 1.0];
+        let (a, b) = (Lanes(xs), Lanes(ys));
+        let same = |l: Lanes<8>, f: &dyn Fn(f64, f64) -> f64| (0..8).all(|i| l.0[i].to_bits() == f(xs[i], ys[i]).to_bits());
+        assert!(same(a + b, &|x, y| x + y));
+        assert!(same(a - b, &|x, y| x - y));
+        assert!(same(a * b, &|x, y| x * y));
+        assert!(same(a / b, &|x, y| x / y));
+        assert!(same(-a, &|x, _| -x));
+        assert!(same(a.sqrt(), &|x, _| x.sqrt()));
+        assert!(same(a.abs(), &|x, _| x.abs()));
+        assert!(same(a.min(b), &|x, y| x.min(y)));
+        assert!(same(a.max(b), &|x, y| x.max(y)));
+        assert!(same(Lanes::select(a.lt(b), a, b), &|x, y| if x < y { x } else { y }));
+    }
+
+    /// `floor` is `f64::floor` on both sides of integers, at the ends of its fast range and beyond.
+    #[test]
+    fn floor_is_the_libm_floor() {
+        let big = 4_503_599_627_370_496.0f64;
+        for v in [0.0, 0.5, 1.0, 1.0 - f64::EPSILON / 2.0, 2.5, 3.5, 1e9 + 0.5, big - 1.0, big - 0.5, big, big * 2.0 + 2.0, -0.5, -3.0, f64::NAN] {
+            for x in [v, v + 1e-9, (v * 7.0).max(0.0)] {
+                assert_eq!(floor(x).to_bits(), x.floor().to_bits(), "floor({x})");
+            }
+        }
+    }
+
+    /// `dot` is nalgebra's dot product and squared norm, bit for bit, on vectors whose order of
+    /// summation matters (1 + 1e-16 + ... rounds differently in another order).
+    #[test]
+    fn dot_sums_as_nalgebra_does() {
+        use nalgebra::{Vector2, Vector3};
+        let (a, b) = ([1.0, 1e-16, -1e-16, 3e-17], [1.0, 1.0, 1.0, 1.0]);
+        assert_eq!(dot(&[a[0], a[1]], &[b[0], b[1]]), Vector2::new(a[0], a[1]).dot(&Vector2::new(b[0], b[1])));
+        assert_eq!(dot(&[a[0], a[1], a[2]], &[b[0], b[1], b[2]]), Vector3::new(a[0], a[1], a[2]).dot(&Vector3::new(1.0, 1.0, 1.0)));
+        let v = Vector3::new(0.3, 1e-9, 0.7);
+        assert_eq!(dot(&[0.3, 1e-9, 0.7], &[0.3, 1e-9, 0.7]), v.norm_squared());
+    }
+}

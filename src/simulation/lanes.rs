@@ -1,0 +1,561 @@
+//! Ensembles in SIMD lanes: many runs of one example advanced in lockstep, one run per lane, for
+//! the studies (Monte Carlo, the eps-sweep). Every run keeps its own solver ([`Stepper`]): its
+//! step lengths, θ schedule, cut steps, jumps and their location, samples and termination are
+//! the scalar solver's own, and only the plain RK4 step of the closed loop (12) with the guards
+//! at its end is computed for all lanes at once. A lane whose run ends takes the next run, so no
+//! lane idles while runs remain.
+//!
+//! The lane formulas are the scalar ones, operation for operation (an example writes them once,
+//! generic over [`Real`], in its [`LaneModel`]), and the sine is `lanes::trig::sin_cos` in both
+//! paths: a run in a lane and the same run alone give the same trace bit for bit, whatever the
+//! lane width or the instruction set (checked by the integration tests over whole studies).
+//!
+//! What stays scalar: the oscillatory laws only (the averaged and model-based laws are smooth and
+//! cheap), runs without measurement noise (the held noise is drawn per run as it goes), and
+//! everything but the plain flow step.
+
+use std::any::Any;
+use std::time::Instant;
+
+use nalgebra::SVector;
+
+use super::closed_loop::{ClosedLoop, Mode};
+use super::{RunOutput, RunSettings, Sampler, closed_loop, initial, solver_options};
+use crate::example::StudyExample;
+use crate::math::controller::{Drive, Law, phase};
+use crate::math::hybrid::{FlowStep, Next, SolverOptions, Stepper};
+use crate::math::lanes::isa::{self, Isa, Kernel};
+use crate::math::lanes::{Lanes, Real};
+use crate::math::plant::{MAX_INPUTS, Plant};
+
+/// How many numbers of an example its lane formulas may read (p*, a centre, a radius, ...).
+pub const MAX_CONSTANTS: usize = 8;
+
+/// An example whose closed loop (12) can be stepped in lanes: its plant, family, pull and
+/// retraction written once over [`Real`], operation for operation as its scalar code computes
+/// them (`Plant::b` through `plant::drive`, `PotentialFamily::value_and_min` and `w`,
+/// `Example::disturbance_toward`, `Manifold::retract`), so that lanes and scalar agree bit for
+/// bit. Register it with `fn lanes(&self) -> Option<&dyn Ensemble<N>> { Some(self) }` in the
+/// example's [`StudyExample`] implementation.
+pub trait LaneModel<const N: usize>: StudyExample<N> + Sized + 'static {
+    /// The numbers of this example that the formulas read, e.g. p* (the rest zero).
+    fn constants(&self) -> [f64; MAX_CONSTANTS];
+    /// Σ_i b_i(p) w_i with w_i = θ_σ(i) u_i, as `plant::drive` sums it (from zero, input by input).
+    fn drive<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; N], w: &[R; MAX_INPUTS]) -> [R; N];
+    /// W(p).
+    fn w<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; N]) -> R;
+    /// (V_q(p), min_q' V_q'(p)), q per lane as a number.
+    fn value_and_min<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; N], q: R) -> (R, R);
+    /// The pull of amplitude a and radius r towards `toward` (zero where a = 0 or outside the ball).
+    fn pull<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; N], a: R, r: R, toward: &[R; N]) -> [R; N];
+    /// The retraction onto M.
+    fn retract<R: Real>(p: &[R; N]) -> [R; N];
+}
+
+/// Which lanes to run an ensemble in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LaneChoice {
+    /// The instruction set the kernel is compiled for.
+    pub isa: Isa,
+    /// Lanes per ensemble: 1 (the scalar solver, one run after another), 2, 4, 8 or 16.
+    pub width: usize,
+}
+
+impl LaneChoice {
+    /// The widths an ensemble can have.
+    pub const WIDTHS: [usize; 5] = [1, 2, 4, 8, 16];
+
+    /// The widest this CPU runs well (two registers' worth).
+    pub fn auto() -> LaneChoice {
+        let isa = Isa::detect();
+        LaneChoice { isa, width: isa.default_lanes() }
+    }
+
+    /// Each run alone, on the scalar solver.
+    pub fn scalar() -> LaneChoice {
+        LaneChoice { isa: Isa::Baseline, width: 1 }
+    }
+
+    /// `width` lanes on this CPU's widest instructions (`--lanes`): one of [`Self::WIDTHS`].
+    pub fn with_width(width: usize) -> Result<LaneChoice, crate::error::InputError> {
+        if !Self::WIDTHS.contains(&width) {
+            return Err(crate::error::InputError::new("--lanes", format!("must be one of {:?} (1: each run alone), got {width}", Self::WIDTHS)));
+        }
+        Ok(LaneChoice { isa: if width == 1 { Isa::Baseline } else { Isa::detect() }, width })
+    }
+
+    /// `--lanes` if given, else [`Self::auto`].
+    pub fn from_option(width: Option<usize>) -> Result<LaneChoice, crate::error::InputError> {
+        width.map_or(Ok(Self::auto()), Self::with_width)
+    }
+}
+
+/// An example's ensembles, as the erased examples call them (`Runnable::run_many`).
+pub trait Ensemble<const N: usize>: Sync {
+    /// Runs every job under `law` in lanes; `None` if a job is not of this example's type.
+    /// Jobs the lanes do not take (see the module's notes) run alone; outputs are in job order.
+    fn run_many(&self, law: Law, jobs: &[(&dyn Any, &RunSettings)], lanes: LaneChoice) -> Option<Vec<RunOutput>>;
+}
+
+impl<const N: usize, E: LaneModel<N>> Ensemble<N> for E {
+    fn run_many(&self, law: Law, jobs: &[(&dyn Any, &RunSettings)], lanes: LaneChoice) -> Option<Vec<RunOutput>> {
+        let typed: Vec<(&E, &RunSettings)> = jobs
+            .iter()
+            .map(|(any, s)| any.downcast_ref::<super::Typed<N, E>>().map(|t| (&t.0, *s)))
+            .collect::<Option<_>>()?;
+        Some(run_ensemble(law, &typed, lanes))
+    }
+}
+
+/// Runs `jobs` under `law` in `lanes`; outputs in job order, each what `run_watched` gives alone.
+pub fn run_ensemble<const N: usize, E: LaneModel<N>>(law: Law, jobs: &[(&E, &RunSettings)], lanes: LaneChoice) -> Vec<RunOutput> {
+    let mut out: Vec<Option<RunOutput>> = (0..jobs.len()).map(|_| None).collect();
+    let in_lanes: Vec<bool> = jobs.iter().map(|&job| lanes.width > 1 && takes(law, jobs[0], job)).collect();
+    let lane_jobs: Vec<usize> = (0..jobs.len()).filter(|&i| in_lanes[i]).collect();
+    for (i, slot) in out.iter_mut().enumerate() {
+        if !in_lanes[i] {
+            *slot = Some(super::run_watched(jobs[i].0, law, jobs[i].1, None));
+        }
+    }
+    if !lane_jobs.is_empty() {
+        let outputs = match lanes.width {
+            2 => Lockstep::<N, E, 2>::run(law, jobs, &lane_jobs, lanes.isa),
+            4 => Lockstep::<N, E, 4>::run(law, jobs, &lane_jobs, lanes.isa),
+            8 => Lockstep::<N, E, 8>::run(law, jobs, &lane_jobs, lanes.isa),
+            16 => Lockstep::<N, E, 16>::run(law, jobs, &lane_jobs, lanes.isa),
+
+
+            w => panic!("no ensemble of {w} lanes (one of {:?})", LaneChoice::WIDTHS),
+        };
+        for (i, o) in lane_jobs.into_iter().zip(outputs) {
+            out[i] = Some(o);
+        }
+    }
+    out.into_iter().map(|o| o.expect("every job ran")).collect()
+}
+
+/// Whether a job runs in lanes beside `first`: an oscillatory law without noise, with the same
+/// drives (oscillator and quadrature of each input) as the ensemble's first job.
+fn takes<const N: usize, E: LaneModel<N>>(law: Law, first: (&E, &RunSettings), job: (&E, &RunSettings)) -> bool {
+    let shape = |s: &RunSettings| {
+        s.es.drives().as_slice().iter().map(|d| match *d {
+            Drive::Dither { oscillator, quadrature, .. } => (oscillator, quadrature, false),
+            Drive::Constant(_) => (0, false, true),
+        }).collect::<Vec<_>>()
+    };
+    law.is_oscillatory() && job.1.noise.is_none() && job.1.es.oscillators.len() <= MAX_INPUTS && shape(job.1) == shape(first.1)
+}
+
+/// A run in a lane: its closed loop, sampler and solver.
+struct Run<'a, const N: usize, E: LaneModel<N>> {
+    job: usize,
+    system: &'a ClosedLoop<'a, N, E>,
+    sampler: Sampler<'a, 'static, N, E>,
+    stepper: Stepper<N, Mode>,
+    options: SolverOptions,
+    started: Instant,
+    /// The flow step the run waits for.
+    step: Option<FlowStep>,
+}
+
+/// The lanes' inputs and outputs for the RK4 steps of every lane.
+struct Batch<const N: usize, const W: usize> {
+    law: Law,
+    /// Per lane: p*, ... (`LaneModel::constants`).
+    k: [Lanes<W>; MAX_CONSTANTS],
+    kappa: Lanes<W>,
+    delta: Lanes<W>,
+    /// The drive of each input: its gain (or constant value), its oscillator and quadrature.
+    gain: [Lanes<W>; MAX_INPUTS],
+    drives: [Drive; MAX_INPUTS],
+    inputs: usize,
+    oscillators: usize,
+    /// The pull: amplitude (0 without), radius, towards.
+    pull: (Lanes<W>, Lanes<W>, [Lanes<W>; N]),
+    // The step of each lane: from (t, x) by h to t_next.
+    x: [Lanes<W>; N],
+    t: Lanes<W>,
+    h: Lanes<W>,
+    t_next: Lanes<W>,
+    q: Lanes<W>,
+    /// θ_σ(i) of each input.
+    theta: [Lanes<W>; MAX_INPUTS],
+    /// η_k at the three stage times t, t + h/2, t + h: [stage][oscillator][component].
+    eta: [[[Lanes<W>; 2]; MAX_INPUTS]; 3],
+    /// V at x of every lane, if each lane's state is the last step's end (the guard measured it):
+    /// the first stage then takes it, as the scalar path takes its memo.
+    v0: Option<Lanes<W>>,
+    // What decides whether a lane's next step is plain (see `Fast`), and whether the kernel may
+    // take plain steps at all (no lane watches a clearance or is watched).
+    fast: Fast<W>,
+    fast_ok: bool,
+    // What the last step gives.
+    x_next: [Lanes<W>; N],
+    /// μ - δ at x_next (the q-logic's guard), -∞ without q-logic.
+    logic: Lanes<W>,
+    /// V_q at x_next, from the guard (with q-logic).
+    v_next: Lanes<W>,
+    /// Steps taken by the last kernel call (the same in every lane).
+    steps: usize,
+}
+
+/// What the solver would check between two steps, per lane, so that the kernel can take the
+/// next step itself when it is plain in every lane: the last step ended in C \ D (no jump to
+/// locate or take), finite, before t_end, before the next sample and the next scheduled instant,
+/// and the oscillators' next rotation is one `StageEtas` holds. A step that is not plain in some
+/// lane ends the call, and the solvers take over.
+#[derive(Clone, Copy)]
+struct Fast<const W: usize> {
+    /// The solver's step (the grid k·h).
+    grid: Lanes<W>,
+    t_end: Lanes<W>,
+    /// The end of the current θ interval (+∞ in the last); the solver's next scheduled instant.
+    switch: Lanes<W>,
+    scheduled: Lanes<W>,
+    /// The time from which the sampler samples (its next instant less its slack).
+    sample: Lanes<W>,
+    bound: Lanes<W>,
+    /// Steps chained by rotation since the oscillators' closed form, and the two rotations kept.
+    chained: Lanes<W>,
+    rot_h: [Lanes<W>; 2],
+    rot: [[[Lanes<W>; 2]; MAX_INPUTS]; 4],
+    /// 1 in a lane with a run, 0 in an idle one (which never holds the others back).
+    busy: Lanes<W>,
+}
+
+/// The most steps one kernel call takes (a bound on the work between the solvers' looks; the
+/// sampler's instants come first at the paper's rates).
+const MAX_FAST_STEPS: usize = 256;
+
+/// `CHAIN` of `controller::StageEtas`: rotations in a row before the closed form.
+const CHAIN: f64 = 64.0;
+
+/// 1 where `m`, else 0.
+#[inline(always)]
+fn flag<const W: usize>(m: [bool; W]) -> Lanes<W> {
+    Lanes::select(m, Lanes::splat(1.0), Lanes::splat(0.0))
+}
+
+/// exp(aS) η given (cos a, sin a), as `manifold::exp_as`.
+#[inline(always)]
+fn rotate<const W: usize>(c: Lanes<W>, s: Lanes<W>, e: [Lanes<W>; 2]) -> [Lanes<W>; 2] {
+    [c * e[0] + s * e[1], -s * e[0] + c * e[1]]
+}
+
+impl<const N: usize, const W: usize> Batch<N, W> {
+    /// F(t, x) of eq. (12) at RK4 stage `stage` (0: t, 1: t + h/2, 2: t + h), as
+    /// `ClosedLoop::flow_map` computes it; `v` is V at x if known.
+    #[inline(always)]
+    fn field<E: LaneModel<N>>(&self, stage: usize, x: &[Lanes<W>; N], v: Option<Lanes<W>>) -> [Lanes<W>; N] {
+        // The measured value: V_q(p) with q-logic (and fixed-mode), W(p) without.
+        let v = match v {
+            Some(v) => v,
+            None if self.law.uses_family() => E::value_and_min(&self.k, x, self.q).0,
+            None => E::w(&self.k, x),
+        };
+        let (c, s) = phase(self.kappa, v);
+        let mut w = [Lanes::<W>::splat(0.0); MAX_INPUTS];
+        for i in 0..self.inputs {
+            let u = match self.drives[i] {
+                Drive::Constant(_) => self.gain[i],
+                Drive::Dither { oscillator, quadrature, .. } => {
+                    let [e0, e1] = self.eta[stage][oscillator];
+                    let (e0, e1) = if quadrature { (e1, -e0) } else { (e0, e1) };
+                    self.gain[i] * (c * e0 + s * e1)
+                }
+            };
+            w[i] = self.theta[i] * u;
+        }
+        let f = E::drive(&self.k, x, &w);
+        let d = E::pull(&self.k, x, self.pull.0, self.pull.1, &self.pull.2);
+        let mut out = f;
+        for n in 0..N {
+            out[n] = f[n] + d[n];
+        }
+        out
+    }
+
+    /// One RK4 step from (t, x) by h in every lane (as `hybrid::rk4_step`), then the q-logic's
+    /// guard at its end.
+    #[inline(always)]
+    fn step<E: LaneModel<N>>(&mut self) {
+        let (x, h) = (self.x, self.h);
+        let half = Lanes::splat(0.5) * h;
+        let along = |k: &[Lanes<W>; N], by: Lanes<W>| -> [Lanes<W>; N] {
+            let mut y = x;
+            for n in 0..N {
+                y[n] = x[n] + k[n] * by;
+            }
+            y
+        };
+        let k1 = self.field::<E>(0, &x, self.v0);
+        let k2 = self.field::<E>(1, &along(&k1, half), None);
+        let k3 = self.field::<E>(1, &along(&k2, half), None);
+        let k4 = self.field::<E>(2, &along(&k3, h), None);
+        let two = Lanes::splat(2.0);
+        let sixth = h / Lanes::splat(6.0);
+        let mut sum = x;
+        for n in 0..N {
+            sum[n] = x[n] + (k1[n] + k2[n] * two + k3[n] * two + k4[n]) * sixth;
+        }
+        self.x_next = E::retract(&sum);
+        if self.law.has_logic() {
+            let (vq, min) = E::value_and_min(&self.k, &self.x_next, self.q);
+            self.logic = vq - min - self.delta;
+            self.v_next = vq;
+        } else {
+            self.logic = Lanes::splat(f64::NEG_INFINITY);
+        }
+    }
+
+    /// Whether every busy lane's next step is plain (see [`Fast`]); if so, moves each lane on
+    /// to it as the solver and `StageEtas::begin_step` would.
+    #[inline(always)]
+    fn next_plain(&mut self) -> bool {
+        if !self.fast_ok {
+            return false;
+        }
+        let f = &mut self.fast;
+        let one = Lanes::<W>::splat(1.0);
+        let zero = Lanes::<W>::splat(0.0);
+        let t = self.t_next;
+        // The guards at the step's end, as `ClosedLoop::guards` combines them.
+        let sched = t - f.switch;
+        let g_c = (-sched).min(-self.logic);
+        let g_d = sched.max(self.logic);
+        let grid = (crate::math::lanes::floor_nonneg(t / f.grid + Lanes::splat(1e-9)) + one) * f.grid;
+        let t_new = grid.min(f.t_end);
+        let h_new = t_new - t;
+        let mut ok = flag(zero.lt(g_c)) + flag(g_c.eq(zero)); // g_c >= 0
+        ok = ok * flag(g_d.lt(zero)) * flag(t.lt(f.t_end)) * flag(t.lt(f.sample)) * flag(t_new.lt(f.scheduled));
+        ok = ok * flag(f.chained.lt(Lanes::splat(CHAIN)));
+        let first = flag(h_new.eq(f.rot_h[0]));
+        ok = ok * (first + (one - first) * flag(h_new.eq(f.rot_h[1])));
+        for n in 0..N {
+            let a = self.x_next[n].abs();
+            ok = ok * (flag(a.lt(f.bound)) + flag(a.eq(f.bound)));
+        }
+        // Idle lanes never hold the others back.
+        let ok = ok + (one - f.busy);
+        if (0..W).any(|l| ok.0[l] == 0.0) {
+            return false;
+        }
+        // `begin_step(t, h_new)`: the stages rotate on from the last step's end by the rotation
+        // kept for h_new (the first of the two that matches).
+        let pick = |r0: Lanes<W>, r1: Lanes<W>| Lanes::select(first.eq(one), r0, r1);
+        for o in 0..self.oscillators {
+            let start = self.eta[2][o];
+            let (hc, hs) = (pick(f.rot[0][o][0], f.rot[1][o][0]), pick(f.rot[0][o][1], f.rot[1][o][1]));
+            let (fc, fs) = (pick(f.rot[2][o][0], f.rot[3][o][0]), pick(f.rot[2][o][1], f.rot[3][o][1]));
+            self.eta[0][o] = start;
+            self.eta[1][o] = rotate(hc, hs, start);
+            self.eta[2][o] = rotate(fc, fs, start);
+        }
+        f.chained = f.chained + one;
+        self.x = self.x_next;
+        self.t = t;
+        self.h = h_new;
+        self.t_next = t_new;
+        self.v0 = self.law.has_logic().then_some(self.v_next);
+        true
+    }
+}
+
+/// The steps of every lane up to the first one that is not plain in some lane.
+struct Steps<'b, const N: usize, const W: usize, E> {
+    batch: &'b mut Batch<N, W>,
+    example: std::marker::PhantomData<E>,
+}
+
+impl<const N: usize, const W: usize, E: LaneModel<N>> Kernel for Steps<'_, N, W, E> {
+    #[inline(always)]
+    fn compute(&mut self) {
+        let b = &mut *self.batch;
+        b.step::<E>();
+        b.steps = 1;
+        while b.steps < MAX_FAST_STEPS && b.next_plain() {
+            b.step::<E>();
+            b.steps += 1;
+        }
+    }
+}
+
+/// The ensemble of W lanes.
+struct Lockstep<const N: usize, E, const W: usize>(std::marker::PhantomData<E>);
+
+impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
+    fn run(law: Law, jobs: &[(&E, &RunSettings)], which: &[usize], isa: Isa) -> Vec<RunOutput> {
+        // The closed loops live here for the whole ensemble; the samplers borrow them.
+        let systems: Vec<ClosedLoop<'_, N, E>> = which.iter().map(|&i| closed_loop(jobs[i].0, law, jobs[i].1)).collect();
+        let first = &systems[0];
+        let zero = Lanes::<W>::splat(0.0);
+        let mut batch = Batch::<N, W> {
+            law,
+            k: [zero; MAX_CONSTANTS],
+            kappa: zero,
+            delta: zero,
+            gain: [zero; MAX_INPUTS],
+            drives: [Drive::Constant(0.0); MAX_INPUTS],
+            inputs: first.plant.inputs(),
+            pull: (zero, Lanes::splat(1.0), [zero; N]),
+            oscillators: first.es.oscillators.len(),
+            x: [Lanes::splat(1.0); N],
+            t: zero,
+            h: zero,
+            t_next: zero,
+            q: Lanes::splat(1.0),
+            theta: [zero; MAX_INPUTS],
+            eta: [[[zero; 2]; MAX_INPUTS]; 3],
+            v0: None,
+            fast: Fast { grid: Lanes::splat(1.0), t_end: zero, switch: zero, scheduled: zero, sample: zero, bound: zero, chained: zero, rot_h: [zero; 2], rot: [[[zero; 2]; MAX_INPUTS]; 4], busy: zero },
+            fast_ok: false,
+            x_next: [zero; N],
+            logic: zero,
+            v_next: zero,
+            steps: 0,
+        };
+        // Per lane: the state and q the last step ended in, if its V is in `v_next`.
+        let mut ended: [Option<(SVector<f64, N>, usize)>; W] = [None; W];
+        batch.drives[..first.drives().as_slice().len()].copy_from_slice(first.drives().as_slice());
+        let mut outputs: Vec<Option<RunOutput>> = (0..which.len()).map(|_| None).collect();
+        let mut lanes: [Option<Run<'_, N, E>>; W] = std::array::from_fn(|_| None);
+        let mut queued = 0..which.len();
+        loop {
+            let mut busy = false;
+            batch.fast_ok = true;
+            for (l, lane) in lanes.iter_mut().enumerate() {
+                // Ask the lane's run for its next flow step; a run that ends gives its lane to the next.
+                loop {
+                    if lane.is_none() {
+                        let Some(j) = queued.next() else { break };
+                        *lane = Some(Self::enter(&mut batch, l, j, jobs[which[j]].0, jobs[which[j]].1, &systems[j]));
+                        ended[l] = None;
+                    }
+                    let run = lane.as_mut().expect("a run is in the lane");
+                    match run.stepper.advance(run.system, &run.options, &mut run.sampler) {
+                        Next::Flow(step) => {
+                            Self::load(&mut batch, l, run, step);
+                            busy = true;
+                            break;
+                        }
+                        Next::Done(solution) => {
+                            let run = lane.take().expect("the run ended");
+                            let wall = run.started.elapsed().as_secs_f64();
+                            outputs[run.job] = Some(run.sampler.output(&solution, wall));
+                        }
+                    }
+                }
+                if lane.is_none() {
+                    // An idle lane computes a harmless step that nobody reads.
+                    batch.h.0[l] = 0.0;
+                    batch.fast.busy.0[l] = 0.0;
+                }
+            }
+            if !busy {
+                break;
+            }
+            // V at the start of every lane's step is known if each lane goes on from the last
+            // step's end (idle lanes compute nothing anyone reads).
+            let carried = law.has_logic()
+                && lanes.iter().zip(&ended).all(|(lane, e)| lane.as_ref().is_none_or(|run| e.is_some_and(|(x, q)| x == run.stepper.state().x && q == run.stepper.state().d.q)));
+            batch.v0 = carried.then_some(batch.v_next);
+            isa::run(isa, &mut Steps::<N, W, E> { batch: &mut batch, example: std::marker::PhantomData });
+            let extra = batch.steps - 1;
+            for (l, lane) in lanes.iter_mut().enumerate() {
+                ended[l] = None;
+                if let Some(run) = lane.as_mut() {
+                    let mut step = run.step.take().expect("the lane's step was loaded");
+                    if extra > 0 {
+                        // The kernel went on with plain steps: the run is at the last one's start.
+                        step = FlowStep { t: batch.t.0[l], h: batch.h.0[l], t_next: batch.t_next.0[l] };
+                        let x = SVector::<f64, N>::from_fn(|n, _| batch.x[n].0[l]);
+                        run.stepper.take_plain_steps(extra as u64, x, step);
+                        let etas = std::array::from_fn(|stage| std::array::from_fn(|o| nalgebra::Vector2::new(batch.eta[stage][o][0].0[l], batch.eta[stage][o][1].0[l])));
+                        run.system.take_chained_etas(extra as u32, step.t, step.h, etas);
+                    }
+                    let x = SVector::<f64, N>::from_fn(|n, _| batch.x_next[n].0[l]);
+                    ended[l] = Some((x, run.stepper.state().d.q));
+                    let sched = run.system.schedule_guard(step.t_next, run.stepper.state().d.k);
+                    let guards = ClosedLoop::<N, E>::combine_guards(sched, batch.logic.0[l]);
+                    run.stepper.flowed(run.system, &run.options, &mut run.sampler, x, guards);
+                }
+            }
+        }
+        outputs.into_iter().map(|o| o.expect("every run of the ensemble ended")).collect()
+    }
+
+    /// Puts run `j` into lane `l`: its constants, gains and pull.
+    fn enter<'a>(batch: &mut Batch<N, W>, l: usize, j: usize, example: &'a E, settings: &'a RunSettings, system: &'a ClosedLoop<'a, N, E>) -> Run<'a, N, E> {
+        let k = example.constants();
+        for (c, v) in batch.k.iter_mut().zip(k) {
+            c.0[l] = v;
+        }
+        batch.kappa.0[l] = settings.es.kappa;
+        batch.delta.0[l] = settings.delta;
+        for (i, d) in system.drives().as_slice().iter().enumerate() {
+            batch.gain[i].0[l] = match *d {
+                Drive::Constant(u) => u,
+                Drive::Dither { gain, .. } => gain,
+            };
+        }
+        let (a, r) = system.perturbation.unwrap_or((0.0, 1.0));
+        let toward = system.toward.unwrap_or_else(|| example.bad_point());
+        batch.pull.0.0[l] = a;
+        batch.pull.1.0[l] = r;
+        for n in 0..N {
+            batch.pull.2[n].0[l] = toward[n];
+        }
+        let mut sampler = Sampler::new(system, example, batch.law, settings, None);
+        let stepper = Stepper::start(system, initial(example, settings), &mut sampler);
+        Run { job: j, system, sampler, stepper, options: solver_options(batch.law, settings), started: Instant::now(), step: None }
+    }
+
+    /// Loads lane `l` with the state, θ, q and the stage oscillators of `run`'s step.
+    fn load(batch: &mut Batch<N, W>, l: usize, run: &mut Run<'_, N, E>, step: FlowStep) {
+        let s = run.stepper.state();
+        for n in 0..N {
+            batch.x[n].0[l] = s.x[n];
+        }
+        batch.t.0[l] = step.t;
+        batch.h.0[l] = step.h;
+        batch.t_next.0[l] = step.t_next;
+        batch.q.0[l] = s.d.q as f64;
+        // What the solver checks between steps (see `Fast`).
+        let f = &mut batch.fast;
+        f.busy.0[l] = 1.0;
+        f.grid.0[l] = run.options.step;
+        f.t_end.0[l] = run.options.t_end;
+        f.bound.0[l] = run.options.divergence_bound;
+        f.switch.0[l] = run.system.schedule.times.get(s.d.k).copied().unwrap_or(f64::INFINITY);
+        f.scheduled.0[l] = run.stepper.scheduled().unwrap_or(f64::INFINITY);
+        match run.sampler.quiet_until(&s.x) {
+            Some(at) => f.sample.0[l] = at,
+            None => batch.fast_ok = false,
+        }
+        let (chained, rotations) = run.system.etas_chain();
+        f.chained.0[l] = chained as f64;
+        for (e, (h, half, full)) in rotations.iter().enumerate() {
+            f.rot_h[e].0[l] = *h;
+            for o in 0..MAX_INPUTS {
+                f.rot[e][o][0].0[l] = half[o].0;
+                f.rot[e][o][1].0[l] = half[o].1;
+                f.rot[2 + e][o][0].0[l] = full[o].0;
+                f.rot[2 + e][o][1].0[l] = full[o].1;
+            }
+        }
+        let theta = run.system.schedule.theta(s.d.k);
+        for i in 0..batch.inputs {
+            batch.theta[i].0[l] = run.system.plant.direction_of(i).map_or(1.0, |k| theta[k] as f64);
+        }
+        // At the stage times as `rk4_step` computes them, t, t + 0.5 h and t + h, which
+        // `begin_step` prepared.
+        for stage in 0..3 {
+            let etas = run.system.stage_etas(stage);
+            for (o, e) in etas.iter().enumerate() {
+                batch.eta[stage][o][0].0[l] = e[0];
+                batch.eta[stage][o][1].0[l] = e[1];
+            }
+        }
+        run.step = Some(step);
+    }
+}

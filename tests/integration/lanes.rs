@@ -1,0 +1,107 @@
+//! Ensembles in SIMD lanes against the scalar solver: the same runs, stepped together in lanes of
+//! any width or alone, give the same traces bit for bit (samples, jumps, events, steps,
+//! termination), and a whole Monte Carlo study the same rows for any lane width and thread count.
+
+use synseek::simulation::lanes::LaneChoice;
+use synseek::simulation::{RunSettings, Runnable};
+use synseek::scenario::{self, Prepared};
+use synseek::sweep::monte_carlo::{self, Shard};
+
+/// `n` Monte Carlo variants of `name` (drawn starts, q(0) and θ seeds, as the study draws them).
+fn variants(name: &str, n: usize, overrides: &[&str]) -> Vec<Prepared> {
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let source = scenario::load(Some(name), None, &overrides).unwrap();
+    let base = scenario::prepare(source.clone()).unwrap();
+    (0..n)
+        .map(|i| {
+            let seed = monte_carlo::run_seed(source.config.seed, i);
+            let (init, q0) = monte_carlo::draw_initial(&base, &mut synseek::rng::Rng::new(seed));
+            synseek::sweep::variant(&source, |c| {
+                c.set_system_vector("p0", &init.p0);
+                c.q0 = q0;
+                c.seed = seed;
+            })
+            .unwrap()
+        })
+        .collect()
+}
+
+/// Every law of the scenario from every variant in `lanes`, against each run alone.
+fn assert_lanes_match_alone(prepared: &[Prepared], lanes: LaneChoice) -> usize {
+    let jobs: Vec<(&dyn Runnable, &RunSettings)> = prepared.iter().map(|p| (p.example.as_ref(), &p.settings)).collect();
+    let mut compared = 0;
+    for &law in &prepared[0].config.controllers {
+        let together = prepared[0].example.run_many(law, &jobs, lanes);
+        assert_eq!(together.len(), prepared.len());
+        for (i, (p, t)) in prepared.iter().zip(&together).enumerate() {
+            let alone = p.run(law);
+            assert_eq!(t.trace, alone.trace, "run {i} of {}, {}: lanes {lanes:?} differ from the run alone", p.name(), law.name());
+            compared += 1;
+        }
+    }
+    compared
+}
+
+/// The circle's 1000 Monte Carlo states, hybrid and non-hybrid, in the CPU's widest lanes:
+/// each run's whole trace is the scalar solver's, bit for bit (with its q-jumps, θ switches and
+/// step count), and so is the study's table.
+#[test]
+fn a_thousand_circle_runs_in_lanes_are_the_scalar_runs_bit_for_bit() {
+    let prepared = variants("circle", 1000, &["controllers=[\"hybrid\", \"nonhybrid\"]"]);
+    assert!(prepared[0].example.has_lanes(), "the circle has a lane model");
+    let lanes = LaneChoice::auto();
+    assert!(lanes.width > 1, "this CPU runs lanes ({lanes:?})");
+    assert_eq!(assert_lanes_match_alone(&prepared, lanes), 2000);
+}
+
+/// Widths 2 to 16, on every instruction set the CPU has, give the scalar runs (the escape
+/// scenario adds fixed-mode, and the first variants start inside the pull's ball).
+#[test]
+fn every_lane_width_and_instruction_set_gives_the_scalar_runs() {
+    use synseek::math::lanes::isa::Isa;
+    let prepared = variants("circle-escape", 40, &[]);
+    let have = Isa::detect();
+    let isas: Vec<Isa> = [Isa::Baseline, Isa::Avx2, Isa::Avx512].into_iter().filter(|i| i.register_doubles() <= have.register_doubles()).collect();
+    for isa in isas {
+        for width in [2, 4, 8, 16] {
+            assert!(assert_lanes_match_alone(&prepared, LaneChoice { isa, width }) > 0);
+        }
+    }
+}
+
+/// Runs the lanes do not take (measurement noise) run alone, in their place among the others.
+#[test]
+fn runs_with_noise_run_alone_in_their_place() {
+    let mut prepared = variants("circle", 6, &["controllers=[\"hybrid\"]"]);
+    let noisy = variants("circle", 2, &["controllers=[\"hybrid\"]", "noise.kind=uniform", "noise.logic=0.05", "noise.measurement=0.01", "noise.hold=0.02"]);
+    prepared.insert(2, noisy[0].clone());
+    prepared.push(noisy[1].clone());
+    assert_eq!(assert_lanes_match_alone(&prepared, LaneChoice::auto()), 8);
+}
+
+/// The study's rows are the same for one lane (each run alone) and the widest, on one thread
+/// and on two.
+#[test]
+fn a_study_is_the_same_for_any_lanes_and_threads() {
+    let source = scenario::load(Some("circle"), None, &[]).unwrap();
+    let source = monte_carlo::with_ablation(&source);
+    let study = |lanes: LaneChoice, threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let mut mc = pool.install(|| monte_carlo::monte_carlo_in(&source, 96, Shard::WHOLE, lanes, &|| ())).unwrap();
+        mc.runs.iter_mut().for_each(|r| r.start = [0.0; 3]);
+        mc
+    };
+    let alone = study(LaneChoice::scalar(), 1);
+    assert!(alone.controllers.iter().any(|c| c.controller == "fixed-mode") && alone.controllers.len() >= 3);
+    assert_eq!(alone.runs.len(), 96 * alone.controllers.len());
+    for (lanes, threads) in [(LaneChoice::auto(), 1), (LaneChoice::auto(), 2), (LaneChoice::with_width(4).unwrap(), 2)] {
+        assert_eq!(study(lanes, threads), alone, "lanes {lanes:?}, {threads} threads");
+    }
+}
+
+/// `--lanes` names its allowed values.
+#[test]
+fn a_lane_width_out_of_range_is_refused_with_the_allowed_ones() {
+    let err = LaneChoice::with_width(3).unwrap_err().to_string();
+    assert!(err.contains("--lanes") && err.contains("[1, 2, 4, 8, 16]"), "{err}");
+}
