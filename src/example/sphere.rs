@@ -9,6 +9,10 @@ use crate::math::plant::Plant;
 use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
 use crate::math::uncertainty::Rng;
 use crate::math::synergy::SphereFamily;
+use crate::math::lanes::Real;
+use crate::math::perturbation::ambient_lanes;
+use crate::math::plant::MAX_INPUTS;
+use crate::simulation::lanes::{Ensemble, LaneModel, MAX_CONSTANTS};
 
 /// The plant on S2: three inputs, b_i(p) = e_i - <p, e_i> p (the projected coordinate axes).
 #[derive(Debug, Clone, Copy)]
@@ -88,5 +92,48 @@ impl StudyExample<3> for Sphere2 {
     }
     fn tracking_metric(&self) -> TrackingMetric {
         TrackingMetric::State
+    }
+    fn lanes(&self) -> Option<&dyn Ensemble<3>> {
+        Some(self)
+    }
+}
+
+/// The sphere's closed loop in lanes: k = (p*, p*_⊥).
+impl LaneModel<3> for Sphere2 {
+    fn constants(&self) -> [f64; MAX_CONSTANTS] {
+        let mut k = [0.0; MAX_CONSTANTS];
+        k[..3].copy_from_slice(self.family.target.as_slice());
+        k[3..6].copy_from_slice(self.family.perp.as_slice());
+        k
+    }
+    /// Σ_i b_i(p) w_i with b_i(p) = e_i - p p_i, added to zero input by input as `plant::drive`
+    /// does.
+    #[inline(always)]
+    fn drive<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 3], w: &[R; MAX_INPUTS]) -> [R; 3] {
+        let mut acc = [R::splat(0.0); 3];
+        for i in 0..3 {
+            for n in 0..3 {
+                let e = R::splat(if n == i { 1.0 } else { 0.0 });
+                acc[n] = acc[n] + (e - p[n] * p[i]) * w[i];
+            }
+        }
+        acc
+    }
+    #[inline(always)]
+    fn w<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 3]) -> R {
+        SphereFamily::w_lanes(&[k[0], k[1], k[2]], p)
+    }
+    #[inline(always)]
+    fn value_and_min<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 3], q: R) -> (R, R) {
+        SphereFamily::value_and_min_lanes(&[k[0], k[1], k[2]], &[k[3], k[4], k[5]], p, q)
+    }
+    /// The ambient pull projected on T_pS2 (`Example::disturbance_toward`'s default).
+    #[inline(always)]
+    fn pull<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 3], a: R, r: R, toward: &[R; 3]) -> [R; 3] {
+        Sphere::project_tangent_lanes(p, &ambient_lanes(p, a, r, toward))
+    }
+    #[inline(always)]
+    fn retract<R: Real>(p: &[R; 3]) -> [R; 3] {
+        Sphere::retract_lanes(p)
     }
 }

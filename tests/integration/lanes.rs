@@ -54,6 +54,22 @@ fn a_thousand_circle_runs_in_lanes_are_the_scalar_runs_bit_for_bit() {
     assert_eq!(assert_lanes_match_alone(&prepared, lanes), 2000);
 }
 
+/// 100 Monte Carlo states of every other paper example that has a lane model, all its laws
+/// (the averaged and model-based ones run alone, in their place): each trace is the scalar
+/// solver's. The rigid body and the vehicles have none yet (their studies run alone).
+#[test]
+fn a_hundred_runs_of_every_other_example_with_lanes_are_the_scalar_runs() {
+    let mut with_lanes = Vec::new();
+    for name in ["sphere", "so3", "holonomic", "nonholonomic"] {
+        let prepared = variants(name, 100, &[]);
+        if prepared[0].example.has_lanes() {
+            assert_eq!(assert_lanes_match_alone(&prepared, LaneChoice::auto()), 100 * prepared[0].config.controllers.len());
+            with_lanes.push(name);
+        }
+    }
+    assert_eq!(with_lanes, ["sphere"], "the examples with a lane model");
+}
+
 /// Widths 2 to 16, on every instruction set the CPU has, give the scalar runs (the escape
 /// scenario adds fixed-mode, and the first variants start inside the pull's ball).
 #[test]
