@@ -5,6 +5,8 @@
 //!   location, no observer); the θ index is advanced at the switch times, as the solver does.
 //! - recording overhead: `run all` writing recordings against `--no-record`.
 //! - throughput: solver steps per second for each scenario and controller, one thread.
+//! - ensembles in SIMD lanes: each paper example's Monte Carlo study (its oscillatory laws) with
+//!   each run alone and with runs in lanes, as solver steps per second per core, and their ratio.
 //! - the goals: `run all` wall time, a Monte Carlo study of 1000 circle states (hybrid and
 //!   nonhybrid), the circle eps-sweep down to 1/8, and the peak memory of `run all`.
 //! - how cost grows: one run against its horizon, Monte Carlo against runs and threads, the
@@ -21,7 +23,9 @@ use anyhow::Result;
 use crate::math::controller::Law;
 use crate::app::run::RunRequest;
 use crate::simulation::scenario::{self, Prepared, Selection};
+use crate::simulation::lanes::LaneChoice;
 use crate::simulation::reference::{Overhead, fastest};
+use crate::app::sweep::monte_carlo::{Shard, monte_carlo_in};
 
 /// The solver against the plain loop for `law` on a prepared scenario.
 fn overhead(p: &Prepared, law: Law, repeats: usize) -> Overhead {
@@ -77,11 +81,11 @@ fn growth(repeats: usize, dir: &std::path::Path) -> Result<String> {
     }
     let mut base = None;
     let out = dir.to_string_lossy().to_string();
-    md += "\nPeak resident memory of Monte Carlo as a child process (circle, hybrid + nonhybrid, no recording):\n\n| runs | seconds | peak MB | ratio to the first |\n|---|---|---|---|\n";
-    for n in [250, 1000, 4000] {
+    md += "\nMonte Carlo as a child process up to 100,000 states (circle, hybrid + nonhybrid, no recording; its JSON and streamed CSV written): peak resident memory and time, with the time per 1000 states (the slope):\n\n| runs | seconds | s per 1000 runs | peak MB | memory ratio to the first |\n|---|---|---|---|---|\n";
+    for n in [1000, 10_000, 100_000] {
         let (secs, kb) = child(&["sweep", "monte-carlo", "circle", "--runs", &n.to_string(), "--controllers", "hybrid,nonhybrid", "--no-record", "--out", &out])?;
         let b = *base.get_or_insert(kb as f64);
-        md += &format!("| {n} | {secs:.2} | {:.0} | {:.2} |\n", kb as f64 / 1024.0, kb as f64 / b);
+        md += &format!("| {n} | {secs:.2} | {:.3} | {:.0} | {:.2} |\n", secs / n as f64 * 1000.0, kb as f64 / 1024.0, kb as f64 / b);
     }
     Ok(md)
 }
@@ -110,6 +114,8 @@ pub fn bench(repeats: usize) -> Result<String> {
         }
     }
 
+    md += &lanes(repeats)?;
+
     let dir = tempfile_dir()?;
     let args = |record: bool| RunRequest { record, ..RunRequest::new(Selection::builtin("all"), dir.clone()) };
     let (with, _) = fastest(repeats, || crate::app::run::run(&args(true)).map(|_| ()));
@@ -124,11 +130,45 @@ pub fn bench(repeats: usize) -> Result<String> {
     let (eps, _) = fastest(repeats, || crate::app::sweep::eps::eps_sweep(&circle_all, &[1.0, 0.5, 0.25, 0.125]));
     md += &sincos_floor(&circle, repeats)?;
     md += &format!(
-        "\nGoals ({cores} cores):\n\n| task | measured | goal |\n|---|---|---|\n| `synseek run all` (every built-in scenario, recordings written; a fresh process) | {child_secs:.2} s | <= 1 s |\n| Monte Carlo, 1000 circle states, hybrid and nonhybrid | {mc:.2} s | <= 2.5 s |\n| circle eps-sweep, factors 1 to 1/8 | {eps:.2} s | <= 3 s |\n| peak memory of `run all` | {:.0} MB | <= 200 MB |\n",
+        "\nGoals ({cores} cores):\n\n| task | measured | goal |\n|---|---|---|\n| `synseek run all` (every built-in scenario, recordings written; a fresh process) | {child_secs:.2} s | <= 1 s |\n| Monte Carlo, 1000 circle states, hybrid and nonhybrid | {mc:.2} s | <= 1.0 s |\n| circle eps-sweep, factors 1 to 1/8 | {eps:.2} s | <= 3 s |\n| peak memory of `run all` | {:.0} MB | <= 200 MB |\n",
         peak_kb as f64 / 1024.0
     );
     md += &growth(repeats, &dir)?;
     let _ = std::fs::remove_dir_all(&dir);
+    Ok(md)
+}
+
+/// The paper's five examples' Monte Carlo studies (their oscillatory laws, the ones lanes take;
+/// `STATES` states, one thread) with each run alone and in the CPU's lanes: solver steps per
+/// second per core, and lanes over alone.
+fn lanes(repeats: usize) -> Result<String> {
+    const STATES: usize = 64;
+    let auto = LaneChoice::auto();
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    let mut md = format!(
+        "\nEnsembles in SIMD lanes: each example's Monte Carlo study of {STATES} states (its oscillatory laws), one thread, each run alone (the scalar solver) and {} runs at a time in lanes ({}, chosen at run time); steps per second per core:\n\n| scenario | laws | steps | alone steps/s | lanes steps/s | lanes / alone |\n|---|---|---|---|---|---|\n",
+        auto.width,
+        auto.isa.name()
+    );
+    for name in ["circle", "sphere", "so3", "holonomic", "nonholonomic"] {
+        let loaded = scenario::load(Some(name), None, &[])?;
+        let laws: Vec<String> = loaded.config.controllers.iter().filter(|l| l.is_oscillatory()).map(|l| format!("\"{}\"", l.name())).collect();
+        let source = scenario::load(Some(name), None, &[format!("controllers=[{}]", laws.join(", "))])?;
+        let has_lanes = scenario::prepare(source.clone())?.example.has_lanes();
+        let study = |lanes: LaneChoice| one.install(|| fastest(repeats.min(3), || monte_carlo_in(&source, STATES, Shard::WHOLE, lanes, &|| ())));
+        let (alone, mc) = study(LaneChoice::scalar());
+        let steps: u64 = mc?.runs.iter().map(|r| r.steps).sum();
+        let (together, again) = study(auto);
+        again?;
+        let note = if has_lanes { "" } else { " (no lane model: alone)" };
+        md += &format!(
+            "| {name} | {} | {steps} | {:.2e} | {:.2e} | {:.2}{note} |\n",
+            laws.join(", ").replace('"', ""),
+            steps as f64 / alone,
+            steps as f64 / together,
+            alone / together
+        );
+    }
     Ok(md)
 }
 
@@ -165,20 +205,31 @@ fn sincos_floor(circle: &crate::simulation::scenario::Source, repeats: usize) ->
     let (secs, x) = fastest(repeats, || {
         let mut x = 0.1f64;
         for _ in 0..n {
-            let (s, c) = std::hint::black_box(x).sin_cos();
+            let (s, c) = crate::math::lanes::trig::sin_cos(std::hint::black_box(x));
             x = 0.5 + 0.4 * s * c;
         }
         x
     });
     std::hint::black_box(x);
     let latency = secs / n as f64;
+    let (libm, y) = fastest(repeats, || {
+        let mut x = 0.1f64;
+        for _ in 0..n {
+            let (s, c) = std::hint::black_box(x).sin_cos();
+            x = 0.5 + 0.4 * s * c;
+        }
+        x
+    });
+    std::hint::black_box(y);
     let p = scenario::prepare(circle.clone())?;
     let steps = p.run(crate::math::controller::Law::Hybrid).trace.steps as f64;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get()) as f64;
     let floor = 1000.0 * steps * 4.0 * 3.0 * latency / cores;
     Ok(format!(
-        "\nA dependent `sin_cos` takes {:.1} ns here. The circle's hybrid law needs two in a row per RK4 stage and the non-hybrid law one, so 1000 states of {steps:.0} steps cost at least {floor:.2} s on {cores} cores in sine and cosine alone.\n",
-        latency * 1e9
+        "\nA dependent `sin_cos` takes {:.1} ns here (`lanes::trig`, the one both paths use; libm's {:.1} ns). The circle's hybrid law needs two in a row per RK4 stage and the non-hybrid law one, so 1000 states of {steps:.0} steps cost at least {floor:.2} s on {cores} cores in sine and cosine alone, one run at a time; lanes take them {} at once.\n",
+        latency * 1e9,
+        libm / n as f64 * 1e9,
+        LaneChoice::auto().width
     ))
 }
 
