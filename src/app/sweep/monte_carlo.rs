@@ -21,7 +21,7 @@ use crate::error::InputError;
 use crate::example::Initial;
 use crate::simulation::lanes::LaneChoice;
 use crate::simulation::scenario::{Prepared, Source};
-use crate::simulation::{RunOutput, RunSettings, Runnable};
+use crate::simulation::{RunSettings, Runnable};
 use crate::simulation::summary::summarize;
 use crate::math::uncertainty::Rng;
 
@@ -239,7 +239,11 @@ pub fn monte_carlo_in(source: &Source, runs: usize, shard: Shard, lanes: LaneCho
     draws.par_iter().try_for_each(|d| if crate::simulation::interrupt::requested() { Ok(()) } else { prepare(d).map(drop) })?;
     // The states go in chunks of two ensembles' worth, each chunk's runs of one controller
     // stepped together in SIMD lanes (`simulation::lanes`) where the example has a lane model.
-    let chunk = 2 * lanes.width.max(1);
+    // The states go in chunks of one ensemble's worth, each chunk's runs of one controller
+    // stepped together in SIMD lanes (`simulation::lanes`) where the example has a lane model;
+    // each run is summarised as soon as its controller's ensemble ends, so that at most one
+    // ensemble's traces are held per thread.
+    let chunk = lanes.width.max(1);
     let rows: Vec<Vec<McRun>> = draws
         .par_chunks(chunk)
         .map(|ds| {
@@ -251,17 +255,24 @@ pub fn monte_carlo_in(source: &Source, runs: usize, shard: Shard, lanes: LaneCho
             let prepared: Vec<Prepared> = ds.iter().map(prepare).collect::<Result<_, _>>()?;
             let jobs: Vec<(&dyn Runnable, &RunSettings)> = prepared.iter().map(|p| (p.example.as_ref(), &p.settings)).collect();
             let laws = &prepared[0].config.controllers;
-            let mut outputs: Vec<std::vec::IntoIter<RunOutput>> = laws.iter().map(|&law| prepared[0].example.run_many(law, &jobs, lanes).into_iter()).collect();
+            // by_law[law][state]
+            let by_law: Vec<Vec<crate::simulation::summary::RunSummary>> = laws
+                .iter()
+                .map(|&law| {
+                    let outputs = prepared[0].example.run_many(law, &jobs, lanes);
+                    outputs.into_iter().zip(&prepared).map(|(o, p)| summarize(&o.trace, p.config.t_end, p.config.tolerance, o.wall_seconds)).collect()
+                })
+                .collect();
+            let mut by_law: Vec<std::vec::IntoIter<_>> = by_law.into_iter().map(Vec::into_iter).collect();
             let rows: Vec<McRun> = ds
                 .iter()
                 .zip(&prepared)
                 .flat_map(|((i, s, init, q0), p)| {
                     let start = p.example.display(&p.example.initial_state());
-                    let out: Vec<McRun> = outputs
+                    let out: Vec<McRun> = by_law
                         .iter_mut()
-                        .map(|o| {
-                            let o = o.next().expect("one output per state");
-                            let r = summarize(&o.trace, p.config.t_end, p.config.tolerance, o.wall_seconds);
+                        .map(|summaries| {
+                            let r = summaries.next().expect("one summary per state");
                             McRun {
                                 index: *i,
                                 seed: *s,
