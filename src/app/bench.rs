@@ -32,19 +32,30 @@ fn overhead(p: &Prepared, law: Law, repeats: usize) -> Overhead {
     p.example.solver_overhead(law, &p.settings, repeats)
 }
 
+/// The variable a child of the benchmark finds the file to write its peak resident size in
+/// (the command line writes it as it ends).
+pub const PEAK_MEMORY_FILE: &str = "SYNSEEK_PEAK_MEMORY_FILE";
+
 /// Runs this binary with `args` as a child process; returns its wall time (s) and its own peak
-/// resident memory (kilobytes, from `wait4`, so that each child is measured alone).
+/// resident memory (kilobytes, VmHWM as the child reports it at its end: `wait4`'s figure would
+/// include this process's resident size, which the child shares until `exec`; this round's
+/// earlier tables showed that, 85 MB for every study size).
 fn child(args: &[&str]) -> Result<(f64, i64)> {
     let exe = std::env::current_exe()?;
+    let peak = std::env::temp_dir().join(format!("synseek-bench-peak-{}", std::process::id()));
+    let _ = std::fs::remove_file(&peak);
     let start = Instant::now();
-    let child = std::process::Command::new(exe).args(args).stdout(std::process::Stdio::null()).stderr(std::process::Stdio::null()).spawn()?;
-    let mut status = 0;
-    // SAFETY: wait4 only writes into the status and the struct we pass, for our own child.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    let pid = unsafe { libc::wait4(child.id() as libc::pid_t, &mut status, 0, &mut usage) };
+    let status = std::process::Command::new(exe)
+        .args(args)
+        .env(PEAK_MEMORY_FILE, &peak)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()?;
     let secs = start.elapsed().as_secs_f64();
-    anyhow::ensure!(pid > 0 && libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0, "synseek {} failed (status {status})", args.join(" "));
-    Ok((secs, usage.ru_maxrss))
+    anyhow::ensure!(status.success(), "synseek {} failed ({status})", args.join(" "));
+    let kb = std::fs::read_to_string(&peak)?.trim().parse()?;
+    let _ = std::fs::remove_file(&peak);
+    Ok((secs, kb))
 }
 
 /// How cost grows with the work: one run against its horizon, Monte Carlo against the number of

@@ -49,7 +49,22 @@ pub fn main(registry: Registry) -> ExitCode {
     if let Err(e) = interrupt::install() {
         say_err(&format!("synseek: warning: cannot handle interrupts ({e}); Ctrl-C will stop at once"));
     }
-    ExitCode::from(run(registry, std::env::args_os()))
+    let code = run(registry, std::env::args_os());
+    report_peak_memory();
+    ExitCode::from(code)
+}
+
+/// `synseek bench` measures its children's peak memory by asking them: a child started with
+/// `SYNSEEK_PEAK_MEMORY_FILE=PATH` writes its own high-water resident size (VmHWM, kilobytes)
+/// there as it ends. (The `wait4` figure of a child includes the parent's resident size, which
+/// the child's address space shares until `exec`.)
+fn report_peak_memory() {
+    if let Some(path) = std::env::var_os(crate::app::bench::PEAK_MEMORY_FILE) {
+        let kb = std::fs::read_to_string("/proc/self/status").ok().and_then(|s| s.lines().find_map(|l| l.strip_prefix("VmHWM:").map(|v| v.trim().trim_end_matches("kB").trim().to_string())));
+        if let Some(kb) = kb {
+            let _ = std::fs::write(path, kb);
+        }
+    }
 }
 
 /// One command, `args` as a process's (the program's name first), for the systems of
