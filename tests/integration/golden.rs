@@ -17,9 +17,9 @@ fn without_wall_time(mut v: Value) -> Value {
     v
 }
 
-/// The summaries of seeds 1..3 as the golden file holds them (wall-clock times included, as
-/// before; the comparison leaves them out).
-fn write_golden(path: &std::path::Path) {
+/// The five figure scenarios' summaries for seeds 1..3 as this code computes them, by key
+/// `<scenario>/seed-<k>` (wall-clock times included).
+fn summaries() -> serde_json::Map<String, Value> {
     let mut out = serde_json::Map::new();
     for seed in 1..=3u64 {
         let selection = synseek::scenario::Selection {
@@ -33,32 +33,23 @@ fn write_golden(path: &std::path::Path) {
             out.insert(format!("{}/seed-{seed}", p.name()), serde_json::to_value(synseek::run::scenario_summary(p, outs)).unwrap());
         }
     }
-    let text = serde_json::to_string_pretty(&Value::Object(out)).unwrap() + "\n";
-    synseek::files::write_atomically(path, text.as_bytes()).unwrap();
+    out
 }
 
 #[test]
 fn the_five_examples_summaries_for_seeds_1_to_3_are_unchanged() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/summaries.json");
+    let now = summaries();
     if std::env::var_os("SYNSEEK_WRITE_GOLDEN").is_some() {
-        write_golden(std::path::Path::new(path));
+        let text = serde_json::to_string_pretty(&Value::Object(now.clone())).unwrap() + "\n";
+        synseek::files::write_atomically(std::path::Path::new(path), text.as_bytes()).unwrap();
     }
     let text = std::fs::read_to_string(path).unwrap();
     let golden: serde_json::Map<String, Value> = serde_json::from_str(&text).unwrap();
     assert_eq!(golden.len(), 15);
-    for seed in 1..=3u64 {
-        let selection = synseek::scenario::Selection {
-            names: ["circle", "sphere", "so3", "holonomic", "nonholonomic"].map(String::from).to_vec(),
-            seed: Some(seed),
-            ..Default::default()
-        };
-        let prepared = synseek::run::prepare_all(&selection).unwrap();
-        let outputs = synseek::run::simulate_all(&prepared);
-        for (p, outs) in prepared.iter().zip(&outputs) {
-            let now = without_wall_time(serde_json::to_value(synseek::run::scenario_summary(p, outs)).unwrap());
-            let key = format!("{}/seed-{seed}", p.name());
-            let then = without_wall_time(golden[&key].clone());
-            assert_eq!(now, then, "{key} differs from the golden file");
-        }
+    assert_eq!(now.len(), 15);
+    for (key, summary) in now {
+        let then = without_wall_time(golden.get(&key).unwrap_or_else(|| panic!("{key} is not in the golden file")).clone());
+        assert_eq!(without_wall_time(summary), then, "{key} differs from the golden file");
     }
 }
