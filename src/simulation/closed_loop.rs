@@ -111,7 +111,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     }
 
     /// η_k(t) for every oscillator (prepared for the current step's stage times).
-    pub(crate) fn etas(&self, t: f64) -> [Vector2<f64>; MAX_INPUTS] {
+    fn etas(&self, t: f64) -> [Vector2<f64>; MAX_INPUTS] {
         self.etas.borrow().at(t)
     }
 

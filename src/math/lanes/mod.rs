@@ -18,10 +18,6 @@ pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Se
     type Mask: Copy;
     /// The same value in every lane.
     fn splat(x: f64) -> Self;
-    /// Lane l is f(l).
-    fn from_fn(f: impl FnMut(usize) -> f64) -> Self;
-    /// Lane l's value.
-    fn lane(self, l: usize) -> f64;
     /// self < other, per lane.
     fn lt(self, other: Self) -> Self::Mask;
     /// self == other, per lane.
@@ -43,14 +39,6 @@ impl Real for f64 {
     #[inline(always)]
     fn splat(x: f64) -> Self {
         x
-    }
-    #[inline(always)]
-    fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
-        f(0)
-    }
-    #[inline(always)]
-    fn lane(self, _l: usize) -> f64 {
-        self
     }
     #[inline(always)]
     fn lt(self, other: Self) -> bool {
@@ -165,14 +153,6 @@ impl<const W: usize> Real for Lanes<W> {
     #[inline(always)]
     fn splat(x: f64) -> Self {
         Lanes([x; W])
-    }
-    #[inline(always)]
-    fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
-        Lanes(build(0.0, f))
-    }
-    #[inline(always)]
-    fn lane(self, l: usize) -> f64 {
-        self.0[l]
     }
     #[inline(always)]
     fn lt(self, o: Self) -> [bool; W] {
