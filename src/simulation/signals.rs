@@ -7,7 +7,7 @@ use std::borrow::Cow;
 
 use super::trace::Trace;
 
-/// Leaf of the state's series: `/<controller>/state/<i>`.
+/// Leaf of the state's series: `/<controller>/state`, one component per state coordinate.
 pub const STATE: &str = "state";
 /// Leaves of the signals that views and plots name (the others are only listed here).
 pub const V: &str = "V";
@@ -17,8 +17,10 @@ pub const Q: &str = "q";
 pub const DISTANCE: &str = "distance";
 /// The clearance's leaf.
 pub const CLEARANCE: &str = "clearance";
-/// The leaf of θ's components, `theta/<i>`.
+/// The leaf of θ, one component per direction θ_i.
 pub const THETA: &str = "theta";
+/// The leaf of the law's inputs, one component per u_i.
+pub const U: &str = "u";
 
 /// Which value of a run a signal is (indices 0-based).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,7 +50,10 @@ pub enum Signal {
 pub struct SignalInfo {
     /// Which value it is.
     pub signal: Signal,
-    /// The entity's leaf under `/<controller>/`, e.g. `theta/1`.
+    /// The entity's leaf under `/<controller>/`, e.g. `V`; the components of an indexed signal
+    /// (state, θ, u) share one entity, `state`, `theta` or `u`, in the order of [`Signal::index`],
+    /// so that a recording sends one row per sample for all of them (a row's id and its two
+    /// timelines cost more than a value).
     pub leaf: String,
     /// Its column in an exported arc, e.g. `theta_1`.
     pub column: String,
@@ -93,18 +98,18 @@ pub fn signals(states: usize, directions: usize, inputs: usize, clearance: bool)
     let one = |signal, leaf: String, column: String, label: String, meaning: String, step| SignalInfo { signal, leaf, column, label, unit: "1", meaning, step };
     let named = |signal, name: &str, label: &str, meaning: &str, step| one(signal, name.into(), name.into(), label.into(), meaning.into(), step);
     let mut out: Vec<SignalInfo> = (0..states)
-        .map(|i| one(Signal::State(i), format!("{STATE}/{}", i + 1), format!("x{}", i + 1), format!("x{}", i + 1), format!("state component {} (the example's ambient coordinates)", i + 1), false))
+        .map(|i| one(Signal::State(i), STATE.into(), format!("x{}", i + 1), format!("x{}", i + 1), format!("state component {} (the example's ambient coordinates)", i + 1), false))
         .collect();
     out.push(named(Signal::Q, Q, "q", "logic mode q of the q-logic (19)", true));
     out.extend((0..directions).map(|i| {
         let k = i + 1;
-        one(Signal::Theta(i), format!("{THETA}/{k}"), format!("theta_{k}"), format!("θ{k}"), format!("unknown control direction θ_{k} ∈ {{-1, 0, 1}} (automaton (14))"), true)
+        one(Signal::Theta(i), THETA.into(), format!("theta_{k}"), format!("θ{k}"), format!("unknown control direction θ_{k} ∈ {{-1, 0, 1}} (automaton (14))"), true)
     }));
     out.push(named(Signal::V, V, "V", "measured potential V_q(p) (hybrid) or W(p) (non-hybrid)", false));
     out.push(named(Signal::Mu, "mu", "μ", "synergy gap μ(p, q) of (19)", false));
     out.extend((0..inputs).map(|i| {
         let k = i + 1;
-        one(Signal::U(i), format!("u/{k}"), format!("u_{k}"), format!("u{k}"), format!("input u_{k} of the law (11)"), false)
+        one(Signal::U(i), U.into(), format!("u_{k}"), format!("u{k}"), format!("input u_{k} of the law (11)"), false)
     }));
     out.push(named(Signal::Perturbation, "perturbation", "|d|", "|d(p)|, magnitude of the adversarial pull towards p#", false));
     out.push(named(Signal::Distance, DISTANCE, "distance", "distance to the target (chord on S1/S2, |R - I|_F on SO(3), Euclidean in the plane)", false));

@@ -47,6 +47,40 @@ fn a_recording_exports_the_rows_of_its_runs_exactly() {
     }
 }
 
+/// The layout of synseek 0.1's recordings, written from `arc`: an entity per component of the
+/// state, θ and u (`state/<i>`, `theta/<i>`, `u/<i>`), one value per row.
+fn write_one_entity_per_component(path: &Path, arc: &ArcTable) {
+    use synseek::rerun::{Scalars, TimeColumn};
+    let id = format!("{}-seed-{}", arc.scenario, arc.seed);
+    let blueprint = synseek::rerun::blueprint::Blueprint::new(synseek::rerun::blueprint::TimeSeriesView::new("V"));
+    synseek::record::save_atomically(path, "synseek", &id, blueprint, |rec| {
+        for c in &arc.columns {
+            let leaf = match c.name.split_once('_') {
+                Some((leaf @ ("theta" | "u"), i)) => format!("{leaf}/{i}"),
+                _ if c.name.starts_with('x') => format!("state/{}", &c.name[1..]),
+                _ => c.name.clone(),
+            };
+            let times = [TimeColumn::new_duration_nanos("t", arc.t_ns.iter().copied()), TimeColumn::new_sequence("j", arc.j.iter().copied())];
+            rec.send_columns(format!("/{}/{leaf}", arc.controller), times, Scalars::new(c.values.iter().copied()).columns_of_unit_batches()?)?;
+        }
+        Ok(())
+    })
+    .unwrap();
+}
+
+#[test]
+fn a_recording_with_an_entity_per_component_still_exports() {
+    let dir = tempfile::tempdir().unwrap();
+    let (direct, recorded, _) = both_ways("so3", &["t_end=2"], dir.path());
+    assert_eq!(recorded, direct);
+    let old = dir.path().join("old.rrd");
+    write_one_entity_per_component(&old, &direct[0]);
+    let info = synseek::record::inspect(&old).unwrap();
+    assert!(info.entity(&format!("/{}/state/9", direct[0].controller)).is_some(), "the old layout: {info}");
+    let read = export::arcs_from_rrd(&mut std::fs::File::open(&old).unwrap(), false).unwrap();
+    assert_eq!(read, direct[..1]);
+}
+
 /// Splits a CSV line (no quoting: every field is a number).
 fn fields(line: &str) -> Vec<&str> {
     line.split(',').collect()

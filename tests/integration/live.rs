@@ -135,7 +135,7 @@ fn run_connect_streams_every_row_of_every_run_while_it_proceeds() {
     let first = received.recordings.first().unwrap().clone();
     assert!(first.starts_with("circle-seed-1-live-"), "the file's id, then the stream's own: {first}");
     assert!(received.blueprints > 0, "the layout is sent");
-    for e in ["/world/S1", "/world/target", "/hybrid/path", "/hybrid/point", "/hybrid/theta/1", "/hybrid/events", "/averaged/q"] {
+    for e in ["/world/S1", "/world/target", "/hybrid/path", "/hybrid/point", "/hybrid/theta", "/hybrid/events", "/averaged/q"] {
         assert!(received.entities.contains(e), "{e} missing: {:?}", received.entities);
     }
     assert!(received.chunks["/hybrid/V"] >= 2, "streamed in pieces, not at the end only: {:?}", received.chunks);

@@ -26,7 +26,7 @@ fn run_stdout_pipes_a_recording_that_inspect_reads_from_stdin() {
     assert_eq!(rec["recording_id"], "circle-seed-1", "the first scenario's recording");
     assert_eq!(rec["recordings"], 2, "one stream holds both scenarios");
     let entities: Vec<&str> = rec["entities"].as_array().unwrap().iter().map(|e| e["path"].as_str().unwrap()).collect();
-    for e in ["/hybrid/V", "/hybrid/state/1", "/world/S1"] {
+    for e in ["/hybrid/V", "/hybrid/state", "/world/S1"] {
         assert!(entities.contains(&e), "{e}: {entities:?}");
     }
     assert!(rec["blueprint"]["entity_count"].as_u64().unwrap() > 0, "the layout comes along");

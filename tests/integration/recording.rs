@@ -27,10 +27,18 @@ fn circle_recording_reads_back_with_every_run_timelines_blueprint_and_samples() 
         // At least the display rate (one sample per 1/rate s plus the initial one), plus two per jump.
         let expected = (t_end * rate).floor() as usize + 1 + 2 * tr.events.len();
         assert!(tr.len() >= expected, "{c}: {} samples, at least {expected} expected", tr.len());
-        for series in ["V", "q", "mu", "distance", "perturbation", "theta/1", "u/1"] {
+        for series in ["V", "q", "mu", "distance", "perturbation", "theta", "u", "state"] {
             let path = format!("/{c}/{series}");
             let e = info.entity(&path).unwrap_or_else(|| panic!("{path} missing"));
             assert_eq!(e.rows_on_t as usize, tr.len(), "{path}: one row per sample");
+            // One entity per signal, its components side by side: θ_i and u_i, the state's x_i.
+            let width = match series {
+                "theta" => tr.theta.len(),
+                "u" => tr.u.len(),
+                "state" => tr.state[0].len(),
+                _ => 1,
+            };
+            assert_eq!(e.components, Some(width), "{path}");
         }
         assert!(info.entity(&format!("/{c}/point")).is_some_and(|e| e.rows_on_t as usize == tr.len()));
         assert!(info.entity(&format!("/{c}/path")).is_some_and(|e| e.static_rows > 0));

@@ -40,7 +40,7 @@ pub struct ArcTable {
     pub columns: Vec<Column>,
 }
 
-/// A value as the recording stores it: non-finite values are NaN (see `record::run::send_series`).
+/// A value as the recording stores it: non-finite values are NaN (see `record::series::send_series`).
 fn stored(v: f64) -> f64 {
     if v.is_finite() { v } else { f64::NAN }
 }

@@ -1,5 +1,5 @@
 //! The hybrid arcs of a recording, read back with the rerun crate: for every run `/<controller>/`,
-//! the series the recorder wrote (state, q, θ_i, V, μ, u_i, |d|, distance, clearance) on the
+//! the series the recorder wrote (state, q, θ, V, μ, u, |d|, distance, clearance) on the
 //! timelines `t` and `j`, in the order they were logged (row ids), so that a recording exports the
 //! same rows as the run it was made from.
 
@@ -11,7 +11,7 @@ use rerun::log::RowId;
 use rerun::{ChunkStore, ChunkStoreConfig, TimelineName};
 
 use super::arc::{ArcTable, Column};
-use crate::simulation::signals::{STATE, THETA, signals};
+use crate::simulation::signals::{STATE, THETA, U, signals};
 
 /// One series of the recording: its rows' (row id, t in ns, j, value).
 type Rows = Vec<(RowId, i64, i64, f64)>;
@@ -54,12 +54,20 @@ fn arcs_of_store(id: &rerun::StoreId, store: &ChunkStore) -> Result<Vec<ArcTable
         if values.is_empty() {
             continue; // not a series (points, arrows, text)
         }
-        if values.len() != chunk.num_rows() || values.iter().any(|v| v.len() != 1) {
-            bail!("{path}: a series must have one value per row");
+        // The state, θ and u are one entity each with a component per index (recordings of
+        // synseek 0.1 had an entity per component, `<leaf>/<i>`, which is read as it is): the
+        // components are read as the series `<leaf>/<i>` of the older layout.
+        let wide = path.rsplit_once('/').is_some_and(|(run, leaf)| run.matches('/').count() == 1 && [STATE, THETA, U].contains(&leaf));
+        let width = values.first().map_or(0, |v| v.len());
+        if values.len() != chunk.num_rows() || values.iter().any(|v| v.len() != width) || (!wide && width != 1) {
+            bail!("{path}: a series must have {} per row", if wide { "the same number of components" } else { "one value" });
         }
-        let rows = series.entry(path).or_default();
-        for (k, row_id) in chunk.row_ids().enumerate() {
-            rows.push((row_id, tc.times_raw()[k], jc.times_raw()[k], values[k][0]));
+        for i in 0..width {
+            let name = if wide { format!("{path}/{}", i + 1) } else { path.clone() };
+            let rows = series.entry(name).or_default();
+            for (k, row_id) in chunk.row_ids().enumerate() {
+                rows.push((row_id, tc.times_raw()[k], jc.times_raw()[k], values[k][i]));
+            }
         }
     }
     for rows in series.values_mut() {
@@ -80,8 +88,11 @@ fn arc(series: &BTreeMap<String, Rows>, scenario: &str, seed: u64, controller: &
     let clearance = series.contains_key(&format!("/{controller}/clearance"));
     let reference = &series[&format!("/{controller}/V")];
     let mut columns = Vec::new();
-    for l in signals(count(STATE), count(THETA), count("u"), clearance) {
-        let path = format!("/{controller}/{}", l.leaf);
+    for l in signals(count(STATE), count(THETA), count(U), clearance) {
+        let path = match l.signal.index() {
+            Some(i) => format!("/{controller}/{}/{}", l.leaf, i + 1),
+            None => format!("/{controller}/{}", l.leaf),
+        };
         let rows = series.get(&path).with_context(|| format!("{path} is missing"))?;
         if rows.len() != reference.len() || rows.iter().zip(reference).any(|(a, b)| (a.1, a.2) != (b.1, b.2)) {
             bail!("{path} does not have the rows (t, j) of /{controller}/V");

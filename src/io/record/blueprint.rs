@@ -40,7 +40,7 @@ pub fn layout(scene: &Scene, traces: &[Trace], paper: Option<&PaperView>) -> Blu
     let mut series: Vec<ContainerLike> = Vec::new();
     if let Some(first) = traces.first() {
         let c = &first.controller;
-        let contents = [format!("/{c}/{THETA}/**"), entity(c, THETA_SWITCH)];
+        let contents = [entity(c, THETA), entity(c, THETA_SWITCH)];
         series.push(
             TimeSeriesView::new("θ (same schedule for every run)")
                 .with_contents(contents)
@@ -87,7 +87,7 @@ fn paper_tab(paper: &PaperView, traces: &[Trace]) -> Vertical {
     };
     let theta: Vec<ContainerLike> = traces
         .first()
-        .map(|first| TimeSeriesView::new("θ").with_contents([format!("/{}/{THETA}/**", first.controller)]).into())
+        .map(|first| TimeSeriesView::new("θ").with_contents([entity(&first.controller, THETA)]).into())
         .into_iter()
         .collect();
     let body: Vec<ContainerLike> = if paper.layout == PaperLayout::Columns {

@@ -147,7 +147,7 @@ mod tests {
         live.finish(full.position.iter(), Duration::from_secs(10)).unwrap();
         drop(live); // the footer is written when the stream closes
         let info = super::super::inspect(&path).unwrap();
-        for leaf in ["V", "q", "point", "theta/1", "u/2"] {
+        for leaf in ["V", "q", "point", "theta", "u"] {
             assert_eq!(info.entity(&format!("/hybrid/{leaf}")).unwrap().rows_on_t, 100, "{leaf}");
         }
         assert_eq!(info.entity("/hybrid/events").unwrap().rows_on_t, full.events.len() as u64);

@@ -76,7 +76,7 @@ pub(super) fn log_events(rec: &RecordingStream, trace: &Trace, tint: Rgba) -> Re
             rec,
             &entity(c, THETA_SWITCH),
             &time_columns(&t, &j),
-            &vec![0.0; t.len()],
+            &[&vec![0.0; t.len()]],
             &style,
         )?;
     }

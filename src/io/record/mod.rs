@@ -18,7 +18,6 @@ mod recording;
 mod run;
 mod save;
 mod series;
-mod state;
 #[cfg(feature = "cli")]
 mod web;
 pub(crate) mod world;
@@ -30,7 +29,7 @@ pub use live::{LiveRecording, LiveRun, live_builder, live_recording_id};
 pub use pipe::Pipe;
 pub use readback::{BlueprintInfo, EntityInfo, RecordingInfo, inspect, inspect_reader};
 pub use recording::{RecordOptions, log_to_stream, write_recording};
-pub use state::STATE;
+pub use crate::simulation::signals::STATE;
 pub use save::save_atomically;
 #[cfg(feature = "cli")]
 pub use web::{DEFAULT_WEB_PORT, exposure_warning, shown, viewer_path};

@@ -43,6 +43,9 @@ pub struct EntityInfo {
     pub temporal_rows: u64,
     /// Static rows (the scene, the whole paths, the series' styles).
     pub static_rows: u64,
+    /// Values per row of its series (`Scalars`): 1 for V or q, one per component for the state,
+    /// θ and u; `None` if it has no series.
+    pub components: Option<usize>,
 }
 
 /// The blueprint store of the file.
@@ -139,6 +142,7 @@ fn blueprint_names(bp: &ChunkStore) -> Vec<String> {
 
 fn entities(store: &ChunkStore) -> Vec<EntityInfo> {
     let t = TimelineName::from("t");
+    let scalars = rerun::Scalars::descriptor_scalars().component;
     let mut by_path: BTreeMap<String, (BTreeSet<String>, EntityInfo)> = BTreeMap::new();
     for chunk in store.iter_physical_chunks() {
         let path = chunk.entity_path().to_string();
@@ -149,6 +153,7 @@ fn entities(store: &ChunkStore) -> Vec<EntityInfo> {
                 rows_on_t: 0,
                 temporal_rows: 0,
                 static_rows: 0,
+                components: None,
             };
             (BTreeSet::new(), info)
         });
@@ -159,6 +164,9 @@ fn entities(store: &ChunkStore) -> Vec<EntityInfo> {
                 .map(|a| a.short_name().to_string()),
         );
         let rows = chunk.num_rows() as u64;
+        if let Some(width) = chunk.iter_slices::<f64>(scalars).map(|v| v.len()).max() {
+            info.components = Some(info.components.map_or(width, |w| w.max(width)));
+        }
         if chunk.is_static() {
             info.static_rows += rows;
         } else {
@@ -216,13 +224,11 @@ impl fmt::Display for RecordingInfo {
                 (0, _) => format!("{} rows on t", e.rows_on_t),
                 (_, _) => format!("{} rows on t + static", e.rows_on_t),
             };
-            writeln!(
-                f,
-                "  {:width$}  {:>22}  {}",
-                e.path,
-                rows,
-                e.archetypes.join(", ")
-            )?;
+            let wide = match e.components {
+                Some(n) if n > 1 => format!(" ({n} components)"),
+                _ => String::new(),
+            };
+            writeln!(f, "  {:width$}  {:>22}  {}{wide}", e.path, rows, e.archetypes.join(", "))?;
         }
         Ok(())
     }

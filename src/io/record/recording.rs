@@ -154,10 +154,8 @@ mod tests {
                 "mu",
                 "distance",
                 "perturbation",
-                "theta/1",
-                "theta/2",
-                "u/1",
-                "u/2",
+                "theta",
+                "u",
                 "theta_switch",
             ] {
                 let e = info
@@ -170,6 +168,13 @@ mod tests {
                     _ => 100,
                 };
                 assert_eq!(e.rows_on_t, rows, "{c}/{leaf}");
+                // θ and u one component per direction (two here).
+                let width = match leaf {
+                    "theta" | "u" => Some(2),
+                    "path" | "jumps" | "events" | "point" => None,
+                    _ => Some(1),
+                };
+                assert_eq!(e.components, width, "{c}/{leaf}");
             }
             assert!(info.entity(&entity(c, "clearance")).is_none());
             assert!(info.entity(&entity(c, "body")).is_none());

@@ -1,10 +1,11 @@
 //! One run drawn and plotted, under `/<controller>/`: the whole trajectory (`path`, static), the state
 //! at the time cursor (`point`), the q-jumps (`jumps`, static) and every event (`events`), the
-//! series `V`, `q`, `mu`, `distance`, `perturbation`, `theta/<i>`, `u/<i>` (1-based) and `clearance`,
+//! series `V`, `q`, `mu`, `distance`, `perturbation`, `theta` and `u` (a component θ_i, u_i per index) and `clearance`,
 //! with `theta_switch` markers, for rigid-body scenes the attitude (`body`, a transform over time,
 //! with `body/box` and `body/axes`), for vehicles with a heading an arrow at the vehicle over time
 //! (`heading`), entries into an obstacle (`collisions`, static), and why the run stopped
-//! (`termination`, a text log at its last instant), and the whole state (`state/<i>`, see `state`).
+//! (`termination`, a text log at its last instant), and the whole state (`state`, a component per
+//! coordinate, see `series`).
 //! Every sample carries both timelines of the hybrid time domain: `t` (a duration) and `j` (a
 //! sequence).
 //!
@@ -79,7 +80,6 @@ fn log_new(rec: &RecordingStream, scene: &Scene, trace: &Trace, tint: Rgba) -> R
         return Ok(());
     }
     log_series(rec, trace, tint)?;
-    super::state::log_state(rec, trace, &time_columns(&trace.t, &trace.j))?;
     log_point(rec, scene.dim, trace, tint)?;
     if let Some(heading) = &trace.heading {
         log_heading(rec, scene.dim, trace, heading, tint)?;
