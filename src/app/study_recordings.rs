@@ -66,7 +66,7 @@ pub fn write_mc_recording(path: &Path, mc: &MonteCarlo, scene: &Scene) -> Result
                 crate::io::record::world::flip_y(rec, &format!("/{}", c.controller))?;
             }
             for (leaf, ok, color) in [("success", true, [40, 200, 80, 255]), ("failure", false, [230, 40, 40, 255])] {
-                let pts: Vec<[f32; 3]> = mc.runs.iter().filter(|r| r.controller == c.controller && r.success == ok).map(|r| r.start).collect();
+                let pts: Vec<[f32; 3]> = mc.runs.iter().filter(|r| *r.controller == *c.controller && r.success == ok).map(|r| r.start).collect();
                 let e = format!("/{}/{leaf}", c.controller);
                 match scene.dim {
                     SceneDim::Two => rec.log_static(e.as_str(), &rerun::Points2D::new(pts.iter().map(|p| [p[0], p[1]])).with_colors([color]).with_radii([rerun::Radius::new_ui_points(3.0)]))?,

@@ -10,6 +10,7 @@
 //! index order, and a study split into shards (`--shard K/N`) merges back to the same result.
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -34,10 +35,11 @@ pub struct McRun {
     pub seed: u64,
     /// q(0).
     pub q0: usize,
-    /// p(0) as the scenario file writes it.
-    pub p0: Vec<f64>,
-    /// The controller's name.
-    pub controller: String,
+    /// p(0) as the scenario file writes it (shared by the rows of one state: a study of 100,000
+    /// states holds 200,000 rows).
+    pub p0: Arc<[f64]>,
+    /// The controller's name (one allocation for all its rows, see [`Names`]).
+    pub controller: Arc<str>,
     /// The run's verdict (see `summary`).
     pub success: bool,
     /// Mean distance over the last 10% of the horizon.
@@ -46,8 +48,8 @@ pub struct McRun {
     pub time_to_target: Option<f64>,
     /// The smallest clearance (vehicles).
     pub min_clearance: Option<f64>,
-    /// Why the run stopped.
-    pub termination: String,
+    /// Why the run stopped (one allocation per distinct reason, see [`Names`]).
+    pub termination: Arc<str>,
     /// Solver steps.
     pub steps: u64,
     /// Jumps of the logic mode q in this run.
@@ -57,6 +59,26 @@ pub struct McRun {
     /// recording; not part of the result files.
     #[serde(skip)]
     pub start: [f32; 3],
+}
+
+/// The names that the rows of a study share, each held once: the controllers' and the
+/// terminations' (a few distinct reasons over any number of runs).
+#[derive(Default)]
+pub struct Names(std::sync::Mutex<std::collections::HashSet<Arc<str>>>);
+
+impl Names {
+    /// The one copy of `name`.
+    pub fn get(&self, name: &str) -> Arc<str> {
+        let mut set = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        match set.get(name) {
+            Some(shared) => shared.clone(),
+            None => {
+                let shared: Arc<str> = name.into();
+                set.insert(shared.clone());
+                shared
+            }
+        }
+    }
 }
 
 /// Per-controller statistics.
@@ -237,13 +259,12 @@ pub fn monte_carlo_in(source: &Source, runs: usize, shard: Shard, lanes: LaneCho
         })
     };
     draws.par_iter().try_for_each(|d| if crate::simulation::interrupt::requested() { Ok(()) } else { prepare(d).map(drop) })?;
-    // The states go in chunks of two ensembles' worth, each chunk's runs of one controller
-    // stepped together in SIMD lanes (`simulation::lanes`) where the example has a lane model.
     // The states go in chunks of one ensemble's worth, each chunk's runs of one controller
     // stepped together in SIMD lanes (`simulation::lanes`) where the example has a lane model;
     // each run is summarised as soon as its controller's ensemble ends, so that at most one
     // ensemble's traces are held per thread.
     let chunk = lanes.width.max(1);
+    let names = Names::default();
     let rows: Vec<Vec<McRun>> = draws
         .par_chunks(chunk)
         .map(|ds| {
@@ -269,6 +290,7 @@ pub fn monte_carlo_in(source: &Source, runs: usize, shard: Shard, lanes: LaneCho
                 .zip(&prepared)
                 .flat_map(|((i, s, init, q0), p)| {
                     let start = p.example.display(&p.example.initial_state());
+                    let p0: Arc<[f64]> = init.p0.as_slice().into();
                     let out: Vec<McRun> = by_law
                         .iter_mut()
                         .map(|summaries| {
@@ -277,13 +299,13 @@ pub fn monte_carlo_in(source: &Source, runs: usize, shard: Shard, lanes: LaneCho
                                 index: *i,
                                 seed: *s,
                                 q0: *q0,
-                                p0: init.p0.clone(),
-                                controller: r.controller,
+                                p0: p0.clone(),
+                                controller: names.get(&r.controller),
                                 success: r.success,
                                 final_distance: r.final_distance,
                                 time_to_target: r.time_to_target,
                                 min_clearance: r.min_clearance,
-                                termination: r.termination,
+                                termination: names.get(&r.termination),
                                 steps: r.steps,
                                 q_jumps: r.q_jumps,
                                 start,
@@ -313,16 +335,16 @@ pub fn monte_carlo_in(source: &Source, runs: usize, shard: Shard, lanes: LaneCho
 
 /// The statistics of a set of runs (also what `sweep merge` recomputes).
 pub fn summarise(scenario: &str, seed: u64, initial_states: usize, controllers: &[String], mut runs: Vec<McRun>) -> MonteCarlo {
-    runs.sort_by(|a, b| (a.index, controllers.iter().position(|c| *c == a.controller)).cmp(&(b.index, controllers.iter().position(|c| *c == b.controller))));
+    runs.sort_by(|a, b| (a.index, controllers.iter().position(|c| **c == *a.controller)).cmp(&(b.index, controllers.iter().position(|c| **c == *b.controller))));
     let stats = controllers
         .iter()
         .map(|c| {
-            let mine: Vec<&McRun> = runs.iter().filter(|r| &r.controller == c).collect();
+            let mine: Vec<&McRun> = runs.iter().filter(|r| *r.controller == **c).collect();
             let successes = mine.iter().filter(|r| r.success).count();
             let times: Vec<f64> = mine.iter().filter(|r| r.success).filter_map(|r| r.time_to_target).collect();
             let mut abnormal = BTreeMap::new();
-            for r in mine.iter().filter(|r| r.termination != "time reached") {
-                *abnormal.entry(r.termination.clone()).or_insert(0) += 1;
+            for r in mine.iter().filter(|r| &*r.termination != "time reached") {
+                *abnormal.entry(r.termination.to_string()).or_insert(0) += 1;
             }
             let jumps: Vec<f64> = mine.iter().map(|r| r.q_jumps as f64).collect();
             McController {
@@ -352,6 +374,7 @@ pub fn merge(parts: &[MonteCarlo]) -> Result<MonteCarlo, InputError> {
     let controllers: Vec<String> = first.controllers.iter().map(|c| c.controller.clone()).collect();
     let mut runs = Vec::new();
     let mut seen = std::collections::BTreeSet::new();
+    let names = Names::default();
     for p in parts {
         let cs: Vec<String> = p.controllers.iter().map(|c| c.controller.clone()).collect();
         if p.scenario != first.scenario || p.seed != first.seed || p.initial_states != first.initial_states || cs != controllers {
@@ -361,7 +384,7 @@ pub fn merge(parts: &[MonteCarlo]) -> Result<MonteCarlo, InputError> {
             if !seen.insert((r.index, r.controller.clone())) {
                 return Err(InputError::new("sweep merge", format!("run {} ({}) appears in two parts", r.index, r.controller)));
             }
-            runs.push(r.clone());
+            runs.push(McRun { controller: names.get(&r.controller), termination: names.get(&r.termination), ..r.clone() });
         }
     }
     let mut merged = summarise(&first.scenario, first.seed, first.initial_states, &controllers, runs);
@@ -401,7 +424,7 @@ pub fn batch(mc: &MonteCarlo) -> crate::io::export::arrow::RecordBatch {
         .u64("index", r.iter().map(|r| r.index as u64))
         .u64("seed", r.iter().map(|r| r.seed))
         .u64("q0", r.iter().map(|r| r.q0 as u64))
-        .list_f64("p0", r.iter().map(|r| r.p0.as_slice()))
+        .list_f64("p0", r.iter().map(|r| &r.p0[..]))
         .str("controller", r.iter().map(|r| &r.controller))
         .bool("success", r.iter().map(|r| r.success))
         .f64("final_distance", r.iter().map(|r| r.final_distance))

@@ -77,7 +77,7 @@ pub fn check_complete(parts: &[(String, MonteCarlo)]) -> Result<(), InputError> 
     let controllers: Vec<String> = first.controllers.iter().map(|c| c.controller.clone()).collect();
     let mut seen: BTreeSet<(usize, &str)> = BTreeSet::new();
     for (_, p) in parts {
-        seen.extend(p.runs.iter().map(|r| (r.index, r.controller.as_str())));
+        seen.extend(p.runs.iter().map(|r| (r.index, &*r.controller)));
     }
     let absent: Vec<usize> = (0..first.initial_states).filter(|&i| controllers.iter().any(|c| !seen.contains(&(i, c.as_str())))).collect();
     if let Some(&i) = absent.first() {
