@@ -182,28 +182,31 @@ struct Batch<const N: usize, const W: usize> {
     theta: [Lanes<W>; MAX_INPUTS],
     /// η_k at the three stage times t, t + h/2, t + h: [stage][oscillator][component].
     eta: [[[Lanes<W>; 2]; MAX_INPUTS]; 3],
-    /// V at x of every lane, if each lane's state is the last step's end (the guard measured it):
-    /// the first stage then takes it, as the scalar path takes its memo.
-    v0: Option<Lanes<W>>,
-    // What decides whether a lane's next step is plain (see `Fast`), and whether the kernel may
-    // take plain steps at all (no lane watches a clearance or is watched).
+    /// V at x where `v0_known` is 1: where the lane's state is the last step's end (the guard
+    /// measured it), the first stage takes it, as the scalar path takes its memo.
+    v0: Lanes<W>,
+    v0_known: Lanes<W>,
+    // What decides whether a lane's next step is plain (see `Fast`).
     fast: Fast<W>,
-    fast_ok: bool,
     // What the last step gives.
     x_next: [Lanes<W>; N],
     /// μ - δ at x_next (the q-logic's guard), -∞ without q-logic.
     logic: Lanes<W>,
     /// V_q at x_next, from the guard (with q-logic).
     v_next: Lanes<W>,
-    /// Steps taken by the last kernel call (the same in every lane).
+    /// Steps taken by the last kernel call.
     steps: usize,
+    /// Per lane: steps computed since its solver last loaded it (the last one not yet taken).
+    taken: Lanes<W>,
+    /// Per lane: its last step waits for its solver (it was not plain, or the call ended).
+    waits: [bool; W],
 }
 
 /// What the solver would check between two steps, per lane, so that the kernel can take the
-/// next step itself when it is plain in every lane: the last step ended in C \ D (no jump to
-/// locate or take), finite, before t_end, before the next sample and the next scheduled instant,
-/// and the oscillators' next rotation is one `StageEtas` holds. A step that is not plain in some
-/// lane ends the call, and the solvers take over.
+/// next step itself where it is plain: the last step ended in C \ D (no jump to locate or take),
+/// finite, before t_end, before the next sample and the next scheduled instant, and the
+/// oscillators' next rotation is one `StageEtas` holds. A step that is not plain in some lane ends
+/// the call; that lane's solver takes over, and the other lanes stay in the kernel, moved on.
 #[derive(Clone, Copy)]
 struct Fast<const W: usize> {
     /// The solver's step (the grid k·h).
@@ -212,7 +215,8 @@ struct Fast<const W: usize> {
     /// The end of the current θ interval (+∞ in the last); the solver's next scheduled instant.
     switch: Lanes<W>,
     scheduled: Lanes<W>,
-    /// The time from which the sampler samples (its next instant less its slack).
+    /// The time from which the sampler samples (its next instant less its slack); -∞ where the
+    /// sampler looks at every step (a clearance, a watched run).
     sample: Lanes<W>,
     bound: Lanes<W>,
     /// Steps chained by rotation since the oscillators' closed form, and the two rotations kept.
@@ -247,11 +251,10 @@ impl<const N: usize, const W: usize> Batch<N, W> {
     /// `ClosedLoop::flow_map` computes it; `v` is V at x if known.
     #[inline(always)]
     fn field<E: LaneModel<N>>(&self, stage: usize, x: &[Lanes<W>; N], v: Option<Lanes<W>>) -> [Lanes<W>; N] {
-        // The measured value: V_q(p) with q-logic (and fixed-mode), W(p) without.
+        // A match, not `unwrap_or_else`: a closure is not inlined into the kernel's instruction set.
         let v = match v {
             Some(v) => v,
-            None if self.law.uses_family() => E::value_and_min(&self.k, x, self.q).0,
-            None => E::w(&self.k, x),
+            None => self.measured::<E>(x),
         };
         let (c, s) = phase(self.kappa, v);
         let mut w = [Lanes::<W>::splat(0.0); MAX_INPUTS];
@@ -275,6 +278,12 @@ impl<const N: usize, const W: usize> Batch<N, W> {
         out
     }
 
+    /// The measured value at x: V_q(p) with q-logic (and fixed-mode), W(p) without.
+    #[inline(always)]
+    fn measured<E: LaneModel<N>>(&self, x: &[Lanes<W>; N]) -> Lanes<W> {
+        if self.law.uses_family() { E::value_and_min(&self.k, x, self.q).0 } else { E::w(&self.k, x) }
+    }
+
     /// One RK4 step from (t, x) by h in every lane (as `hybrid::rk4_step`), then the q-logic's
     /// guard at its end.
     #[inline(always)]
@@ -288,7 +297,14 @@ impl<const N: usize, const W: usize> Batch<N, W> {
             }
             y
         };
-        let k1 = self.field::<E>(0, &x, self.v0);
+        let v0 = if self.v0_known.0.iter().all(|k| *k == 1.0) {
+            Some(self.v0)
+        } else if self.v0_known.0.iter().all(|k| *k == 0.0) {
+            None
+        } else {
+            Some(Lanes::select(self.v0_known.eq(Lanes::splat(1.0)), self.v0, self.measured::<E>(&x)))
+        };
+        let k1 = self.field::<E>(0, &x, v0);
         let k2 = self.field::<E>(1, &along(&k1, half), None);
         let k3 = self.field::<E>(1, &along(&k2, half), None);
         let k4 = self.field::<E>(2, &along(&k3, h), None);
@@ -308,13 +324,11 @@ impl<const N: usize, const W: usize> Batch<N, W> {
         }
     }
 
-    /// Whether every busy lane's next step is plain (see [`Fast`]); if so, moves each lane on
-    /// to it as the solver and `StageEtas::begin_step` would.
+    /// Moves each lane whose next step is plain (see [`Fast`]) on to it, as the solver and
+    /// `StageEtas::begin_step` would, and marks the others as waiting for their solvers; whether
+    /// every busy lane moved on.
     #[inline(always)]
     fn next_plain(&mut self) -> bool {
-        if !self.fast_ok {
-            return false;
-        }
         let f = &mut self.fast;
         let one = Lanes::<W>::splat(1.0);
         let zero = Lanes::<W>::splat(0.0);
@@ -336,10 +350,7 @@ impl<const N: usize, const W: usize> Batch<N, W> {
             ok = ok * (flag(a.lt(f.bound)) + flag(a.eq(f.bound)));
         }
         // Idle lanes never hold the others back.
-        let ok = ok + (one - f.busy);
-        if (0..W).any(|l| ok.0[l] == 0.0) {
-            return false;
-        }
+        let ok = (ok + (one - f.busy)).eq(one);
         // `begin_step(t, h_new)`: the stages rotate on from the last step's end by the rotation
         // kept for h_new (the first of the two that matches).
         let pick = |r0: Lanes<W>, r1: Lanes<W>| Lanes::select(first.eq(one), r0, r1);
@@ -347,21 +358,32 @@ impl<const N: usize, const W: usize> Batch<N, W> {
             let start = self.eta[2][o];
             let (hc, hs) = (pick(f.rot[0][o][0], f.rot[1][o][0]), pick(f.rot[0][o][1], f.rot[1][o][1]));
             let (fc, fs) = (pick(f.rot[2][o][0], f.rot[3][o][0]), pick(f.rot[2][o][1], f.rot[3][o][1]));
-            self.eta[0][o] = start;
-            self.eta[1][o] = rotate(hc, hs, start);
-            self.eta[2][o] = rotate(fc, fs, start);
+            let (mid, end) = (rotate(hc, hs, start), rotate(fc, fs, start));
+            for c in 0..2 {
+                self.eta[0][o][c] = Lanes::select(ok, start[c], self.eta[0][o][c]);
+                self.eta[1][o][c] = Lanes::select(ok, mid[c], self.eta[1][o][c]);
+                self.eta[2][o][c] = Lanes::select(ok, end[c], self.eta[2][o][c]);
+            }
         }
-        f.chained = f.chained + one;
-        self.x = self.x_next;
-        self.t = t;
-        self.h = h_new;
-        self.t_next = t_new;
-        self.v0 = self.law.has_logic().then_some(self.v_next);
-        true
+        f.chained = Lanes::select(ok, f.chained + one, f.chained);
+        for n in 0..N {
+            self.x[n] = Lanes::select(ok, self.x_next[n], self.x[n]);
+        }
+        self.t = Lanes::select(ok, t, self.t);
+        self.h = Lanes::select(ok, h_new, self.h);
+        self.t_next = Lanes::select(ok, t_new, self.t_next);
+        if self.law.has_logic() {
+            self.v0 = Lanes::select(ok, self.v_next, self.v0);
+            self.v0_known = Lanes::select(ok, one, self.v0_known);
+        }
+        for l in 0..W {
+            self.waits[l] = !ok[l];
+        }
+        ok.iter().all(|&k| k)
     }
 }
 
-/// The steps of every lane up to the first one that is not plain in some lane.
+/// The steps of every lane up to the first one that is not plain in some lane (see `next_plain`).
 struct Steps<'b, const N: usize, const W: usize, E> {
     batch: &'b mut Batch<N, W>,
     example: std::marker::PhantomData<E>,
@@ -371,10 +393,15 @@ impl<const N: usize, const W: usize, E: LaneModel<N>> Kernel for Steps<'_, N, W,
     #[inline(always)]
     fn compute(&mut self) {
         let b = &mut *self.batch;
+        let one = Lanes::splat(1.0);
         b.step::<E>();
+        b.taken = b.taken + one;
+        b.waits = [true; W];
         b.steps = 1;
         while b.steps < MAX_FAST_STEPS && b.next_plain() {
             b.step::<E>();
+            b.taken = b.taken + one;
+            b.waits = [true; W];
             b.steps += 1;
         }
     }
@@ -406,13 +433,15 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
             q: Lanes::splat(1.0),
             theta: [zero; MAX_INPUTS],
             eta: [[[zero; 2]; MAX_INPUTS]; 3],
-            v0: None,
+            v0: zero,
+            v0_known: zero,
             fast: Fast { grid: Lanes::splat(1.0), t_end: zero, switch: zero, scheduled: zero, sample: zero, bound: zero, chained: zero, rot_h: [zero; 2], rot: [[[zero; 2]; MAX_INPUTS]; 4], busy: zero },
-            fast_ok: false,
             x_next: [zero; N],
             logic: zero,
             v_next: zero,
             steps: 0,
+            taken: zero,
+            waits: [true; W],
         };
         // Per lane: the state and q the last step ended in, if its V is in `v_next`.
         let mut ended: [Option<(SVector<f64, N>, usize)>; W] = [None; W];
@@ -422,8 +451,12 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
         let mut queued = 0..which.len();
         loop {
             let mut busy = false;
-            batch.fast_ok = true;
             for (l, lane) in lanes.iter_mut().enumerate() {
+                // A lane that the kernel moved on needs nothing from its solver.
+                if !batch.waits[l] {
+                    busy = true;
+                    continue;
+                }
                 // Ask the lane's run for its next flow step; a run that ends gives its lane to the next.
                 loop {
                     if lane.is_none() {
@@ -445,31 +478,39 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
                         }
                     }
                 }
-                if lane.is_none() {
-                    // An idle lane computes a harmless step that nobody reads.
-                    batch.h.0[l] = 0.0;
-                    batch.fast.busy.0[l] = 0.0;
+                match lane {
+                    // V at the start of the lane's step is known if it goes on from the last
+                    // step's end.
+                    Some(run) => {
+                        let carried = law.has_logic() && ended[l].is_some_and(|(x, q)| x == run.stepper.state().x && q == run.stepper.state().d.q);
+                        batch.v0.0[l] = batch.v_next.0[l];
+                        batch.v0_known.0[l] = if carried { 1.0 } else { 0.0 };
+                    }
+                    None => {
+                        // An idle lane computes a harmless step that nobody reads.
+                        batch.h.0[l] = 0.0;
+                        batch.fast.busy.0[l] = 0.0;
+                        batch.v0_known.0[l] = 1.0;
+                    }
                 }
             }
             if !busy {
                 break;
             }
-            // V at the start of every lane's step is known if each lane goes on from the last
-            // step's end (idle lanes compute nothing anyone reads).
-            let carried = law.has_logic()
-                && lanes.iter().zip(&ended).all(|(lane, e)| lane.as_ref().is_none_or(|run| e.is_some_and(|(x, q)| x == run.stepper.state().x && q == run.stepper.state().d.q)));
-            batch.v0 = carried.then_some(batch.v_next);
             isa::run(isa, &mut Steps::<N, W, E> { batch: &mut batch, example: std::marker::PhantomData });
-            let extra = batch.steps - 1;
             for (l, lane) in lanes.iter_mut().enumerate() {
                 ended[l] = None;
+                if !batch.waits[l] {
+                    continue;
+                }
                 if let Some(run) = lane.as_mut() {
                     let mut step = run.step.take().expect("the lane's step was loaded");
+                    let extra = batch.taken.0[l] as u64 - 1;
                     if extra > 0 {
                         // The kernel went on with plain steps: the run is at the last one's start.
                         step = FlowStep { t: batch.t.0[l], h: batch.h.0[l], t_next: batch.t_next.0[l] };
                         let x = SVector::<f64, N>::from_fn(|n, _| batch.x[n].0[l]);
-                        run.stepper.take_plain_steps(extra as u64, x, step);
+                        run.stepper.take_plain_steps(extra, x, step);
                         let etas = std::array::from_fn(|stage| std::array::from_fn(|o| nalgebra::Vector2::new(batch.eta[stage][o][0].0[l], batch.eta[stage][o][1].0[l])));
                         run.system.take_chained_etas(extra as u32, step.t, step.h, etas);
                     }
@@ -528,10 +569,7 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
         f.bound.0[l] = run.options.divergence_bound;
         f.switch.0[l] = run.system.schedule.times.get(s.d.k).copied().unwrap_or(f64::INFINITY);
         f.scheduled.0[l] = run.stepper.scheduled().unwrap_or(f64::INFINITY);
-        match run.sampler.quiet_until(&s.x) {
-            Some(at) => f.sample.0[l] = at,
-            None => batch.fast_ok = false,
-        }
+        f.sample.0[l] = run.sampler.quiet_until(&s.x).unwrap_or(f64::NEG_INFINITY);
         let (chained, rotations) = run.system.etas_chain();
         f.chained.0[l] = chained as f64;
         for (e, (h, half, full)) in rotations.iter().enumerate() {
@@ -556,6 +594,7 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
                 batch.eta[stage][o][1].0[l] = e[1];
             }
         }
+        batch.taken.0[l] = 0.0;
         run.step = Some(step);
     }
 }
