@@ -129,9 +129,16 @@ pub fn bench(repeats: usize) -> Result<String> {
 
     let dir = tempfile_dir()?;
     let args = |record: bool| RunRequest { record, ..RunRequest::new(Selection::builtin("all"), dir.clone()) };
-    let (with, _) = fastest(repeats, || crate::app::run::run(&args(true)).map(|_| ()));
-    let (without, _) = fastest(repeats, || crate::app::run::run(&args(false)).map(|_| ()));
-    md += &format!("\nRecording overhead: `run all` in-process with recordings {:.1} ms, with `--no-record` {:.1} ms: ratio {:.2} (goal <= 1.25).\n", with * 1e3, without * 1e3, with / without);
+    // The goal's measure: the median of five of each, taken in turns so that the machine's drift
+    // falls on both.
+    let (mut with, mut without) = (Vec::new(), Vec::new());
+    for _ in 0..5 {
+        with.push(fastest(1, || crate::app::run::run(&args(true)).map(|_| ())).0);
+        without.push(fastest(1, || crate::app::run::run(&args(false)).map(|_| ())).0);
+    }
+    let median = |xs: &[f64]| crate::app::sweep::stats::quantile(xs, 0.5).unwrap_or(f64::NAN);
+    let (with, without) = (median(&with), median(&without));
+    md += &format!("\nRecording overhead: `run all` in-process with recordings {:.1} ms, with `--no-record` {:.1} ms (medians of five): ratio {:.2} (goal <= 1.25).\n", with * 1e3, without * 1e3, with / without);
     md += &recording_costs(repeats, &dir)?;
 
     let (child_secs, peak_kb) = child(&["run", "all", "--out", &dir.to_string_lossy()])?;
