@@ -103,8 +103,6 @@ pub(super) fn check(trace: &Trace) -> Result<()> {
         ("distance", trace.distance.len()),
         ("perturbation", trace.perturbation.len()),
     ];
-    // A synthetic trace (a test's) may have no states.
-    columns.extend((!trace.state.is_empty()).then(|| ("state", trace.state.len())));
     columns.extend(trace.theta.iter().map(|c| ("theta", c.len())));
     columns.extend(trace.u.iter().map(|c| ("u", c.len())));
     columns.extend(trace.clearance.as_ref().map(|c| ("clearance", c.len())));

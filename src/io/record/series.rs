@@ -76,6 +76,9 @@ pub(super) fn log_series(rec: &RecordingStream, trace: &Trace, tint: Rgba) -> Re
     let c = trace.controller.as_str();
     let times = time_columns(&trace.t, &trace.j);
     for s in series(trace) {
+        if let Some(bad) = s.values.iter().find(|v| v.len() != trace.len()) {
+            bail!("{c}/{}: {} values for {} samples", s.leaf, bad.len(), trace.len());
+        }
         let style = SeriesLines::new()
             .with_colors(s.tints.iter().map(|t| color(t.unwrap_or(tint))))
             .with_names(s.labels.iter().map(|l| format!("{c} {l}")))
@@ -105,12 +108,9 @@ pub(super) fn send_series(
     columns: &[&[f64]],
     style: &dyn rerun::AsComponents,
 ) -> Result<()> {
+    rec.log_static(path, style)?;
     let width = columns.len();
     let rows = columns.first().map_or(0, |c| c.len());
-    if let Some(bad) = columns.iter().find(|c| c.len() != rows) {
-        bail!("{path}: a component has {} values, another {rows}", bad.len());
-    }
-    rec.log_static(path, style)?;
     let values = (0..rows).flat_map(|r| columns.iter().map(move |c| c[r])).map(|v| if v.is_finite() { v } else { f64::NAN });
     rec.send_columns(path, times.clone(), Scalars::new(values).columns(std::iter::repeat_n(width, rows))?)?;
     Ok(())
