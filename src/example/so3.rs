@@ -5,9 +5,12 @@
 use nalgebra::{Matrix3, SVector, Vector3};
 
 use super::{Example, Initial, StudyExample, TrackingMetric};
+use crate::math::lanes::Real;
 use crate::math::manifold::{Rotations, sampler};
-use crate::math::manifold::rotation::{hat, unvec, vec};
-use crate::math::plant::Plant;
+use crate::math::manifold::rotation::{unvec, vec};
+use crate::math::perturbation::ambient_lanes;
+use crate::math::plant::{MAX_INPUTS, Plant};
+use crate::simulation::lanes::{Ensemble, LaneModel, MAX_CONSTANTS};
 use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
 use crate::math::uncertainty::Rng;
 use crate::math::synergy::RotationFamily;
@@ -24,11 +27,30 @@ impl Plant<9> for AttitudePlant {
     fn inputs(&self) -> usize {
         3
     }
-    /// b_i(p) = vec(R ê_i).
+    /// b_i(p) = vec(R ê_i) ([`AttitudePlant::b_lanes`]).
     fn b(&self, p: &SVector<f64, 9>, i: usize) -> SVector<f64, 9> {
-        let mut e = Vector3::zeros();
-        e[i] = 1.0;
-        vec(&(unvec(p) * hat(&e)))
+        SVector::from(Self::b_lanes(&p.data.0[0], i))
+    }
+}
+
+impl AttitudePlant {
+    /// b_i(p) = vec(R ê_i) in lanes and for one point, column by column: R ê_1 = [0, r_3, -r_2],
+    /// R ê_2 = [-r_3, 0, r_1], R ê_3 = [r_2, -r_1, 0] (r_k the columns of R, ê_i x = e_i × x).
+    #[inline(always)]
+    pub fn b_lanes<R: Real>(p: &[R; 9], i: usize) -> [R; 9] {
+        let zero = [R::splat(0.0); 3];
+        let col = |k: usize| [p[3 * k], p[3 * k + 1], p[3 * k + 2]];
+        let neg = |k: usize| [-p[3 * k], -p[3 * k + 1], -p[3 * k + 2]];
+        let cols = match i {
+            0 => [zero, col(2), neg(1)],
+            1 => [neg(2), zero, col(0)],
+            _ => [col(1), neg(0), zero],
+        };
+        let mut out = [R::splat(0.0); 9];
+        for k in 0..3 {
+            out[3 * k..3 * k + 3].copy_from_slice(&cols[k]);
+        }
+        out
     }
 }
 
@@ -97,5 +119,48 @@ impl StudyExample<9> for RigidBody {
     }
     fn tracking_metric(&self) -> TrackingMetric {
         TrackingMetric::State
+    }
+    fn lanes(&self) -> Option<&dyn Ensemble<9>> {
+        Some(self)
+    }
+}
+
+/// The rigid body's closed loop in lanes: k = (diag A, w).
+impl LaneModel<9> for RigidBody {
+    fn constants(&self) -> [f64; MAX_CONSTANTS] {
+        let (a, axis) = self.family.lane_constants();
+        let mut k = [0.0; MAX_CONSTANTS];
+        k[..3].copy_from_slice(&a);
+        k[3..6].copy_from_slice(&axis);
+        k
+    }
+    /// Σ_i b_i(p) w_i, added to zero input by input as `plant::drive` does.
+    #[inline(always)]
+    fn drive<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 9], w: &[R; MAX_INPUTS]) -> [R; 9] {
+        let mut acc = [R::splat(0.0); 9];
+        for (i, w) in w.iter().enumerate().take(3) {
+            let b = AttitudePlant::b_lanes(p, i);
+            for n in 0..9 {
+                acc[n] = acc[n] + b[n] * *w;
+            }
+        }
+        acc
+    }
+    #[inline(always)]
+    fn w<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 9]) -> R {
+        RotationFamily::w_lanes(&[k[0], k[1], k[2]], p)
+    }
+    #[inline(always)]
+    fn value_and_min<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 9], q: R) -> (R, R) {
+        RotationFamily::value_and_min_lanes(&[k[0], k[1], k[2]], &[k[3], k[4], k[5]], p, q)
+    }
+    /// The ambient pull projected on T_R SO(3) (`Example::disturbance_toward`'s default).
+    #[inline(always)]
+    fn pull<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 9], a: R, r: R, toward: &[R; 9]) -> [R; 9] {
+        Rotations::project_tangent_lanes(p, &ambient_lanes(p, a, r, toward))
+    }
+    #[inline(always)]
+    fn retract<R: Real>(p: &[R; 9]) -> [R; 9] {
+        Rotations::retract_lanes(p)
     }
 }

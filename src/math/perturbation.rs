@@ -52,12 +52,15 @@ impl<const N: usize> Perturbation<N> {
     /// vehicles' plane).
     pub fn ambient(&self, p: &SVector<f64, N>) -> SVector<f64, N> {
         let offset = p - self.toward;
+        // |p - p#|² summed left to right as the lanes sum it (`lanes::dot`; nalgebra's own order
+        // for up to three components, not for the nine of SO(3)).
+        let squared: f64 = dot(&offset.data.0[0], &offset.data.0[0]);
         // Clearly outside the ball (the margin covers the rounding of the norm and the division
         // below): zero without a square root, as almost everywhere along a run.
-        if self.amplitude == 0.0 || offset.norm_squared() > self.radius * self.radius * (1.0 + 1e-9) {
+        if self.amplitude == 0.0 || squared > self.radius * self.radius * (1.0 + 1e-9) {
             return SVector::zeros();
         }
-        let s = offset.norm() / self.radius;
+        let s = squared.sqrt() / self.radius;
         if s >= 1.0 {
             return SVector::zeros();
         }

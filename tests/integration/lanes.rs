@@ -67,7 +67,7 @@ fn a_hundred_runs_of_every_other_example_with_lanes_are_the_scalar_runs() {
             with_lanes.push(name);
         }
     }
-    assert_eq!(with_lanes, ["sphere"], "the examples with a lane model");
+    assert_eq!(with_lanes, ["sphere", "so3"], "the examples with a lane model");
 }
 
 /// Widths 2 to 16, on every instruction set the CPU has, give the scalar runs (the escape

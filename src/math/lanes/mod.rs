@@ -32,6 +32,14 @@ pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Se
     fn min(self, other: Self) -> Self;
     /// The larger, as `f64::max` (a NaN loses to a number).
     fn max(self, other: Self) -> Self;
+    /// How many lanes one value has (1 for `f64`).
+    const WIDTH: usize;
+    /// The value in lane `l`: for the rare lane that leaves a formula for a scalar one.
+    fn lane(self, l: usize) -> f64;
+    /// Sets lane `l` to `v`.
+    fn set_lane(&mut self, l: usize, v: f64);
+    /// Whether `m` holds in lane `l`.
+    fn holds(m: Self::Mask, l: usize) -> bool;
 }
 
 impl Real for f64 {
@@ -68,6 +76,19 @@ impl Real for f64 {
     fn max(self, other: Self) -> Self {
         f64::max(self, other)
     }
+    const WIDTH: usize = 1;
+    #[inline(always)]
+    fn lane(self, _l: usize) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn set_lane(&mut self, _l: usize, v: f64) {
+        *self = v;
+    }
+    #[inline(always)]
+    fn holds(m: bool, _l: usize) -> bool {
+        m
+    }
 }
 
 /// floor(v) for 0 <= v < 2^52, without a rounding instruction (SSE2 has none, and `f64::floor`
@@ -86,11 +107,11 @@ pub fn floor(v: f64) -> f64 {
     if (0.0..4_503_599_627_370_496.0).contains(&v) { floor_nonneg(v) } else { v.floor() }
 }
 
-/// <a, b> summed as nalgebra sums a vector's dot product (and its squared norm) up to three
-/// components, left to right: (a1 b1 + a2 b2) + a3 b3.
+/// <a, b> summed left to right, (a1 b1 + a2 b2) + a3 b3 + ...: nalgebra's order for its dot
+/// product and squared norm up to three components. It unrolls longer vectors in another order,
+/// so scalar code that must agree with lanes on those (SO(3)'s nine) calls this instead.
 #[inline(always)]
 pub fn dot<R: Real, const N: usize>(a: &[R; N], b: &[R; N]) -> R {
-    assert!((1..=3).contains(&N), "nalgebra sums longer vectors in another order");
     let mut acc = a[0] * b[0];
     for n in 1..N {
         acc = acc + a[n] * b[n];
@@ -181,6 +202,19 @@ impl<const W: usize> Real for Lanes<W> {
     #[inline(always)]
     fn max(self, o: Self) -> Self {
         Lanes(build(0.0, |l| f64::max(self.0[l], o.0[l])))
+    }
+    const WIDTH: usize = W;
+    #[inline(always)]
+    fn lane(self, l: usize) -> f64 {
+        self.0[l]
+    }
+    #[inline(always)]
+    fn set_lane(&mut self, l: usize, v: f64) {
+        self.0[l] = v;
+    }
+    #[inline(always)]
+    fn holds(m: [bool; W], l: usize) -> bool {
+        m[l]
     }
 }
 

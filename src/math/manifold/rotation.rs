@@ -4,6 +4,7 @@
 use nalgebra::{Matrix3, SVector};
 
 use super::Manifold;
+use crate::math::lanes::{Real, dot};
 
 /// SO(3) in R^9; T_R SO(3) = {R Ω : Ω skew-symmetric}.
 #[derive(Debug, Clone, Copy, Default)]
@@ -24,21 +25,106 @@ pub fn hat(w: &nalgebra::Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -w[2], w[1], w[2], 0.0, -w[0], -w[1], w[0], 0.0)
 }
 
-impl Manifold<9> for Rotations {
-    /// P(V) = R skew(R^T V): the Frobenius-orthogonal projection onto R·so(3).
-    fn project_tangent(&self, p: &SVector<f64, 9>, v: &SVector<f64, 9>) -> SVector<f64, 9> {
-        let r = unvec(p);
-        let a = r.transpose() * unvec(v);
-        vec(&(r * (a - a.transpose()) * 0.5))
+/// How near SO(3) a point must be for the retraction's Newton iteration (the largest entry of
+/// |X^T X - I|, with det X > 0): there every singular value σ is within 1 ± 0.015, and each
+/// iteration takes σ = 1 + e to 1 + e²/2 (1.5e-2, 1.1e-4, 6e-9, 2e-17), so
+/// [`NEWTON_ITERATIONS`] reach the polar factor to rounding. An RK4 step of the tangent flow
+/// leaves SO(3) by far less; farther points go to the SVD.
+pub const NEWTON_REACH: f64 = 1e-2;
+
+/// The Newton iterations of the retraction (see [`NEWTON_REACH`]).
+pub const NEWTON_ITERATIONS: usize = 3;
+
+/// Column k of X = unvec(p).
+#[inline(always)]
+fn column<R: Real>(p: &[R; 9], k: usize) -> [R; 3] {
+    [p[3 * k], p[3 * k + 1], p[3 * k + 2]]
+}
+
+/// a × b.
+#[inline(always)]
+fn cross<R: Real>(a: &[R; 3], b: &[R; 3]) -> [R; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+impl Rotations {
+    /// `retract` in lanes, and for one point (the scalar path calls it too, so that both agree
+    /// bit for bit): the polar factor of X by Newton's iteration X ← (X + X^{-T}) / 2 where X is
+    /// near SO(3) ([`NEWTON_REACH`]), with X^{-T} = cof(X) / det X, whose columns are
+    /// x1 × x2, x2 × x0 and x0 × x1; lane by lane by the SVD elsewhere (`retract_svd`).
+    #[inline(always)]
+    pub fn retract_lanes<R: Real>(p: &[R; 9]) -> [R; 9] {
+        let (zero, one) = (R::splat(0.0), R::splat(1.0));
+        let mut worst = zero;
+        for j in 0..3 {
+            for k in j..3 {
+                let g = dot(&column(p, j), &column(p, k)) - R::splat(if j == k { 1.0 } else { 0.0 });
+                worst = worst.max(g.abs());
+            }
+        }
+        let det = dot(&column(p, 0), &cross(&column(p, 1), &column(p, 2)));
+        // A NaN point stays on Newton's side (and NaN): the SVD need not end on one.
+        let far = R::select(R::splat(NEWTON_REACH).lt(worst), one, zero) + R::select(det.lt(zero) , one, zero) + R::select(det.eq(zero), one, zero);
+        let far = zero.lt(far);
+        let mut x = *p;
+        for _ in 0..NEWTON_ITERATIONS {
+            let c = [column(&x, 0), column(&x, 1), column(&x, 2)];
+            let cof = [cross(&c[1], &c[2]), cross(&c[2], &c[0]), cross(&c[0], &c[1])];
+            let det = dot(&c[0], &cof[0]);
+            for k in 0..3 {
+                for i in 0..3 {
+                    x[3 * k + i] = (c[k][i] + cof[k][i] / det) * R::splat(0.5);
+                }
+            }
+        }
+        for l in 0..R::WIDTH {
+            if R::holds(far, l) {
+                let r = retract_svd(&SVector::<f64, 9>::from_fn(|n, _| p[n].lane(l)));
+                for (v, r) in x.iter_mut().zip(r.iter()) {
+                    v.set_lane(l, *r);
+                }
+            }
+        }
+        x
     }
 
-    /// The nearest rotation (polar factor) U diag(1, 1, det(U V^T)) V^T from the SVD.
+    /// `project_tangent` in lanes and for one point: R skew(R^T V) with A = R^T V,
+    /// A_jk = <r_j, v_k>, and R S summed over the columns of R in order.
+    #[inline(always)]
+    pub fn project_tangent_lanes<R: Real>(p: &[R; 9], v: &[R; 9]) -> [R; 9] {
+        let (r, w) = ([column(p, 0), column(p, 1), column(p, 2)], [column(v, 0), column(v, 1), column(v, 2)]);
+        let a = |j: usize, k: usize| dot(&r[j], &w[k]);
+        let mut out = *p;
+        for k in 0..3 {
+            let s = [(a(0, k) - a(k, 0)) * R::splat(0.5), (a(1, k) - a(k, 1)) * R::splat(0.5), (a(2, k) - a(k, 2)) * R::splat(0.5)];
+            for i in 0..3 {
+                out[3 * k + i] = r[0][i] * s[0] + r[1][i] * s[1] + r[2][i] * s[2];
+            }
+        }
+        out
+    }
+}
+
+/// The nearest rotation (polar factor) U diag(1, 1, det(U V^T)) V^T from the SVD, for points
+/// far from SO(3).
+pub fn retract_svd(p: &SVector<f64, 9>) -> SVector<f64, 9> {
+    let svd = unvec(p).svd(true, true);
+    let (u, v_t) = (svd.u.unwrap_or_default(), svd.v_t.unwrap_or_default());
+    let det = (u * v_t).determinant().signum();
+    let fix = Matrix3::from_diagonal(&nalgebra::Vector3::new(1.0, 1.0, det));
+    vec(&(u * fix * v_t))
+}
+
+impl Manifold<9> for Rotations {
+    /// P(V) = R skew(R^T V): the Frobenius-orthogonal projection onto R·so(3)
+    /// ([`Rotations::project_tangent_lanes`]).
+    fn project_tangent(&self, p: &SVector<f64, 9>, v: &SVector<f64, 9>) -> SVector<f64, 9> {
+        SVector::from(Self::project_tangent_lanes(&p.data.0[0], &v.data.0[0]))
+    }
+
+    /// The nearest rotation, the polar factor of X ([`Rotations::retract_lanes`]).
     fn retract(&self, p: &SVector<f64, 9>) -> SVector<f64, 9> {
-        let svd = unvec(p).svd(true, true);
-        let (u, v_t) = (svd.u.unwrap_or_default(), svd.v_t.unwrap_or_default());
-        let det = (u * v_t).determinant().signum();
-        let fix = Matrix3::from_diagonal(&nalgebra::Vector3::new(1.0, 1.0, det));
-        vec(&(u * fix * v_t))
+        SVector::from(Self::retract_lanes(&p.data.0[0]))
     }
 }
 
@@ -57,6 +143,49 @@ mod tests {
         let back = unvec(&Rotations.retract(&noisy));
         assert!((back.transpose() * back - Matrix3::identity()).norm() < 1e-13);
         assert!((back.determinant() - 1.0).abs() < 1e-13);
+    }
+
+    /// Newton's iteration near SO(3) and the SVD agree on the polar factor to a few ulp (the
+    /// SVD's own result is orthogonal to 1.1e-15 only, Newton's to 2.2e-16), on either side of
+    /// the reach; a reflection-near point and a far point go to the SVD.
+    #[test]
+    fn newton_and_svd_give_the_same_polar_factor() {
+        let r = Rotation3::from_scaled_axis(Vector3::new(1.1, 0.4, -2.5)).into_inner();
+        for (scale, near) in [(1e-9, true), (1e-5, true), (1e-3, true), (3e-3, true), (2e-2, false), (0.3, false)] {
+            let p = vec(&r) + SVector::<f64, 9>::from_fn(|i, _| scale * ((i as f64) * 2.3 + 0.5).cos());
+            let (newton, svd) = (Rotations.retract(&p), retract_svd(&p));
+            assert!((newton - svd).amax() < 1e-15, "scale {scale}: {:e}", (newton - svd).amax());
+            assert_eq!(newton == svd, !near, "scale {scale}: Newton's side is {near}");
+            let back = unvec(&newton);
+            let orthogonal = (back.transpose() * back - Matrix3::identity()).amax();
+            assert!(orthogonal < if near { 5e-16 } else { 4e-15 }, "scale {scale}: {orthogonal:e}");
+        }
+        let flip = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0));
+        let reflection = vec(&(r * flip));
+        assert_eq!(Rotations.retract(&reflection), retract_svd(&reflection));
+        assert!((unvec(&Rotations.retract(&reflection)).determinant() - 1.0).abs() < 1e-13);
+    }
+
+    /// `retract_lanes` in 8 lanes is the scalar retraction lane by lane, bit for bit, with some
+    /// lanes on the SVD's side.
+    #[test]
+    fn the_retraction_in_lanes_is_the_scalar_one() {
+        use crate::math::lanes::Lanes;
+        let points: Vec<SVector<f64, 9>> = (0..8)
+            .map(|l| {
+                let r = Rotation3::from_scaled_axis(Vector3::new(0.2 * l as f64, 1.0 - 0.3 * l as f64, 0.5)).into_inner();
+                let scale = [1e-12, 1e-6, 5e-3, 0.05, 1e-4, 0.5, 0.0, 2e-3][l];
+                vec(&r) + SVector::<f64, 9>::from_fn(|i, _| scale * ((i * (l + 1)) as f64).sin())
+            })
+            .collect();
+        let lanes: [Lanes<8>; 9] = std::array::from_fn(|n| Lanes(std::array::from_fn(|l| points[l][n])));
+        let out = Rotations::retract_lanes(&lanes);
+        for (l, p) in points.iter().enumerate() {
+            let alone = Rotations.retract(p);
+            for n in 0..9 {
+                assert_eq!(out[n].0[l].to_bits(), alone[n].to_bits(), "lane {l}, entry {n}");
+            }
+        }
     }
 
     #[test]

@@ -5,6 +5,7 @@
 use nalgebra::{Matrix3, RealField, SVector, Vector3};
 
 use super::{PotentialFamily, c};
+use crate::math::lanes::{Real, dot, trig::sin_cos};
 
 /// {V_1, V_2} on SO(3) with target R* = I.
 #[derive(Debug, Clone, Copy)]
@@ -31,6 +32,46 @@ impl RotationFamily {
     fn w_of<T: RealField + Copy>(&self, r: &Matrix3<T>) -> T {
         (0..3).fold(T::zero(), |acc, i| acc + c::<T>(self.a[i]) * (T::one() - r[(i, i)]))
     }
+
+    /// W(R) = tr(A (I - R)) in lanes, as `w` sums it.
+    #[inline(always)]
+    pub fn w_lanes<R: Real>(a: &[R; 3], p: &[R; 9]) -> R {
+        let one = R::splat(1.0);
+        let mut acc = R::splat(0.0);
+        for i in 0..3 {
+            acc = acc + a[i] * (one - p[4 * i]);
+        }
+        acc
+    }
+
+    /// (V_q(R), min(V_1, V_2)(R)) in lanes, q per lane (1.0 or 2.0). Φ_q(R) = E R with
+    /// E = exp(b [w]x) = I + sin b [w]x + (1 - cos b) [w]x² and b = ±W/4, and V_q reads only the
+    /// diagonal of E R: R_ii + sin b ([w]x R)_ii + (1 - cos b) (w_i <w, r_i> - R_ii), r_i the
+    /// i-th column, [w]x² = w w^T - I for the unit w. `sin_cos` is odd and even bit for bit, so
+    /// one sine and cosine give both modes.
+    #[inline(always)]
+    pub fn value_and_min_lanes<R: Real>(a: &[R; 3], axis: &[R; 3], p: &[R; 9], q: R) -> (R, R) {
+        let w = axis;
+        let (s, co) = sin_cos(R::splat(0.25) * Self::w_lanes(a, p));
+        // ([w]x R)_ii with [w]x = [[0, -w2, w1], [w2, 0, -w0], [-w1, w0, 0]] and R_ij = p[i + 3j].
+        let kr = [w[1] * p[2] - w[2] * p[1], w[2] * p[3] - w[0] * p[5], w[0] * p[7] - w[1] * p[6]];
+        let one = R::splat(1.0);
+        let (mut v1, mut v2) = (R::splat(0.0), R::splat(0.0));
+        for i in 0..3 {
+            let rii = p[4 * i];
+            let k2r = w[i] * dot(w, &[p[3 * i], p[3 * i + 1], p[3 * i + 2]]) - rii;
+            let rest = rii + (one - co) * k2r;
+            v1 = v1 + a[i] * (one - (rest + s * kr[i]));
+            v2 = v2 + a[i] * (one - (rest - s * kr[i]));
+        }
+        let vq = R::select(q.eq(one), v1, R::select(q.eq(R::splat(2.0)), v2, R::splat(f64::NAN)));
+        (vq, R::splat(f64::INFINITY).min(v1).min(v2))
+    }
+
+    /// The numbers the lane formulas read: A's diagonal and w.
+    pub fn lane_constants(&self) -> ([f64; 3], [f64; 3]) {
+        ([self.a[0], self.a[1], self.a[2]], [self.axis[0], self.axis[1], self.axis[2]])
+    }
 }
 
 /// exp(a [k]x) = I + sin a [k]x + (1 - cos a) [k]x² for a unit axis k (Rodrigues).
@@ -48,6 +89,17 @@ impl PotentialFamily<9> for RotationFamily {
 
     fn w<T: RealField + Copy>(&self, p: &SVector<T, 9>) -> T {
         self.w_of(&Matrix3::from_column_slice(p.as_slice()))
+    }
+
+    /// The lane formula for one value ([`RotationFamily::value_and_min_lanes`]).
+    fn value(&self, p: &SVector<f64, 9>, q: usize) -> f64 {
+        self.value_and_min(p, q).0
+    }
+
+    /// The lane formula for one value: one sine and cosine for both modes.
+    fn value_and_min(&self, p: &SVector<f64, 9>, q: usize) -> (f64, f64) {
+        let (a, axis) = self.lane_constants();
+        Self::value_and_min_lanes(&a, &axis, &p.data.0[0], q as f64)
     }
 
     fn delta_range(&self) -> (f64, f64) {
@@ -106,6 +158,22 @@ mod tests {
                 assert!(err < 1e-8, "q = {q}: {err}");
             }
         }
+    }
+
+    /// The lane formula of V_q (the measured value) is the libm-based V_q of the gradients and
+    /// pictures within a few ulp, and its minimum is the smaller mode's.
+    #[test]
+    fn the_lane_value_is_v_q_to_rounding() {
+        let f = family();
+        let mut worst = 0.0f64;
+        for p in haar(500, 5) {
+            for q in 1..=2 {
+                let (v, min) = f.value_and_min(&p, q);
+                worst = worst.max((v - f.v_q(&p, q)).abs() / f.v_q(&p, q).abs().max(1.0));
+                assert_eq!(min, f.value(&p, 1).min(f.value(&p, 2)));
+            }
+        }
+        assert!(worst < 1e-14, "relative difference {worst:e}");
     }
 
     #[test]
