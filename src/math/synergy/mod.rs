@@ -97,6 +97,16 @@ pub trait PotentialFamily<const N: usize>: Sync {
         (vq, min)
     }
 
+    /// The ambient gradient ∇V_q(p) (what the averaged and model-based laws follow): by
+    /// forward-mode automatic differentiation of `v_q` ([`grad_v_q_dual`]) unless a family has
+    /// a closed form (SO(3)'s, nine times cheaper than its dual numbers).
+    fn gradient(&self, p: &SVector<f64, N>, q: usize) -> SVector<f64, N>
+    where
+        Self: Sized,
+    {
+        grad_v_q_dual(self, p, q)
+    }
+
     /// The single potential W(p) (no synergy), e.g. W(p) = 1 - <p*, p>.
     fn w<T: RealField + Copy>(&self, p: &SVector<T, N>) -> T;
 
@@ -132,12 +142,13 @@ pub fn best_mode<const N: usize, F: PotentialFamily<N>>(f: &F, p: &SVector<f64, 
     best.0
 }
 
-/// The ambient gradient ∇V_q(p) by forward-mode automatic differentiation.
-pub fn grad_v_q<const N: usize, F: PotentialFamily<N>>(
-    f: &F,
-    p: &SVector<f64, N>,
-    q: usize,
-) -> SVector<f64, N> {
+/// The ambient gradient ∇V_q(p), as the family computes it ([`PotentialFamily::gradient`]).
+pub fn grad_v_q<const N: usize, F: PotentialFamily<N>>(f: &F, p: &SVector<f64, N>, q: usize) -> SVector<f64, N> {
+    f.gradient(p, q)
+}
+
+/// The ambient gradient ∇V_q(p) by forward-mode automatic differentiation of `v_q`.
+pub fn grad_v_q_dual<const N: usize, F: PotentialFamily<N>>(f: &F, p: &SVector<f64, N>, q: usize) -> SVector<f64, N> {
     num_dual::gradient(|x: SVector<DualSVec64<N>, N>| f.v_q(&x, q), p).1
 }
 

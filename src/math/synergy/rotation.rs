@@ -102,6 +102,26 @@ impl PotentialFamily<9> for RotationFamily {
         Self::value_and_min_lanes(&a, &axis, &p.data.0[0], q as f64)
     }
 
+    /// ∇V_q in closed form. With b = c_q W(R), c_q = (3 - 2q)/4, E = exp(b [w]x) and
+    /// E' = dE/db = cos b [w]x + sin b [w]x², V_q(R) = tr(A (I - E R)) has
+    /// dV_q = -tr(A E dR) + c_q tr(A E' R) tr(A dR), so ∇V_q = -E^T A + c_q tr(A E' R) A
+    /// (A diagonal; entry (i, j) is vec index i + 3j). Checked against central differences and
+    /// against the dual numbers of `v_q`.
+    fn gradient(&self, p: &SVector<f64, 9>, q: usize) -> SVector<f64, 9> {
+        let r = Matrix3::from_column_slice(p.as_slice());
+        let cq = (3.0 - 2.0 * q as f64) / 4.0;
+        let b = cq * self.w(p);
+        let k = self.axis;
+        let kx = Matrix3::new(0.0, -k[2], k[1], k[2], 0.0, -k[0], -k[1], k[0], 0.0);
+        let kx2 = kx * kx;
+        let (s, co) = b.sin_cos();
+        let e = Matrix3::identity() + kx * s + kx2 * (1.0 - co);
+        let de_r = (kx * co + kx2 * s) * r;
+        let g = cq * (0..3).map(|i| self.a[i] * de_r[(i, i)]).sum::<f64>();
+        let grad = Matrix3::from_fn(|i, j| -e[(j, i)] * self.a[j] + if i == j { g * self.a[i] } else { 0.0 });
+        SVector::<f64, 9>::from_column_slice(grad.as_slice())
+    }
+
     fn delta_range(&self) -> (f64, f64) {
         (0.0, 0.5)
     }
@@ -171,6 +191,24 @@ mod tests {
                 let (v, min) = f.value_and_min(&p, q);
                 worst = worst.max((v - f.v_q(&p, q)).abs() / f.v_q(&p, q).abs().max(1.0));
                 assert_eq!(min, f.value(&p, 1).min(f.value(&p, 2)));
+            }
+        }
+        assert!(worst < 1e-14, "relative difference {worst:e}");
+    }
+
+    /// The closed-form gradient is the dual numbers' to rounding, also off SO(3) (V_q is
+    /// extended to R^9 by its formula).
+    #[test]
+    fn the_closed_form_gradient_is_the_dual_numbers_one() {
+        let f = family();
+        let mut worst = 0.0f64;
+        for (n, p) in haar(200, 9).into_iter().enumerate() {
+            let off = p + SVector::<f64, 9>::from_fn(|i, _| 0.05 * ((i + n) as f64).sin());
+            for x in [p, off] {
+                for q in 1..=2 {
+                    let (closed, dual) = (f.gradient(&x, q), crate::math::synergy::grad_v_q_dual(&f, &x, q));
+                    worst = worst.max((closed - dual).amax() / dual.amax().max(1.0));
+                }
             }
         }
         assert!(worst < 1e-14, "relative difference {worst:e}");
