@@ -45,9 +45,9 @@ impl RotationFamily {
     }
 
     /// (V_q(R), min(V_1, V_2)(R)) in lanes, q per lane (1.0 or 2.0). Φ_q(R) = E R with
-    /// E = exp(b [w]x) = I + sin b [w]x + (1 - cos b) [w]x² and b = ±W/4, and V_q reads only the
-    /// diagonal of E R: R_ii + sin b ([w]x R)_ii + (1 - cos b) (w_i <w, r_i> - R_ii), r_i the
-    /// i-th column, [w]x² = w w^T - I for the unit w. `sin_cos` is odd and even bit for bit, so
+    /// E = exp(b \[w\]x) = I + sin b \[w\]x + (1 - cos b) \[w\]x^2 and b = ±W/4, and V_q reads only the
+    /// diagonal of E R: R_ii + sin b (\[w\]x R)_ii + (1 - cos b) (w_i <w, r_i> - R_ii), r_i the
+    /// i-th column, \[w\]x^2 = w w^T - I for the unit w. `sin_cos` is odd and even bit for bit, so
     /// one sine and cosine give both modes.
     #[inline(always)]
     pub fn value_and_min_lanes<R: Real>(a: &[R; 3], axis: &[R; 3], p: &[R; 9], q: R) -> (R, R) {
@@ -102,8 +102,8 @@ impl PotentialFamily<9> for RotationFamily {
         Self::value_and_min_lanes(&a, &axis, &p.data.0[0], q as f64)
     }
 
-    /// ∇V_q in closed form. With b = c_q W(R), c_q = (3 - 2q)/4, E = exp(b [w]x) and
-    /// E' = dE/db = cos b [w]x + sin b [w]x², V_q(R) = tr(A (I - E R)) has
+    /// ∇V_q in closed form. With b = c_q W(R), c_q = (3 - 2q)/4, E = exp(b \[w\]x) and
+    /// E' = dE/db = cos b \[w\]x + sin b \[w\]x^2, V_q(R) = tr(A (I - E R)) has
     /// dV_q = -tr(A E dR) + c_q tr(A E' R) tr(A dR), so ∇V_q = -E^T A + c_q tr(A E' R) A
     /// (A diagonal; entry (i, j) is vec index i + 3j). Checked against central differences and
     /// against the dual numbers of `v_q`.
