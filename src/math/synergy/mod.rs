@@ -99,7 +99,7 @@ pub trait PotentialFamily<const N: usize>: Sync {
 
     /// The ambient gradient ∇V_q(p) (what the averaged and model-based laws follow): by
     /// forward-mode automatic differentiation of `v_q` ([`grad_v_q_dual`]) unless a family has
-    /// a closed form (SO(3)'s, nine times cheaper than its dual numbers).
+    /// a closed form (SO(3)'s: its averaged run took 5.5 ms with it, 67 ms with dual numbers).
     fn gradient(&self, p: &SVector<f64, N>, q: usize) -> SVector<f64, N>
     where
         Self: Sized,
