@@ -1,8 +1,8 @@
 //! Ensembles in SIMD lanes: many runs of one example advanced in lockstep, one run per lane, for
-//! the studies (Monte Carlo, the eps-sweep). Every run keeps its own solver ([`Stepper`]): its
-//! step lengths, θ schedule, cut steps, jumps and their location, samples and termination are
-//! the scalar solver's own, and only the plain RK4 step of the closed loop (12) with the guards
-//! at its end is computed for all lanes at once. A lane whose run ends takes the next run, so no
+//! the studies (Monte Carlo, the eps-sweep over several seeds). Every run keeps its own solver
+//! ([`Stepper`]): its step lengths, θ schedule, cut steps, jumps and their location, samples and
+//! termination are the scalar solver's own, and only the plain RK4 step of the closed loop (12)
+//! with the guards at its end is computed for all lanes at once. A lane whose run ends takes the next run, so no
 //! lane idles while runs remain.
 //!
 //! The lane formulas are the scalar ones, operation for operation (an example writes them once,
@@ -11,8 +11,8 @@
 //! lane width or the instruction set (checked by the integration tests over whole studies).
 //!
 //! What stays scalar: the oscillatory laws only (the averaged and model-based laws are smooth and
-//! cheap), runs without measurement noise (the held noise is drawn per run as it goes), and
-//! everything but the plain flow step.
+//! cheap), runs without measurement noise (the held noise is drawn per run as it goes), a run
+//! that would be alone in its ensemble, and everything but the plain flow step.
 
 use std::any::Any;
 use std::time::Instant;
@@ -110,7 +110,12 @@ impl<const N: usize, E: LaneModel<N>> Ensemble<N> for E {
 /// Runs `jobs` under `law` in `lanes`; outputs in job order, each what `run_watched` gives alone.
 pub fn run_ensemble<const N: usize, E: LaneModel<N>>(law: Law, jobs: &[(&E, &RunSettings)], lanes: LaneChoice) -> Vec<RunOutput> {
     let mut out: Vec<Option<RunOutput>> = (0..jobs.len()).map(|_| None).collect();
-    let in_lanes: Vec<bool> = jobs.iter().map(|&job| lanes.width > 1 && takes(law, jobs[0], job)).collect();
+    let mut in_lanes: Vec<bool> = jobs.iter().map(|&job| lanes.width > 1 && takes(law, jobs[0], job)).collect();
+    // A run alone in an ensemble is slower than on the scalar solver (the kernel's work is the
+    // same for one lane as for all).
+    if in_lanes.iter().filter(|&&l| l).count() < 2 {
+        in_lanes.fill(false);
+    }
     let lane_jobs: Vec<usize> = (0..jobs.len()).filter(|&i| in_lanes[i]).collect();
     for (i, slot) in out.iter_mut().enumerate() {
         if !in_lanes[i] {
