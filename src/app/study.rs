@@ -27,6 +27,8 @@ pub struct EpsRequest {
     pub selection: Selection,
     /// The factors f.
     pub factors: Vec<f64>,
+    /// SIMD lanes per ensemble (a factor's runs of several seeds); results do not depend on it.
+    pub lanes: LaneChoice,
     /// Where the results go.
     pub output: StudyOutput,
 }
@@ -54,7 +56,9 @@ pub fn sweep_eps_seeds(request: &EpsRequest, seeds: &[u64]) -> anyhow::Result<St
     let source = request.selection.load_one("sweep eps")?;
     scenario::prepare(source.clone())?;
     let start = std::time::Instant::now();
-    let result = crate::app::sweep::eps_seeds::eps_sweep_seeds(&source, &request.factors, seeds)?;
+    let bar = crate::app::progress::bar(2 * (request.factors.len() * seeds.len()) as u64);
+    let result = crate::app::sweep::eps_seeds::eps_sweep_seeds_in(&source, &request.factors, seeds, request.lanes, &|| bar.inc(1))?;
+    bar.finish_and_clear();
     stopped_early()?;
     let secs = start.elapsed().as_secs_f64();
     create_dir(&request.output.out)?;
@@ -68,7 +72,7 @@ pub fn sweep_eps(request: &EpsRequest) -> anyhow::Result<String> {
     scenario::prepare(source.clone())?;
     let start = std::time::Instant::now();
     let bar = crate::app::progress::bar(2 * request.factors.len() as u64);
-    let (result, curves) = eps::eps_sweep_with(&source, &request.factors, &|| bar.inc(1))?;
+    let (result, curves) = eps::eps_sweeps(&source, &request.factors, &[source.config.seed], request.lanes, &|| bar.inc(1))?.pop().expect("one sweep per seed");
     bar.finish_and_clear();
     stopped_early()?;
     let secs = start.elapsed().as_secs_f64();

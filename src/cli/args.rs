@@ -249,6 +249,10 @@ pub enum SweepCommand {
         /// error, and the slope fitted to the medians.
         #[arg(long, value_name = "A..B")]
         seeds: Option<String>,
+        /// A factor's runs of several seeds stepped together in SIMD lanes: 1 (each alone), 2, 4,
+        /// 8 or 16 (default: two registers of the CPU's widest); results do not depend on it.
+        #[arg(long)]
+        lanes: Option<usize>,
     },
     /// Success rates from N uniformly drawn initial states, every controller from each.
     #[command(name = "monte-carlo")]
@@ -306,8 +310,9 @@ pub enum SweepCommand {
 }
 
 /// The eps-sweep's request.
-pub fn eps_request(registry: &Registry, scenario: &ScenarioArgs, output: &OutputArgs, factors: &[f64]) -> EpsRequest {
-    EpsRequest { selection: scenario.selection(registry), factors: factors.to_vec(), output: output.study() }
+pub fn eps_request(registry: &Registry, scenario: &ScenarioArgs, output: &OutputArgs, factors: &[f64], lanes: Option<usize>) -> Result<EpsRequest, InputError> {
+    let lanes = crate::simulation::lanes::LaneChoice::from_option(lanes)?;
+    Ok(EpsRequest { selection: scenario.selection(registry), factors: factors.to_vec(), lanes, output: output.study() })
 }
 
 /// The Monte Carlo study's request (`--shard K/N` parsed; without it, inside a Slurm job array,

@@ -159,9 +159,9 @@ fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
         Command::Serve(cmd) => Ok(outcome_code(crate::app::serve::serve(&cmd.request(registry))?)),
         Command::Sweep(command) => {
             let printed = match command {
-                SweepCommand::Eps { scenario, output, factors, seeds: None } => crate::app::study::sweep_eps(&args::eps_request(registry, &scenario, &output, &factors))?,
-                SweepCommand::Eps { scenario, output, factors, seeds: Some(seeds) } => {
-                    crate::app::study::sweep_eps_seeds(&args::eps_request(registry, &scenario, &output, &factors), &crate::app::report::parse_seeds(&seeds)?)?
+                SweepCommand::Eps { scenario, output, factors, seeds: None, lanes } => crate::app::study::sweep_eps(&args::eps_request(registry, &scenario, &output, &factors, lanes)?)?,
+                SweepCommand::Eps { scenario, output, factors, seeds: Some(seeds), lanes } => {
+                    crate::app::study::sweep_eps_seeds(&args::eps_request(registry, &scenario, &output, &factors, lanes)?, &crate::app::report::parse_seeds(&seeds)?)?
                 }
                 SweepCommand::MonteCarlo { scenario, output, runs, threads, lanes, shard } => {
                     crate::app::study::sweep_monte_carlo(&args::monte_carlo_request(registry, &scenario, &output, runs, threads, lanes, shard.as_deref())?)?

@@ -31,6 +31,8 @@ fn bad_input_is_refused_with_the_field_named_and_nothing_written() {
         (&["run", "circle", "--set", "schedule=[[0, 1], [0.5, -1], [1.0, 1]]", "--t-end", "5"], &["(15a)", "[0.5, 1]"]),
         (&["run", "circle", "--controllers", "magic"], &["--controllers", "magic"]),
         (&["run", "circle", "--set", "noequals"], &["--set", "key=value"]),
+        (&["sweep", "eps", "circle", "--seeds", "1..3", "--lanes", "3"], &["--lanes", "[1, 2, 4, 8, 16]"]),
+        (&["sweep", "monte-carlo", "circle", "--runs", "4", "--lanes", "0"], &["--lanes", "[1, 2, 4, 8, 16]"]),
     ];
     for (args, needles) in cases {
         let dir = tempfile::tempdir().unwrap();

@@ -115,6 +115,22 @@ fn a_study_is_the_same_for_any_lanes_and_threads() {
     }
 }
 
+/// The eps-sweep over seeds of the sphere and the rigid body (a factor's ES runs of the seeds in
+/// one ensemble, their ε and step length other than the Monte Carlo's) gives in lanes the sweep
+/// of each run alone: every seed's error at every factor, bit for bit.
+#[test]
+fn the_eps_sweep_over_seeds_in_lanes_is_its_runs_alone() {
+    use synseek::sweep::eps_seeds::eps_sweep_seeds_in;
+    for name in ["sphere", "so3"] {
+        let source = scenario::load(Some(name), None, &["t_end=6".to_string()]).unwrap();
+        let seeds = [1, 2, 3, 4, 5, 6];
+        let alone = eps_sweep_seeds_in(&source, &[1.0, 0.5, 0.25], &seeds, LaneChoice::scalar(), &|| {}).unwrap();
+        let together = eps_sweep_seeds_in(&source, &[1.0, 0.5, 0.25], &seeds, LaneChoice::auto(), &|| {}).unwrap();
+        assert_eq!(together, alone, "{name}");
+        assert!(alone.rows.iter().all(|r| r.errors.iter().all(|e| e.is_finite() && *e > 0.0)), "{name}: every run tracked: {alone:?}");
+    }
+}
+
 /// `--lanes` names its allowed values.
 #[test]
 fn a_lane_width_out_of_range_is_refused_with_the_allowed_ones() {

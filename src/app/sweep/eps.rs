@@ -13,8 +13,10 @@ use super::variant;
 use crate::math::controller::Law;
 use crate::error::InputError;
 use crate::example::TrackingMetric;
-use crate::simulation::scenario::Source;
+use crate::simulation::lanes::LaneChoice;
+use crate::simulation::scenario::{Prepared, Source};
 use crate::simulation::trace::{EventKind, Trace};
+use crate::simulation::{RunOutput, RunSettings, Runnable};
 
 /// One factor's result.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -70,60 +72,133 @@ pub fn eps_sweep(source: &Source, factors: &[f64]) -> Result<(EpsSweep, Vec<Erro
 
 /// Runs the sweep over `factors`, calling `progress` after each run (two per factor).
 pub fn eps_sweep_with(source: &Source, factors: &[f64], progress: &(dyn Fn() + Sync)) -> Result<(EpsSweep, Vec<ErrorCurve>), InputError> {
+    let mut one = eps_sweeps(source, factors, &[source.config.seed], LaneChoice::auto(), progress)?;
+    Ok(one.pop().expect("one sweep per seed"))
+}
+
+/// The sweep over `factors` for the θ schedule of each of `seeds` (`sweep eps --seeds`), in
+/// seed order; `progress` is called after each run (two per seed and factor). A factor's ES runs
+/// of several seeds are stepped together in `lanes` (`simulation::lanes`) where the example has
+/// a lane model: they have one ε and about as many steps, so the lanes stay full. One seed's
+/// factors are not: their steps grow as 1/f² and a lone run is slower in a lane than alone, so
+/// a factor with one seed runs alone. The result is the same for every lane width and thread
+/// count; seeds go in groups of one ensemble per thread, so that at most a group's traces are held.
+pub fn eps_sweeps(source: &Source, factors: &[f64], seeds: &[u64], lanes: LaneChoice, progress: &(dyn Fn() + Sync)) -> Result<Vec<(EpsSweep, Vec<ErrorCurve>)>, InputError> {
     let eps0 = source.config.epsilon;
     for f in factors {
         if !(f.is_finite() && *f > 0.0) {
             return Err(InputError::new("--factors", format!("factors must be finite and > 0, got {f}")));
         }
     }
-    let prepared: Vec<_> = factors
-        .iter()
-        .map(|f| variant(source, |c| {
-            c.epsilon = f * eps0;
-            c.controllers = vec![Law::Hybrid, Law::Averaged];
-        }))
-        .collect::<Result<_, _>>()?;
-    let metric = match prepared.first() {
-        Some(p) => p.example.tracking_metric(),
-        None => crate::simulation::scenario::prepare(source.clone())?.example.tracking_metric(),
-    };
+    let metric = crate::simulation::scenario::prepare(source.clone())?.example.tracking_metric();
     let planar = metric == TrackingMetric::Display;
-    let results: Vec<(EpsRow, ErrorCurve)> = prepared
-        .par_iter()
-        .zip(factors.par_iter())
-        .map(|(p, &factor)| {
-            let run = |law| {
-                let out = p.run(law);
-                progress();
+    // by_seed[s]: seed s's rows and curves, in factor order.
+    let mut by_seed: Vec<Vec<(EpsRow, ErrorCurve)>> = Vec::with_capacity(seeds.len());
+    // Groups of seeds that keep every thread busy with whole ensembles.
+    let width = lanes.width.max(1);
+    let group_size = width * rayon::current_num_threads().max(1);
+    for group in seeds.chunks(group_size) {
+        // prepared[f][s]: factor f, seed s of the group.
+        let prepared: Vec<Vec<Prepared>> = factors
+            .iter()
+            .map(|f| {
+                group
+                    .iter()
+                    .map(|&seed| variant(source, |c| {
+                        c.epsilon = f * eps0;
+                        c.seed = seed;
+                        c.controllers = vec![Law::Hybrid, Law::Averaged];
+                    }))
+                    .collect::<Result<Vec<_>, _>>()
+            })
+            .collect::<Result<_, _>>()?;
+        // One task per ensemble of a factor's ES runs (`width` seeds) and per averaged run, the
+        // most steps (the smallest factor) first so that the threads end together.
+        let mut tasks: Vec<Task> = Vec::new();
+        for f in 0..factors.len() {
+            for start in (0..group.len()).step_by(width) {
+                tasks.push(Task::Es { factor: f, seeds: start..(start + width).min(group.len()) });
+            }
+            tasks.extend((0..group.len()).map(|seed| Task::Averaged { factor: f, seed }));
+        }
+        let factor_of = |t: &Task| match t {
+            Task::Es { factor, .. } | Task::Averaged { factor, .. } => factors[*factor],
+        };
+        tasks.sort_by(|a, b| factor_of(a).total_cmp(&factor_of(b)));
+        let outputs: Vec<Vec<RunOutput>> = tasks
+            .par_iter()
+            .map(|task| {
+                let out = match task {
+                    Task::Es { factor, seeds } => {
+                        let ensemble = &prepared[*factor][seeds.clone()];
+                        let jobs: Vec<(&dyn Runnable, &RunSettings)> = ensemble.iter().map(|p| (p.example.as_ref(), &p.settings)).collect();
+                        ensemble[0].example.run_many(Law::Hybrid, &jobs, lanes)
+                    }
+                    Task::Averaged { factor, seed } => vec![prepared[*factor][*seed].run(Law::Averaged)],
+                };
+                out.iter().for_each(|_| progress());
                 out
+            })
+            .collect();
+        let mut es: Vec<Vec<Option<RunOutput>>> = factors.iter().map(|_| group.iter().map(|_| None).collect()).collect();
+        let mut avg = es.clone();
+        for (task, outs) in tasks.iter().zip(outputs) {
+            match task {
+                Task::Es { factor, seeds } => seeds.clone().zip(outs).for_each(|(s, o)| es[*factor][s] = Some(o)),
+                Task::Averaged { factor, seed } => avg[*factor][*seed] = outs.into_iter().next(),
+            }
+        }
+        for s in 0..group.len() {
+            let rows = (0..factors.len())
+                .map(|f| {
+                    let (es, avg) = (es[f][s].as_ref().expect("every ES run ran"), avg[f][s].as_ref().expect("every averaged run ran"));
+                    row(&prepared[f][s], factors[f], es, avg, planar)
+                })
+                .collect();
+            by_seed.push(rows);
+        }
+    }
+    Ok(seeds
+        .iter()
+        .zip(by_seed)
+        .map(|(&seed, results)| {
+            let (rows, curves): (Vec<_>, Vec<_>) = results.into_iter().unzip();
+            let x: Vec<f64> = rows.iter().map(|r: &EpsRow| r.epsilon.ln()).collect();
+            let y: Vec<f64> = rows.iter().map(|r| r.error.max(1e-300).ln()).collect();
+            let sweep = EpsSweep {
+                scenario: source.config.name.clone(),
+                seed,
+                t_end: source.config.t_end,
+                epsilon_paper: eps0,
+                metric: metric.describe().into(),
+                slope: if rows.len() >= 2 { slope(&x, &y) } else { f64::NAN },
+                rows,
             };
-            let (es, avg) = rayon::join(|| run(Law::Hybrid), || run(Law::Averaged));
-            let interval = common_q_interval(&es.trace, &avg.trace, p.config.t_end);
-            let (t, error) = tracking_error(&es.trace, &avg.trace, interval, planar);
-            let row = EpsRow {
-                factor,
-                epsilon: p.config.epsilon,
-                error: error.iter().copied().fold(0.0, f64::max),
-                interval,
-                hybrid_steps: es.trace.steps,
-                wall_seconds: es.wall_seconds + avg.wall_seconds,
-            };
-            (row, ErrorCurve { factor, t, error })
+            (sweep, curves)
         })
-        .collect();
-    let (rows, curves): (Vec<_>, Vec<_>) = results.into_iter().unzip();
-    let x: Vec<f64> = rows.iter().map(|r: &EpsRow| r.epsilon.ln()).collect();
-    let y: Vec<f64> = rows.iter().map(|r| r.error.max(1e-300).ln()).collect();
-    let sweep = EpsSweep {
-        scenario: source.config.name.clone(),
-        seed: source.config.seed,
-        t_end: source.config.t_end,
-        epsilon_paper: eps0,
-        metric: metric.describe().into(),
-        slope: if rows.len() >= 2 { slope(&x, &y) } else { f64::NAN },
-        rows,
+        .collect())
+}
+
+/// A piece of [`eps_sweeps`]' work: the ES runs of some seeds at one factor (one ensemble), or
+/// one averaged run.
+enum Task {
+    Es { factor: usize, seeds: std::ops::Range<usize> },
+    Averaged { factor: usize, seed: usize },
+}
+
+/// One factor's row and error curve from its ES and averaged runs.
+fn row(p: &Prepared, factor: f64, es: &RunOutput, avg: &RunOutput, planar: bool) -> (EpsRow, ErrorCurve) {
+    let interval = common_q_interval(&es.trace, &avg.trace, p.config.t_end);
+    let (t, error) = tracking_error(&es.trace, &avg.trace, interval, planar);
+    let row = EpsRow {
+        factor,
+        epsilon: p.config.epsilon,
+        error: error.iter().copied().fold(0.0, f64::max),
+        interval,
+        hybrid_steps: es.trace.steps,
+        wall_seconds: es.wall_seconds + avg.wall_seconds,
     };
-    Ok((sweep, curves))
+    (row, ErrorCurve { factor, t, error })
 }
 
 /// The time until which both runs have made the same q-jumps (the horizon if they never differ).

@@ -4,12 +4,12 @@
 //! smallest and the largest error over the seeds, and fits the slope of log e against log ε to the
 //! medians (Theorem 2, first-order averaging: about 1).
 
-use rayon::prelude::*;
 use serde::Serialize;
 
-use super::eps::{EpsSweep, eps_sweep};
+use super::eps::{EpsSweep, eps_sweeps};
 use super::stats::{quantile, slope};
 use crate::error::InputError;
+use crate::simulation::lanes::LaneChoice;
 use crate::simulation::scenario::Source;
 
 /// One factor over the seeds.
@@ -44,19 +44,19 @@ pub struct EpsSeeds {
     pub slopes: Vec<f64>,
 }
 
-/// Runs the eps-sweep of `source` with each seed.
+/// Runs the eps-sweep of `source` with each seed, a factor's runs of several seeds stepped
+/// together in the CPU's widest SIMD lanes ([`eps_sweep_seeds_in`] chooses them).
 pub fn eps_sweep_seeds(source: &Source, factors: &[f64], seeds: &[u64]) -> Result<EpsSeeds, InputError> {
+    eps_sweep_seeds_in(source, factors, seeds, LaneChoice::auto(), &|| {})
+}
+
+/// [`eps_sweep_seeds`] in the given lanes (the result is the same for every choice), calling
+/// `progress` after each run.
+pub fn eps_sweep_seeds_in(source: &Source, factors: &[f64], seeds: &[u64], lanes: LaneChoice, progress: &(dyn Fn() + Sync)) -> Result<EpsSeeds, InputError> {
     if seeds.is_empty() {
         return Err(InputError::new("--seeds", "give at least one seed"));
     }
-    let sweeps: Vec<EpsSweep> = seeds
-        .par_iter()
-        .map(|&seed| {
-            let mut s = source.clone();
-            s.config.seed = seed;
-            eps_sweep(&s, factors).map(|r| r.0)
-        })
-        .collect::<Result<_, _>>()?;
+    let sweeps: Vec<EpsSweep> = eps_sweeps(source, factors, seeds, lanes, progress)?.into_iter().map(|r| r.0).collect();
     let rows: Vec<EpsSeedsRow> = factors
         .iter()
         .enumerate()
@@ -101,6 +101,7 @@ pub fn table(s: &EpsSeeds) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::app::sweep::eps::eps_sweep;
 
     /// Each seed's column is that seed's own sweep, and the median, min and max are those of the
     /// column (three seeds: the median is the middle one).
@@ -122,6 +123,19 @@ mod tests {
             let mut e = row.errors.clone();
             e.sort_by(f64::total_cmp);
             assert_eq!((row.min, row.median, row.max), (e[0], e[1], e[2]));
+        }
+    }
+
+    /// A factor's runs of several seeds in lanes of any width give the sweep of each run alone
+    /// (width 1): five seeds in ensembles of 2, 4 and 16 (groups of 2, 2 and 1; 4 and 1; 5).
+    #[test]
+    fn every_lane_width_gives_the_runs_alone() {
+        let source = crate::simulation::scenario::load(Some("circle"), None, &["t_end=4".to_string()]).unwrap();
+        let seeds = [1, 2, 3, 4, 5];
+        let alone = eps_sweep_seeds_in(&source, &[1.0, 0.5], &seeds, LaneChoice::scalar(), &|| {}).unwrap();
+        for width in [2, 4, 16] {
+            let lanes = LaneChoice::with_width(width).unwrap();
+            assert_eq!(eps_sweep_seeds_in(&source, &[1.0, 0.5], &seeds, lanes, &|| {}).unwrap(), alone, "{lanes:?}");
         }
     }
 }
