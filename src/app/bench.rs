@@ -187,6 +187,21 @@ fn lanes(repeats: usize) -> Result<String> {
             alone / together
         );
     }
+    // The eps-sweep over seeds: a factor's ES runs of the seeds in one ensemble.
+    const SEEDS: u64 = 16;
+    let seeds: Vec<u64> = (1..=SEEDS).collect();
+    let factors = [1.0, 0.5, 0.25, 0.125];
+    let circle = scenario::load(Some("circle"), None, &[])?;
+    let sweep = |lanes: LaneChoice| one.install(|| fastest(repeats.min(2), || crate::app::sweep::eps_seeds::eps_sweep_seeds_in(&circle, &factors, &seeds, lanes, &|| ())));
+    let (alone, a) = sweep(LaneChoice::scalar());
+    let (together, b) = sweep(auto);
+    if a? != b? {
+        anyhow::bail!("the eps-sweep over seeds differs in lanes from its runs alone");
+    }
+    md += &format!(
+        "\nThe circle's eps-sweep over {SEEDS} seeds (`sweep eps circle --seeds 1..{SEEDS}`, factors 1 to 1/8, hybrid in lanes and averaged alone), one thread: each run alone {alone:.2} s, in lanes {together:.2} s ({:.2} times faster; the same result).\n",
+        alone / together
+    );
     Ok(md)
 }
 
