@@ -39,8 +39,11 @@ impl AttitudePlant {
     #[inline(always)]
     pub fn b_lanes<R: Real>(p: &[R; 9], i: usize) -> [R; 9] {
         let zero = [R::splat(0.0); 3];
-        let col = |k: usize| [p[3 * k], p[3 * k + 1], p[3 * k + 2]];
-        let neg = |k: usize| [-p[3 * k], -p[3 * k + 1], -p[3 * k + 2]];
+        let col = |k: usize| crate::math::manifold::rotation::column(p, k);
+        let neg = |k: usize| {
+            let c = col(k);
+            [-c[0], -c[1], -c[2]]
+        };
         let cols = match i {
             0 => [zero, col(2), neg(1)],
             1 => [neg(2), zero, col(0)],

@@ -37,7 +37,7 @@ pub const NEWTON_ITERATIONS: usize = 3;
 
 /// Column k of X = unvec(p).
 #[inline(always)]
-fn column<R: Real>(p: &[R; 9], k: usize) -> [R; 3] {
+pub(crate) fn column<R: Real>(p: &[R; 9], k: usize) -> [R; 3] {
     [p[3 * k], p[3 * k + 1], p[3 * k + 2]]
 }
 

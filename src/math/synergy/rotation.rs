@@ -112,7 +112,7 @@ impl PotentialFamily<9> for RotationFamily {
         let cq = (3.0 - 2.0 * q as f64) / 4.0;
         let b = cq * self.w(p);
         let k = self.axis;
-        let kx = Matrix3::new(0.0, -k[2], k[1], k[2], 0.0, -k[0], -k[1], k[0], 0.0);
+        let kx = crate::math::manifold::rotation::hat(&k);
         let kx2 = kx * kx;
         let (s, co) = b.sin_cos();
         let e = Matrix3::identity() + kx * s + kx2 * (1.0 - co);
