@@ -72,7 +72,8 @@ pub fn sweep_eps(request: &EpsRequest) -> anyhow::Result<String> {
     scenario::prepare(source.clone())?;
     let start = std::time::Instant::now();
     let bar = crate::app::progress::bar(2 * request.factors.len() as u64);
-    let (result, curves) = eps::eps_sweeps(&source, &request.factors, &[source.config.seed], request.lanes, &|| bar.inc(1))?.pop().expect("one sweep per seed");
+    // One seed: its factors' runs differ in length too much to share lanes (see `eps_sweeps`).
+    let (result, curves) = eps::eps_sweep_with(&source, &request.factors, &|| bar.inc(1))?;
     bar.finish_and_clear();
     stopped_early()?;
     let secs = start.elapsed().as_secs_f64();
