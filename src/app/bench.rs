@@ -27,6 +27,9 @@ use crate::simulation::lanes::LaneChoice;
 use crate::simulation::reference::{Overhead, fastest};
 use crate::app::sweep::monte_carlo::{Shard, monte_carlo_in};
 
+/// The eps-sweep's factors in the benchmark: `sweep eps`'s default, 1 to 1/8.
+const EPS_FACTORS: [f64; 4] = [1.0, 0.5, 0.25, 0.125];
+
 /// The solver against the plain loop for `law` on a prepared scenario.
 fn overhead(p: &Prepared, law: Law, repeats: usize) -> Overhead {
     p.example.solver_overhead(law, &p.settings, repeats)
@@ -86,7 +89,7 @@ fn growth(repeats: usize, dir: &std::path::Path) -> Result<String> {
     }
     let circle_all = scenario::load(Some("circle"), None, &["controllers=[\"hybrid\", \"averaged\"]".to_string()])?;
     let mut base = None;
-    for f in [1.0, 0.5, 0.25, 0.125] {
+    for f in EPS_FACTORS {
         let (secs, _) = one.install(|| fastest(repeats, || crate::app::sweep::eps::eps_sweep(&circle_all, &[f])));
         rows("eps-sweep, circle, one factor (1 thread)", &format!("f = {f}"), 1.0 / (f * f), secs, &mut base);
     }
@@ -145,7 +148,7 @@ pub fn bench(repeats: usize) -> Result<String> {
     let circle = scenario::load(Some("circle"), None, &["controllers=[\"hybrid\", \"nonhybrid\"]".to_string()])?;
     let (mc, _) = fastest(repeats, || crate::app::sweep::monte_carlo::monte_carlo(&circle, 1000, crate::app::sweep::monte_carlo::Shard::WHOLE, &|| ()));
     let circle_all = scenario::load(Some("circle"), None, &[])?;
-    let (eps, _) = fastest(repeats, || crate::app::sweep::eps::eps_sweep(&circle_all, &[1.0, 0.5, 0.25, 0.125]));
+    let (eps, _) = fastest(repeats, || crate::app::sweep::eps::eps_sweep(&circle_all, &EPS_FACTORS));
     md += &sincos_floor(&circle, repeats)?;
     md += &format!(
         "\nGoals ({cores} cores):\n\n| task | measured | goal |\n|---|---|---|\n| `synseek run all` (every built-in scenario, recordings written; a fresh process) | {child_secs:.2} s | <= 1 s |\n| Monte Carlo, 1000 circle states, hybrid and nonhybrid | {mc:.2} s | <= 1.0 s |\n| circle eps-sweep, factors 1 to 1/8 | {eps:.2} s | <= 3 s |\n| peak memory of `run all` | {:.0} MB | <= 200 MB |\n",
@@ -190,9 +193,8 @@ fn lanes(repeats: usize) -> Result<String> {
     // The eps-sweep over seeds: a factor's ES runs of the seeds in one ensemble.
     const SEEDS: u64 = 16;
     let seeds: Vec<u64> = (1..=SEEDS).collect();
-    let factors = [1.0, 0.5, 0.25, 0.125];
     let circle = scenario::load(Some("circle"), None, &[])?;
-    let sweep = |lanes: LaneChoice| one.install(|| fastest(repeats.min(2), || crate::app::sweep::eps_seeds::eps_sweep_seeds_in(&circle, &factors, &seeds, lanes, &|| ())));
+    let sweep = |lanes: LaneChoice| one.install(|| fastest(repeats.min(2), || crate::app::sweep::eps_seeds::eps_sweep_seeds_in(&circle, &EPS_FACTORS, &seeds, lanes, &|| ())));
     let (alone, a) = sweep(LaneChoice::scalar());
     let (together, b) = sweep(auto);
     if a? != b? {

@@ -2,8 +2,8 @@
 //! the studies (Monte Carlo, the eps-sweep over several seeds). Every run keeps its own solver
 //! ([`Stepper`]): its step lengths, θ schedule, cut steps, jumps and their location, samples and
 //! termination are the scalar solver's own, and only the plain RK4 step of the closed loop (12)
-//! with the guards at its end is computed for all lanes at once. A lane whose run ends takes the next run, so no
-//! lane idles while runs remain.
+//! with the guards at its end is computed for all lanes at once. A lane whose run ends takes the
+//! next run, so no lane idles while runs remain.
 //!
 //! The lane formulas are the scalar ones, operation for operation (an example writes them once,
 //! generic over [`Real`], in its [`LaneModel`]), and the sine is `lanes::trig::sin_cos` in both

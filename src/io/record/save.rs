@@ -49,7 +49,8 @@ impl CheckedFile {
     fn create(path: &Path) -> Result<Self> {
         use rerun::external::re_log_encoding::{CrateVersion, EncodingOptions};
         // Megabyte writes: 26 MB (what `run all` writes) took the kernel here about 20 ms in 8 KB
-        // writes and 10 ms in 1 MB ones.
+        // writes and 10 ms in 1 MB ones (`dd`); the benchmark of `run all` shows no difference
+        // beyond its noise.
         let file = super::fail_once::FailOnce::new(std::io::BufWriter::with_capacity(WRITE_BUFFER, std::fs::File::create(path)?));
         let encoder = Encoder::new_eager(CrateVersion::LOCAL, EncodingOptions::PROTOBUF_COMPRESSED, file)?;
         Ok(CheckedFile(std::sync::Arc::new(std::sync::Mutex::new(Writer { encoder: Some(encoder), error: None }))))
