@@ -4,9 +4,10 @@
 //! the same run stepped alone agree bit for bit (nothing here fuses a multiply and an add, and
 //! the compiler may not contract them either).
 //!
-//! [`trig::sin_cos`] is the one sine and cosine both paths use; [`isa`] picks the widest lanes
+//! [`trig::sin_cos`] is the one sine and cosine both paths use, [`exp::exp`] the one exponential; [`isa`] picks the widest lanes
 //! the CPU has at run time (AVX-512, AVX2, or SSE2 on any x86-64; two lanes elsewhere).
 
+pub mod exp;
 pub mod isa;
 pub mod trig;
 
@@ -32,6 +33,8 @@ pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Se
     fn min(self, other: Self) -> Self;
     /// The larger, as `f64::max` (a NaN loses to a number).
     fn max(self, other: Self) -> Self;
+    /// 2^self for an integer self in [-1022, 1023] (exact; anything else gives garbage).
+    fn pow2i(self) -> Self;
     /// How many lanes one value has (1 for `f64`).
     const WIDTH: usize;
     /// The value in lane `l`: for the rare lane that leaves a formula for a scalar one.
@@ -76,6 +79,10 @@ impl Real for f64 {
     fn max(self, other: Self) -> Self {
         f64::max(self, other)
     }
+    #[inline(always)]
+    fn pow2i(self) -> Self {
+        pow2i(self)
+    }
     const WIDTH: usize = 1;
     #[inline(always)]
     fn lane(self, _l: usize) -> f64 {
@@ -89,6 +96,14 @@ impl Real for f64 {
     fn holds(m: bool, _l: usize) -> bool {
         m
     }
+}
+
+/// 2^v for an integer v in [-1022, 1023], from the bits alone (a shift, which vectorises; no
+/// conversion to an integer register): v + 1023 + 2^52 has v + 1023 in its low bits, and moved
+/// into the exponent field they are 2^v.
+#[inline(always)]
+fn pow2i(v: f64) -> f64 {
+    f64::from_bits((v + (1023.0 + 4_503_599_627_370_496.0)).to_bits() << 52)
 }
 
 /// floor(v) for 0 <= v < 2^52, without a rounding instruction (SSE2 has none, and `f64::floor`
@@ -203,6 +218,10 @@ impl<const W: usize> Real for Lanes<W> {
     fn max(self, o: Self) -> Self {
         Lanes(build(0.0, |l| f64::max(self.0[l], o.0[l])))
     }
+    #[inline(always)]
+    fn pow2i(self) -> Self {
+        Lanes(build(0.0, |l| pow2i(self.0[l])))
+    }
     const WIDTH: usize = W;
     #[inline(always)]
     fn lane(self, l: usize) -> f64 {
@@ -239,6 +258,10 @@ mod tests {
         assert!(same(a.abs(), &|x, _| x.abs()));
         assert!(same(a.min(b), &|x, y| x.min(y)));
         assert!(same(a.max(b), &|x, y| x.max(y)));
+        let n = Lanes([-1022.0, -1.0, 0.0, 1.0, 52.0, 1023.0, -537.0, 512.0]);
+        for l in 0..8 {
+            assert_eq!(n.pow2i().0[l], 2f64.powi(n.0[l] as i32), "2^{}", n.0[l]);
+        }
         assert!(same(Lanes::select(a.lt(b), a, b), &|x, y| if x < y { x } else { y }));
     }
 
