@@ -6,7 +6,10 @@
 
 use nalgebra::{SVector, Vector2};
 
-use super::{Example, Initial, StudyExample, TrackingMetric, Vehicle};
+use super::{Example, Initial, StudyExample, TrackingMetric, Vehicle, vehicle};
+use crate::math::lanes::{Real, build};
+use crate::math::plant::MAX_INPUTS;
+use crate::simulation::lanes::{Ensemble, LaneModel, MAX_CONSTANTS};
 use crate::math::controller::EsInput;
 use crate::math::manifold::Cylinder;
 use crate::math::obstacle::Diffeomorphism;
@@ -99,6 +102,11 @@ impl Example<3> for Holonomic {
     fn clearance(&self, p: &SVector<f64, 3>) -> Option<f64> {
         Some(self.vehicle.clearance(p.as_slice()))
     }
+    /// z = φ^-1(μ), where the clearance (a distance less r_v, 1-Lipschitz) is measured.
+    fn clearance_point(&self, p: &SVector<f64, 3>) -> Option<[f64; 2]> {
+        let z = self.vehicle.position(p.as_slice());
+        Some([z[0], z[1]])
+    }
     /// One oscillator for both inputs: u_1 from η_1, u_2 from S η_1 (Section 4.2).
     fn es_inputs(&self) -> Vec<EsInput> {
         vec![EsInput::Dither { oscillator: 0, quadrature: false }, EsInput::Dither { oscillator: 0, quadrature: true }]
@@ -115,6 +123,42 @@ impl StudyExample<3> for Holonomic {
     }
     fn tracking_metric(&self) -> TrackingMetric {
         TrackingMetric::Display
+    }
+    fn lanes(&self) -> Option<&dyn Ensemble<3>> {
+        Some(self)
+    }
+}
+
+impl LaneModel<3> for Holonomic {
+    fn constants(&self) -> [f64; MAX_CONSTANTS] {
+        self.vehicle.lane_constants()
+    }
+    /// b_1 w_1 + b_2 w_2 with b_i the columns of Dφ, added to zero as `plant::drive` does.
+    #[inline(always)]
+    fn drive<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 3], w: &[R; MAX_INPUTS]) -> [R; 3] {
+        let j = vehicle::lanes::jacobian(k, p);
+        build(R::splat(0.0), |n| (R::splat(0.0) + j[n][0] * w[0]) + j[n][1] * w[1])
+    }
+    #[inline(always)]
+    fn w<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 3]) -> R {
+        CylinderFamily::w_lanes(&vehicle::lanes::family(k), p)
+    }
+    #[inline(always)]
+    fn value_and_min<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 3], q: R) -> (R, R) {
+        CylinderFamily::value_and_min_lanes(&vehicle::lanes::family(k), p, q)
+    }
+    #[inline(always)]
+    fn pull<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 3], a: R, r: R, toward: &[R; 3]) -> [R; 3] {
+        vehicle::lanes::pull(k, p, a, r, toward)
+    }
+    #[inline(always)]
+    fn retract<R: Real>(p: &[R; 3]) -> [R; 3] {
+        Cylinder::retract_lanes(p)
+    }
+    const WATCHES: bool = true;
+    #[inline(always)]
+    fn watched<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 3]) -> [R; 2] {
+        vehicle::lanes::position(k, p)
     }
 }
 
@@ -143,6 +187,66 @@ mod tests {
                 let fd = (chart.phi(&(z + step)) - chart.phi(&(z - step))) / (2.0 * h);
                 assert!((fd - e.plant.b(&p, i)).norm() < 1e-6 * fd.norm(), "z = {z:?}, i = {i}");
             }
+        }
+    }
+
+    /// `example` with every step's clearance computed exactly (no `clearance_point`, so no skip).
+    struct EveryStep(Holonomic);
+
+    impl Example<3> for EveryStep {
+        type Plant = HolonomicPlant;
+        type Family = CylinderFamily;
+        fn plant(&self) -> &HolonomicPlant {
+            self.0.plant()
+        }
+        fn family(&self) -> &CylinderFamily {
+            self.0.family()
+        }
+        fn initial(&self) -> SVector<f64, 3> {
+            self.0.initial()
+        }
+        fn target(&self) -> SVector<f64, 3> {
+            self.0.target()
+        }
+        fn bad_point(&self) -> SVector<f64, 3> {
+            self.0.bad_point()
+        }
+        fn distance(&self, p: &SVector<f64, 3>) -> f64 {
+            self.0.distance(p)
+        }
+        fn display(&self, p: &SVector<f64, 3>) -> [f32; 3] {
+            self.0.display(p)
+        }
+        fn scene(&self) -> Scene {
+            self.0.scene()
+        }
+        fn disturbance_toward(&self, p: &SVector<f64, 3>, amplitude: f64, radius: f64, toward: &SVector<f64, 3>) -> SVector<f64, 3> {
+            self.0.disturbance_toward(p, amplitude, radius, toward)
+        }
+        fn clearance(&self, p: &SVector<f64, 3>) -> Option<f64> {
+            self.0.clearance(p)
+        }
+        fn es_inputs(&self) -> Vec<EsInput> {
+            self.0.es_inputs()
+        }
+    }
+
+    /// Skipping the exact clearance where the 1-Lipschitz bound rules out a new smallest one and a
+    /// collision changes nothing: a vehicle of radius 0.3 that starts 0.06 from the disk and is
+    /// sent to a target 0.2 from it (so that its smallest clearance falls, turns negative and the
+    /// run collides) gives the trace of the same run with every step's clearance computed.
+    #[test]
+    fn skipping_the_clearance_by_its_bound_changes_nothing() {
+        let o = Obstacle::new(ShapeConfig::Disk { center: [0.0, 0.0], radius: 1.0 }, 0.3);
+        let e = Holonomic::new(Vehicle::new(o, Vector2::new(0.3, -1.33), Vector2::new(0.0, 1.2)));
+        let every = EveryStep(e.clone());
+        for law in [crate::math::controller::Law::Hybrid, crate::math::controller::Law::Nonhybrid] {
+            let settings = crate::simulation::RunSettings::builder(20.0).epsilon(0.23).gamma(2.0).pull(1.5, 0.5).build(&e).unwrap();
+            let skipped = crate::simulation::run(&e, law, &settings).unwrap().trace;
+            let exact = crate::simulation::run(&every, law, &settings).unwrap().trace;
+            assert_eq!(skipped, exact, "{law:?}");
+            let min = skipped.min_clearance.expect("a clearance");
+            assert!(min < 0.0 && skipped.collisions > 0, "{law:?}: the run grazes the disk (smallest clearance {min}, {} collisions)", skipped.collisions);
         }
     }
 

@@ -91,6 +91,15 @@ pub trait Example<const N: usize>: Sync {
         None
     }
 
+    /// The point z of the plane at which `clearance` is measured, for examples with an obstacle
+    /// whose clearance is 1-Lipschitz in z (a distance to a set, less the vehicle's radius): the
+    /// solver then skips the exact query while the bound shows that a step's end is neither
+    /// closer than the closest so far nor in the obstacle. `None` (the default): every step
+    /// computes it.
+    fn clearance_point(&self, _p: &SVector<f64, N>) -> Option<[f64; 2]> {
+        None
+    }
+
     /// How measurement noise displaces a point of this example's space (`uncertainty::noise`);
     /// `None`: the example takes no `[noise]`.
     fn displacement(&self) -> Option<Displacement> {

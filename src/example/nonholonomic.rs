@@ -10,7 +10,11 @@
 
 use nalgebra::{SVector, Vector2, Vector3};
 
-use super::{Example, Initial, StudyExample, TrackingMetric, Vehicle};
+use super::{Example, Initial, StudyExample, TrackingMetric, Vehicle, vehicle};
+use crate::math::lanes::{Real, build};
+use crate::math::obstacle::diffeomorphism::push_forward_lanes;
+use crate::math::plant::MAX_INPUTS;
+use crate::simulation::lanes::{Ensemble, LaneModel, MAX_CONSTANTS};
 use crate::math::controller::EsInput;
 use crate::math::manifold::{Cylinder, sampler};
 use crate::math::obstacle::Diffeomorphism;
@@ -58,7 +62,7 @@ impl Plant<5> for NonholonomicPlant {
     fn b(&self, p: &SVector<f64, 5>, i: usize) -> SVector<f64, 5> {
         let h = psi(p);
         if i == 0 {
-            lift(&(self.chart.jacobian_at(&mu(p)) * h))
+            lift(&self.chart.push_forward(&mu(p), &h))
         } else {
             SVector::<f64, 5>::new(0.0, 0.0, 0.0, h[1], -h[0])
         }
@@ -154,6 +158,11 @@ impl Example<5> for Nonholonomic {
     fn clearance(&self, p: &SVector<f64, 5>) -> Option<f64> {
         Some(self.vehicle.clearance(p.as_slice()))
     }
+    /// z = φ^-1(μ), where the clearance (a distance less r_v, 1-Lipschitz) is measured.
+    fn clearance_point(&self, p: &SVector<f64, 5>) -> Option<[f64; 2]> {
+        let z = self.vehicle.position(p.as_slice());
+        Some([z[0], z[1]])
+    }
     /// u_1: the law (11a) with oscillator 1; u_2 = 2π/ε.
     fn es_inputs(&self) -> Vec<EsInput> {
         vec![EsInput::Dither { oscillator: 0, quadrature: false }, EsInput::Constant(std::f64::consts::TAU / self.epsilon)]
@@ -172,6 +181,59 @@ impl StudyExample<5> for Nonholonomic {
     }
     fn tracking_metric(&self) -> TrackingMetric {
         TrackingMetric::Display
+    }
+    fn lanes(&self) -> Option<&dyn Ensemble<5>> {
+        Some(self)
+    }
+}
+
+/// μ of p = (μ, ψ) in lanes.
+#[inline(always)]
+fn mu_lanes<R: Real>(p: &[R; 5]) -> [R; 3] {
+    [p[0], p[1], p[2]]
+}
+
+/// (v, 0, 0) in lanes, as `lift`.
+#[inline(always)]
+fn lift_lanes<R: Real>(v: &[R; 3]) -> [R; 5] {
+    let zero = R::splat(0.0);
+    [v[0], v[1], v[2], zero, zero]
+}
+
+impl LaneModel<5> for Nonholonomic {
+    fn constants(&self) -> [f64; MAX_CONSTANTS] {
+        self.vehicle.lane_constants()
+    }
+    /// b_1 w_1 + b_2 w_2 with b_1 = (Dφ ψ, 0, 0) and b_2 = (0, 0, 0, S ψ), added to zero input by
+    /// input as `plant::drive` does (the zeros included, so that signed zeros agree).
+    #[inline(always)]
+    fn drive<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 5], w: &[R; MAX_INPUTS]) -> [R; 5] {
+        let zero = R::splat(0.0);
+        let b1 = lift_lanes(&push_forward_lanes(&vehicle::lanes::jacobian(k, &mu_lanes(p)), &[p[3], p[4]]));
+        let b2 = [zero, zero, zero, p[4], -p[3]];
+        build(zero, |n| (zero + b1[n] * w[0]) + b2[n] * w[1])
+    }
+    #[inline(always)]
+    fn w<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 5]) -> R {
+        CylinderFamily::w_lanes(&vehicle::lanes::family(k), &mu_lanes(p))
+    }
+    #[inline(always)]
+    fn value_and_min<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 5], q: R) -> (R, R) {
+        CylinderFamily::value_and_min_lanes(&vehicle::lanes::family(k), &mu_lanes(p), q)
+    }
+    /// The plane's pull pushed forward to μ; the heading is not pulled.
+    #[inline(always)]
+    fn pull<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 5], a: R, r: R, toward: &[R; 5]) -> [R; 5] {
+        lift_lanes(&vehicle::lanes::pull(k, &mu_lanes(p), a, r, &mu_lanes(toward)))
+    }
+    #[inline(always)]
+    fn retract<R: Real>(p: &[R; 5]) -> [R; 5] {
+        Cylinder::retract_lanes(p)
+    }
+    const WATCHES: bool = true;
+    #[inline(always)]
+    fn watched<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 5]) -> [R; 2] {
+        vehicle::lanes::position(k, &mu_lanes(p))
     }
 }
 

@@ -5,8 +5,11 @@
 
 use nalgebra::{Vector2, Vector3};
 
+use crate::math::lanes::{Real, build};
+use crate::math::obstacle::diffeomorphism::{jacobian_lanes, phi_inv_lanes, push_forward_lanes};
 use crate::math::obstacle::{Diffeomorphism, Obstacle};
-use crate::math::perturbation::Perturbation;
+use crate::math::perturbation::{Perturbation, ambient_lanes};
+use crate::simulation::lanes::MAX_CONSTANTS;
 use crate::example::scene::SceneItem;
 use crate::math::synergy::{CircleFamily, CylinderFamily};
 use crate::math::uncertainty::Rng;
@@ -74,10 +77,14 @@ impl Vehicle {
     /// μ = φ(z) by Dφ(z) (the same vector field in the chart, as b_i = Dφ e_i is); z# = φ^-1 of
     /// the first three coordinates of `toward` (the bad point (ρ*, -ϑ*) by default).
     pub fn pull(&self, p: &[f64], amplitude: f64, radius: f64, toward: &[f64]) -> Vector3<f64> {
+        // No pull without its Jacobian either (as the lanes compute it, `VehicleLanes::pull`).
+        if amplitude == 0.0 {
+            return Vector3::zeros();
+        }
         let z = self.position(p);
         let toward = self.position(toward);
         let dz = Perturbation { amplitude, radius, toward }.ambient(&z);
-        self.chart.jacobian_at(&Vector3::new(p[0], p[1], p[2])) * dz
+        self.chart.push_forward(&Vector3::new(p[0], p[1], p[2]), &dz)
     }
 
     /// A start for Monte Carlo studies: uniform (by area) on the annulus between the obstacle's
@@ -140,6 +147,47 @@ impl Vehicle {
         let bad = self.chart.phi_inv(&self.bad_mu());
         items.push(SceneItem::Marker { name: "bad_point".into(), position: flat(&bad), color: [60, 60, 60, 255], radius: 0.08, label: "z# (behind the obstacle)".into() });
         items
+    }
+}
+
+/// The lane formulas the two vehicles share (`simulation::lanes::LaneModel`), over the numbers of
+/// [`Vehicle::lane_constants`]: k = (z_O, d0, ρ*, e^ρ*, ϑ*).
+pub(crate) mod lanes {
+    use super::*;
+
+    /// The family's numbers within k (`CylinderFamily::constants`).
+    #[inline(always)]
+    pub fn family<R: Real>(k: &[R; MAX_CONSTANTS]) -> [R; 4] {
+        [k[3], k[4], k[5], k[6]]
+    }
+
+    /// Dφ at μ, as [`Diffeomorphism::jacobian_at`].
+    #[inline(always)]
+    pub fn jacobian<R: Real>(k: &[R; MAX_CONSTANTS], mu: &[R; 3]) -> [[R; 2]; 3] {
+        jacobian_lanes(k[2], mu)
+    }
+
+    /// z = φ^-1(μ), as [`Vehicle::position`].
+    #[inline(always)]
+    pub fn position<R: Real>(k: &[R; MAX_CONSTANTS], mu: &[R; 3]) -> [R; 2] {
+        phi_inv_lanes([k[0], k[1]], k[2], mu)
+    }
+
+    /// The pull in the chart, as [`Vehicle::pull`] computes it (zero where a = 0).
+    #[inline(always)]
+    pub fn pull<R: Real>(k: &[R; MAX_CONSTANTS], mu: &[R; 3], a: R, r: R, toward: &[R; 3]) -> [R; 3] {
+        let dz = ambient_lanes(&position(k, mu), a, r, &position(k, toward));
+        let d = push_forward_lanes(&jacobian(k, mu), &dz);
+        let none = a.eq(R::splat(0.0));
+        build(R::splat(0.0), |n| R::select(none, R::splat(0.0), d[n]))
+    }
+}
+
+impl Vehicle {
+    /// The numbers the lane formulas read: z_O, d0, then the family's ρ*, e^ρ*, ϑ*.
+    pub fn lane_constants(&self) -> [f64; MAX_CONSTANTS] {
+        let f = self.family.constants();
+        [self.chart.center[0], self.chart.center[1], self.chart.d0, f[0], f[1], f[2], f[3], 0.0]
     }
 }
 

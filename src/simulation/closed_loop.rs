@@ -105,7 +105,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
                 return v;
             }
         }
-        let v = if self.law.uses_family() { self.family.value(p, q) } else { self.family.w(p) };
+        let v = if self.law.uses_family() { self.family.value(p, q) } else { self.family.w_value(p) };
         self.v_memo.set(Some((*p, key, v)));
         v
     }

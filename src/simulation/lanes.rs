@@ -13,6 +13,11 @@
 //! What stays scalar: the oscillatory laws only (the averaged and model-based laws are smooth and
 //! cheap), runs without measurement noise (the held noise is drawn per run as it goes), a run
 //! that would be alone in its ensemble, and everything but the plain flow step.
+//!
+//! The vehicles' clearance to their obstacle is a parry query, which has no lane formula; it is
+//! 1-Lipschitz in the vehicle's position, so a step whose end lies in the disk where that bound
+//! rules out a new smallest clearance and a collision (`Sampler::clear_ball`) is plain, and the
+//! others go to their run's sampler for the exact query, as on the scalar path.
 
 use std::any::Any;
 use std::time::Instant;
@@ -25,7 +30,7 @@ use crate::example::StudyExample;
 use crate::math::controller::{Drive, Law, phase};
 use crate::math::hybrid::{FlowStep, Next, SolverOptions, Stepper};
 use crate::math::lanes::isa::{self, Isa, Kernel};
-use crate::math::lanes::{Lanes, Real};
+use crate::math::lanes::{Lanes, Real, dot};
 use crate::math::plant::{MAX_INPUTS, Plant};
 
 /// How many numbers of an example its lane formulas may read (p*, a centre, a radius, ...).
@@ -50,6 +55,22 @@ pub trait LaneModel<const N: usize>: StudyExample<N> + Sized + 'static {
     fn pull<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; N], a: R, r: R, toward: &[R; N]) -> [R; N];
     /// The retraction onto M.
     fn retract<R: Real>(p: &[R; N]) -> [R; N];
+    /// Whether the runs watch a clearance at [`Self::watched`] (`Example::clearance_point`).
+    const WATCHES: bool = false;
+    /// The point of the plane whose clearance the runs watch, as `Example::clearance_point`
+    /// computes it (for examples with an obstacle; never called where `WATCHES` is false).
+    #[inline(always)]
+    fn watched<R: Real>(_k: &[R; MAX_CONSTANTS], _p: &[R; N]) -> [R; 2] {
+        [R::splat(0.0); 2]
+    }
+}
+
+/// |z - centre| < radius per lane (or for one value): where the sampler's 1-Lipschitz bound shows
+/// that a step's end needs no exact clearance (`Sampler::clear_ball`). Both paths decide with it.
+#[inline(always)]
+pub fn within<R: Real>(z: &[R; 2], centre: &[R; 2], radius: R) -> R::Mask {
+    let d = [z[0] - centre[0], z[1] - centre[1]];
+    dot(&d, &d).sqrt().lt(radius)
 }
 
 /// Which lanes to run an ensemble in.
@@ -209,8 +230,9 @@ struct Batch<const N: usize, const W: usize> {
 
 /// What the solver would check between two steps, per lane, so that the kernel can take the
 /// next step itself where it is plain: the last step ended in C \ D (no jump to locate or take),
-/// finite, before t_end, before the next sample and the next scheduled instant, and the
-/// oscillators' next rotation is one `StageEtas` holds. A step that is not plain in some lane ends
+/// finite, before t_end, before the next sample and the next scheduled instant, within the disk
+/// where the clearance (if any) changes nothing, and the oscillators' next rotation is one
+/// `StageEtas` holds. A step that is not plain in some lane ends
 /// the call; that lane's solver takes over, and the other lanes stay in the kernel, moved on.
 #[derive(Clone, Copy)]
 struct Fast<const W: usize> {
@@ -221,8 +243,12 @@ struct Fast<const W: usize> {
     switch: Lanes<W>,
     scheduled: Lanes<W>,
     /// The time from which the sampler samples (its next instant less its slack); -∞ where the
-    /// sampler looks at every step (a clearance, a watched run).
+    /// sampler looks at every step (a watched run).
     sample: Lanes<W>,
+    /// The disk of the plane where a step's end needs no exact clearance (`Sampler::clear_ball`;
+    /// radius +∞ without a clearance, -∞ where every step needs it).
+    clear_z: [Lanes<W>; 2],
+    clear_r: Lanes<W>,
     bound: Lanes<W>,
     /// Steps chained by rotation since the oscillators' closed form, and the two rotations kept.
     chained: Lanes<W>,
@@ -252,15 +278,10 @@ fn rotate<const W: usize>(c: Lanes<W>, s: Lanes<W>, e: [Lanes<W>; 2]) -> [Lanes<
 }
 
 impl<const N: usize, const W: usize> Batch<N, W> {
-    /// F(t, x) of eq. (12) at RK4 stage `stage` (0: t, 1: t + h/2, 2: t + h), as
-    /// `ClosedLoop::flow_map` computes it; `v` is V at x if known.
+    /// F(t, x) of eq. (12) at oscillator stage `stage` (0: t, 1: t + h/2, 2: t + h), as
+    /// `ClosedLoop::flow_map` computes it, with `v` the measured V at x.
     #[inline(always)]
-    fn field<E: LaneModel<N>>(&self, stage: usize, x: &[Lanes<W>; N], v: Option<Lanes<W>>) -> [Lanes<W>; N] {
-        // A match, not `unwrap_or_else`: a closure is not inlined into the kernel's instruction set.
-        let v = match v {
-            Some(v) => v,
-            None => self.measured::<E>(x),
-        };
+    fn field<E: LaneModel<N>>(&self, stage: usize, x: &[Lanes<W>; N], v: Lanes<W>) -> [Lanes<W>; N] {
         let (c, s) = phase(self.kappa, v);
         let mut w = [Lanes::<W>::splat(0.0); MAX_INPUTS];
         for i in 0..self.inputs {
@@ -294,30 +315,44 @@ impl<const N: usize, const W: usize> Batch<N, W> {
     #[inline(always)]
     fn step<E: LaneModel<N>>(&mut self) {
         let (x, h) = (self.x, self.h);
-        let half = Lanes::splat(0.5) * h;
-        let along = |k: &[Lanes<W>; N], by: Lanes<W>| -> [Lanes<W>; N] {
+        let zero = Lanes::<W>::splat(0.0);
+        let (half, two) = (Lanes::splat(0.5) * h, Lanes::splat(2.0));
+        // The four stages as a loop, not written out: the closed loop's formulas are then
+        // compiled once per kernel instead of four times (a kernel four times the size took LLVM
+        // far more than four times as long to optimise). The sums are `rk4_step`'s, in its order:
+        // k1 + 2 k2 + 2 k3 + k4 from the left.
+        let mut known = self.v0_known;
+        let mut k = [zero; N];
+        let mut acc = [zero; N];
+        for stage in 0..4 {
             let mut y = x;
-            for n in 0..N {
-                y[n] = x[n] + k[n] * by;
+            if stage > 0 {
+                let by = if stage == 3 { h } else { half };
+                for n in 0..N {
+                    y[n] = x[n] + k[n] * by;
+                }
             }
-            y
-        };
-        let v0 = if self.v0_known.0.iter().all(|k| *k == 1.0) {
-            Some(self.v0)
-        } else if self.v0_known.0.iter().all(|k| *k == 0.0) {
-            None
-        } else {
-            Some(Lanes::select(self.v0_known.eq(Lanes::splat(1.0)), self.v0, self.measured::<E>(&x)))
-        };
-        let k1 = self.field::<E>(0, &x, v0);
-        let k2 = self.field::<E>(1, &along(&k1, half), None);
-        let k3 = self.field::<E>(1, &along(&k2, half), None);
-        let k4 = self.field::<E>(2, &along(&k3, h), None);
-        let two = Lanes::splat(2.0);
+            // V at the first stage's x is the guard's where the lane goes on from its last step.
+            let v = if known.0.iter().all(|k| *k == 1.0) {
+                self.v0
+            } else {
+                let m = self.measured::<E>(&y);
+                if known.0.iter().all(|k| *k == 0.0) { m } else { Lanes::select(known.eq(Lanes::splat(1.0)), self.v0, m) }
+            };
+            known = zero;
+            k = self.field::<E>([0, 1, 1, 2][stage], &y, v);
+            for n in 0..N {
+                acc[n] = match stage {
+                    0 => k[n],
+                    3 => acc[n] + k[n],
+                    _ => acc[n] + k[n] * two,
+                };
+            }
+        }
         let sixth = h / Lanes::splat(6.0);
         let mut sum = x;
         for n in 0..N {
-            sum[n] = x[n] + (k1[n] + k2[n] * two + k3[n] * two + k4[n]) * sixth;
+            sum[n] = x[n] + acc[n] * sixth;
         }
         self.x_next = E::retract(&sum);
         if self.law.has_logic() {
@@ -333,7 +368,7 @@ impl<const N: usize, const W: usize> Batch<N, W> {
     /// `StageEtas::begin_step` would, and marks the others as waiting for their solvers; whether
     /// every busy lane moved on.
     #[inline(always)]
-    fn next_plain(&mut self) -> bool {
+    fn next_plain<E: LaneModel<N>>(&mut self) -> bool {
         let f = &mut self.fast;
         let one = Lanes::<W>::splat(1.0);
         let zero = Lanes::<W>::splat(0.0);
@@ -348,6 +383,9 @@ impl<const N: usize, const W: usize> Batch<N, W> {
         let mut ok = flag(zero.lt(g_c)) + flag(g_c.eq(zero)); // g_c >= 0
         ok = ok * flag(g_d.lt(zero)) * flag(t.lt(f.t_end)) * flag(t.lt(f.sample)) * flag(t_new.lt(f.scheduled));
         ok = ok * flag(f.chained.lt(Lanes::splat(CHAIN)));
+        if E::WATCHES {
+            ok = ok * flag(within(&E::watched(&self.k, &self.x_next), &f.clear_z, f.clear_r));
+        }
         let first = flag(h_new.eq(f.rot_h[0]));
         ok = ok * (first + (one - first) * flag(h_new.eq(f.rot_h[1])));
         for n in 0..N {
@@ -399,15 +437,16 @@ impl<const N: usize, const W: usize, E: LaneModel<N>> Kernel for Steps<'_, N, W,
     fn compute(&mut self) {
         let b = &mut *self.batch;
         let one = Lanes::splat(1.0);
-        b.step::<E>();
-        b.taken = b.taken + one;
-        b.waits = [true; W];
-        b.steps = 1;
-        while b.steps < MAX_FAST_STEPS && b.next_plain() {
+        b.steps = 0;
+        // One call site of `step` (it is most of the kernel's code).
+        loop {
             b.step::<E>();
             b.taken = b.taken + one;
             b.waits = [true; W];
             b.steps += 1;
+            if b.steps >= MAX_FAST_STEPS || !b.next_plain::<E>() {
+                break;
+            }
         }
     }
 }
@@ -440,7 +479,7 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
             eta: [[[zero; 2]; MAX_INPUTS]; 3],
             v0: zero,
             v0_known: zero,
-            fast: Fast { grid: Lanes::splat(1.0), t_end: zero, switch: zero, scheduled: zero, sample: zero, bound: zero, chained: zero, rot_h: [zero; 2], rot: [[[zero; 2]; MAX_INPUTS]; 4], busy: zero },
+            fast: Fast { grid: Lanes::splat(1.0), t_end: zero, switch: zero, scheduled: zero, sample: zero, clear_z: [zero; 2], clear_r: zero, bound: zero, chained: zero, rot_h: [zero; 2], rot: [[[zero; 2]; MAX_INPUTS]; 4], busy: zero },
             x_next: [zero; N],
             logic: zero,
             v_next: zero,
@@ -574,7 +613,18 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
         f.bound.0[l] = run.options.divergence_bound;
         f.switch.0[l] = run.system.schedule.times.get(s.d.k).copied().unwrap_or(f64::INFINITY);
         f.scheduled.0[l] = run.stepper.scheduled().unwrap_or(f64::INFINITY);
-        f.sample.0[l] = run.sampler.quiet_until(&s.x).unwrap_or(f64::NEG_INFINITY);
+        let quiet = run.sampler.quiet();
+        f.sample.0[l] = quiet.map_or(f64::NEG_INFINITY, |q| q.until);
+        match quiet.and_then(|q| q.clear_within) {
+            // A clearance the lane model cannot watch: every step goes to the sampler.
+            Some(_) if !E::WATCHES => f.sample.0[l] = f64::NEG_INFINITY,
+            Some((z, r)) => {
+                f.clear_z[0].0[l] = z[0];
+                f.clear_z[1].0[l] = z[1];
+                f.clear_r.0[l] = r;
+            }
+            None => f.clear_r.0[l] = f64::INFINITY,
+        }
         let (chained, rotations) = run.system.etas_chain();
         f.chained.0[l] = chained as f64;
         for (e, (h, half, full)) in rotations.iter().enumerate() {

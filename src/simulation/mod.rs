@@ -100,6 +100,23 @@ pub fn run_watched<const N: usize, E: Example<N>>(
     sampler.output(&solution, start.elapsed().as_secs_f64())
 }
 
+/// What a flow step's end does in the sampler, for the lanes (which take the steps where it does
+/// nothing themselves, see `lanes::Fast`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Quiet {
+    /// From this time on, a step's end is sampled (the next sample instant, less the slack of
+    /// `flow_step`).
+    pub until: f64,
+    /// For an example with a clearance: the disk (centre z, radius) of the points of the plane
+    /// where a step's end changes nothing (radius -∞: every step's end needs the exact clearance).
+    pub clear_within: Option<([f64; 2], f64)>,
+}
+
+/// |z - centre| < radius, computed as the lanes compute it (`lanes::within`).
+fn within(z: &[f64; 2], centre: &[f64; 2], radius: f64) -> bool {
+    lanes::within(z, &[centre[0], centre[1]], radius)
+}
+
 /// The closed loop of a run (with its pull and noise).
 fn closed_loop<'a, const N: usize, E: Example<N>>(example: &'a E, law: Law, settings: &'a RunSettings) -> ClosedLoop<'a, N, E> {
     let mut system = ClosedLoop::new(example, law, &settings.es, settings.delta, &settings.schedule, settings.perturbation);
@@ -134,6 +151,9 @@ struct Sampler<'a, 'w, const N: usize, E: Example<N>> {
     interrupt: &'a crate::simulation::interrupt::Stop,
     /// Whether the vehicle was clear of the obstacle at the last step.
     clear: bool,
+    /// The last clearance computed exactly, and the point z it was computed at
+    /// (`Example::clearance_point`): the bound that lets later steps skip the query.
+    measured: Option<([f64; 2], f64)>,
     watch: Option<&'w mut dyn FnMut(&Trace)>,
     /// When `watch` was last called.
     watched: Instant,
@@ -150,16 +170,33 @@ impl<'a, 'w, const N: usize, E: Example<N>> Sampler<'a, 'w, N, E> {
             next: 0.0,
             interrupt: &settings.interrupt,
             clear: true,
+            measured: None,
             watch,
             watched: Instant::now(),
         }
     }
 
-    /// The time from which a flow step's end is sampled (the next sample instant, less the
-    /// slack of `flow_step`), and whether a flow step does anything else (a clearance to watch,
-    /// someone watching): the lanes take plain steps only where it does not.
-    fn quiet_until(&self, x: &nalgebra::SVector<f64, N>) -> Option<f64> {
-        (self.example.clearance(x).is_none() && self.watch.is_none()).then(|| self.next - 1e-9 * self.period)
+    /// Until when a flow step's end does nothing here but what the lanes can check themselves
+    /// (see [`Quiet`]); `None` if someone watches the run (every step may call them).
+    fn quiet(&self) -> Option<Quiet> {
+        if self.watch.is_some() {
+            return None;
+        }
+        // A run with a clearance has its smallest from the start on.
+        let clear_within = self.trace.min_clearance.is_some().then(|| self.clear_ball().unwrap_or(([0.0; 2], f64::NEG_INFINITY)));
+        Some(Quiet { until: self.next - 1e-9 * self.period, clear_within })
+    }
+
+    /// The disk of points z where the clearance can neither be a new minimum nor a collision,
+    /// by the 1-Lipschitz bound clearance(z) >= c - |z - z_c| from the last exact clearance c at
+    /// z_c: the radius is c - max(smallest so far, 0), less a margin for the rounding of parry's
+    /// distances and of |z - z_c| (about 1e-15 of the coordinates; the margin is a million times
+    /// that). `None` while the vehicle is not clear (the next clear step must be seen).
+    fn clear_ball(&self) -> Option<([f64; 2], f64)> {
+        let (z, c) = self.measured?;
+        let floor = self.trace.min_clearance?.max(0.0);
+        let margin = 1e-9 * (1.0 + z[0].abs().max(z[1].abs()) + c.abs());
+        self.clear.then_some((z, c - floor - margin))
     }
 
     /// The run's output once `solution` has ended it.
@@ -173,7 +210,15 @@ impl<'a, 'w, const N: usize, E: Example<N>> Sampler<'a, 'w, N, E> {
     /// Clearance is checked at every solver step, not only at samples, so that no collision
     /// between two samples goes unseen; a collision is an entry into penetration, kept as an event.
     fn watch_clearance(&mut self, time: HybridTime, x: &nalgebra::SVector<f64, N>) {
+        let point = self.example.clearance_point(x);
+        // Within the disk of `clear_ball` the exact query would change nothing.
+        if let (Some(z), Some((centre, radius))) = (point, self.clear_ball())
+            && within(&z, &centre, radius)
+        {
+            return;
+        }
         if let Some(c) = self.example.clearance(x) {
+            self.measured = point.map(|z| (z, c));
             let tr = &mut self.trace;
             let was_clear = tr.min_clearance.is_none_or(|_| self.clear);
             tr.min_clearance = Some(tr.min_clearance.map_or(c, |m| m.min(c)));

@@ -10,7 +10,12 @@ use synseek::sweep::monte_carlo::{self, Shard};
 /// `n` Monte Carlo variants of `name` (drawn starts, q(0) and θ seeds, as the study draws them).
 fn variants(name: &str, n: usize, overrides: &[&str]) -> Vec<Prepared> {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    let source = scenario::load(Some(name), None, &overrides).unwrap();
+    // A name ending in .toml is a file of assets/scenarios.
+    let file = name.ends_with(".toml").then(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenarios").join(name));
+    let source = match &file {
+        Some(path) => scenario::load(None, Some(path), &overrides).unwrap(),
+        None => scenario::load(Some(name), None, &overrides).unwrap(),
+    };
     let base = scenario::prepare(source.clone()).unwrap();
     (0..n)
         .map(|i| {
@@ -26,6 +31,16 @@ fn variants(name: &str, n: usize, overrides: &[&str]) -> Vec<Prepared> {
         .collect()
 }
 
+/// Where two traces differ, bit for bit (their debug forms: a NaN equals a NaN there, as a run
+/// that ends non-finite must in both paths, and -0 differs from 0), with the text around it.
+fn difference(a: &synseek::trace::Trace, b: &synseek::trace::Trace) -> Option<String> {
+    let (a, b) = (format!("{a:?}"), format!("{b:?}"));
+    let at = a.bytes().zip(b.bytes()).position(|(x, y)| x != y).or((a.len() != b.len()).then(|| a.len().min(b.len())))?;
+    let from = at.saturating_sub(300);
+    let around = |s: &str| s.get(from..(at + 100).min(s.len())).unwrap_or("(not on a character boundary)").to_string();
+    Some(format!("at byte {at}:\n  lanes: ...{}\n  alone: ...{}", around(&a), around(&b)))
+}
+
 /// Every law of the scenario from every variant in `lanes`, against each run alone.
 fn assert_lanes_match_alone(prepared: &[Prepared], lanes: LaneChoice) -> usize {
     let jobs: Vec<(&dyn Runnable, &RunSettings)> = prepared.iter().map(|p| (p.example.as_ref(), &p.settings)).collect();
@@ -35,7 +50,9 @@ fn assert_lanes_match_alone(prepared: &[Prepared], lanes: LaneChoice) -> usize {
         assert_eq!(together.len(), prepared.len());
         for (i, (p, t)) in prepared.iter().zip(&together).enumerate() {
             let alone = p.run(law);
-            assert_eq!(t.trace, alone.trace, "run {i} of {}, {}: lanes {lanes:?} differ from the run alone", p.name(), law.name());
+            if let Some(at) = difference(&t.trace, &alone.trace) {
+                panic!("run {i} of {}, {}: lanes {lanes:?} differ from the run alone: {at}", p.name(), law.name());
+            }
             compared += 1;
         }
     }
@@ -54,20 +71,29 @@ fn a_thousand_circle_runs_in_lanes_are_the_scalar_runs_bit_for_bit() {
     assert_eq!(assert_lanes_match_alone(&prepared, lanes), 2000);
 }
 
-/// 100 Monte Carlo states of every other paper example that has a lane model, all its laws
-/// (the averaged and model-based ones run alone, in their place): each trace is the scalar
-/// solver's. The rigid body and the vehicles have none yet (their studies run alone).
+/// 100 Monte Carlo states of every other paper example, all its laws (the averaged and
+/// model-based ones run alone, in their place): each trace is the scalar solver's, the vehicles'
+/// clearances, smallest clearances and collisions included (their lanes skip the exact clearance
+/// where a bound shows it changes nothing, the scalar solver likewise).
 #[test]
 fn a_hundred_runs_of_every_other_example_with_lanes_are_the_scalar_runs() {
-    let mut with_lanes = Vec::new();
     for name in ["sphere", "so3", "holonomic", "nonholonomic"] {
         let prepared = variants(name, 100, &[]);
-        if prepared[0].example.has_lanes() {
-            assert_eq!(assert_lanes_match_alone(&prepared, LaneChoice::auto()), 100 * prepared[0].config.controllers.len());
-            with_lanes.push(name);
+        assert!(prepared[0].example.has_lanes(), "{name} has a lane model");
+        assert_eq!(assert_lanes_match_alone(&prepared, LaneChoice::auto()), 100 * prepared[0].config.controllers.len());
+    }
+}
+
+/// The vehicles with the pull (the escape scenarios) and around the compound L of
+/// `l-shape.toml`, in lanes of several widths: the scalar runs, with their collisions.
+#[test]
+fn the_vehicle_escapes_in_lanes_are_the_scalar_runs() {
+    for name in ["holonomic-escape", "nonholonomic-escape", "l-shape.toml"] {
+        let prepared = variants(name, 24, &[]);
+        for width in [2, 8, 16] {
+            assert!(assert_lanes_match_alone(&prepared, LaneChoice::with_width(width).unwrap()) > 0, "{name}");
         }
     }
-    assert_eq!(with_lanes, ["sphere", "so3"], "the examples with a lane model");
 }
 
 /// Widths 2 to 16, on every instruction set the CPU has, give the scalar runs (the escape

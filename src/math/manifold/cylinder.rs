@@ -6,6 +6,7 @@
 use nalgebra::SVector;
 
 use super::Manifold;
+use crate::math::lanes::{Real, dot};
 
 /// R × (S1)^k in R^N, N = 1 + 2k (N = 3: R × S1; N = 5: R × S1 × S1).
 #[derive(Debug, Clone, Copy, Default)]
@@ -28,11 +29,23 @@ impl<const N: usize> Manifold<N> for Cylinder {
 
     /// Normalises each circle's pair; the line's coordinate is free.
     fn retract(&self, p: &SVector<f64, N>) -> SVector<f64, N> {
+        SVector::from(Cylinder::retract_lanes(&p.data.0[0]))
+    }
+}
+
+impl Cylinder {
+    /// The retraction in lanes (or for one value), each circle's pair divided by its norm
+    /// sqrt(a² + b²): what [`Manifold::retract`] computes, written once for both.
+    #[inline(always)]
+    pub fn retract_lanes<R: Real, const N: usize>(p: &[R; N]) -> [R; N] {
         let mut out = *p;
-        for k in (1..N).step_by(2) {
-            let n = p[k].hypot(p[k + 1]);
-            out[k] /= n;
-            out[k + 1] /= n;
+        let mut k = 1;
+        while k + 1 < N {
+            let pair = [p[k], p[k + 1]];
+            let n = dot(&pair, &pair).sqrt();
+            out[k] = p[k] / n;
+            out[k + 1] = p[k + 1] / n;
+            k += 2;
         }
         out
     }

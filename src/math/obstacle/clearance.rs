@@ -142,6 +142,28 @@ mod tests {
         assert!((o.radius - (1.5f64.hypot(0.3))).abs() < 1e-12);
     }
 
+    /// The clearance is 1-Lipschitz in z (a distance to the shape less r_v outside, minus r_v and
+    /// the deepest part's depth inside, continuous across the boundary), which the solver's skip
+    /// of the exact query rests on (`Sampler::clear_ball`): |c(a) - c(b)| <= |a - b| for pairs of
+    /// points all around, into and through each shape, up to rounding.
+    #[test]
+    fn the_clearance_is_one_lipschitz() {
+        let boxed = Obstacle::new(ShapeConfig::Box { center: [2.0, -1.0], half_extents: [1.5, 0.3], rotation: 0.7 }, 0.05);
+        let hexagon = Obstacle::new(ShapeConfig::ConvexPolygon { points: (0..6).map(|k| { let a = k as f64; [a.cos(), a.sin()] }).collect() }, 0.1);
+        let mut rng = crate::math::rng::Rng::new(3);
+        for o in [disk(), l_shape(), boxed, hexagon] {
+            let mut worst = f64::NEG_INFINITY;
+            for _ in 0..20_000 {
+                let a = o.center + Vector2::new(rng.uniform() - 0.5, rng.uniform() - 0.5) * (4.0 * o.radius);
+                // Both near and far partners, so that short steps (the solver's) are covered.
+                let scale = if rng.uniform() < 0.5 { 1e-3 } else { o.radius };
+                let b = a + Vector2::new(rng.uniform() - 0.5, rng.uniform() - 0.5) * scale;
+                worst = worst.max((o.clearance(&a) - o.clearance(&b)).abs() - (a - b).norm());
+            }
+            assert!(worst <= 1e-12, "{:?}: |c(a) - c(b)| exceeds |a - b| by {worst}", o.config);
+        }
+    }
+
     #[test]
     fn compound_clearance_and_penetration_near_the_inner_edge() {
         let o = l_shape();

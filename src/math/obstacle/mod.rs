@@ -5,7 +5,7 @@
 
 mod clearance;
 mod convert;
-mod diffeomorphism;
+pub mod diffeomorphism;
 mod shape;
 
 pub use clearance::Obstacle;

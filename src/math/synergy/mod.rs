@@ -110,6 +110,12 @@ pub trait PotentialFamily<const N: usize>: Sync {
     /// The single potential W(p) (no synergy), e.g. W(p) = 1 - <p*, p>.
     fn w<T: RealField + Copy>(&self, p: &SVector<T, N>) -> T;
 
+    /// W(p) as a run evaluates it (the non-hybrid law's measurement): `w` by default, a lane
+    /// formula where the family has one (as `value` is for V_q).
+    fn w_value(&self, p: &SVector<f64, N>) -> f64 {
+        self.w(p)
+    }
+
     /// The open interval of δ for which the family is δ-gap synergistic (Definition 6, item 4).
     fn delta_range(&self) -> (f64, f64);
 }
