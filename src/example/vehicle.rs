@@ -77,7 +77,7 @@ impl Vehicle {
     /// μ = φ(z) by Dφ(z) (the same vector field in the chart, as b_i = Dφ e_i is); z# = φ^-1 of
     /// the first three coordinates of `toward` (the bad point (ρ*, -ϑ*) by default).
     pub fn pull(&self, p: &[f64], amplitude: f64, radius: f64, toward: &[f64]) -> Vector3<f64> {
-        // No pull without its Jacobian either (as the lanes compute it, `VehicleLanes::pull`).
+        // No pull without its Jacobian either (as the lanes compute it, `lanes::pull` below).
         if amplitude == 0.0 {
             return Vector3::zeros();
         }

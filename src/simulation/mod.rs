@@ -112,11 +112,6 @@ pub(crate) struct Quiet {
     pub clear_within: Option<([f64; 2], f64)>,
 }
 
-/// |z - centre| < radius, computed as the lanes compute it (`lanes::within`).
-fn within(z: &[f64; 2], centre: &[f64; 2], radius: f64) -> bool {
-    lanes::within(z, &[centre[0], centre[1]], radius)
-}
-
 /// The closed loop of a run (with its pull and noise).
 fn closed_loop<'a, const N: usize, E: Example<N>>(example: &'a E, law: Law, settings: &'a RunSettings) -> ClosedLoop<'a, N, E> {
     let mut system = ClosedLoop::new(example, law, &settings.es, settings.delta, &settings.schedule, settings.perturbation);
@@ -213,7 +208,7 @@ impl<'a, 'w, const N: usize, E: Example<N>> Sampler<'a, 'w, N, E> {
         let point = self.example.clearance_point(x);
         // Within the disk of `clear_ball` the exact query would change nothing.
         if let (Some(z), Some((centre, radius))) = (point, self.clear_ball())
-            && within(&z, &centre, radius)
+            && lanes::within(&z, &centre, radius)
         {
             return;
         }
