@@ -204,6 +204,18 @@ fn lanes(repeats: usize) -> Result<String> {
         "\nThe circle's eps-sweep over {SEEDS} seeds (`sweep eps circle --seeds 1..{SEEDS}`, factors 1 to 1/8, hybrid in lanes and averaged alone), one thread: each run alone {alone:.2} s, in lanes {together:.2} s ({:.2} times faster; the same result).\n",
         alone / together
     );
+    // The noise sweep: a cell's runs (one δ and level) in one ensemble.
+    let request = crate::app::sweep::noise::NoiseRequest { levels: vec![0.0, 0.02, 0.05, 0.1], deltas: vec![0.25, 0.05, 0.001], runs: 16, kind: crate::math::uncertainty::noise::NoiseKind::Uniform, hold: None };
+    let noise = |lanes: LaneChoice| one.install(|| fastest(repeats.min(2), || crate::app::sweep::noise::noise_sweep_in(&circle, &request, lanes, &|| ())));
+    let (alone, a) = noise(LaneChoice::scalar());
+    let (together, b) = noise(auto);
+    if a?.0 != b?.0 {
+        anyhow::bail!("the noise sweep differs in lanes from its runs alone");
+    }
+    md += &format!(
+        "The circle's noise sweep (`sweep noise circle --runs 16`: 4 levels, 3 deltas, uniform noise held one sample period), one thread: each run alone {alone:.2} s, in lanes {together:.2} s ({:.2} times faster; the same result).\n",
+        alone / together
+    );
     Ok(md)
 }
 

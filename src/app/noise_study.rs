@@ -1,7 +1,7 @@
 //! `sweep noise` as a library call: run the noise sweep, write its JSON, CSV, SVG figure and
 //! recording (each written whole, through a temporary file), and return its table.
 
-use crate::app::sweep::noise::{self, NoiseRequest, noise_sweep_with};
+use crate::app::sweep::noise::{self, NoiseRequest, noise_sweep_in};
 use crate::io::files::{create_dir, write_atomically, write_json};
 use crate::io::record::{RecordOptions, write_recording};
 use crate::simulation::scenario::{self, Selection};
@@ -14,6 +14,8 @@ pub struct NoiseStudyRequest {
     pub selection: Selection,
     /// Levels, deltas, runs per cell, kind and hold.
     pub sweep: NoiseRequest,
+    /// The lanes a cell's runs are stepped in (the result does not depend on them).
+    pub lanes: crate::simulation::lanes::LaneChoice,
     /// Where the results go.
     pub output: StudyOutput,
 }
@@ -27,7 +29,7 @@ pub fn sweep_noise(request: &NoiseStudyRequest) -> anyhow::Result<String> {
     let start = std::time::Instant::now();
     let r = &request.sweep;
     let bar = crate::app::progress::bar((r.deltas.len() * r.levels.len() * r.runs) as u64);
-    let (result, traces) = noise_sweep_with(&source, r, &|| bar.inc(1))?;
+    let (result, traces) = noise_sweep_in(&source, r, request.lanes, &|| bar.inc(1))?;
     bar.finish_and_clear();
     stopped_early()?;
     let secs = start.elapsed().as_secs_f64();

@@ -297,6 +297,10 @@ pub enum SweepCommand {
         /// Seconds each noise value is held (default: the scenario's, or one sample period).
         #[arg(long)]
         hold: Option<f64>,
+        /// A cell's runs stepped together in SIMD lanes: 1 (each alone), 2, 4, 8 or 16 (default:
+        /// two registers of the CPU's widest); results do not depend on it.
+        #[arg(long)]
+        lanes: Option<usize>,
     },
     /// Merge Monte Carlo shards (their JSON files) into the study's result.
     Merge {
@@ -328,8 +332,9 @@ pub fn monte_carlo_request(registry: &Registry, scenario: &ScenarioArgs, output:
 
 /// The noise sweep's request (`--kind` parsed).
 #[allow(clippy::too_many_arguments)]
-pub fn noise_request(registry: &Registry, scenario: &ScenarioArgs, output: &OutputArgs, levels: &[f64], deltas: &[f64], runs: usize, kind: &str, hold: Option<f64>) -> Result<NoiseStudyRequest, InputError> {
+pub fn noise_request(registry: &Registry, scenario: &ScenarioArgs, output: &OutputArgs, levels: &[f64], deltas: &[f64], runs: usize, kind: &str, hold: Option<f64>, lanes: Option<usize>) -> Result<NoiseStudyRequest, InputError> {
     let kind = crate::app::noise_study::parse_kind(kind)?;
+    let lanes = crate::simulation::lanes::LaneChoice::from_option(lanes)?;
     let sweep = NoiseRequest { levels: levels.to_vec(), deltas: deltas.to_vec(), runs, kind, hold };
-    Ok(NoiseStudyRequest { selection: scenario.selection(registry), sweep, output: output.study() })
+    Ok(NoiseStudyRequest { selection: scenario.selection(registry), sweep, lanes, output: output.study() })
 }

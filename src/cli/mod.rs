@@ -166,8 +166,8 @@ fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
                 SweepCommand::MonteCarlo { scenario, output, runs, threads, lanes, shard } => {
                     crate::app::study::sweep_monte_carlo(&args::monte_carlo_request(registry, &scenario, &output, runs, threads, lanes, shard.as_deref())?)?
                 }
-                SweepCommand::Noise { scenario, output, levels, deltas, runs, kind, hold } => {
-                    crate::app::noise_study::sweep_noise(&args::noise_request(registry, &scenario, &output, &levels, &deltas, runs, &kind, hold)?)?
+                SweepCommand::Noise { scenario, output, levels, deltas, runs, kind, hold, lanes } => {
+                    crate::app::noise_study::sweep_noise(&args::noise_request(registry, &scenario, &output, &levels, &deltas, runs, &kind, hold, lanes)?)?
                 }
                 SweepCommand::Merge { files, out } => crate::app::study::sweep_merge(&files, &out)?,
             };

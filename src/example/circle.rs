@@ -133,4 +133,9 @@ impl LaneModel<2> for Circle {
     fn retract<R: Real>(p: &[R; 2]) -> [R; 2] {
         Sphere::retract_lanes(p)
     }
+    const DISPLACES: bool = true;
+    #[inline(always)]
+    fn displace<R: Real>(m: &[R; crate::math::uncertainty::noise::LANE_MAP], p: &[R; 2]) -> [R; 2] {
+        crate::math::uncertainty::noise::circle_lanes(m, p)
+    }
 }

@@ -166,4 +166,9 @@ impl LaneModel<9> for RigidBody {
     fn retract<R: Real>(p: &[R; 9]) -> [R; 9] {
         Rotations::retract_lanes(p)
     }
+    const DISPLACES: bool = true;
+    #[inline(always)]
+    fn displace<R: Real>(m: &[R; crate::math::uncertainty::noise::LANE_MAP], p: &[R; 9]) -> [R; 9] {
+        crate::math::uncertainty::noise::body_lanes(m, p)
+    }
 }

@@ -136,4 +136,9 @@ impl LaneModel<3> for Sphere2 {
     fn retract<R: Real>(p: &[R; 3]) -> [R; 3] {
         Sphere::retract_lanes(p)
     }
+    const DISPLACES: bool = true;
+    #[inline(always)]
+    fn displace<R: Real>(m: &[R; crate::math::uncertainty::noise::LANE_MAP], p: &[R; 3]) -> [R; 3] {
+        crate::math::uncertainty::noise::sphere_lanes(m, p)
+    }
 }

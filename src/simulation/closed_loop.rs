@@ -130,6 +130,12 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
         self.noise.as_ref().map(|n| n.held(k, p, &gap))
     }
 
+    /// The held displacements of interval k, computed from (p, q) if they are adversarial and not
+    /// met yet (what the lanes load for a step, as its first stage would ask).
+    pub(crate) fn held_at(&self, k: u64, p: &SVector<f64, N>, q: usize) -> crate::math::uncertainty::noise::Held {
+        self.held(k, p, q).expect("the run has noise")
+    }
+
     /// The noise's held displacements of interval k, if they were met (for observers and tests).
     pub fn noise_held(&self, k: u64) -> Option<crate::math::uncertainty::noise::Held> {
         self.noise.as_ref().and_then(|n| n.cached(k))

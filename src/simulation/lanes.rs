@@ -11,8 +11,15 @@
 //! lane width or the instruction set (checked by the integration tests over whole studies).
 //!
 //! What stays scalar: the oscillatory laws only (the averaged and model-based laws are smooth and
-//! cheap), runs without measurement noise (the held noise is drawn per run as it goes), a run
-//! that would be alone in its ensemble, and everything but the plain flow step.
+//! cheap), a run that would be alone in its ensemble, and everything but the plain flow step.
+//!
+//! Measurement noise (`uncertainty::noise`) goes into the lanes where the example's displacement
+//! has a lane formula ([`LaneModel::displace`]: S1, S2, SO(3)). Its displacements are held per
+//! interval, so a lane holds the lane maps of its current interval, which its solver draws (or,
+//! adversarial, computes from the state there) as it does alone. A step whose end is in the next
+//! interval goes back to the solver: its guards at the end are those of the next interval's
+//! logic point, which the solver computes, and so the next interval's displacements are the
+//! solver's own.
 //!
 //! The vehicles' clearance to their obstacle is a parry query, which has no lane formula; it is
 //! 1-Lipschitz in the vehicle's position, so a step whose end lies in the disk where that bound
@@ -28,10 +35,11 @@ use super::closed_loop::{ClosedLoop, Mode};
 use super::{RunOutput, RunSettings, Sampler, closed_loop, initial, solver_options};
 use crate::example::StudyExample;
 use crate::math::controller::{Drive, Law, phase};
-use crate::math::hybrid::{FlowStep, Next, SolverOptions, Stepper};
+use crate::math::hybrid::{FlowStep, HybridSystem, Next, SolverOptions, State, Stepper};
 use crate::math::lanes::isa::{self, Isa, Kernel};
 use crate::math::lanes::{Lanes, Real, dot};
 use crate::math::plant::{MAX_INPUTS, Plant};
+use crate::math::uncertainty::noise::{LANE_MAP, UNMOVED};
 
 /// How many numbers of an example its lane formulas may read (p*, a centre, a radius, ...).
 pub const MAX_CONSTANTS: usize = 8;
@@ -63,6 +71,15 @@ pub trait LaneModel<const N: usize>: StudyExample<N> + Sized + 'static {
     fn watched<R: Real>(_k: &[R; MAX_CONSTANTS], _p: &[R; N]) -> [R; 2] {
         [R::splat(0.0); 2]
     }
+    /// Whether runs with measurement noise go into the lanes: the example's `Displacement` has a
+    /// lane map (`Displacement::lane_map`) and [`Self::displace`] is its formula.
+    const DISPLACES: bool = false;
+    /// D(p, w) from the lane map of a held w, as `Displacement::apply` computes it (e.g.
+    /// `noise::circle_lanes`; never called where `DISPLACES` is false).
+    #[inline(always)]
+    fn displace<R: Real>(_m: &[R; LANE_MAP], p: &[R; N]) -> [R; N] {
+        *p
+    }
 }
 
 /// |z - centre| < radius per lane (or for one value): where the sampler's 1-Lipschitz bound shows
@@ -71,6 +88,18 @@ pub trait LaneModel<const N: usize>: StudyExample<N> + Sized + 'static {
 pub fn within<R: Real>(z: &[R; 2], centre: &[R; 2], radius: R) -> R::Mask {
     let d = [z[0] - centre[0], z[1] - centre[1]];
     dot(&d, &d).sqrt().lt(radius)
+}
+
+thread_local! {
+    /// Runs this thread has put into lanes (see [`entered_here`]).
+    static ENTERED: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+/// How many runs this thread has put into lanes so far (an ensemble runs on the thread that
+/// calls it): what a test or a benchmark reads to know that runs went into the lanes and not
+/// alone, which their results cannot tell.
+pub fn entered_here() -> u64 {
+    ENTERED.with(|c| c.get())
 }
 
 /// Which lanes to run an ensemble in.
@@ -160,8 +189,9 @@ pub fn run_ensemble<const N: usize, E: LaneModel<N>>(law: Law, jobs: &[(&E, &Run
     out.into_iter().map(|o| o.expect("every job ran")).collect()
 }
 
-/// Whether a job runs in lanes beside `first`: an oscillatory law without noise, with the same
-/// drives (oscillator and quadrature of each input) as the ensemble's first job.
+/// Whether a job runs in lanes beside `first`: an oscillatory law, with the same drives
+/// (oscillator and quadrature of each input) as the ensemble's first job, and with noise if and
+/// only if the first has it (and then where the example displaces in lanes).
 fn takes<const N: usize, E: LaneModel<N>>(law: Law, first: (&E, &RunSettings), job: (&E, &RunSettings)) -> bool {
     let shape = |s: &RunSettings| {
         s.es.drives().as_slice().iter().map(|d| match *d {
@@ -169,7 +199,11 @@ fn takes<const N: usize, E: LaneModel<N>>(law: Law, first: (&E, &RunSettings), j
             Drive::Constant(_) => (0, false, true),
         }).collect::<Vec<_>>()
     };
-    law.is_oscillatory() && job.1.noise.is_none() && job.1.es.oscillators.len() <= MAX_INPUTS && shape(job.1) == shape(first.1)
+    let noise = match &job.1.noise {
+        None => true,
+        Some(_) => E::DISPLACES && job.0.displacement().is_some_and(|d| d.lane_map(&[0.0; 3]).is_some()),
+    };
+    law.is_oscillatory() && noise && job.1.noise.is_some() == first.1.noise.is_some() && job.1.es.oscillators.len() <= MAX_INPUTS && shape(job.1) == shape(first.1)
 }
 
 /// A run in a lane: its closed loop, sampler and solver.
@@ -220,6 +254,12 @@ struct Batch<const N: usize, const W: usize> {
     logic: Lanes<W>,
     /// V_q at x_next, from the guard (with q-logic).
     v_next: Lanes<W>,
+    /// With measurement noise (all lanes, or none): per lane its hold, the interval whose
+    /// displacements it holds, and their lane maps, [logic point, measured point].
+    noise: bool,
+    hold: Lanes<W>,
+    interval: Lanes<W>,
+    held: [[Lanes<W>; LANE_MAP]; 2],
     /// Steps taken by the last kernel call.
     steps: usize,
     /// Per lane: steps computed since its solver last loaded it (the last one not yet taken).
@@ -304,10 +344,12 @@ impl<const N: usize, const W: usize> Batch<N, W> {
         out
     }
 
-    /// The measured value at x: V_q(p) with q-logic (and fixed-mode), W(p) without.
+    /// The measured value at x: V_q(p̃_M) with q-logic (and fixed-mode), W(p̃_M) without, p̃_M
+    /// the measured point (x without noise), as `ClosedLoop::inputs_in` measures.
     #[inline(always)]
     fn measured<E: LaneModel<N>>(&self, x: &[Lanes<W>; N]) -> Lanes<W> {
-        if self.law.uses_family() { E::value_and_min(&self.k, x, self.q).0 } else { E::w(&self.k, x) }
+        let p = if self.noise { E::displace(&self.held[1], x) } else { *x };
+        if self.law.uses_family() { E::value_and_min(&self.k, &p, self.q).0 } else { E::w(&self.k, &p) }
     }
 
     /// One RK4 step from (t, x) by h in every lane (as `hybrid::rk4_step`), then the q-logic's
@@ -356,7 +398,9 @@ impl<const N: usize, const W: usize> Batch<N, W> {
         }
         self.x_next = E::retract(&sum);
         if self.law.has_logic() {
-            let (vq, min) = E::value_and_min(&self.k, &self.x_next, self.q);
+            // μ at the logic point p̃_L, as `ClosedLoop::logic_guard` measures.
+            let at = if self.noise { E::displace(&self.held[0], &self.x_next) } else { self.x_next };
+            let (vq, min) = E::value_and_min(&self.k, &at, self.q);
             self.logic = vq - min - self.delta;
             self.v_next = vq;
         } else {
@@ -385,6 +429,11 @@ impl<const N: usize, const W: usize> Batch<N, W> {
         ok = ok * flag(f.chained.lt(Lanes::splat(CHAIN)));
         if E::WATCHES {
             ok = ok * flag(within(&E::watched(&self.k, &self.x_next), &f.clear_z, f.clear_r));
+        }
+        if self.noise {
+            // The next step's end is in the interval the lane holds (`NoiseSettings::interval`).
+            let k = crate::math::lanes::floor_nonneg(t_new / self.hold + Lanes::splat(1e-9));
+            ok = ok * flag(k.eq(self.interval));
         }
         let first = flag(h_new.eq(f.rot_h[0]));
         ok = ok * (first + (one - first) * flag(h_new.eq(f.rot_h[1])));
@@ -415,7 +464,8 @@ impl<const N: usize, const W: usize> Batch<N, W> {
         self.t = Lanes::select(ok, t, self.t);
         self.h = Lanes::select(ok, h_new, self.h);
         self.t_next = Lanes::select(ok, t_new, self.t_next);
-        if self.law.has_logic() {
+        // With noise the guard measured the logic point, not the measured one.
+        if self.law.has_logic() && !self.noise {
             self.v0 = Lanes::select(ok, self.v_next, self.v0);
             self.v0_known = Lanes::select(ok, one, self.v0_known);
         }
@@ -483,6 +533,10 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
             x_next: [zero; N],
             logic: zero,
             v_next: zero,
+            noise: first.noise.is_some(),
+            hold: Lanes::splat(1.0),
+            interval: zero,
+            held: [[zero; LANE_MAP]; 2],
             steps: 0,
             taken: zero,
             waits: [true; W],
@@ -526,7 +580,7 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
                     // V at the start of the lane's step is known if it goes on from the last
                     // step's end.
                     Some(run) => {
-                        let carried = law.has_logic() && ended[l].is_some_and(|(x, q)| x == run.stepper.state().x && q == run.stepper.state().d.q);
+                        let carried = law.has_logic() && !batch.noise && ended[l].is_some_and(|(x, q)| x == run.stepper.state().x && q == run.stepper.state().d.q);
                         batch.v0.0[l] = batch.v_next.0[l];
                         batch.v0_known.0[l] = if carried { 1.0 } else { 0.0 };
                     }
@@ -560,8 +614,14 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
                     }
                     let x = SVector::<f64, N>::from_fn(|n, _| batch.x_next[n].0[l]);
                     ended[l] = Some((x, run.stepper.state().d.q));
-                    let sched = run.system.schedule_guard(step.t_next, run.stepper.state().d.k);
-                    let guards = ClosedLoop::<N, E>::combine_guards(sched, batch.logic.0[l]);
+                    let d = run.stepper.state().d;
+                    let crossed = run.system.noise.as_ref().is_some_and(|n| n.settings.interval(step.t_next) != n.settings.interval(step.t));
+                    let guards = if crossed {
+                        // The guards at the end are the next interval's (see the module's notes).
+                        run.system.guards(step.t_next, &State { x, d })
+                    } else {
+                        ClosedLoop::<N, E>::combine_guards(run.system.schedule_guard(step.t_next, d.k), batch.logic.0[l])
+                    };
                     run.stepper.flowed(run.system, &run.options, &mut run.sampler, x, guards);
                 }
             }
@@ -590,6 +650,7 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
         for n in 0..N {
             batch.pull.2[n].0[l] = toward[n];
         }
+        ENTERED.with(|c| c.set(c.get() + 1));
         let mut sampler = Sampler::new(system, example, batch.law, settings, None);
         let stepper = Stepper::start(system, initial(example, settings), &mut sampler);
         Run { job: j, system, sampler, stepper, options: solver_options(batch.law, settings), started: Instant::now(), step: None }
@@ -648,6 +709,20 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
                 batch.eta[stage][o][0].0[l] = e[0];
                 batch.eta[stage][o][1].0[l] = e[1];
             }
+        }
+        if let Some(n) = &run.system.noise {
+            // The displacements of the step's interval, as its first stage would ask for them.
+            let k = n.settings.interval(step.t);
+            let held = run.system.held_at(k, &s.x, s.d.q);
+            let map = |budget: f64, w: &[f64; 3]| if budget > 0.0 { n.displacement.lane_map(w).expect("`takes` checked the lane map") } else { UNMOVED };
+            let maps = [map(n.settings.logic, &held.logic), map(n.settings.measurement, &held.measurement)];
+            for (lanes, m) in batch.held.iter_mut().zip(maps) {
+                for (c, v) in lanes.iter_mut().zip(m) {
+                    c.0[l] = v;
+                }
+            }
+            batch.hold.0[l] = n.settings.hold;
+            batch.interval.0[l] = k as f64;
         }
         batch.taken.0[l] = 0.0;
         run.step = Some(step);

@@ -33,6 +33,7 @@ fn bad_input_is_refused_with_the_field_named_and_nothing_written() {
         (&["run", "circle", "--set", "noequals"], &["--set", "key=value"]),
         (&["sweep", "eps", "circle", "--seeds", "1..3", "--lanes", "3"], &["--lanes", "[1, 2, 4, 8, 16]"]),
         (&["sweep", "monte-carlo", "circle", "--runs", "4", "--lanes", "0"], &["--lanes", "[1, 2, 4, 8, 16]"]),
+        (&["sweep", "noise", "circle", "--runs", "2", "--lanes", "3"], &["--lanes", "[1, 2, 4, 8, 16]"]),
     ];
     for (args, needles) in cases {
         let dir = tempfile::tempdir().unwrap();

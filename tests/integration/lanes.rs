@@ -111,14 +111,72 @@ fn every_lane_width_and_instruction_set_gives_the_scalar_runs() {
     }
 }
 
-/// Runs the lanes do not take (measurement noise) run alone, in their place among the others.
+/// Runs with measurement noise beside runs without it (the lanes take noise only if the
+/// ensemble's first run has it) run alone, in their place among the others.
 #[test]
-fn runs_with_noise_run_alone_in_their_place() {
+fn runs_with_noise_beside_runs_without_run_alone_in_their_place() {
     let mut prepared = variants("circle", 6, &["controllers=[\"hybrid\"]"]);
     let noisy = variants("circle", 2, &["controllers=[\"hybrid\"]", "noise.kind=uniform", "noise.logic=0.05", "noise.measurement=0.01", "noise.hold=0.02"]);
     prepared.insert(2, noisy[0].clone());
     prepared.push(noisy[1].clone());
     assert_eq!(assert_lanes_match_alone(&prepared, LaneChoice::auto()), 8);
+}
+
+/// Runs with measurement noise in lanes, on S1, S2 and SO(3), uniform and adversarial, with the
+/// logic and the measured point displaced apart (budgets 0.05 and 0.02) or alike, held for one
+/// step or for several: each trace is the run's alone, its q-jumps under noise included, and the
+/// lanes took every run (their results alone cannot tell).
+#[test]
+fn runs_with_noise_in_lanes_are_the_scalar_runs() {
+    for name in ["circle", "sphere", "so3"] {
+        // Holds of 1, 7 and 20 solver steps (a hold is a whole number of them).
+        let step = variants(name, 1, &[])[0].settings.solver.step;
+        for kind in ["uniform", "adversarial"] {
+            for (logic, measurement, steps) in [(0.05, 0.02, 7.0), (0.1, 0.1, 1.0), (0.0, 0.05, 20.0)] {
+                let hold = steps * step;
+                let overrides = [
+                    "controllers=[\"hybrid\", \"nonhybrid\"]".to_string(),
+                    "t_end=8".to_string(),
+                    format!("noise.kind={kind}"),
+                    format!("noise.logic={logic}"),
+                    format!("noise.measurement={measurement}"),
+                    format!("noise.hold={hold}"),
+                ];
+                let overrides: Vec<&str> = overrides.iter().map(String::as_str).collect();
+                let prepared = variants(name, 10, &overrides);
+                // Widths 8 and 2, alternately (the lanes refill as runs end).
+                for width in [if steps == 1.0 { 2 } else { 8 }] {
+                    let before = synseek::simulation::lanes::entered_here();
+                    let compared = assert_lanes_match_alone(&prepared, LaneChoice::with_width(width).unwrap());
+                    assert_eq!(compared, 20);
+                    assert_eq!(synseek::simulation::lanes::entered_here() - before, 20, "{name} {kind} {logic}/{measurement}: every run went into the lanes");
+                }
+            }
+        }
+    }
+}
+
+/// The noise sweep (a cell's runs in one ensemble) is the same in lanes and alone.
+#[test]
+fn the_noise_sweep_in_lanes_is_its_runs_alone() {
+    use synseek::uncertainty::noise::NoiseKind;
+    use synseek::sweep::noise::{NoiseRequest, noise_sweep_in};
+    for (name, kind) in [("circle", NoiseKind::Adversarial), ("sphere", NoiseKind::Uniform), ("so3", NoiseKind::Uniform)] {
+        let source = scenario::load(Some(name), None, &["t_end=6".to_string()]).unwrap();
+        let request = NoiseRequest { levels: vec![0.0, 0.1], deltas: vec![0.25, 0.01], runs: 6, kind, hold: None };
+        let alone = noise_sweep_in(&source, &request, LaneChoice::scalar(), &|| {}).unwrap();
+        // On one thread, so that it counts the runs its ensembles took (cells of 6 runs: 4 + 2).
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let (together, entered) = pool.install(|| {
+            let before = synseek::simulation::lanes::entered_here();
+            let sweep = noise_sweep_in(&source, &request, LaneChoice::with_width(4).unwrap(), &|| {}).unwrap();
+            (sweep, synseek::simulation::lanes::entered_here() - before)
+        });
+        assert_eq!(together.0, alone.0, "{name}");
+        assert_eq!(format!("{:?}", together.1), format!("{:?}", alone.1), "{name}: the recorded traces");
+        assert_eq!(entered, 24, "{name}: every run went into the lanes");
+        assert!(alone.0.cells.iter().any(|c| c.jumps_median > 0.0), "{name}: the logic jumps somewhere: {:?}", alone.0.cells);
+    }
 }
 
 /// The study's rows are the same for one lane (each run alone) and the widest, on one thread

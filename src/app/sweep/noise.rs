@@ -26,7 +26,9 @@ use super::stats::{quantile, wilson};
 use super::variant;
 use crate::math::controller::Law;
 use crate::error::InputError;
+use crate::simulation::lanes::LaneChoice;
 use crate::simulation::scenario::{Prepared, Source};
+use crate::simulation::{RunSettings, Runnable};
 use crate::simulation::summary::summarize;
 use crate::simulation::trace::{EventKind, Trace};
 use crate::math::uncertainty::noise::{NoiseConfig, NoiseKind};
@@ -141,6 +143,13 @@ pub fn noise_sweep(source: &Source, req: &NoiseRequest) -> Result<(NoiseSweep, V
 
 /// [`noise_sweep`], calling `progress` after each of its `deltas × levels × runs` runs.
 pub fn noise_sweep_with(source: &Source, req: &NoiseRequest, progress: &(dyn Fn() + Sync)) -> Result<(NoiseSweep, Vec<Trace>), InputError> {
+    noise_sweep_in(source, req, LaneChoice::auto(), progress)
+}
+
+/// [`noise_sweep_with`] in `lanes`: a cell's runs (one δ and level, their seeds differing) are
+/// stepped together in SIMD lanes where the example displaces in lanes (`simulation::lanes`);
+/// the result is the same for any lanes.
+pub fn noise_sweep_in(source: &Source, req: &NoiseRequest, lanes: LaneChoice, progress: &(dyn Fn() + Sync)) -> Result<(NoiseSweep, Vec<Trace>), InputError> {
     if req.runs == 0 || req.runs > MAX_CELL_RUNS {
         return Err(InputError::new("--runs", format!("must be in 1..={MAX_CELL_RUNS} runs per (delta, level), got {}", req.runs)));
     }
@@ -172,10 +181,15 @@ pub fn noise_sweep_with(source: &Source, req: &NoiseRequest, progress: &(dyn Fn(
         }
     }
     let hold = jobs[0].4.settings.noise.as_ref().map_or(1.0 / source.config.solver.samples_per_second, |n| n.hold);
-    let outputs: Vec<(NoiseRun, Option<Trace>)> = jobs
+    // Ensembles of one cell's runs, `lanes.width` at most (the jobs are in cell order).
+    let cells: Vec<&[(f64, f64, usize, u64, Prepared)]> = jobs.chunk_by(|a, b| (a.0, a.1) == (b.0, b.1)).flat_map(|cell| cell.chunks(lanes.width.max(1))).collect();
+    let outputs: Vec<(NoiseRun, Option<Trace>)> = cells
         .par_iter()
-        .map(|(delta, level, i, s, p)| {
-            let out = p.run(Law::Hybrid);
+        .flat_map_iter(|ensemble| {
+            let runs: Vec<(&dyn Runnable, &RunSettings)> = ensemble.iter().map(|j| (j.4.example.as_ref(), &j.4.settings)).collect();
+            ensemble.iter().zip(ensemble[0].4.example.run_many(Law::Hybrid, &runs, lanes))
+        })
+        .map(|((delta, level, i, s, p), out)| {
             let r = summarize(&out.trace, p.config.t_end, p.config.tolerance, out.wall_seconds);
             let duration = out.trace.t.last().copied().unwrap_or(0.0);
             let q_jumps = out.trace.events.iter().filter(|e| matches!(e.kind, EventKind::QJump { .. })).count();

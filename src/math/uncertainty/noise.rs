@@ -41,7 +41,8 @@ use nalgebra::{SVector, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::Rng;
-use crate::math::manifold::rotation::{hat, unvec, vec};
+use crate::math::lanes::{Real, dot};
+use crate::math::manifold::rotation::hat;
 use crate::math::obstacle::Diffeomorphism;
 
 /// Which noise: random in the ball, or the maximiser of μ over it.
@@ -138,9 +139,8 @@ impl Displacement {
         let mut out = *p;
         match self {
             Displacement::Circle => {
-                let (s, c) = w[0].sin_cos();
-                out[0] = c * p[0] + s * p[1];
-                out[1] = -s * p[0] + c * p[1];
+                let q = circle_lanes(&self.moved(w), &[p[0], p[1]]);
+                out.as_mut_slice()[..2].copy_from_slice(&q);
             }
             Displacement::Circles(k) => {
                 for (i, wi) in w.iter().enumerate().take(*k) {
@@ -151,24 +151,12 @@ impl Displacement {
                 }
             }
             Displacement::Sphere => {
-                let v = Vector3::new(w[0], w[1], w[2]);
-                let a = v.norm();
-                if a > 0.0 {
-                    // Rodrigues: x cos a + k × x sin a + k <k, x> (1 - cos a), k = w / |w|.
-                    let (k, x) = (v / a, Vector3::new(p[0], p[1], p[2]));
-                    let q = x * a.cos() + k.cross(&x) * a.sin() + k * (k.dot(&x) * (1.0 - a.cos()));
-                    out.as_mut_slice()[..3].copy_from_slice(q.as_slice());
-                }
+                let q = sphere_lanes(&self.moved(w), &[p[0], p[1], p[2]]);
+                out.as_mut_slice()[..3].copy_from_slice(&q);
             }
             Displacement::Body => {
-                let v = Vector3::new(w[0], w[1], w[2]);
-                let a = v.norm();
-                if a > 0.0 {
-                    let k = hat(&(v / a));
-                    let e = nalgebra::Matrix3::identity() + k * a.sin() + k * k * (1.0 - a.cos());
-                    let r = unvec(&SVector::<f64, 9>::from_column_slice(&p.as_slice()[..9])) * e;
-                    out.as_mut_slice()[..9].copy_from_slice(vec(&r).as_slice());
-                }
+                let q = body_lanes(&self.moved(w), &p.as_slice()[..9].try_into().expect("vec(R) has nine entries"));
+                out.as_mut_slice()[..9].copy_from_slice(&q);
             }
             Displacement::Plane(chart) => {
                 let z = chart.phi_inv(&Vector3::new(p[0], p[1], p[2]));
@@ -199,6 +187,45 @@ impl Displacement {
                 (z(p) - z(q)).norm()
             }
         }
+    }
+
+    /// The numbers D(·, w) reads ([`LANE_MAP`] of them), worked out once per held w, for the lane
+    /// formulas [`circle_lanes`], [`sphere_lanes`] and [`body_lanes`] (which `apply` calls too):
+    /// [1, cos w, sin w] on S1; [1, k, cos a, sin a, 1 - cos a] with a = |w|, k = w / a on S2;
+    /// [1, E] with E = exp(`[w]x`) column by column on SO(3); [`UNMOVED`] where a = 0 (p as it
+    /// is). `None` for the displacements without a lane formula (the torus; the plane, whose
+    /// shortening near the ball is a bisection).
+    pub fn lane_map(&self, w: &[f64; 3]) -> Option<[f64; LANE_MAP]> {
+        let mut m = [0.0; LANE_MAP];
+        match self {
+            Displacement::Circle => {
+                let (s, c) = w[0].sin_cos();
+                m[..3].copy_from_slice(&[1.0, c, s]);
+            }
+            Displacement::Sphere | Displacement::Body => {
+                let v = Vector3::new(w[0], w[1], w[2]);
+                let a = v.norm();
+                if a > 0.0 {
+                    let k = v / a;
+                    m[0] = 1.0;
+                    if *self == Displacement::Sphere {
+                        m[1..7].copy_from_slice(&[k[0], k[1], k[2], a.cos(), a.sin(), 1.0 - a.cos()]);
+                    } else {
+                        // Rodrigues: E = I + sin a [k]x + (1 - cos a) [k]x².
+                        let kx = hat(&k);
+                        let e = nalgebra::Matrix3::identity() + kx * a.sin() + kx * kx * (1.0 - a.cos());
+                        m[1..].copy_from_slice(e.as_slice());
+                    }
+                }
+            }
+            Displacement::Circles(_) | Displacement::Plane(_) => return None,
+        }
+        Some(m)
+    }
+
+    /// [`Self::lane_map`] of a displacement that has one.
+    fn moved(&self, w: &[f64; 3]) -> [f64; LANE_MAP] {
+        self.lane_map(w).expect("the circle, the sphere and SO(3) have lane maps")
     }
 
     /// A w uniform in the ball |w| <= r of R^m.
@@ -297,6 +324,50 @@ impl Displacement {
         }
         best.0
     }
+}
+
+/// How many numbers a displacement's lane map holds ([`Displacement::lane_map`]): a flag (1:
+/// displace, 0: leave p as it is) and, at most, SO(3)'s E.
+pub const LANE_MAP: usize = 10;
+
+/// The lane map of a point left as it is (a budget of 0, or w = 0 where the formula would divide
+/// by |w|).
+pub const UNMOVED: [f64; LANE_MAP] = [0.0; LANE_MAP];
+
+/// `moved` where the map's flag is 1, else p (so that p comes back bit for bit, -0 included).
+#[inline(always)]
+fn keep_unmoved<R: Real, const N: usize>(m: &[R; LANE_MAP], p: &[R; N], moved: [R; N]) -> [R; N] {
+    let on = m[0].eq(R::splat(1.0));
+    std::array::from_fn(|n| R::select(on, moved[n], p[n]))
+}
+
+/// D(p, w) on S1, exp(w S) p = (c p1 + s p2, -s p1 + c p2), from the lane map [1, c, s].
+#[inline(always)]
+pub fn circle_lanes<R: Real>(m: &[R; LANE_MAP], p: &[R; 2]) -> [R; 2] {
+    let (c, s) = (m[1], m[2]);
+    keep_unmoved(m, p, [c * p[0] + s * p[1], -s * p[0] + c * p[1]])
+}
+
+/// D(p, w) on S2 by Rodrigues, x cos a + (k × x) sin a + k (<k, x> (1 - cos a)), summed in that
+/// order with nalgebra's cross and dot products, from the lane map [1, k, cos a, sin a, 1 - cos a].
+#[inline(always)]
+pub fn sphere_lanes<R: Real>(m: &[R; LANE_MAP], x: &[R; 3]) -> [R; 3] {
+    let (k, ca, sa, omc) = ([m[1], m[2], m[3]], m[4], m[5], m[6]);
+    let cross = [k[1] * x[2] - k[2] * x[1], k[2] * x[0] - k[0] * x[2], k[0] * x[1] - k[1] * x[0]];
+    let along = dot(&k, x) * omc;
+    keep_unmoved(m, x, std::array::from_fn(|i| (x[i] * ca + cross[i] * sa) + k[i] * along))
+}
+
+/// D(R, w) on SO(3), vec(R E), from the lane map [1, E] (E column by column): each entry
+/// (R E)_ij = (R_i0 E_0j + R_i1 E_1j) + R_i2 E_2j, in the order of nalgebra's 3 × 3 product.
+#[inline(always)]
+pub fn body_lanes<R: Real>(m: &[R; LANE_MAP], p: &[R; 9]) -> [R; 9] {
+    let e = |k: usize, j: usize| m[1 + k + 3 * j];
+    let moved = std::array::from_fn(|n| {
+        let (i, j) = (n % 3, n / 3);
+        (p[i] * e(0, j) + p[i + 3] * e(1, j)) + p[i + 6] * e(2, j)
+    });
+    keep_unmoved(m, p, moved)
 }
 
 /// The validated noise of a run: kind, budgets as displacement radii, hold, seed.
@@ -416,6 +487,7 @@ mod tests {
     use crate::math::manifold::{Manifold, Rotations, Sphere};
     use crate::math::synergy::{CircleFamily, PotentialFamily, SphereFamily, mu};
     use crate::math::manifold::sampler;
+    use crate::math::manifold::rotation::{unvec, vec};
 
     fn settings(kind: NoiseKind, b: f64) -> NoiseSettings {
         NoiseSettings { kind, logic: b, measurement: b / 2.0, hold: 0.02, seed: 7 }
@@ -556,5 +628,37 @@ mod tests {
         assert_eq!(s.interval(0.019999), 0);
         assert_eq!(s.interval(3.0 * 0.02), 3);
         assert_eq!(s.interval(0.1 + 0.2 - 0.1), 10);
+    }
+
+    /// The lane formulas that `apply` calls are the products nalgebra computes, bit for bit
+    /// (its Rodrigues on S2, R E on SO(3)), on random points and displacements, exact zeros among
+    /// their entries; and a w of length 0 leaves the point as it is, -0 included.
+    #[test]
+    fn the_lane_formulas_are_nalgebras_products() {
+        let mut rng = Rng::new(11);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for i in 0..2000 {
+            let w = [rng.normal() * 0.3, rng.normal() * 0.3, if i % 7 == 0 { 0.0 } else { rng.normal() * 0.3 }];
+            let v = Vector3::new(w[0], w[1], w[2]);
+            let (a, k) = (v.norm(), v / v.norm());
+            let mut x = Vector3::from_column_slice(&sampler::sphere(&mut rng, 3));
+            if i % 5 == 0 {
+                x[1] = 0.0;
+            }
+            let rodrigues = x * a.cos() + k.cross(&x) * a.sin() + k * (k.dot(&x) * (1.0 - a.cos()));
+            let lanes = sphere_lanes(&Displacement::Sphere.lane_map(&w).unwrap(), &[x[0], x[1], x[2]]);
+            assert_eq!(bits(&lanes), bits(rodrigues.as_slice()), "S2, w = {w:?}");
+            let r = nalgebra::Matrix3::from_row_slice(&sampler::rotation(&mut rng));
+            let p = vec(&r);
+            let kx = hat(&k);
+            let e = nalgebra::Matrix3::identity() + kx * a.sin() + kx * kx * (1.0 - a.cos());
+            let product = vec(&(unvec(&p) * e));
+            let lanes = body_lanes(&Displacement::Body.lane_map(&w).unwrap(), &p.data.0[0]);
+            assert_eq!(bits(&lanes), bits(product.as_slice()), "SO(3), w = {w:?}");
+        }
+        let p = [-0.0, 1.0, 0.0];
+        assert_eq!(bits(&sphere_lanes(&Displacement::Sphere.lane_map(&[0.0; 3]).unwrap(), &p)), bits(&p));
+        assert_eq!(Displacement::Sphere.lane_map(&[0.0; 3]), Some(UNMOVED));
+        assert!(Displacement::Circles(2).lane_map(&[0.1; 3]).is_none());
     }
 }
