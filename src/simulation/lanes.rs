@@ -232,6 +232,9 @@ struct Batch<const N: usize, const W: usize> {
     oscillators: usize,
     /// The pull: amplitude (0 without), radius, towards.
     pull: (Lanes<W>, Lanes<W>, [Lanes<W>; N]),
+    /// Whether any run of the ensemble has a pull (without, its formula, zero in every lane, is
+    /// not computed: for a vehicle it is the chart's inverse at the state and at `toward`).
+    pulls: bool,
     // The step of each lane: from (t, x) by h to t_next.
     x: [Lanes<W>; N],
     t: Lanes<W>,
@@ -336,10 +339,17 @@ impl<const N: usize, const W: usize> Batch<N, W> {
             w[i] = self.theta[i] * u;
         }
         let f = E::drive(&self.k, x, &w);
-        let d = E::pull(&self.k, x, self.pull.0, self.pull.1, &self.pull.2);
         let mut out = f;
-        for n in 0..N {
-            out[n] = f[n] + d[n];
+        if self.pulls {
+            let d = E::pull(&self.k, x, self.pull.0, self.pull.1, &self.pull.2);
+            for n in 0..N {
+                out[n] = f[n] + d[n];
+            }
+        } else {
+            // The closed loop adds its zero disturbance (which turns a -0 into 0).
+            for n in 0..N {
+                out[n] = f[n] + Lanes::splat(0.0);
+            }
         }
         out
     }
@@ -519,6 +529,7 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
             drives: [Drive::Constant(0.0); MAX_INPUTS],
             inputs: first.plant.inputs(),
             pull: (zero, Lanes::splat(1.0), [zero; N]),
+            pulls: systems.iter().any(|s| s.perturbation.is_some()),
             oscillators: first.es.oscillators.len(),
             x: [Lanes::splat(1.0); N],
             t: zero,
