@@ -35,7 +35,7 @@ use super::closed_loop::{ClosedLoop, Mode};
 use super::{RunOutput, RunSettings, Sampler, closed_loop, initial, solver_options};
 use crate::example::StudyExample;
 use crate::math::controller::{Drive, Law, phase};
-use crate::math::hybrid::{FlowStep, HybridSystem, Next, SolverOptions, State, Stepper};
+use crate::math::hybrid::{FlowStep, HybridSystem, Next, Observer, SolverOptions, State, Stepper};
 use crate::math::lanes::isa::{self, Isa, Kernel};
 use crate::math::lanes::{Lanes, Real, dot};
 use crate::math::plant::{MAX_INPUTS, Plant};
@@ -263,6 +263,9 @@ struct Batch<const N: usize, const W: usize> {
     hold: Lanes<W>,
     interval: Lanes<W>,
     held: [[Lanes<W>; LANE_MAP]; 2],
+    /// Per lane: the samples the kernel took since its solver last loaded it.
+    sampled: Lanes<W>,
+    samples: [Sample<N, W>; SAMPLES],
     /// Steps taken by the last kernel call.
     steps: usize,
     /// Per lane: steps computed since its solver last loaded it (the last one not yet taken).
@@ -273,7 +276,8 @@ struct Batch<const N: usize, const W: usize> {
 
 /// What the solver would check between two steps, per lane, so that the kernel can take the
 /// next step itself where it is plain: the last step ended in C \ D (no jump to locate or take),
-/// finite, before t_end, before the next sample and the next scheduled instant, within the disk
+/// finite, before t_end and the next scheduled instant (a sample due at its end the kernel
+/// keeps for the sampler, [`SAMPLES`] at most), within the disk
 /// where the clearance (if any) changes nothing, and the oscillators' next rotation is one
 /// `StageEtas` holds. A step that is not plain in some lane ends
 /// the call; that lane's solver takes over, and the other lanes stay in the kernel, moved on.
@@ -288,6 +292,9 @@ struct Fast<const W: usize> {
     /// The time from which the sampler samples (its next instant less its slack); -∞ where the
     /// sampler looks at every step (a watched run).
     sample: Lanes<W>,
+    /// The sampler's next instant and its period, for the samples the kernel takes itself.
+    next_sample: Lanes<W>,
+    period: Lanes<W>,
     /// The disk of the plane where a step's end needs no exact clearance (`Sampler::clear_ball`;
     /// radius +∞ without a clearance, -∞ where every step needs it).
     clear_z: [Lanes<W>; 2],
@@ -299,6 +306,22 @@ struct Fast<const W: usize> {
     rot: [[[Lanes<W>; 2]; MAX_INPUTS]; 4],
     /// 1 in a lane with a run, 0 in an idle one (which never holds the others back).
     busy: Lanes<W>,
+}
+
+/// The most samples a lane takes in the kernel before its solver sees them (a lane leaves at
+/// least every `CHAIN` = 64 steps, and the paper's rates sample every 17 steps or more).
+const SAMPLES: usize = 4;
+
+/// A sample the kernel took at the end of a plain step (`Sampler::flow_step` would have taken
+/// it there): the step (t, h, t_next), the state at its end and η there, so that the lane's
+/// sampler takes it when the lane goes back to its solver, as it would have then.
+#[derive(Clone, Copy)]
+struct Sample<const N: usize, const W: usize> {
+    t: Lanes<W>,
+    h: Lanes<W>,
+    t_next: Lanes<W>,
+    x: [Lanes<W>; N],
+    eta: [[Lanes<W>; 2]; MAX_INPUTS],
 }
 
 /// The most steps one kernel call takes (a bound on the work between the solvers' looks; the
@@ -435,7 +458,18 @@ impl<const N: usize, const W: usize> Batch<N, W> {
         let t_new = grid.min(f.t_end);
         let h_new = t_new - t;
         let mut ok = flag(zero.lt(g_c)) + flag(g_c.eq(zero)); // g_c >= 0
-        ok = ok * flag(g_d.lt(zero)) * flag(t.lt(f.t_end)) * flag(t.lt(f.sample)) * flag(t_new.lt(f.scheduled));
+        ok = ok * flag(g_d.lt(zero)) * flag(t.lt(f.t_end)) * flag(t_new.lt(f.scheduled));
+        // A sample due at the step's end (`Sampler::flow_step`: t >= next - 1e-9 period) is kept
+        // for the sampler where a slot is free and the sampler samples by its instants (not a
+        // watched run), and the next instant moves on as the sampler's loop moves it, once; a
+        // second time (never at the paper's rates) goes to the solver.
+        let due = one - flag(t.lt(f.sample));
+        let slack = Lanes::splat(1e-9) * f.period;
+        let limit = t + slack;
+        let at_most = |a: Lanes<W>, b: Lanes<W>| flag(a.lt(b)) + flag(a.eq(b));
+        let moved = Lanes::select(at_most(f.next_sample, limit).eq(one), f.next_sample + f.period, f.next_sample);
+        let keeps = flag(self.sampled.lt(Lanes::splat(SAMPLES as f64))) * flag(Lanes::splat(f64::NEG_INFINITY).lt(f.sample)) * (one - at_most(moved, limit));
+        ok = ok * ((one - due) + due * keeps);
         ok = ok * flag(f.chained.lt(Lanes::splat(CHAIN)));
         if E::WATCHES {
             ok = ok * flag(within(&E::watched(&self.k, &self.x_next), &f.clear_z, f.clear_r));
@@ -453,6 +487,25 @@ impl<const N: usize, const W: usize> Batch<N, W> {
         }
         // Idle lanes never hold the others back.
         let ok = (ok + (one - f.busy)).eq(one);
+        // The samples kept: the step that ends at t, before the lane moves on from it.
+        let keep = (due * flag(ok)).eq(one);
+        for (slot, sample) in self.samples.iter_mut().enumerate() {
+            let here = Lanes::select(keep, flag(self.sampled.eq(Lanes::splat(slot as f64))), zero).eq(one);
+            sample.t = Lanes::select(here, self.t, sample.t);
+            sample.h = Lanes::select(here, self.h, sample.h);
+            sample.t_next = Lanes::select(here, t, sample.t_next);
+            for n in 0..N {
+                sample.x[n] = Lanes::select(here, self.x_next[n], sample.x[n]);
+            }
+            for o in 0..self.oscillators {
+                for c in 0..2 {
+                    sample.eta[o][c] = Lanes::select(here, self.eta[2][o][c], sample.eta[o][c]);
+                }
+            }
+        }
+        self.sampled = Lanes::select(keep, self.sampled + one, self.sampled);
+        f.next_sample = Lanes::select(keep, moved, f.next_sample);
+        f.sample = Lanes::select(keep, moved - slack, f.sample);
         // `begin_step(t, h_new)`: the stages rotate on from the last step's end by the rotation
         // kept for h_new (the first of the two that matches).
         let pick = |r0: Lanes<W>, r1: Lanes<W>| Lanes::select(first.eq(one), r0, r1);
@@ -540,7 +593,7 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
             eta: [[[zero; 2]; MAX_INPUTS]; 3],
             v0: zero,
             v0_known: zero,
-            fast: Fast { grid: Lanes::splat(1.0), t_end: zero, switch: zero, scheduled: zero, sample: zero, clear_z: [zero; 2], clear_r: zero, bound: zero, chained: zero, rot_h: [zero; 2], rot: [[[zero; 2]; MAX_INPUTS]; 4], busy: zero },
+            fast: Fast { grid: Lanes::splat(1.0), t_end: zero, switch: zero, scheduled: zero, sample: zero, next_sample: zero, period: Lanes::splat(1.0), clear_z: [zero; 2], clear_r: zero, bound: zero, chained: zero, rot_h: [zero; 2], rot: [[[zero; 2]; MAX_INPUTS]; 4], busy: zero },
             x_next: [zero; N],
             logic: zero,
             v_next: zero,
@@ -548,6 +601,8 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
             hold: Lanes::splat(1.0),
             interval: zero,
             held: [[zero; LANE_MAP]; 2],
+            sampled: zero,
+            samples: [Sample { t: zero, h: zero, t_next: zero, x: [zero; N], eta: [[zero; 2]; MAX_INPUTS] }; SAMPLES],
             steps: 0,
             taken: zero,
             waits: [true; W],
@@ -614,6 +669,7 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
                 }
                 if let Some(run) = lane.as_mut() {
                     let mut step = run.step.take().expect("the lane's step was loaded");
+                    Self::replay_samples(&mut batch, l, run);
                     let extra = batch.taken.0[l] as u64 - 1;
                     if extra > 0 {
                         // The kernel went on with plain steps: the run is at the last one's start.
@@ -638,6 +694,20 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
             }
         }
         outputs.into_iter().map(|o| o.expect("every run of the ensemble ended")).collect()
+    }
+
+    /// Hands the samples the kernel kept in lane `l` to its run's sampler, in order, each with
+    /// the oscillators of its step as the sampler would have found them (`StageEtas::at` at the
+    /// step's end).
+    fn replay_samples(batch: &mut Batch<N, W>, l: usize, run: &mut Run<'_, N, E>) {
+        let (time, d) = (run.stepper.time(), run.stepper.state().d);
+        for sample in &batch.samples[..batch.sampled.0[l] as usize] {
+            let end: [nalgebra::Vector2<f64>; MAX_INPUTS] = std::array::from_fn(|o| nalgebra::Vector2::new(sample.eta[o][0].0[l], sample.eta[o][1].0[l]));
+            run.system.take_chained_etas(0, sample.t.0[l], sample.h.0[l], [end; 3]);
+            let x = SVector::<f64, N>::from_fn(|n, _| sample.x[n].0[l]);
+            run.sampler.flow_step(crate::math::hybrid::HybridTime { t: sample.t_next.0[l], j: time.j }, &State { x, d });
+        }
+        batch.sampled.0[l] = 0.0;
     }
 
     /// Puts run `j` into lane `l`: its constants, gains and pull.
@@ -687,6 +757,8 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
         f.scheduled.0[l] = run.stepper.scheduled().unwrap_or(f64::INFINITY);
         let quiet = run.sampler.quiet();
         f.sample.0[l] = quiet.map_or(f64::NEG_INFINITY, |q| q.until);
+        f.next_sample.0[l] = quiet.map_or(f64::INFINITY, |q| q.next);
+        f.period.0[l] = quiet.map_or(1.0, |q| q.period);
         match quiet.and_then(|q| q.clear_within) {
             // A clearance the lane model cannot watch: every step goes to the sampler.
             Some(_) if !E::WATCHES => f.sample.0[l] = f64::NEG_INFINITY,

@@ -107,6 +107,9 @@ pub(crate) struct Quiet {
     /// From this time on, a step's end is sampled (the next sample instant, less the slack of
     /// `flow_step`).
     pub until: f64,
+    /// The next sample instant and the period (how `flow_step` moves the one on by the other).
+    pub next: f64,
+    pub period: f64,
     /// For an example with a clearance: the disk (centre z, radius) of the points of the plane
     /// where a step's end changes nothing (radius -∞: every step's end needs the exact clearance).
     pub clear_within: Option<([f64; 2], f64)>,
@@ -179,7 +182,7 @@ impl<'a, 'w, const N: usize, E: Example<N>> Sampler<'a, 'w, N, E> {
         }
         // A run with a clearance has its smallest from the start on.
         let clear_within = self.trace.min_clearance.is_some().then(|| self.clear_ball().unwrap_or(([0.0; 2], f64::NEG_INFINITY)));
-        Some(Quiet { until: self.next - 1e-9 * self.period, clear_within })
+        Some(Quiet { until: self.next - 1e-9 * self.period, next: self.next, period: self.period, clear_within })
     }
 
     /// The disk of points z where the clearance can neither be a new minimum nor a collision,

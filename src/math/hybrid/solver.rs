@@ -218,6 +218,11 @@ impl<const N: usize, Dsc: Copy + PartialEq + std::fmt::Debug> Stepper<N, Dsc> {
         &self.s
     }
 
+    /// The current hybrid time.
+    pub fn time(&self) -> HybridTime {
+        self.time
+    }
+
     /// The next scheduled instant as the solver last asked `next_scheduled` (what cuts its
     /// steps), if any.
     pub fn scheduled(&self) -> Option<f64> {
