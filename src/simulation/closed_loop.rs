@@ -69,8 +69,9 @@ pub struct Measurement {
     pub v: f64,
     /// μ(p, q) of eq. (19).
     pub mu: f64,
-    /// The inputs u_i.
-    pub u: Vec<f64>,
+    /// The inputs u_i (the plant's first `inputs()` entries; the rest 0): an array, not a Vec,
+    /// since every sample measures.
+    pub u: [f64; MAX_INPUTS],
     /// |d(p)|, the size of the adversarial pull at the state.
     pub perturbation: f64,
 }
@@ -187,7 +188,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
             v: self.potential(&s.x, s.d.q),
             // μ is shown for fixed-mode too: where it exceeds δ the logic it lacks would jump.
             mu: if self.law.uses_family() { mu(self.family, &s.x, s.d.q) } else { 0.0 },
-            u: self.inputs(t, &s.x, &s.d)[..self.plant.inputs()].to_vec(),
+            u: self.inputs(t, &s.x, &s.d),
             perturbation: d.norm(),
         }
     }
