@@ -38,6 +38,7 @@ use crate::math::controller::{Drive, Law, phase};
 use crate::math::hybrid::{FlowStep, HybridSystem, Next, Observer, SolverOptions, State, Stepper};
 use crate::math::lanes::isa::{self, Isa, Kernel};
 use crate::math::lanes::{Lanes, Real, dot};
+use crate::math::manifold::exp_as_lanes;
 use crate::math::plant::{MAX_INPUTS, Plant};
 use crate::math::uncertainty::noise::{LANE_MAP, UNMOVED};
 
@@ -337,10 +338,10 @@ fn flag<const W: usize>(m: [bool; W]) -> Lanes<W> {
     Lanes::select(m, Lanes::splat(1.0), Lanes::splat(0.0))
 }
 
-/// exp(aS) η given (cos a, sin a), as `manifold::exp_as`.
+/// 1 where a <= b, else 0.
 #[inline(always)]
-fn rotate<const W: usize>(c: Lanes<W>, s: Lanes<W>, e: [Lanes<W>; 2]) -> [Lanes<W>; 2] {
-    [c * e[0] + s * e[1], -s * e[0] + c * e[1]]
+fn at_most<const W: usize>(a: Lanes<W>, b: Lanes<W>) -> Lanes<W> {
+    flag(a.lt(b)) + flag(a.eq(b))
 }
 
 impl<const N: usize, const W: usize> Batch<N, W> {
@@ -457,7 +458,7 @@ impl<const N: usize, const W: usize> Batch<N, W> {
         let grid = (crate::math::lanes::floor_nonneg(t / f.grid + Lanes::splat(1e-9)) + one) * f.grid;
         let t_new = grid.min(f.t_end);
         let h_new = t_new - t;
-        let mut ok = flag(zero.lt(g_c)) + flag(g_c.eq(zero)); // g_c >= 0
+        let mut ok = at_most(zero, g_c);
         ok = ok * flag(g_d.lt(zero)) * flag(t.lt(f.t_end)) * flag(t_new.lt(f.scheduled));
         // A sample due at the step's end (`Sampler::flow_step`: t >= next - 1e-9 period) is kept
         // for the sampler where a slot is free and the sampler samples by its instants (not a
@@ -466,7 +467,6 @@ impl<const N: usize, const W: usize> Batch<N, W> {
         let due = one - flag(t.lt(f.sample));
         let slack = Lanes::splat(1e-9) * f.period;
         let limit = t + slack;
-        let at_most = |a: Lanes<W>, b: Lanes<W>| flag(a.lt(b)) + flag(a.eq(b));
         let moved = Lanes::select(at_most(f.next_sample, limit).eq(one), f.next_sample + f.period, f.next_sample);
         let keeps = flag(self.sampled.lt(Lanes::splat(SAMPLES as f64))) * flag(Lanes::splat(f64::NEG_INFINITY).lt(f.sample)) * (one - at_most(moved, limit));
         ok = ok * ((one - due) + due * keeps);
@@ -483,7 +483,7 @@ impl<const N: usize, const W: usize> Batch<N, W> {
         ok = ok * (first + (one - first) * flag(h_new.eq(f.rot_h[1])));
         for n in 0..N {
             let a = self.x_next[n].abs();
-            ok = ok * (flag(a.lt(f.bound)) + flag(a.eq(f.bound)));
+            ok = ok * at_most(a, f.bound);
         }
         // Idle lanes never hold the others back.
         let ok = (ok + (one - f.busy)).eq(one);
@@ -513,7 +513,7 @@ impl<const N: usize, const W: usize> Batch<N, W> {
             let start = self.eta[2][o];
             let (hc, hs) = (pick(f.rot[0][o][0], f.rot[1][o][0]), pick(f.rot[0][o][1], f.rot[1][o][1]));
             let (fc, fs) = (pick(f.rot[2][o][0], f.rot[3][o][0]), pick(f.rot[2][o][1], f.rot[3][o][1]));
-            let (mid, end) = (rotate(hc, hs, start), rotate(fc, fs, start));
+            let (mid, end) = (exp_as_lanes(hc, hs, &start), exp_as_lanes(fc, fs, &start));
             for c in 0..2 {
                 self.eta[0][o][c] = Lanes::select(ok, start[c], self.eta[0][o][c]);
                 self.eta[1][o][c] = Lanes::select(ok, mid[c], self.eta[1][o][c]);

@@ -182,8 +182,8 @@ pub fn noise_sweep_in(source: &Source, req: &NoiseRequest, lanes: LaneChoice, pr
     }
     let hold = jobs[0].4.settings.noise.as_ref().map_or(1.0 / source.config.solver.samples_per_second, |n| n.hold);
     // Ensembles of one cell's runs, `lanes.width` at most (the jobs are in cell order).
-    let cells: Vec<&[(f64, f64, usize, u64, Prepared)]> = jobs.chunk_by(|a, b| (a.0, a.1) == (b.0, b.1)).flat_map(|cell| cell.chunks(lanes.width.max(1))).collect();
-    let outputs: Vec<(NoiseRun, Option<Trace>)> = cells
+    let ensembles: Vec<&[(f64, f64, usize, u64, Prepared)]> = jobs.chunk_by(|a, b| (a.0, a.1) == (b.0, b.1)).flat_map(|cell| cell.chunks(lanes.width.max(1))).collect();
+    let outputs: Vec<(NoiseRun, Option<Trace>)> = ensembles
         .par_iter()
         .flat_map_iter(|ensemble| {
             let runs: Vec<(&dyn Runnable, &RunSettings)> = ensemble.iter().map(|j| (j.4.example.as_ref(), &j.4.settings)).collect();

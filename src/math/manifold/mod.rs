@@ -12,7 +12,7 @@ mod sphere;
 pub use cylinder::Cylinder;
 pub use product::Product;
 pub use rotation::Rotations;
-pub use sphere::{Sphere, exp_as};
+pub use sphere::{Sphere, exp_as, exp_as_lanes};
 
 use nalgebra::SVector;
 

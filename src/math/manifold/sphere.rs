@@ -12,6 +12,12 @@ pub fn exp_as<T: RealField + Copy>((c, s): (T, T), p: &SVector<T, 2>) -> SVector
     Vector2::new(c * p[0] + s * p[1], -s * p[0] + c * p[1])
 }
 
+/// [`exp_as`] in lanes (or for one value), operation for operation: (c p1 + s p2, -s p1 + c p2).
+#[inline(always)]
+pub fn exp_as_lanes<R: Real>(c: R, s: R, p: &[R; 2]) -> [R; 2] {
+    [c * p[0] + s * p[1], -s * p[0] + c * p[1]]
+}
+
 /// S^{N-1}, with T_pS = {v : <v, p> = 0}.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Sphere;

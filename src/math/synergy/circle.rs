@@ -6,7 +6,7 @@ use nalgebra::{RealField, SVector, Vector2};
 
 use super::{PotentialFamily, c};
 use crate::math::lanes::{Real, trig::sin_cos};
-use crate::math::manifold::exp_as;
+use crate::math::manifold::{exp_as, exp_as_lanes};
 
 /// {V_1, V_2} on S1 with target p*.
 #[derive(Debug, Clone, Copy)]
@@ -42,11 +42,6 @@ impl CircleFamily {
     }
 }
 
-/// exp(aS) p = (c p1 + s p2, -s p1 + c p2) in lanes, as `exp_as` computes it.
-#[inline(always)]
-fn exp_as_lanes<R: Real>(c: R, s: R, p: &[R; 2]) -> [R; 2] {
-    [c * p[0] + s * p[1], -s * p[0] + c * p[1]]
-}
 
 impl PotentialFamily<2> for CircleFamily {
     fn v_q<T: RealField + Copy>(&self, p: &SVector<T, 2>, q: usize) -> T {

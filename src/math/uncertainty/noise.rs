@@ -43,6 +43,7 @@ use serde::{Deserialize, Serialize};
 use super::Rng;
 use crate::math::lanes::{Real, dot};
 use crate::math::manifold::rotation::hat;
+use crate::math::manifold::exp_as_lanes;
 use crate::math::obstacle::Diffeomorphism;
 
 /// Which noise: random in the ball, or the maximiser of μ over it.
@@ -145,9 +146,8 @@ impl Displacement {
             Displacement::Circles(k) => {
                 for (i, wi) in w.iter().enumerate().take(*k) {
                     let (s, c) = wi.sin_cos();
-                    let (x, y) = (p[2 * i], p[2 * i + 1]);
-                    out[2 * i] = c * x + s * y;
-                    out[2 * i + 1] = -s * x + c * y;
+                    let q = exp_as_lanes(c, s, &[p[2 * i], p[2 * i + 1]]);
+                    out.as_mut_slice()[2 * i..2 * i + 2].copy_from_slice(&q);
                 }
             }
             Displacement::Sphere => {
@@ -344,8 +344,7 @@ fn keep_unmoved<R: Real, const N: usize>(m: &[R; LANE_MAP], p: &[R; N], moved: [
 /// D(p, w) on S1, exp(w S) p = (c p1 + s p2, -s p1 + c p2), from the lane map [1, c, s].
 #[inline(always)]
 pub fn circle_lanes<R: Real>(m: &[R; LANE_MAP], p: &[R; 2]) -> [R; 2] {
-    let (c, s) = (m[1], m[2]);
-    keep_unmoved(m, p, [c * p[0] + s * p[1], -s * p[0] + c * p[1]])
+    keep_unmoved(m, p, exp_as_lanes(m[1], m[2], p))
 }
 
 /// D(p, w) on S2 by Rodrigues, x cos a + (k × x) sin a + k (<k, x> (1 - cos a)), summed in that
