@@ -2,10 +2,10 @@
 //! recording (each written whole, through a temporary file), and return its table.
 
 use crate::app::sweep::noise::{self, NoiseRequest, noise_sweep_in};
-use crate::io::files::{create_dir, write_atomically, write_json};
-use crate::io::record::{RecordOptions, write_recording};
+use crate::io::files::{OutputSet, create_dir};
+use crate::io::record::{RecordOptions, write_recording_to};
 use crate::simulation::scenario::{self, Selection};
-use crate::app::study::{StudyOutput, stopped_early};
+use crate::app::study::{StudyOutput, stopped_early, study_family};
 
 /// `sweep noise`: the q-logic's hysteresis under measurement noise.
 #[derive(Debug, Clone)]
@@ -26,22 +26,27 @@ pub use crate::app::sweep::noise::parse_kind;
 pub fn sweep_noise(request: &NoiseStudyRequest) -> anyhow::Result<String> {
     let source = request.selection.load_one("sweep noise")?;
     let prepared = scenario::prepare(source.clone())?;
+    noise::check_request(&request.sweep)?;
+    let out = &request.output.out;
+    // Before the work: a folder that cannot be written is refused at once.
+    create_dir(out)?;
     let start = std::time::Instant::now();
     let r = &request.sweep;
     let bar = crate::app::progress::bar((r.deltas.len() * r.levels.len() * r.runs) as u64);
     let (result, traces) = noise_sweep_in(&source, r, request.lanes, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    stopped_early()?;
+    stopped_early(&source)?;
     let secs = start.elapsed().as_secs_f64();
-    let out = &request.output.out;
-    create_dir(out)?;
     let stem = format!("{}.noise-sweep", result.scenario);
-    write_json(&out.join(format!("{stem}.json")), &result)?;
-    write_atomically(&out.join(format!("{stem}.csv")), noise::csv(&result).as_bytes())?;
-    crate::app::report::noise_figure::render(&out.join(format!("{stem}.svg")), &result)?;
+    let mut set = OutputSet::new(out, study_family(&stem, &["json", "csv", "svg", "rrd"]));
+    set.write_json(&format!("{stem}.json"), &result)?;
+    set.write_bytes(&format!("{stem}.csv"), noise::csv(&result).as_bytes())?;
+    set.write_with(&format!("{stem}.svg"), |tmp| crate::app::report::noise_figure::render(tmp, &result))?;
     if request.output.record {
         let name = format!("{}-noise-sweep", result.scenario);
-        write_recording(&out.join(format!("{stem}.rrd")), &name, &prepared.scene(), &traces, &RecordOptions { seed: result.seed, ..RecordOptions::default() })?;
+        let options = RecordOptions { application_id: format!("synseek {} noise-sweep", result.scenario), seed: result.seed, name: Some(format!("{} noise-sweep seed {}", result.scenario, result.seed)), ..RecordOptions::default() };
+        set.write_with(&format!("{stem}.rrd"), |tmp| write_recording_to(tmp, &name, &prepared.scene(), &traces, &options))?;
     }
+    set.commit()?;
     Ok(format!("{}\ntook {secs:.2} s\n", noise::table(&result)))
 }

@@ -10,8 +10,8 @@ use rayon::prelude::*;
 
 use crate::math::controller::Law;
 use crate::error::InputError;
-use crate::io::files::{create_dir, write_json};
-use crate::io::record::write_recording;
+use crate::io::files::{OutputSet, create_dir};
+use crate::io::record::{write_recording, write_recording_to};
 use crate::simulation::scenario::{self, Prepared, Selection};
 use crate::simulation::RunOutput;
 use crate::simulation::summary::{ScenarioSummary, summarize, table};
@@ -122,6 +122,9 @@ pub fn run(request: &RunRequest) -> anyhow::Result<(String, Outcome)> {
     if args.stdout && !args.record {
         return Err(InputError::new("--stdout", "writes the recordings to standard output, and --no-record writes none: give one of them").into());
     }
+    if args.stdout && args.record && stdout_closed() {
+        return Err(anyhow::anyhow!("standard output is closed (`>&-`), so --stdout has nowhere to write the recordings; redirect it to a file or a pipe"));
+    }
     if args.stdout && args.record && std::io::IsTerminal::is_terminal(&std::io::stdout()) {
         return Err(InputError::new("--stdout", "standard output is a terminal; pipe it (`| rerun -`, `| synseek inspect -`) or redirect it to a file").into());
     }
@@ -176,6 +179,25 @@ pub fn run(request: &RunRequest) -> anyhow::Result<(String, Outcome)> {
     Ok((printed, outcome))
 }
 
+/// Whether standard output was closed when the process started (`>&-`): Rust's runtime then
+/// opens /dev/null in its place, read and write, and the recording would go there without a
+/// word. (A shell's `> /dev/null` opens it for writing only, and is taken as asked.)
+fn stdout_closed() -> bool {
+    // SAFETY: fcntl and fstat only read the state of descriptor 1 and of /dev/null into
+    // zero-initialised structs of their own.
+    unsafe {
+        let flags = libc::fcntl(1, libc::F_GETFL);
+        if flags == -1 {
+            return true;
+        }
+        let (mut out, mut null): (libc::stat, libc::stat) = (std::mem::zeroed(), std::mem::zeroed());
+        if libc::fstat(1, &mut out) != 0 || libc::stat(c"/dev/null".as_ptr(), &mut null) != 0 {
+            return false;
+        }
+        (flags & libc::O_ACCMODE) == libc::O_RDWR && (out.st_mode & libc::S_IFMT) == libc::S_IFCHR && out.st_rdev == null.st_rdev
+    }
+}
+
 /// Which files [`write_files`] writes besides the summary.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Files {
@@ -185,22 +207,37 @@ pub struct Files {
     pub export: Vec<crate::io::export::Format>,
 }
 
-/// Writes the files of one scenario's finished runs into `out`, each whole or not at all: the
-/// arcs, the recording, and the summary last (so a summary means that the rest is there).
+/// Writes the files of one scenario's finished runs into `out` as one set (see
+/// [`OutputSet`]): the arcs, the recording, and the summary last (so a summary means that the
+/// rest is there); a file of an earlier run of the scenario that this one does not write (its
+/// recording, after `--no-record`; an arc of another controller) is removed with the commit.
 pub fn write_files(out: &std::path::Path, p: &Prepared, summary: &ScenarioSummary, traces: &[crate::simulation::trace::Trace], files: &Files) -> anyhow::Result<()> {
+    let mut set = OutputSet::new(out, run_family(p.name()));
+    let options = p.record_options();
     if !files.export.is_empty() {
         // Built once, written in each format.
-        let arcs = crate::io::export::arcs_of_runs(p.name(), p.config.seed, &traces.iter().collect::<Vec<_>>());
+        let arcs = crate::io::export::arcs_of_runs(p.name(), p.config.seed, &options.recording_id(p.name()), &traces.iter().collect::<Vec<_>>());
         for &format in &files.export {
-            crate::io::export::write_arcs(out, &arcs, format)?;
+            crate::io::export::stage_arcs(&mut set, &arcs, format)?;
         }
     }
     if files.recording {
-        let path = out.join(format!("{}.rrd", p.name()));
-        write_recording(&path, p.name(), &p.scene(), traces, &p.record_options())
-            .with_context(|| format!("cannot write the recording {}", path.display()))?;
+        let name = format!("{}.rrd", p.name());
+        set.write_with(&name, |tmp| write_recording_to(tmp, p.name(), &p.scene(), traces, &options))
+            .with_context(|| format!("cannot write the recording {}", out.join(&name).display()))?;
     }
-    write_json(&out.join(format!("{}.summary.json", p.name())), summary)
+    set.write_json(&format!("{}.summary.json", p.name()), summary)?;
+    set.commit().map(|_| ())
+}
+
+/// The files a run of scenario `name` writes: `<name>.rrd`, `<name>.summary.json` and each
+/// controller's arc `<name>.<controller>.arc.<csv|parquet|json>`.
+pub fn run_family(name: &str) -> impl Fn(&str) -> bool + 'static {
+    let name = name.to_string();
+    move |file: &str| {
+        let Some(rest) = file.strip_prefix(name.as_str()).and_then(|r| r.strip_prefix('.')) else { return false };
+        rest == "rrd" || rest == "summary.json" || crate::io::export::is_arc_of(rest).is_some()
+    }
 }
 
 /// The summary of one scenario's runs.

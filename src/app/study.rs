@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::InputError;
-use crate::io::files::{create_dir, write_json, write_streamed};
+use crate::io::files::{OutputSet, create_dir};
 use super::study_recordings::{write_eps_recording, write_mc_recording};
 use crate::simulation::lanes::LaneChoice;
 use crate::simulation::scenario::{self, Selection};
@@ -55,14 +55,18 @@ pub struct MonteCarloRequest {
 pub fn sweep_eps_seeds(request: &EpsRequest, seeds: &[u64]) -> anyhow::Result<String> {
     let source = request.selection.load_one("sweep eps")?;
     scenario::prepare(source.clone())?;
+    crate::app::sweep::eps::check_factors(&request.factors)?;
+    create_dir(&request.output.out)?;
     let start = std::time::Instant::now();
     let bar = crate::app::progress::bar(2 * (request.factors.len() * seeds.len()) as u64);
     let result = crate::app::sweep::eps_seeds::eps_sweep_seeds_in(&source, &request.factors, seeds, request.lanes, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    stopped_early()?;
+    stopped_early(&source)?;
     let secs = start.elapsed().as_secs_f64();
-    create_dir(&request.output.out)?;
-    write_json(&request.output.out.join(format!("{}.eps-sweep-seeds.json", result.scenario)), &result)?;
+    let name = format!("{}.eps-sweep-seeds.json", result.scenario);
+    let mut set = OutputSet::new(&request.output.out, study_family(&format!("{}.eps-sweep-seeds", result.scenario), &["json"]));
+    set.write_json(&name, &result)?;
+    set.commit()?;
     Ok(format!("{}took {secs:.2} s\n", crate::app::sweep::eps_seeds::table(&result)))
 }
 
@@ -70,19 +74,23 @@ pub fn sweep_eps_seeds(request: &EpsRequest, seeds: &[u64]) -> anyhow::Result<St
 pub fn sweep_eps(request: &EpsRequest) -> anyhow::Result<String> {
     let source = request.selection.load_one("sweep eps")?;
     scenario::prepare(source.clone())?;
+    crate::app::sweep::eps::check_factors(&request.factors)?;
+    let out = &request.output.out;
+    create_dir(out)?;
     let start = std::time::Instant::now();
     let bar = crate::app::progress::bar(2 * request.factors.len() as u64);
     // One seed: its factors' runs differ in length too much to share lanes (see `eps_sweeps`).
     let (result, curves) = eps::eps_sweep_with(&source, &request.factors, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    stopped_early()?;
+    stopped_early(&source)?;
     let secs = start.elapsed().as_secs_f64();
-    let out = &request.output.out;
-    create_dir(out)?;
-    write_json(&out.join(format!("{}.eps-sweep.json", result.scenario)), &result)?;
+    let stem = format!("{}.eps-sweep", result.scenario);
+    let mut set = OutputSet::new(out, study_family(&stem, &["json", "rrd"]));
+    set.write_json(&format!("{stem}.json"), &result)?;
     if request.output.record {
-        write_eps_recording(&out.join(format!("{}.eps-sweep.rrd", result.scenario)), &result, &curves)?;
+        set.write_with(&format!("{stem}.rrd"), |tmp| write_eps_recording(tmp, &result, &curves))?;
     }
+    set.commit()?;
     Ok(format!("{}took {secs:.2} s\n", eps::table(&result)))
 }
 
@@ -90,13 +98,12 @@ pub fn sweep_eps(request: &EpsRequest) -> anyhow::Result<String> {
 /// its table.
 pub fn sweep_monte_carlo(request: &MonteCarloRequest) -> anyhow::Result<String> {
     let shard = request.shard;
+    let out = &request.output.out;
     let bar = crate::app::progress::bar(shard.len(request.runs) as u64);
     let start = std::time::Instant::now();
-    let (mc, prepared) = monte_carlo_study(&request.selection, request.runs, request.threads, request.lanes, shard, &|| bar.inc(1))?;
+    let (mc, prepared) = monte_carlo_study_into(&request.selection, request.runs, request.threads, request.lanes, shard, Some(out), &|| bar.inc(1))?;
     bar.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
-    let out = &request.output.out;
-    create_dir(out)?;
     let stem = if shard == Shard::WHOLE { format!("{}.monte-carlo", mc.scenario) } else { format!("{}.monte-carlo.shard-{}-of-{}", mc.scenario, shard.index, shard.count) };
     let record = request.output.record.then(|| prepared.scene());
     write_outputs(out, &stem, &mc, record)?;
@@ -109,14 +116,24 @@ pub fn sweep_monte_carlo(request: &MonteCarloRequest) -> anyhow::Result<String> 
 /// the study and the prepared scenario (for its scene), or [`Interrupted`](crate::simulation::interrupt::Interrupted)
 /// if a signal cut it short.
 pub fn monte_carlo_study(selection: &Selection, runs: usize, threads: Option<usize>, lanes: LaneChoice, shard: Shard, progress: &(dyn Fn() + Sync)) -> anyhow::Result<(MonteCarlo, scenario::Prepared)> {
+    monte_carlo_study_into(selection, runs, threads, lanes, shard, None, progress)
+}
+
+/// [`monte_carlo_study`], with the folder `out` its files will go to checked (created, writable)
+/// after the input and before any run.
+fn monte_carlo_study_into(selection: &Selection, runs: usize, threads: Option<usize>, lanes: LaneChoice, shard: Shard, out: Option<&Path>, progress: &(dyn Fn() + Sync)) -> anyhow::Result<(MonteCarlo, scenario::Prepared)> {
     let loaded = selection.load_one("sweep monte-carlo")?;
     let source = if selection.controllers.is_some() { loaded } else { monte_carlo::with_ablation(&loaded) };
     let prepared = scenario::prepare(source.clone())?;
     check_threads(threads)?;
     monte_carlo::check_runs(runs)?;
+    shard.check(runs)?;
+    if let Some(out) = out {
+        create_dir(out)?;
+    }
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build()?;
     let mc = pool.install(|| monte_carlo::monte_carlo_in(&source, runs, shard, lanes, progress))?;
-    stopped_early()?;
+    stopped_early(&source)?;
     Ok((mc, prepared))
 }
 
@@ -152,26 +169,30 @@ fn check_threads(threads: Option<usize>) -> Result<(), InputError> {
     }
 }
 
-/// A study whose runs a signal cut short would report wrong rates and errors: write nothing.
-pub(crate) fn stopped_early() -> anyhow::Result<()> {
-    check_not_interrupted()
-}
-
-/// [`Interrupted`](crate::simulation::interrupt::Interrupted) if a signal cut the runs of a study
-/// short (its rates and errors would be wrong).
-pub fn check_not_interrupted() -> anyhow::Result<()> {
-    if crate::simulation::interrupt::requested() {
+/// [`Interrupted`](crate::simulation::interrupt::Interrupted) if the study of `source` was
+/// stopped (its stop: a signal, or a call's own flag) and its runs cut short: its rates and
+/// errors would be wrong, so nothing is written or returned.
+pub fn stopped_early(source: &scenario::Source) -> anyhow::Result<()> {
+    if source.stop.requested() {
         return Err(crate::simulation::interrupt::Interrupted("the study's runs were stopped early, so nothing was written".into()).into());
     }
     Ok(())
 }
 
-/// The study's JSON and CSV, and its recording if `record` gives the scene.
+/// The study's JSON and CSV, and its recording if `record` gives the scene, as one set.
 fn write_outputs(out: &Path, stem: &str, mc: &MonteCarlo, record: Option<crate::example::scene::Scene>) -> anyhow::Result<()> {
-    write_json(&out.join(format!("{stem}.json")), mc)?;
-    write_streamed(&out.join(format!("{stem}.csv")), |w| monte_carlo::write_csv(mc, w))?;
+    let mut set = OutputSet::new(out, study_family(stem, &["json", "csv", "rrd"]));
+    set.write_json(&format!("{stem}.json"), mc)?;
+    set.write(&format!("{stem}.csv"), |w| monte_carlo::write_csv(mc, w))?;
     if let Some(scene) = record {
-        write_mc_recording(&out.join(format!("{stem}.rrd")), mc, &scene)?;
+        set.write_with(&format!("{stem}.rrd"), |tmp| write_mc_recording(tmp, mc, &scene))?;
     }
-    Ok(())
+    set.commit().map(|_| ())
+}
+
+/// The files of a study's set `<stem>.<ext>` for each of `extensions`: what an earlier run of the
+/// same study wrote, which the new set replaces as a whole.
+pub fn study_family(stem: &str, extensions: &[&str]) -> impl Fn(&str) -> bool + 'static {
+    let names: Vec<String> = extensions.iter().map(|e| format!("{stem}.{e}")).collect();
+    move |n: &str| names.iter().any(|m| m == n)
 }

@@ -7,7 +7,7 @@ use anyhow::Result;
 use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial2DView, Spatial3DView, TimePanel, TimeSeriesView, Vertical};
 
-use crate::io::record::save_atomically;
+use crate::io::record::{RecordingIds, save_to};
 use crate::example::scene::{Scene, SceneDim};
 use crate::app::sweep::eps::{EpsSweep, ErrorCurve};
 use crate::app::sweep::monte_carlo::MonteCarlo;
@@ -24,11 +24,17 @@ fn shade(k: usize, n: usize) -> [u8; 4] {
     [(220.0 - 120.0 * s) as u8, (60.0 + 150.0 * s) as u8, (40.0 + 180.0 * s) as u8, 255]
 }
 
-/// `<scenario>.eps-sweep.rrd`: `/error/f=<factor>` over `t`.
+/// The recording of a study of `scenario`: an application id of its own (its layout is not a
+/// run's), the study's name and seed in its recording id, and a name.
+fn study_ids(scenario: &str, study: &str, seed: u64) -> RecordingIds {
+    RecordingIds { application: format!("synseek {scenario} {study}"), recording: format!("{scenario}-{study}-seed-{seed}"), name: Some(format!("{scenario} {study} seed {seed}")) }
+}
+
+/// `<scenario>.eps-sweep.rrd`, written whole to `path`: `/error/f=<factor>` over `t`.
 pub fn write_eps_recording(path: &Path, sweep: &EpsSweep, curves: &[ErrorCurve]) -> Result<()> {
     let view = TimeSeriesView::new(format!("{}: |x_ES(t) - x_avg(t)| per eps factor", sweep.scenario)).with_contents(["/error/**"]);
     let bp = panels(Blueprint::new(Vertical::new([ContainerLike::from(view)])));
-    save_atomically(path, "synseek", &format!("{}-eps-sweep-seed-{}", sweep.scenario, sweep.seed), bp, |rec| {
+    save_to(path, &study_ids(&sweep.scenario, "eps-sweep", sweep.seed), bp, |rec| {
         for (k, c) in curves.iter().enumerate() {
             let e = format!("/error/f={}", c.factor);
             rec.log_static(
@@ -42,7 +48,7 @@ pub fn write_eps_recording(path: &Path, sweep: &EpsSweep, curves: &[ErrorCurve])
     })
 }
 
-/// `<scenario>.monte-carlo.rrd`: per controller, `/<controller>/success` and `/<controller>/failure`
+/// `<scenario>.monte-carlo.rrd`, written whole to `path`: per controller, `/<controller>/success` and `/<controller>/failure`
 /// points at the initial states (where the example draws them), on the scenario's scene.
 pub fn write_mc_recording(path: &Path, mc: &MonteCarlo, scene: &Scene) -> Result<()> {
     let views: Vec<ContainerLike> = mc
@@ -58,7 +64,7 @@ pub fn write_mc_recording(path: &Path, mc: &MonteCarlo, scene: &Scene) -> Result
         })
         .collect();
     let bp = panels(Blueprint::new(Horizontal::new(views)));
-    save_atomically(path, "synseek", &format!("{}-monte-carlo-seed-{}", mc.scenario, mc.seed), bp, |rec| {
+    save_to(path, &study_ids(&mc.scenario, "monte-carlo", mc.seed), bp, |rec| {
         let starts: Vec<[f32; 3]> = mc.runs.iter().map(|r| r.start).collect();
         crate::io::record::world::log_world(rec, scene, starts.iter())?;
         for c in &mc.controllers {

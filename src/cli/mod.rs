@@ -156,7 +156,7 @@ fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
             Ok(outcome_code(outcome))
         }
         // Stopping a server with a signal is its normal end (exit 0, or 3 if a run was abnormal).
-        Command::Serve(cmd) => Ok(outcome_code(crate::app::serve::serve(&cmd.request(registry))?)),
+        Command::Serve(cmd) => Ok(outcome_code(crate::app::serve::serve(&cmd.request(registry)?)?)),
         Command::Sweep(command) => {
             let printed = match command {
                 SweepCommand::Eps { scenario, output, factors, seeds: None, lanes } => crate::app::study::sweep_eps(&args::eps_request(registry, &scenario, &output, &factors, lanes)?)?,
@@ -218,14 +218,8 @@ fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
             Ok(code)
         }
         Command::Export { files, format, out, salvage } => {
-            for f in files {
-                let dir = out.clone().unwrap_or_else(|| match f.parent() {
-                    Some(p) if !p.as_os_str().is_empty() && f != std::path::Path::new("-") => p.to_path_buf(),
-                    _ => ".".into(),
-                });
-                for written in crate::io::export::export_recording(&f, format, &dir, salvage)? {
-                    say(&format!("wrote {}\n", written.display()))?;
-                }
+            for written in crate::io::export::export_recordings(&files, format, out.as_deref(), salvage)? {
+                say(&format!("wrote {}\n", written.display()))?;
             }
             Ok(0)
         }

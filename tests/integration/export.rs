@@ -7,7 +7,7 @@ use std::path::Path;
 use std::process::Command;
 
 use synseek::export::{self, Format, ArcTable};
-use synseek::record::{RecordOptions, write_recording};
+use synseek::record::write_recording;
 use synseek::trace::EventKind;
 
 use crate::prepared;
@@ -17,9 +17,10 @@ fn both_ways(name: &str, sets: &[&str], dir: &Path) -> (Vec<ArcTable>, Vec<ArcTa
     let p = prepared(name, sets);
     let traces: Vec<_> = p.config.controllers.iter().map(|&l| p.run(l).trace).collect();
     let path = dir.join(format!("{name}.rrd"));
-    write_recording(&path, name, &p.scene(), &traces, &RecordOptions { seed: p.config.seed, ..Default::default() }).unwrap();
+    let options = p.record_options();
+    write_recording(&path, name, &p.scene(), &traces, &options).unwrap();
     let refs: Vec<_> = traces.iter().collect();
-    let mut direct = export::arcs_of_runs(name, p.config.seed, &refs);
+    let mut direct = export::arcs_of_runs(name, p.config.seed, &options.recording_id(name), &refs);
     direct.sort_by(|a, b| a.controller.cmp(&b.controller));
     let recorded = export::arcs_from_rrd(&mut std::fs::File::open(&path).unwrap(), false).unwrap();
     (direct, recorded, traces)
@@ -51,7 +52,7 @@ fn a_recording_exports_the_rows_of_its_runs_exactly() {
 /// state, θ and u (`state/<i>`, `theta/<i>`, `u/<i>`), one value per row.
 fn write_one_entity_per_component(path: &Path, arc: &ArcTable) {
     use synseek::rerun::{Scalars, TimeColumn};
-    let id = format!("{}-seed-{}", arc.scenario, arc.seed);
+    let id = arc.recording_id.clone();
     let blueprint = synseek::rerun::blueprint::Blueprint::new(synseek::rerun::blueprint::TimeSeriesView::new("V"));
     synseek::record::save_atomically(path, "synseek", &id, blueprint, |rec| {
         for c in &arc.columns {

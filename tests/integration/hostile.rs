@@ -35,7 +35,9 @@ fn every_write_has_its_own_temporary_name() {
     let p = Path::new("/tmp/x/circle.rrd");
     let (a, b) = (synseek::files::temporary_name(p), synseek::files::temporary_name(p));
     assert_ne!(a, b);
-    assert!(a.file_name().unwrap().to_string_lossy().starts_with(".circle.rrd.tmp-"));
+    let name = a.file_name().unwrap().to_string_lossy().to_string();
+    assert!(name.starts_with(".circle.rrd.synseek-tmp."), "{name}");
+    assert_eq!(synseek::files::temporary_owner(&name), Some((synseek::files::host_tag(), std::process::id())), "{name} says whose it is");
 }
 
 /// Shards of studies that differ in anything (the horizon, ε, the number of runs) are refused by
@@ -185,8 +187,9 @@ fn stale_temporary_files_of_dead_processes_are_removed() {
     let out = dir.path().join("o");
     std::fs::create_dir(&out).unwrap();
     let dead = (4_000_000u32..).find(|pid| !Path::new(&format!("/proc/{pid}")).exists()).unwrap();
-    let stale = out.join(format!(".circle.rrd.tmp-{dead}-0"));
-    let live = out.join(format!(".circle.rrd.tmp-{}-0", std::process::id()));
+    let host = synseek::files::host_tag();
+    let stale = out.join(format!(".circle.rrd.synseek-tmp.{host}.{dead}.0"));
+    let live = out.join(format!(".circle.rrd.synseek-tmp.{host}.{}.0", std::process::id()));
     std::fs::write(&stale, b"partial").unwrap();
     std::fs::write(&live, b"being written").unwrap();
     let o = synseek(&["run", "circle", "--t-end", "1", "--no-record", "--out", "o"], dir.path());

@@ -11,18 +11,55 @@ mod hostile;
 mod live;
 mod load;
 mod noise;
+mod outputs;
 mod pipes;
 mod properties;
 mod recording;
+mod refusals;
 mod registry;
 mod lanes;
 mod settings;
 mod studies;
 mod vehicles;
 mod server;
+mod server_guard;
 mod web;
 
 use synseek::scenario::{self, Prepared};
+
+/// The binary the command-line tests run: this build's, or the one named by
+/// `SYNSEEK_TEST_BIN` (an older build, to show that a test fails on it).
+pub fn bin() -> String {
+    std::env::var("SYNSEEK_TEST_BIN").unwrap_or_else(|_| env!("CARGO_BIN_EXE_synseek").to_string())
+}
+
+/// `synseek ARGS` run in `cwd` to its end.
+pub fn synseek_in(args: &[&str], cwd: &std::path::Path) -> std::process::Output {
+    std::process::Command::new(bin()).args(args).current_dir(cwd).output().expect("synseek runs")
+}
+
+/// A shell command run in `cwd` with `$SYNSEEK` naming the binary under test.
+pub fn shell_in(script: &str, cwd: &std::path::Path) -> std::process::Output {
+    std::process::Command::new("bash").args(["-c", script]).env("SYNSEEK", bin()).current_dir(cwd).output().expect("bash runs")
+}
+
+/// Standard error as text.
+pub fn stderr_of(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).to_string()
+}
+
+/// The names in `dir`, sorted (empty if it does not exist).
+pub fn names_in(dir: &std::path::Path) -> Vec<String> {
+    let Ok(entries) = std::fs::read_dir(dir) else { return Vec::new() };
+    let mut v: Vec<String> = entries.map(|e| e.unwrap().file_name().to_string_lossy().to_string()).collect();
+    v.sort();
+    v
+}
+
+/// A process id that no process has.
+pub fn dead_pid() -> u32 {
+    (4_000_000u32..).find(|pid| !std::path::Path::new(&format!("/proc/{pid}")).exists()).unwrap()
+}
 
 /// Starts `synseek serve ARGS --out DIR` (a new temporary folder) and reads its standard output
 /// until its runs are done; returns the running server, what it said, and the folder.

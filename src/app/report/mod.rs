@@ -13,7 +13,7 @@ use std::path::Path;
 use anyhow::Context;
 use rayon::prelude::*;
 
-use crate::io::files::write_atomically;
+use crate::io::files::{OutputSet, write_atomically};
 use crate::error::InputError;
 use crate::simulation::scenario::{self, Registry};
 use crate::simulation::summary::{RunSummary, summarize};
@@ -45,8 +45,18 @@ pub fn parse_seeds(text: &str) -> Result<Vec<u64>, InputError> {
     if a > b {
         return Err(bad());
     }
+    let count = (b - a).saturating_add(1);
+    if count > MAX_SEEDS as u64 {
+        return Err(InputError::new("--seeds", format!("{text} is {count} seeds; at most {MAX_SEEDS} are allowed (each is a run of every scenario)")));
+    }
+    if b > i64::MAX as u64 {
+        return Err(InputError::new("--seeds", format!("seeds are integers in 0..=2^63 - 1 (a TOML integer), got {b}")));
+    }
     Ok((a..=b).collect())
 }
+
+/// The most seeds `--seeds A..B` may name.
+pub const MAX_SEEDS: usize = 100_000;
 
 /// Runs the report into `out`; returns REPORT.md's text.
 pub fn report(registry: &Registry, out: &Path, seeds: &[u64], readme: Option<&Path>) -> anyhow::Result<String> {
@@ -59,6 +69,10 @@ pub fn report_with(registry: &Registry, out: &Path, seeds: &[u64], readme: Optio
     if let Some(readme) = readme {
         check_block(readme, BEGIN, END)?;
     }
+    let figures = out.join("figures");
+    // Before the work: folders that cannot be written are refused at once.
+    crate::io::files::create_dir(out)?;
+    crate::io::files::create_dir(&figures)?;
     let names = registry.scenario_names();
     let sources: Vec<_> = names.iter().map(|n| registry.load(Some(n), None, &[])).collect::<Result<_, _>>()?;
     // Every (scenario, seed) prepared up front: bad input fails before any run.
@@ -88,16 +102,17 @@ pub fn report_with(registry: &Registry, out: &Path, seeds: &[u64], readme: Optio
     if crate::simulation::interrupt::requested() {
         return Err(crate::simulation::interrupt::Interrupted("the report's runs were stopped early, so nothing was written".into()).into());
     }
-    let figures = out.join("figures");
-    std::fs::create_dir_all(&figures).with_context(|| format!("cannot create {}", figures.display()))?;
+    // REPORT.md and its figures are one set: replaced together, an earlier report's figures of
+    // scenarios no longer there removed with it.
+    let mut set = OutputSet::new(out, |name: &str| name == "REPORT.md" || (name.starts_with("figures/") && name.ends_with(".svg")));
     let mut rows: Vec<Row> = Vec::new();
     for (i, seed, outs) in &outputs {
         let p = &jobs.iter().find(|(j, s, _)| j == i && s == seed).expect("prepared").2;
         if *seed == seeds[0] {
             let traces: Vec<_> = outs.iter().map(|o| o.trace.clone()).collect();
             let title = format!("{} (seed {seed}): {}", p.name(), p.config.description);
-            figures::render(&figures.join(format!("{}.svg", p.name())), &title, p.example.projection(), &p.scene(), &traces)?;
-            paper_figure::render(&figures.join(format!("{}.paper.svg", p.name())), &title, p, &traces)?;
+            set.write_with(&format!("figures/{}.svg", p.name()), |tmp| figures::render(tmp, &title, p.example.projection(), &p.scene(), &traces))?;
+            set.write_with(&format!("figures/{}.paper.svg", p.name()), |tmp| paper_figure::render(tmp, &title, p, &traces))?;
         }
         for o in outs {
             let s = summarize(&o.trace, p.config.t_end, p.config.tolerance, o.wall_seconds);
@@ -139,7 +154,8 @@ pub fn report_with(registry: &Registry, out: &Path, seeds: &[u64], readme: Optio
         }
     }
     md += &crate::app::sweep::noise::report_section(out);
-    write_atomically(&out.join("REPORT.md"), md.as_bytes())?;
+    set.write_bytes("REPORT.md", md.as_bytes())?;
+    set.commit()?;
     if let Some(readme) = readme {
         replace_results(readme, &table, &seeds_text)?;
     }
@@ -192,18 +208,29 @@ fn replace_results(readme: &Path, table: &str, seeds: &str) -> anyhow::Result<()
 pub fn check_block(readme: &Path, begin: &str, end: &str) -> Result<(), InputError> {
     let field = format!("--readme {}", readme.display());
     let text = std::fs::read_to_string(readme).map_err(|e| InputError::new(&field, format!("cannot be read: {e}")))?;
-    if !(text.contains(begin) && text.contains(end)) {
-        return Err(InputError::new(&field, format!("has no generated block to replace (a line `{begin}`, then `{end}`)")));
+    block(&text, begin, end).map(|_| ()).map_err(|why| InputError::new(&field, why))
+}
+
+/// Where the generated block of `text` is: the byte offsets of its `begin` line and of its `end`
+/// line, which must each appear once, `end` after `begin` (anything else would replace the wrong
+/// text, or duplicate the file's).
+fn block(text: &str, begin: &str, end: &str) -> Result<(usize, usize), String> {
+    let (Some(a), Some(b)) = (text.find(begin), text.find(end)) else {
+        return Err(format!("has no generated block to replace (a line `{begin}`, then `{end}`)"));
+    };
+    if text.matches(begin).count() > 1 || text.matches(end).count() > 1 {
+        return Err(format!("has its block's markers more than once (`{begin}`, `{end}`); keep one of each"));
     }
-    Ok(())
+    if b < a + begin.len() {
+        return Err(format!("has the end of its block (`{end}`) before its beginning (`{begin}`)"));
+    }
+    Ok((a, b))
 }
 
 /// Replaces the block between `begin` and `end` of `readme` by `body`.
 pub fn replace_block(readme: &Path, begin: &str, end: &str, body: &str) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(readme).with_context(|| format!("cannot read {}", readme.display()))?;
-    let (Some(a), Some(b)) = (text.find(begin), text.find(end)) else {
-        anyhow::bail!("{} has no generated block ({begin} ... {end})", readme.display());
-    };
+    let (a, b) = block(&text, begin, end).map_err(|why| InputError::new(format!("--readme {}", readme.display()), why))?;
     let new = format!("{}{begin}\n{body}{}", &text[..a], &text[b..]);
     write_atomically(readme, new.as_bytes())
 }

@@ -29,6 +29,9 @@ pub struct ArcTable {
     pub scenario: String,
     /// The scenario's seed.
     pub seed: u64,
+    /// The id of the recording the run is (or would be) in: the scenario, the seed and a digest of
+    /// the rest (see `record::RecordOptions::recording_id`).
+    pub recording_id: String,
     /// The controller of the run.
     pub controller: String,
     /// Continuous time of each row in nanoseconds, as the recording's timeline `t` holds it (so a
@@ -46,8 +49,9 @@ fn stored(v: f64) -> f64 {
 }
 
 impl ArcTable {
-    /// The arc of a run of `scenario` with `seed`, straight from its trace.
-    pub fn from_trace(scenario: &str, seed: u64, trace: &Trace) -> ArcTable {
+    /// The arc of a run of `scenario` with `seed` (in the recording `recording_id`), straight from
+    /// its trace.
+    pub fn from_trace(scenario: &str, seed: u64, recording_id: &str, trace: &Trace) -> ArcTable {
         let columns = of_trace(trace)
             .into_iter()
             .map(|s| Column { values: s.signal.values(trace).iter().copied().map(stored).collect(), name: s.column, unit: s.unit, meaning: s.meaning })
@@ -55,6 +59,7 @@ impl ArcTable {
         ArcTable {
             scenario: scenario.to_string(),
             seed,
+            recording_id: recording_id.to_string(),
             controller: trace.controller.clone(),
             // rerun's own conversion of the timeline, so that both ways give the same nanoseconds.
             t_ns: rerun::TimeColumn::new_duration_secs("t", trace.t.iter().copied()).times_raw().to_vec(),
@@ -90,7 +95,7 @@ impl ArcTable {
             scenario: self.scenario.clone(),
             controller: self.controller.clone(),
             seed: self.seed,
-            recording_id: crate::io::record::RecordOptions { seed: self.seed, ..Default::default() }.recording_id(&self.scenario),
+            recording_id: self.recording_id.clone(),
             rows: self.rows(),
             jumps: self.jumps(),
             convention: "HyEQ hybrid arc: one row per sample (t, j); at every jump two rows share t, the pre-jump row with j and the post-jump row with j + 1; the paper's quantities are dimensionless (unit 1), t is in seconds; non-finite values are NaN",

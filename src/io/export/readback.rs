@@ -36,10 +36,9 @@ pub fn arcs_from_rrd(reader: &mut dyn Read, salvage: bool) -> Result<Vec<ArcTabl
 /// The arcs of one recording store.
 fn arcs_of_store(id: &rerun::StoreId, store: &ChunkStore) -> Result<Vec<ArcTable>> {
     let recording_id = id.recording_id().to_string();
-    let (scenario, seed) = recording_id
-        .rsplit_once("-seed-")
-        .and_then(|(s, seed)| Some((s.to_string(), seed.parse::<u64>().ok()?)))
-        .with_context(|| format!("recording id {recording_id:?} is not synseek's `<scenario>-seed-<seed>`"))?;
+    let (scenario, seed) = crate::io::record::scenario_and_seed(&recording_id)
+        .map(|(s, seed)| (s.to_string(), seed))
+        .with_context(|| format!("recording id {recording_id:?} is not synseek's `<scenario>-seed-<seed>[-<digest>]`"))?;
 
     let (t, j) = (TimelineName::from("t"), TimelineName::from("j"));
     let scalars = rerun::Scalars::descriptor_scalars().component;
@@ -78,12 +77,12 @@ fn arcs_of_store(id: &rerun::StoreId, store: &ChunkStore) -> Result<Vec<ArcTable
     if controllers.is_empty() {
         bail!("the recording has no run (no series /<controller>/V)");
     }
-    controllers.into_iter().map(|c| arc(&series, &scenario, seed, &c)).collect()
+    controllers.into_iter().map(|c| arc(&series, &scenario, seed, &recording_id, &c)).collect()
 }
 
 /// The arc of `controller`: its indexed series counted, then each column checked to have the
 /// rows of `V`.
-fn arc(series: &BTreeMap<String, Rows>, scenario: &str, seed: u64, controller: &str) -> Result<ArcTable> {
+fn arc(series: &BTreeMap<String, Rows>, scenario: &str, seed: u64, recording_id: &str, controller: &str) -> Result<ArcTable> {
     let count = |leaf: &str| (1..).take_while(|i| series.contains_key(&format!("/{controller}/{leaf}/{i}"))).count();
     let clearance = series.contains_key(&format!("/{controller}/clearance"));
     let reference = &series[&format!("/{controller}/V")];
@@ -102,6 +101,7 @@ fn arc(series: &BTreeMap<String, Rows>, scenario: &str, seed: u64, controller: &
     Ok(ArcTable {
         scenario: scenario.to_string(),
         seed,
+        recording_id: recording_id.to_string(),
         controller: controller.to_string(),
         t_ns: reference.iter().map(|r| r.1).collect(),
         j: reference.iter().map(|r| r.2).collect(),

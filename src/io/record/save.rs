@@ -4,29 +4,66 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use rerun::blueprint::Blueprint;
 use rerun::{RecordingStream, RecordingStreamBuilder};
+
 
 /// Saves a recording built by `log` to `path`, atomically: it is written under a temporary name
 /// in the same folder and renamed only once complete (with its footer), so a reader never sees a
-/// partial recording; on error, a panic or a second interrupt the temporary file is removed.
-pub fn save_atomically(path: &Path, application_id: &str, recording_id: &str, blueprint: Blueprint, log: impl FnOnce(&RecordingStream) -> Result<()>) -> Result<()> {
-    let tmp = crate::simulation::interrupt::TemporaryFile::new(crate::io::files::temporary_name(path));
-    let what = || format!("cannot write {}", tmp.path().display());
-    let app = rerun::ApplicationId::try_new(application_id).map_err(|e| anyhow::anyhow!("application id {application_id:?}: {e}"))?;
-    let file = CheckedFile::create(tmp.path()).with_context(|| format!("cannot create {}", tmp.path().display()))?;
+/// partial recording; on error, a panic or a second interrupt the temporary file is removed. (A
+/// recording that belongs to a set of files is written with [`save_to`] into an
+/// [`OutputSet`](crate::io::files::OutputSet).)
+pub fn save_atomically(path: &Path, application_id: &str, recording_id: &str, blueprint: impl Into<super::Layout>, log: impl FnOnce(&RecordingStream) -> Result<()>) -> Result<()> {
+    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).context("a recording's path names a file")?;
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let mut set = crate::io::files::OutputSet::new(dir, |_| false);
+    set.write_with(&name, |tmp| save_to(tmp, &RecordingIds::new(application_id, recording_id), blueprint, log))?;
+    set.commit().map(|_| ())
+}
+
+/// How a recording is known to a viewer: its application id (recordings of one application share
+/// a layout), its recording id, and the name the viewer lists it by.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RecordingIds {
+    /// The application id.
+    pub application: String,
+    /// The recording id.
+    pub recording: String,
+    /// The recording's name (the viewer's list shows it; `<unknown>` without one).
+    pub name: Option<String>,
+}
+
+impl RecordingIds {
+    /// An application and a recording id, without a name.
+    pub fn new(application: &str, recording: &str) -> Self {
+        RecordingIds { application: application.to_string(), recording: recording.to_string(), name: None }
+    }
+
+    /// A builder of a stream with these ids (its name is sent once it has a sink).
+    pub fn builder(&self) -> Result<RecordingStreamBuilder> {
+        let app = rerun::ApplicationId::try_new(self.application.as_str()).map_err(|e| anyhow::anyhow!("application id {:?}: {e}", self.application))?;
+        Ok(RecordingStreamBuilder::new(app).recording_id(self.recording.clone()))
+    }
+}
+
+/// Writes the complete recording built by `log` (its blueprint first, its footer last) to `path`,
+/// which it creates; write errors are reported, which rerun's own file sink only logs.
+pub fn save_to(path: &Path, ids: &RecordingIds, layout: impl Into<super::Layout>, log: impl FnOnce(&RecordingStream) -> Result<()>) -> Result<()> {
+    let what = || format!("cannot write {}", path.display());
+    let file = CheckedFile::create(path).with_context(|| format!("cannot create {}", path.display()))?;
     let writer = file.0.clone();
-    let rec = RecordingStreamBuilder::new(app)
-        .recording_id(recording_id)
+    let rec = ids
+        .builder()?
         .enabled(true) // a file was asked for: ignore the RERUN environment variable
-        .with_blueprint(blueprint)
         .buffered()?;
-    rec.set_sink(Box::new(file)); // the blueprint, buffered so far, goes first
+    rec.set_sink(Box::new(file));
+    super::send_layout(&rec, layout.into())?; // the layout goes first
+    if let Some(name) = &ids.name {
+        rec.send_recording_name(name.as_str())?;
+    }
     log(&rec)?;
     rec.flush_blocking().with_context(what)?;
     drop(rec);
-    CheckedFile::finish(&writer).with_context(what)?;
-    std::fs::rename(tmp.path(), path).with_context(|| format!("cannot rename {} to {}", tmp.path().display(), path.display()))
+    CheckedFile::finish(&writer).with_context(what)
 }
 
 /// The file's write buffer (bytes).
