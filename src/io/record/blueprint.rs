@@ -71,6 +71,72 @@ pub fn layout(scene: &Scene, traces: &[Trace], paper: Option<&PaperView>) -> Blu
         .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
 }
 
+/// A recording's layout, and what names it among layouts (everything its blueprint is built
+/// from), if it is to be sent from the cache of [`send_layout`].
+#[derive(Debug)]
+pub struct Layout {
+    /// The blueprint.
+    pub blueprint: Blueprint,
+    /// What the blueprint is built from (`None`: not cached).
+    pub key: Option<String>,
+}
+
+impl From<Blueprint> for Layout {
+    fn from(blueprint: Blueprint) -> Self {
+        Layout { blueprint, key: None }
+    }
+}
+
+/// [`layout`] with its key: the scene's dimension, the runs' names and whether each has a
+/// clearance, and the paper tab's layout and pair (all that `layout` reads).
+pub fn run_layout(scene: &Scene, traces: &[Trace], paper: Option<&PaperView>) -> Layout {
+    let runs: Vec<String> = traces.iter().map(|t| format!("{}{}", t.controller, if t.clearance.is_some() { "+clearance" } else { "" })).collect();
+    let names: Vec<&str> = traces.iter().map(|t| t.controller.as_str()).collect();
+    let tab = paper.map(|p| format!("{:?} {:?}", p.layout, paper_pair(&names)));
+    Layout { key: Some(format!("runs {:?} {} tab {tab:?}", scene.dim, runs.join(","))), blueprint: layout(scene, traces, paper) }
+}
+
+/// Sends `layout` to `rec`, active and default, as `RecordingStreamBuilder::with_blueprint` does.
+/// A keyed layout's messages are made once per application and key and kept: rerun 0.36.3's
+/// conversion of a blueprint into messages (`Blueprint::to_log_msgs`) leaves a recording in
+/// memory that holds itself, two threads that never end, each time; a server of thousands of
+/// runs cannot afford that per run. (The layout's store keeps one id for every recording of the
+/// application and key, as the layout is the same.)
+pub fn send_layout(rec: &rerun::RecordingStream, layout: Layout) -> anyhow::Result<()> {
+    use std::collections::HashMap;
+    use std::sync::{Mutex, OnceLock};
+    let activation = rerun::blueprint::BlueprintActivation { make_active: true, make_default: true };
+    let Some(key) = layout.key else {
+        return Ok(layout.blueprint.send(rec, activation)?);
+    };
+    let app = rec.store_info().map(|i| i.application_id().clone()).ok_or_else(|| anyhow::anyhow!("a disabled recording has no layout"))?;
+    static MADE: OnceLock<Mutex<HashMap<String, Vec<rerun::log::LogMsg>>>> = OnceLock::new();
+    let cache = MADE.get_or_init(Default::default);
+    let name = format!("{app}\u{0}{key}");
+    let cached = cache.lock().unwrap_or_else(|e| e.into_inner()).get(&name).cloned();
+    let msgs = match cached {
+        Some(msgs) => msgs,
+        None => {
+            let (memory, storage) = rerun::RecordingStreamBuilder::new(app.clone()).recording_id("synseek-layout").memory()?;
+            layout.blueprint.send(&memory, activation)?;
+            memory.flush_blocking()?;
+            let all = storage.take();
+            // The memory sink holds its own stream: swapped out, the stream and its threads end.
+            memory.disconnect();
+            drop((memory, storage));
+            let msgs: Vec<rerun::log::LogMsg> = all.into_iter().filter(|m| matches!(m, rerun::log::LogMsg::BlueprintActivationCommand(_)) || m.store_id().is_blueprint()).collect();
+            cache.lock().unwrap_or_else(|e| e.into_inner()).insert(name, msgs.clone());
+            msgs
+        }
+    };
+    let (commands, messages): (Vec<rerun::log::LogMsg>, Vec<rerun::log::LogMsg>) = msgs.into_iter().partition(|m| matches!(m, rerun::log::LogMsg::BlueprintActivationCommand(_)));
+    match commands.into_iter().next() {
+        Some(rerun::log::LogMsg::BlueprintActivationCommand(cmd)) => rec.send_blueprint(messages, cmd),
+        _ => anyhow::bail!("the layout's messages hold no activation"),
+    }
+    Ok(())
+}
+
 /// The tab laid out as the paper's figure: the hybrid law and its baseline together on the
 /// example's space (the entities of `paper.rs` where the runs' own do not suffice), and θ.
 fn paper_tab(paper: &PaperView, traces: &[Trace]) -> Vertical {

@@ -23,13 +23,13 @@ mod web;
 pub(crate) mod world;
 
 pub use arc::{arc_layout, log_arc, write_arc};
-pub use blueprint::{PAPER_TAB, layout};
+pub use blueprint::{Layout, PAPER_TAB, layout, run_layout, send_layout};
 pub use complete::{check_complete, decode};
-pub use live::{LiveRecording, LiveRun, live_builder, live_recording_id};
+pub use live::{DeliveryState, LiveRecording, LiveRun, live_builder, live_recording_id};
 pub use pipe::Pipe;
 pub use readback::{BlueprintInfo, EntityInfo, RecordingInfo, inspect, inspect_reader};
-pub use recording::{RecordOptions, log_to_stream, write_recording};
+pub use recording::{RecordOptions, log_to_stream, scenario_and_seed, write_recording, write_recording_to};
 pub use crate::simulation::signals::STATE;
-pub use save::save_atomically;
+pub use save::{RecordingIds, save_atomically, save_to};
 #[cfg(feature = "cli")]
 pub use web::{DEFAULT_WEB_PORT, exposure_warning, shown, viewer_path};

@@ -5,7 +5,6 @@
 use std::io::Write;
 
 use anyhow::{Context, Result};
-use rerun::RecordingStreamBuilder;
 use rerun::external::re_log_encoding::{CrateVersion, Encoder, EncodingOptions};
 
 use super::RecordOptions;
@@ -27,16 +26,22 @@ impl<W: Write> Pipe<W> {
 
     /// Appends the recording of `scenario` (its layout, scene and runs).
     pub fn append(&mut self, scenario: &str, scene: &Scene, traces: &[Trace], options: &RecordOptions) -> Result<()> {
-        let app = rerun::ApplicationId::try_new(options.application_id.as_str()).map_err(|e| anyhow::anyhow!("application id {:?}: {e}", options.application_id))?;
-        let (rec, storage) = RecordingStreamBuilder::new(app)
-            .recording_id(options.recording_id(scenario))
+        let ids = options.ids(scenario);
+        let (rec, storage) = ids
+            .builder()?
             .enabled(true) // a stream was asked for: ignore the RERUN environment variable
-            .with_blueprint(super::layout(scene, traces, options.paper.as_ref()))
             .memory()?;
+        super::send_layout(&rec, super::run_layout(scene, traces, options.paper.as_ref()))?;
+        if let Some(name) = &ids.name {
+            rec.send_recording_name(name.as_str())?;
+        }
         super::log_to_stream(&rec, scenario, scene, traces, options.paper.as_ref())?;
         rec.flush_blocking()?;
-        drop(rec);
-        for msg in storage.take() {
+        // The memory sink holds its own stream: swapped out, the stream and its threads end.
+        let msgs = storage.take();
+        rec.disconnect();
+        drop((rec, storage));
+        for msg in msgs {
             self.encoder.append(&msg).context("cannot write the recording to the pipe")?;
         }
         Ok(())

@@ -11,13 +11,21 @@ use super::world::log_world;
 use crate::example::scene::Scene;
 use crate::simulation::trace::Trace;
 
-/// How a recording is identified, so that viewers group and name it consistently.
+/// How a recording is identified, so that viewers group, name and lay it out consistently.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RecordOptions {
-    /// Rerun application id: recordings of one application share their blueprint in the viewer.
+    /// Rerun application id: recordings of one application share their layout (blueprint) in the
+    /// viewer, so recordings whose layouts differ need their own (see
+    /// `Prepared::record_options`).
     pub application_id: String,
     /// Seed of the runs, part of the recording id so that reruns of the same inputs get the same id.
     pub seed: u64,
+    /// A digest of everything else the runs were made from (the whole scenario), also part of the
+    /// recording id: two recordings of one scenario and seed that differ in ε are two recordings
+    /// in a viewer, not one with every curve twice.
+    pub fingerprint: Option<String>,
+    /// The name a viewer lists the recording by (`<unknown>` without one).
+    pub name: Option<String>,
     /// The "as in the paper" tab (`Prepared::paper_view`); without it the recording has the
     /// side-by-side layout only.
     pub paper: Option<crate::example::scene::PaperView>,
@@ -25,39 +33,49 @@ pub struct RecordOptions {
 
 impl Default for RecordOptions {
     fn default() -> Self {
-        RecordOptions {
-            application_id: "synseek".to_string(),
-            seed: 0,
-            paper: None,
-        }
+        RecordOptions { application_id: "synseek".to_string(), seed: 0, fingerprint: None, name: None, paper: None }
     }
 }
 
 impl RecordOptions {
-    /// The recording id of `scenario`: a function of the scenario and the seed only (never random),
-    /// so the same inputs give the same recording id.
+    /// The recording id of `scenario`: `<scenario>-seed-<seed>`, then `-<fingerprint>` if there is
+    /// one; a function of the inputs only (never random), so the same inputs give the same id.
     pub fn recording_id(&self, scenario: &str) -> String {
-        format!("{scenario}-seed-{}", self.seed)
+        match &self.fingerprint {
+            Some(f) => format!("{scenario}-seed-{}-{f}", self.seed),
+            None => format!("{scenario}-seed-{}", self.seed),
+        }
     }
+
+    /// The ids and name of the recording of `scenario`.
+    pub fn ids(&self, scenario: &str) -> super::save::RecordingIds {
+        super::save::RecordingIds { application: self.application_id.clone(), recording: self.recording_id(scenario), name: self.name.clone() }
+    }
+}
+
+/// The scenario and seed a recording id of [`RecordOptions::recording_id`] names
+/// (`circle-seed-3` or `circle-seed-3-<fingerprint>`); `None` for any other id.
+pub fn scenario_and_seed(recording_id: &str) -> Option<(&str, u64)> {
+    let (scenario, rest) = recording_id.rsplit_once("-seed-")?;
+    let seed = rest.split_once('-').map_or(rest, |(seed, _)| seed);
+    Some((scenario, seed.parse().ok()?))
 }
 
 /// Writes the recording of `scenario` (scene, runs and layout) to `path`, atomically: the file is
 /// written under a temporary name in the same folder and renamed only once complete, so a reader
 /// never sees a partial recording.
-pub fn write_recording(
-    path: &Path,
-    scenario: &str,
-    scene: &Scene,
-    traces: &[Trace],
-    options: &RecordOptions,
-) -> Result<()> {
-    super::save::save_atomically(
-        path,
-        &options.application_id,
-        &options.recording_id(scenario),
-        super::layout(scene, traces, options.paper.as_ref()),
-        |rec| log_to_stream(rec, scenario, scene, traces, options.paper.as_ref()),
-    )
+pub fn write_recording(path: &Path, scenario: &str, scene: &Scene, traces: &[Trace], options: &RecordOptions) -> Result<()> {
+    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).context("a recording's path names a file")?;
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let mut set = crate::io::files::OutputSet::new(dir, |_| false);
+    set.write_with(&name, |tmp| write_recording_to(tmp, scenario, scene, traces, options))?;
+    set.commit().map(|_| ())
+}
+
+/// Writes the whole recording of `scenario` to `path`, which it creates (a temporary file of an
+/// [`OutputSet`](crate::io::files::OutputSet)).
+pub fn write_recording_to(path: &Path, scenario: &str, scene: &Scene, traces: &[Trace], options: &RecordOptions) -> Result<()> {
+    super::save::save_to(path, &options.ids(scenario), super::run_layout(scene, traces, options.paper.as_ref()), |rec| log_to_stream(rec, scenario, scene, traces, options.paper.as_ref()))
 }
 
 /// Logs the scene and every run to `rec`, whatever its sink (file, pipe, memory), so that saving

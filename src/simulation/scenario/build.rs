@@ -105,9 +105,33 @@ impl Prepared {
         grid.levels(12, 0.6).into_iter().flat_map(|level| crate::math::level_sets::polylines(&grid.level_set(level))).collect()
     }
 
-    /// How this scenario's recordings are identified and laid out (with the "as in the paper" tab).
+    /// How this scenario's recordings are identified and laid out (with the "as in the paper" tab):
+    /// an application id per scenario and set of controllers (a viewer lays out every recording
+    /// of one application with the latest layout it received, and the layout is one view per
+    /// controller), a recording id from the seed and the whole scenario's [`Self::fingerprint`],
+    /// and a name.
     pub fn record_options(&self) -> crate::io::record::RecordOptions {
-        crate::io::record::RecordOptions { seed: self.config.seed, paper: Some(self.paper_view()), ..Default::default() }
+        crate::io::record::RecordOptions { paper: Some(self.paper_view()), ..self.stream_options() }
+    }
+
+    /// [`Self::record_options`] without the "as in the paper" tab (a live stream's).
+    pub fn stream_options(&self) -> crate::io::record::RecordOptions {
+        let laws: Vec<&str> = self.config.controllers.iter().map(|l| l.name()).collect();
+        crate::io::record::RecordOptions {
+            application_id: format!("synseek {} [{}]", self.name(), laws.join(" ")),
+            seed: self.config.seed,
+            fingerprint: Some(self.fingerprint()),
+            name: Some(format!("{} seed {}", self.name(), self.config.seed)),
+            paper: None,
+        }
+    }
+
+    /// 16 hexadecimal digits of a digest (FNV-1a, 64 bits) of the whole scenario as checked: the
+    /// same for the same inputs, different where any value differs.
+    pub fn fingerprint(&self) -> String {
+        let text = serde_json::to_string(&self.config).expect("a scenario is plain data");
+        let hash = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
+        format!("{hash:016x}")
     }
 }
 
@@ -183,9 +207,9 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
         solver,
         smooth_step,
         samples_per_second: s.samples_per_second,
-        // Every run stops on the process's interrupt flag, which only the binary's signal
-        // handler sets (see `interrupt`).
-        interrupt: crate::simulation::interrupt::Stop::on_signal(),
+        // The scenario's stop: the process's interrupt flag, which only the binary's signal
+        // handler sets (see `interrupt`), or a call's own.
+        interrupt: source.stop.clone(),
     };
     Ok(Prepared { config: source.config.clone(), origin: source.origin.clone(), example, settings, registry: source.registry.clone(), shape })
 }
