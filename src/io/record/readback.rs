@@ -81,7 +81,8 @@ pub fn inspect(path: &Path) -> Result<RecordingInfo> {
 /// complete (see [`super::check_complete`]): a file cut short is an error, not a smaller recording.
 pub fn inspect_reader(reader: &mut dyn std::io::Read, name: &str) -> Result<RecordingInfo> {
     let path = std::path::Path::new(name);
-    let stores = super::decode(reader, &ChunkStoreConfig::DEFAULT, false).with_context(|| path.display().to_string())?;
+    // The caller names the file in its message (`inspect` says it once).
+    let stores = super::decode(reader, &ChunkStoreConfig::DEFAULT, false)?;
     let mut recordings = stores.iter().filter(|(id, _)| id.is_recording());
     let (id, store) = recordings
         .next()
