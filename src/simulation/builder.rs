@@ -144,7 +144,7 @@ impl RunSettingsBuilder {
         let schedule = generate(&params, t_end, self.seed);
         check_bounds(&schedule, chi_1, chi_2, t_0, t_end).map_err(|e| InputError::new(format!("{}: schedule", ck.origin), e.to_string()))?;
         let step = super::dividing(sample, es.fastest_period() / self.steps_per_period);
-        Ok(RunSettings {
+        let settings = RunSettings {
             es,
             delta: self.delta,
             schedule,
@@ -156,6 +156,12 @@ impl RunSettingsBuilder {
             smooth_step: super::dividing(sample, self.smooth_step),
             samples_per_second: self.samples_per_second,
             interrupt: crate::simulation::interrupt::Stop::default(),
-        })
+        };
+        // The settings of every law, checked as `simulation::run` checks them: what is built is
+        // what runs (a plant with more inputs than the law drives is refused here, not in a run).
+        for law in [crate::math::controller::Law::Hybrid, crate::math::controller::Law::Averaged] {
+            super::validate::validate(example, law, &settings)?;
+        }
+        Ok(settings)
     }
 }

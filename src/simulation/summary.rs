@@ -87,15 +87,18 @@ pub fn summarize(trace: &Trace, t_end: f64, tolerance: f64, wall_seconds: f64) -
 
 /// The table printed after a scenario runs.
 pub fn table(s: &ScenarioSummary) -> String {
+    use crate::simulation::checks::num;
     let mut out = format!(
         "{} (seed {}, t_end {} s, tolerance {})\n{:<12} {:>9} {:>9} {:>8} {:>7} {:>8} {:>9} {:>9} {:>8}  {}\n",
-        s.scenario, s.seed, s.t_end, s.tolerance, "controller", "final d", "t_target", "success", "q jumps", "switches", "max |d|", "steps", "wall s", "termination"
+        s.scenario, s.seed, num(s.t_end), num(s.tolerance), "controller", "final d", "t_target", "success", "q jumps", "switches", "max |d|", "steps", "wall s", "termination"
     );
     for r in &s.runs {
         let ttt = r.time_to_target.map_or("never".to_string(), |t| format!("{t:.2}"));
+        // An abnormal run has no final distance (its summary says null): a dash, not NaN.
+        let fd = if r.final_distance.is_finite() { format!("{:.4}", r.final_distance) } else { "-".to_string() };
         out += &format!(
-            "{:<12} {:>9.4} {:>9} {:>8} {:>7} {:>8} {:>9.3} {:>9} {:>8.3}  {}\n",
-            r.controller, r.final_distance, ttt, if r.success { "yes" } else { "no" }, r.q_jumps, r.theta_switches, r.max_perturbation, r.steps, r.wall_seconds, r.termination_detail
+            "{:<12} {:>9} {:>9} {:>8} {:>7} {:>8} {:>9.3} {:>9} {:>8.3}  {}\n",
+            r.controller, fd, ttt, if r.success { "yes" } else { "no" }, r.q_jumps, r.theta_switches, r.max_perturbation, r.steps, r.wall_seconds, r.termination_detail
         );
     }
     out

@@ -65,6 +65,11 @@ pub struct ErrorCurve {
     pub error: Vec<f64>,
 }
 
+/// Checks `--factors` before anything runs (at least one, each finite and > 0, none twice).
+pub fn check_factors(factors: &[f64]) -> Result<(), InputError> {
+    super::check_list("--factors", factors, "factors", |f| f > 0.0, "finite and > 0")
+}
+
 /// Runs the sweep over `factors`.
 pub fn eps_sweep(source: &Source, factors: &[f64]) -> Result<(EpsSweep, Vec<ErrorCurve>), InputError> {
     eps_sweep_with(source, factors, &|| {})
@@ -85,11 +90,7 @@ pub fn eps_sweep_with(source: &Source, factors: &[f64], progress: &(dyn Fn() + S
 /// count; seeds go in groups of one ensemble per thread, so that at most a group's traces are held.
 pub fn eps_sweeps(source: &Source, factors: &[f64], seeds: &[u64], lanes: LaneChoice, progress: &(dyn Fn() + Sync)) -> Result<Vec<(EpsSweep, Vec<ErrorCurve>)>, InputError> {
     let eps0 = source.config.epsilon;
-    for f in factors {
-        if !(f.is_finite() && *f > 0.0) {
-            return Err(InputError::new("--factors", format!("factors must be finite and > 0, got {f}")));
-        }
-    }
+    check_factors(factors)?;
     let metric = crate::simulation::scenario::prepare(source.clone())?.example.tracking_metric();
     let planar = metric == TrackingMetric::Display;
     // by_seed[s]: seed s's rows and curves, in factor order.

@@ -178,6 +178,15 @@ impl Shard {
         Ok(Shard { index, count })
     }
 
+    /// Refuses a split into more parts than the study has initial states: some shard would run
+    /// nothing (and print a rate of 0 runs as if it had), and its merge would be all but empty.
+    pub fn check(&self, runs: usize) -> Result<(), InputError> {
+        if self.count > runs {
+            return Err(InputError::new("--shard", format!("{}/{} splits a study of {runs} initial state(s) into {} parts, so some parts would run nothing; split into at most {runs} parts", self.index, self.count, self.count)));
+        }
+        Ok(())
+    }
+
     /// How many of the initial states `0..runs` are in this shard.
     pub fn len(&self, runs: usize) -> usize {
         (runs + self.count - self.index) / self.count
@@ -233,6 +242,7 @@ pub fn monte_carlo(source: &Source, runs: usize, shard: Shard, progress: &(dyn F
 /// [`monte_carlo`] in the given lanes (the result is the same for every choice).
 pub fn monte_carlo_in(source: &Source, runs: usize, shard: Shard, lanes: LaneChoice, progress: &(dyn Fn() + Sync)) -> Result<MonteCarlo, InputError> {
     check_runs(runs)?;
+    shard.check(runs)?;
     let seed = source.config.seed;
     let base = crate::simulation::scenario::prepare(source.clone())?;
     // Every initial state is drawn first (a few numbers each) and every variant is checked before
@@ -241,7 +251,7 @@ pub fn monte_carlo_in(source: &Source, runs: usize, shard: Shard, lanes: LaneCho
     let draws: Vec<(usize, u64, Initial, usize)> = (0..runs)
         .filter(|i| shard.contains(*i))
         // A signal stops the set-up too (the study then writes nothing, see `study`).
-        .take_while(|_| !crate::simulation::interrupt::requested())
+        .take_while(|_| !source.stop.requested())
         .map(|i| {
             let s = run_seed(seed, i);
             let (init, q0) = draw_initial(&base, &mut Rng::new(s));
@@ -258,7 +268,7 @@ pub fn monte_carlo_in(source: &Source, runs: usize, shard: Shard, lanes: LaneCho
             }
         })
     };
-    draws.par_iter().try_for_each(|d| if crate::simulation::interrupt::requested() { Ok(()) } else { prepare(d).map(drop) })?;
+    draws.par_iter().try_for_each(|d| if source.stop.requested() { Ok(()) } else { prepare(d).map(drop) })?;
     // The states go in chunks of one ensemble's worth, each chunk's runs of one controller
     // stepped together in SIMD lanes (`simulation::lanes`) where the example has a lane model;
     // each run is summarised as soon as its controller's ensemble ends, so that at most one
@@ -270,7 +280,7 @@ pub fn monte_carlo_in(source: &Source, runs: usize, shard: Shard, lanes: LaneCho
         .map(|ds| {
             // After a signal the study is discarded (see `study`): the states left are not even
             // prepared, so that it stops at once rather than after preparing each of them.
-            if crate::simulation::interrupt::requested() {
+            if source.stop.requested() {
                 return Ok(Vec::new());
             }
             let prepared: Vec<Prepared> = ds.iter().map(prepare).collect::<Result<_, _>>()?;

@@ -135,6 +135,32 @@ pub fn parse_kind(text: &str) -> Result<NoiseKind, InputError> {
 /// The most runs per (δ, level) cell of a noise sweep.
 pub const MAX_CELL_RUNS: usize = 1_000_000;
 
+/// The most runs of a whole noise sweep (cells × runs per cell): each keeps a row of about 100
+/// bytes in memory and in the JSON, so the largest sweep holds about 100 MB.
+pub const MAX_SWEEP_RUNS: usize = 1_000_000;
+
+/// Checks the request's lists and counts before anything is prepared: each refusal names its flag.
+pub fn check_request(req: &NoiseRequest) -> Result<(), InputError> {
+    if req.runs == 0 || req.runs > MAX_CELL_RUNS {
+        return Err(InputError::new("--runs", format!("must be in 1..={MAX_CELL_RUNS} runs per (delta, level), got {}", req.runs)));
+    }
+    crate::app::sweep::check_list("--levels", &req.levels, "noise levels", |l| l >= 0.0, "finite and >= 0")?;
+    crate::app::sweep::check_list("--deltas", &req.deltas, "deltas", |d| d > 0.0, "finite and > 0")?;
+    let total = req.levels.len().saturating_mul(req.deltas.len()).saturating_mul(req.runs);
+    if total > MAX_SWEEP_RUNS {
+        return Err(InputError::new(
+            "--runs",
+            format!("{} levels × {} deltas × {} runs is {total} runs; a sweep holds at most {MAX_SWEEP_RUNS} (a row each in memory and in its JSON): fewer runs per cell, or several sweeps", req.levels.len(), req.deltas.len(), req.runs),
+        ));
+    }
+    if let Some(h) = req.hold
+        && !(h.is_finite() && h > 0.0)
+    {
+        return Err(InputError::new("--hold", format!("must be a finite number of seconds > 0, got {}", crate::simulation::checks::num(h))));
+    }
+    Ok(())
+}
+
 /// The sweep's result, and the hybrid trace of run 0 at the largest level for each δ (for the
 /// recording).
 pub fn noise_sweep(source: &Source, req: &NoiseRequest) -> Result<(NoiseSweep, Vec<Trace>), InputError> {
@@ -148,79 +174,76 @@ pub fn noise_sweep_with(source: &Source, req: &NoiseRequest, progress: &(dyn Fn(
 
 /// [`noise_sweep_with`] in `lanes`: a cell's runs (one δ and level, their seeds differing) are
 /// stepped together in SIMD lanes where the example displaces in lanes (`simulation::lanes`);
-/// the result is the same for any lanes.
+/// the result is the same for any lanes. A run's scenario is prepared only when its ensemble
+/// runs (each holds the whole scenario, a few kilobytes), so memory does not grow with the runs
+/// beyond their result rows.
 pub fn noise_sweep_in(source: &Source, req: &NoiseRequest, lanes: LaneChoice, progress: &(dyn Fn() + Sync)) -> Result<(NoiseSweep, Vec<Trace>), InputError> {
-    if req.runs == 0 || req.runs > MAX_CELL_RUNS {
-        return Err(InputError::new("--runs", format!("must be in 1..={MAX_CELL_RUNS} runs per (delta, level), got {}", req.runs)));
-    }
-    if req.levels.is_empty() || req.deltas.is_empty() {
-        return Err(InputError::new("--levels", "give at least one noise level and one delta"));
-    }
-    for l in &req.levels {
-        if !(l.is_finite() && *l >= 0.0) {
-            return Err(InputError::new("--levels", format!("noise levels must be finite and >= 0, got {l}")));
-        }
-    }
+    check_request(req)?;
     let seed = source.config.seed;
     let top = req.levels.iter().copied().fold(f64::MIN, f64::max);
-    // Every variant checked first (δ in the family's range, the hold a multiple of the step).
-    let mut jobs: Vec<(f64, f64, usize, u64, Prepared)> = Vec::new();
-    for &delta in &req.deltas {
-        for &level in &req.levels {
-            for i in 0..req.runs {
-                let s = run_seed(seed, i);
-                let p = variant(source, |c| {
-                    c.delta = delta;
-                    c.seed = s;
-                    c.controllers = vec![Law::Hybrid];
-                    c.noise = Some(NoiseConfig { kind: req.kind, logic: level, measurement: level, hold: req.hold.or(c.noise.as_ref().and_then(|n| n.hold)) });
-                })
-                .map_err(|e| InputError::new(format!("--deltas {delta} / --levels {level}: {}", e.context), e.message))?;
-                jobs.push((delta, level, i, s, p));
+    let cells: Vec<(f64, f64)> = req.deltas.iter().flat_map(|&d| req.levels.iter().map(move |&l| (d, l))).collect();
+    let run_of = |(delta, level): (f64, f64), i: usize| {
+        variant(source, |c| {
+            c.delta = delta;
+            c.seed = run_seed(seed, i);
+            c.controllers = vec![Law::Hybrid];
+            c.noise = Some(NoiseConfig { kind: req.kind, logic: level, measurement: level, hold: req.hold.or(c.noise.as_ref().and_then(|n| n.hold)) });
+        })
+        .map_err(|e| {
+            // A hold the step does not divide is --hold's, whatever the cell.
+            if e.context.ends_with("noise.hold") && req.hold.is_some() {
+                InputError::new("--hold", e.message)
+            } else {
+                InputError::new(format!("--deltas {delta} / --levels {level}: {}", e.context), e.message)
             }
-        }
-    }
-    let hold = jobs[0].4.settings.noise.as_ref().map_or(1.0 / source.config.solver.samples_per_second, |n| n.hold);
-    // Ensembles of one cell's runs, `lanes.width` at most (the jobs are in cell order).
-    let ensembles: Vec<&[(f64, f64, usize, u64, Prepared)]> = jobs.chunk_by(|a, b| (a.0, a.1) == (b.0, b.1)).flat_map(|cell| cell.chunks(lanes.width.max(1))).collect();
-    let outputs: Vec<(NoiseRun, Option<Trace>)> = ensembles
+        })
+    };
+    // Every cell checked first (δ in the family's range, the hold a multiple of the step): a
+    // cell's runs differ only in their seeds.
+    let first: Vec<Prepared> = cells.iter().map(|&cell| run_of(cell, 0)).collect::<Result<_, _>>()?;
+    let hold = first[0].settings.noise.as_ref().map_or(1.0 / source.config.solver.samples_per_second, |n| n.hold);
+    // Ensembles of one cell's runs, `lanes.width` at most, in cell order.
+    let width = lanes.width.max(1);
+    let ensembles: Vec<(usize, std::ops::Range<usize>)> = (0..cells.len()).flat_map(|c| (0..req.runs).step_by(width).map(move |a| (c, a..(a + width).min(req.runs)))).collect();
+    let outputs: Vec<Vec<(NoiseRun, Option<Trace>)>> = ensembles
         .par_iter()
-        .flat_map_iter(|ensemble| {
-            let runs: Vec<(&dyn Runnable, &RunSettings)> = ensemble.iter().map(|j| (j.4.example.as_ref(), &j.4.settings)).collect();
-            ensemble.iter().zip(ensemble[0].4.example.run_many(Law::Hybrid, &runs, lanes))
+        .map(|(c, range)| {
+            let (delta, level) = cells[*c];
+            let prepared: Vec<Prepared> = range.clone().map(|i| run_of(cells[*c], i)).collect::<Result<_, _>>()?;
+            let runs: Vec<(&dyn Runnable, &RunSettings)> = prepared.iter().map(|p| (p.example.as_ref(), &p.settings)).collect();
+            let outs = prepared[0].example.run_many(Law::Hybrid, &runs, lanes);
+            Ok(range
+                .clone()
+                .zip(prepared.iter().zip(outs))
+                .map(|(i, (p, out))| {
+                    let r = summarize(&out.trace, p.config.t_end, p.config.tolerance, out.wall_seconds);
+                    let duration = out.trace.t.last().copied().unwrap_or(0.0);
+                    let q_jumps = out.trace.events.iter().filter(|e| matches!(e.kind, EventKind::QJump { .. })).count();
+                    let run = NoiseRun {
+                        delta,
+                        level,
+                        index: i,
+                        seed: p.config.seed,
+                        success: r.success,
+                        final_distance: r.final_distance,
+                        q_jumps,
+                        jumps_per_second: if duration > 0.0 { q_jumps as f64 / duration } else { 0.0 },
+                        termination: r.termination,
+                    };
+                    let keep = (i == 0 && level == top).then(|| {
+                        let mut t = out.trace;
+                        t.controller = format!("delta-{}", format!("{delta}").replace('.', "_"));
+                        t
+                    });
+                    progress();
+                    (run, keep)
+                })
+                .collect())
         })
-        .map(|((delta, level, i, s, p), out)| {
-            let r = summarize(&out.trace, p.config.t_end, p.config.tolerance, out.wall_seconds);
-            let duration = out.trace.t.last().copied().unwrap_or(0.0);
-            let q_jumps = out.trace.events.iter().filter(|e| matches!(e.kind, EventKind::QJump { .. })).count();
-            let run = NoiseRun {
-                delta: *delta,
-                level: *level,
-                index: *i,
-                seed: *s,
-                success: r.success,
-                final_distance: r.final_distance,
-                q_jumps,
-                jumps_per_second: if duration > 0.0 { q_jumps as f64 / duration } else { 0.0 },
-                termination: r.termination,
-            };
-            let keep = (*i == 0 && *level == top).then(|| {
-                let mut t = out.trace;
-                t.controller = format!("delta-{}", format!("{delta}").replace('.', "_"));
-                t
-            });
-            progress();
-            (run, keep)
-        })
-        .collect();
-    let lipschitz_estimate = lipschitz(&jobs[0].4);
-    let (runs, traces): (Vec<NoiseRun>, Vec<Option<Trace>>) = outputs.into_iter().unzip();
-    let cells = req
-        .deltas
-        .iter()
-        .flat_map(|&d| req.levels.iter().map(move |&l| (d, l)))
-        .map(|(delta, level)| cell(delta, level, &runs))
-        .collect();
+        .collect::<Result<_, InputError>>()?;
+    let lipschitz_estimate = lipschitz(&first[0]);
+    let (runs, traces): (Vec<NoiseRun>, Vec<Option<Trace>>) = outputs.into_iter().flatten().unzip();
+    let cells = cells.iter().map(|&(delta, level)| cell(delta, level, &runs)).collect();
     let sweep = NoiseSweep {
         scenario: source.config.name.clone(),
         seed,

@@ -474,10 +474,17 @@ fn locate_crossing<const N: usize, H: HybridSystem<N>>(
     (a, b)
 }
 
-/// The first grid point k·h after t (by more than a rounding error).
-fn grid_after(t: f64, h: f64) -> f64 {
-    let k = crate::math::lanes::floor(t / h + 1e-9);
-    (k + 1.0) * h
+/// The first grid point k·h after t (by more than a rounding error). The slack 1e-9 on t / h
+/// keeps a t that fell a rounding error short of a grid point from taking a step of that
+/// rounding error; where t / h is so large that 1e-9 is below its own rounding (t = 16384 s with
+/// h = 1e-4 s: t / h = 1.6e8, whose last bit is 3e-8), the point found can be t itself, and the
+/// solver would take steps of length 0 for ever. There the next point above t is taken.
+pub(crate) fn grid_after(t: f64, h: f64) -> f64 {
+    let mut k = crate::math::lanes::floor(t / h + 1e-9) + 1.0;
+    while k * h <= t {
+        k += 1.0;
+    }
+    k * h
 }
 
 fn is_finite<const N: usize>(x: &SVector<f64, N>, bound: f64) -> bool {
@@ -683,6 +690,28 @@ mod tests {
         let sol = simulate(&BlowUp, State { x: Vector1::new(1.0), d: () }, &opts, &mut NoObserver);
         let Termination::NonFinite { t } = sol.termination else { panic!("{:?}", sol.termination) };
         assert!((t - 1.0).abs() < 0.01, "stopped at t = {t}, the blow-up is at 1");
+    }
+
+    /// Every grid point found lies after t, over horizons far beyond 2^14 s and for the steps of
+    /// every built-in example (where the solver once stopped advancing at t = 16384.0024 s).
+    #[test]
+    fn the_next_grid_point_is_after_t_at_every_horizon() {
+        let steps: Vec<f64> = crate::simulation::scenario::builtin_names()
+            .into_iter()
+            .map(|n| crate::simulation::scenario::prepare(crate::simulation::scenario::load(Some(n), None, &[]).unwrap()).unwrap().settings.solver.step)
+            .chain([1e-3, 1e-4, 3.7e-5])
+            .collect();
+        for h in steps {
+            for t0 in [0.0, 1.0, 16_383.9, 16_384.0, 65_536.0, 1e6] {
+                let mut t = t0;
+                for _ in 0..2000 {
+                    let next = grid_after(t, h);
+                    assert!(next > t, "h = {h}: grid_after({t}) = {next}");
+                    assert!(next - t <= h * (1.0 + 1e-6) + t * f64::EPSILON * 4.0, "h = {h}: a step of {} from {t}", next - t);
+                    t = next;
+                }
+            }
+        }
     }
 
     #[test]

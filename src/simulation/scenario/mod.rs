@@ -32,6 +32,9 @@ pub struct Source {
     pub origin: String,
     /// The registry it was loaded from, where its example is found.
     pub registry: Registry,
+    /// What its runs (and a study of it) poll to stop early: the process's signal flag, or a
+    /// call's own (a Python call, a server's study).
+    pub stop: crate::simulation::interrupt::Stop,
 }
 
 /// Names of the paper's built-in scenarios, in the order `run all` runs them.
@@ -54,6 +57,7 @@ pub fn text_table(text: &str, origin: &str) -> Result<toml::Table, InputError> {
 }
 
 fn parse_table(text: &str, origin: &str) -> Result<toml::Table, InputError> {
+    overrides::check_text_depth(text).map_err(|why| InputError::new(origin, why))?;
     text.parse::<toml::Table>()
         .map_err(|e| InputError::new(origin, format!("not a valid TOML document: {}", e.message())))
 }

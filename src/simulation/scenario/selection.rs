@@ -27,6 +27,8 @@ pub struct Selection {
     pub t_end: Option<f64>,
     /// The controllers to run side by side, by name; `None` keeps the scenario's.
     pub controllers: Option<Vec<String>>,
+    /// What the runs stop on instead of the process's signal flag (a Python call's own flag).
+    pub stop: Option<crate::simulation::interrupt::Stop>,
 }
 
 impl Selection {
@@ -60,6 +62,16 @@ impl Selection {
     /// Loads every scenario named (`all` is every built-in one of the registry, in `run all`'s
     /// order), or the file.
     pub fn load_all(&self) -> Result<Vec<Source>, InputError> {
+        let mut sources = self.load_sources()?;
+        if let Some(stop) = &self.stop {
+            for s in &mut sources {
+                s.stop = stop.clone();
+            }
+        }
+        Ok(sources)
+    }
+
+    fn load_sources(&self) -> Result<Vec<Source>, InputError> {
         let sets = self.overrides()?;
         if let Some(text) = &self.config_text {
             if self.config.is_some() || !self.names.is_empty() {
@@ -72,6 +84,10 @@ impl Selection {
             (Some(_), _) => Err(InputError::new("--config", "give either scenario names or --config FILE, not both")),
             (None, []) => Err(InputError::new("scenario", "name scenarios (see `synseek list`), `all`, or give --config FILE")),
             (None, names) => {
+                if names.len() > 1 && names.iter().any(|n| n == "all") {
+                    let others: Vec<&str> = names.iter().filter(|n| *n != "all").map(String::as_str).collect();
+                    return Err(InputError::new("scenario", format!("`all` is every scenario; give it alone, or name the scenarios without it (got also {})", others.join(", "))));
+                }
                 let names: Vec<&str> = if names.iter().any(|n| n == "all") { self.registry.scenario_names() } else { names.iter().map(String::as_str).collect() };
                 names.iter().map(|n| self.registry.load(Some(n), None, &sets)).collect()
             }
