@@ -44,21 +44,28 @@ pub const PEAK_MEMORY_FILE: &str = "SYNSEEK_PEAK_MEMORY_FILE";
 /// include this process's resident size, which the child shares until `exec`; this round's
 /// earlier tables showed that, 85 MB for every study size).
 fn child(args: &[&str]) -> Result<(f64, i64)> {
+    stop_if_asked()?;
     let exe = std::env::current_exe()?;
-    let peak = std::env::temp_dir().join(format!("synseek-bench-peak-{}", std::process::id()));
-    let _ = std::fs::remove_file(&peak);
+    let peak = crate::simulation::interrupt::TemporaryFile::new(std::env::temp_dir().join(format!("synseek-bench-peak-{}", std::process::id())));
+    let _ = std::fs::remove_file(peak.path());
     let start = Instant::now();
-    let status = std::process::Command::new(exe)
-        .args(args)
-        .env(PEAK_MEMORY_FILE, &peak)
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .status()?;
+    let mut command = std::process::Command::new(exe);
+    command.args(args).env(PEAK_MEMORY_FILE, peak.path()).stdout(std::process::Stdio::null()).stderr(std::process::Stdio::null());
+    let status = crate::simulation::interrupt::Child::spawn(&mut command)?.wait_or_stop()?;
     let secs = start.elapsed().as_secs_f64();
     anyhow::ensure!(status.success(), "synseek {} failed ({status})", args.join(" "));
-    let kb = std::fs::read_to_string(&peak)?.trim().parse()?;
-    let _ = std::fs::remove_file(&peak);
+    let kb = std::fs::read_to_string(peak.path())?.trim().parse()?;
     Ok((secs, kb))
+}
+
+/// [`Interrupted`](crate::simulation::interrupt::Interrupted) once a signal asked to stop: a
+/// benchmark cut short measures runs that stopped at once, whose figures are worthless, so it
+/// stops at the next measurement and writes nothing.
+fn stop_if_asked() -> Result<()> {
+    if crate::simulation::interrupt::requested() {
+        return Err(crate::simulation::interrupt::Interrupted("the benchmark was stopped before its end, so nothing was written".into()).into());
+    }
+    Ok(())
 }
 
 /// How cost grows with the work: one run against its horizon, Monte Carlo against the number of
@@ -74,6 +81,7 @@ fn growth(repeats: usize, dir: &std::path::Path) -> Result<String> {
     };
     let mut base = None;
     for k in [1.0, 2.0, 4.0] {
+        stop_if_asked()?;
         let p = scenario::prepare(scenario::load(Some("circle"), None, &[format!("t_end={}", 25.0 * k)])?)?;
         let (secs, _) = one.install(|| fastest(repeats, || p.run(Law::Hybrid)));
         rows("one circle run (hybrid, 1 thread)", &format!("t_end = {} s", 25.0 * k), k, secs, &mut base);
@@ -83,6 +91,7 @@ fn growth(repeats: usize, dir: &std::path::Path) -> Result<String> {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
         let mut base = None;
         for n in [250, 500, 1000, 2000] {
+            stop_if_asked()?;
             let (secs, _) = pool.install(|| fastest(repeats, || crate::app::sweep::monte_carlo::monte_carlo(&circle, n, crate::app::sweep::monte_carlo::Shard::WHOLE, &|| ())));
             rows(&format!("Monte Carlo, circle, hybrid + nonhybrid, {threads} thread(s)"), &format!("{n} runs"), n as f64 / 250.0, secs, &mut base);
         }
@@ -90,6 +99,7 @@ fn growth(repeats: usize, dir: &std::path::Path) -> Result<String> {
     let circle_all = scenario::load(Some("circle"), None, &["controllers=[\"hybrid\", \"averaged\"]".to_string()])?;
     let mut base = None;
     for f in EPS_FACTORS {
+        stop_if_asked()?;
         let (secs, _) = one.install(|| fastest(repeats, || crate::app::sweep::eps::eps_sweep(&circle_all, &[f])));
         rows("eps-sweep, circle, one factor (1 thread)", &format!("f = {f}"), 1.0 / (f * f), secs, &mut base);
     }
@@ -123,14 +133,18 @@ pub fn bench(repeats: usize) -> Result<String> {
     for name in scenario::builtin_names() {
         let p = scenario::prepare(scenario::load(Some(name), None, &[])?)?;
         for &law in &p.config.controllers {
+            stop_if_asked()?;
             let (secs, out) = pool.install(|| fastest(repeats, || p.run(law)));
             md += &format!("| {name} | {law} | {} | {:.2} | {:.2e} |\n", out.trace.steps, secs * 1e3, out.trace.steps as f64 / secs);
         }
     }
 
+    stop_if_asked()?;
     md += &lanes(repeats)?;
+    stop_if_asked()?;
 
-    let dir = tempfile_dir()?;
+    let guard = tempfile_dir()?;
+    let dir = guard.path().to_path_buf();
     let args = |record: bool| RunRequest { record, ..RunRequest::new(Selection::builtin("all"), dir.clone()) };
     // The goal's measure: the median of five of each, taken in turns so that the machine's drift
     // falls on both.
@@ -154,8 +168,10 @@ pub fn bench(repeats: usize) -> Result<String> {
         "\nGoals ({cores} cores):\n\n| task | measured | goal |\n|---|---|---|\n| `synseek run all` (every built-in scenario, recordings written; a fresh process) | {child_secs:.2} s | <= 1 s |\n| Monte Carlo, 1000 circle states, hybrid and nonhybrid | {mc:.2} s | <= 1.0 s |\n| circle eps-sweep, factors 1 to 1/8 | {eps:.2} s | <= 3 s |\n| peak memory of `run all` | {:.0} MB | <= 200 MB |\n",
         peak_kb as f64 / 1024.0
     );
+    stop_if_asked()?;
     md += &growth(repeats, &dir)?;
-    let _ = std::fs::remove_dir_all(&dir);
+    stop_if_asked()?;
+    drop(guard);
     Ok(md)
 }
 
@@ -172,6 +188,7 @@ fn lanes(repeats: usize) -> Result<String> {
         auto.isa.name()
     );
     for name in ["circle", "sphere", "so3", "holonomic", "nonholonomic"] {
+        stop_if_asked()?;
         let loaded = scenario::load(Some(name), None, &[])?;
         let laws: Vec<String> = loaded.config.controllers.iter().filter(|l| l.is_oscillatory()).map(|l| format!("\"{}\"", l.name())).collect();
         let source = scenario::load(Some(name), None, &[format!("controllers=[{}]", laws.join(", "))])?;
@@ -197,6 +214,7 @@ fn lanes(repeats: usize) -> Result<String> {
     let sweep = |lanes: LaneChoice| one.install(|| fastest(repeats.min(2), || crate::app::sweep::eps_seeds::eps_sweep_seeds_in(&circle, &EPS_FACTORS, &seeds, lanes, &|| ())));
     let (alone, a) = sweep(LaneChoice::scalar());
     let (together, b) = sweep(auto);
+    stop_if_asked()?;
     if a? != b? {
         anyhow::bail!("the eps-sweep over seeds differs in lanes from its runs alone");
     }
@@ -209,6 +227,7 @@ fn lanes(repeats: usize) -> Result<String> {
     let noise = |lanes: LaneChoice| one.install(|| fastest(repeats.min(2), || crate::app::sweep::noise::noise_sweep_in(&circle, &request, lanes, &|| ())));
     let (alone, a) = noise(LaneChoice::scalar());
     let (together, b) = noise(auto);
+    stop_if_asked()?;
     if a?.0 != b?.0 {
         anyhow::bail!("the noise sweep differs in lanes from its runs alone");
     }
@@ -280,8 +299,9 @@ fn sincos_floor(circle: &crate::simulation::scenario::Source, repeats: usize) ->
     ))
 }
 
-fn tempfile_dir() -> Result<std::path::PathBuf> {
-    let dir = std::env::temp_dir().join(format!("synseek-bench-{}", std::process::id()));
-    std::fs::create_dir_all(&dir)?;
+/// The benchmark's scratch folder, removed when dropped (and by a second signal).
+fn tempfile_dir() -> Result<crate::simulation::interrupt::TemporaryFile> {
+    let dir = crate::simulation::interrupt::TemporaryFile::new(std::env::temp_dir().join(format!("synseek-bench-{}", std::process::id())));
+    std::fs::create_dir_all(dir.path())?;
     Ok(dir)
 }

@@ -32,6 +32,10 @@ pub fn fastest<T>(repeats: usize, mut f: impl FnMut() -> T) -> (f64, T) {
         let out = f();
         best = best.min(start.elapsed().as_secs_f64());
         last = Some(out);
+        // Repeating runs that a signal stops at once would only take time.
+        if crate::simulation::interrupt::requested() {
+            break;
+        }
     }
     (best, last.expect("at least one repeat"))
 }
