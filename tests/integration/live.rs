@@ -133,7 +133,8 @@ fn run_connect_streams_every_row_of_every_run_while_it_proceeds() {
     });
     assert_eq!(received.recordings.len(), 1, "{:?}", received.recordings);
     let first = received.recordings.first().unwrap().clone();
-    assert!(first.starts_with("circle-seed-1-live-"), "the file's id, then the stream's own: {first}");
+    let file_id = crate::prepared("circle", &[sets[0], sets[1], "controllers=[\"hybrid\", \"averaged\"]"]).record_options().recording_id("circle");
+    assert!(first.starts_with(&format!("{file_id}-live-")), "the file's id ({file_id}), then the stream's own: {first}");
     assert!(received.blueprints > 0, "the layout is sent");
     for e in ["/world/S1", "/world/target", "/hybrid/path", "/hybrid/point", "/hybrid/theta", "/hybrid/events", "/averaged/q"] {
         assert!(received.entities.contains(e), "{e} missing: {:?}", received.entities);
@@ -153,7 +154,7 @@ fn run_connect_streams_every_row_of_every_run_while_it_proceeds() {
         .unwrap();
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     drain(&rx, &mut received, |r| r.recordings.len() == 2);
-    assert!(received.recordings.iter().all(|id| id.starts_with("circle-seed-1-live-")), "{:?}", received.recordings);
+    assert!(received.recordings.iter().all(|id| id.starts_with("circle-seed-1-") && id.contains("-live-")), "{:?}", received.recordings);
 }
 
 /// A running viewer is required: without one, `--connect` fails before any run, and a URL that is
@@ -192,7 +193,7 @@ fn serve_serves_the_runs_to_a_viewer_that_connects_later_until_interrupted() {
     let mut received = Received::default();
     drain(&rx, &mut received, |r| expected.iter().all(|(e, n)| r.rows.get(e) == Some(n)) && laws.iter().all(|l| r.entities.contains(&format!("/{l}/termination"))));
     assert!(received.blueprints > 0);
-    assert!(received.entities.contains("/world/S1"));
+    assert!(received.entities.contains("/world/S1"), "{:?}", received.entities);
 
     let (code, err) = crate::interrupt_and_wait(child);
     assert_eq!(code, Some(0), "{err}");

@@ -31,12 +31,10 @@ pub fn live_recording_id(scenario: &str, options: &RecordOptions) -> String {
     format!("{}-live-{session}-{}", options.recording_id(scenario), std::process::id())
 }
 
-/// A builder for the live recording of `scenario`: the file's application id, a recording id of
-/// its own ([`live_recording_id`]), and the layout for
-/// `controllers` (runs measure a clearance if `obstacle`), sent first so the viewer opens on it.
-pub fn live_builder(scenario: &str, scene: &Scene, controllers: &[&str], obstacle: bool, options: &RecordOptions) -> Result<RecordingStreamBuilder> {
-    let app = rerun::ApplicationId::try_new(options.application_id.as_str())
-        .map_err(|e| anyhow::anyhow!("application id {:?}: {e}", options.application_id))?;
+/// A builder for the live recording of `scenario` (the file's application id, a recording id of
+/// its own, [`live_recording_id`]), and the layout for `controllers` (runs measure a clearance if
+/// `obstacle`), to send first (`send_layout`) once the stream has its sink, so the viewer opens on it.
+pub fn live_builder(scenario: &str, scene: &Scene, controllers: &[&str], obstacle: bool, options: &RecordOptions) -> Result<(RecordingStreamBuilder, super::Layout)> {
     // The layout only needs the runs' names and whether they have a clearance.
     let stubs: Vec<Trace> = controllers
         .iter()
@@ -46,10 +44,14 @@ pub fn live_builder(scenario: &str, scene: &Scene, controllers: &[&str], obstacl
             t
         })
         .collect();
-    Ok(RecordingStreamBuilder::new(app)
-        .recording_id(live_recording_id(scenario, options))
-        .enabled(true) // streaming was asked for: ignore the RERUN environment variable
-        .with_blueprint(super::layout(scene, &stubs, None)))
+    let mut ids = options.ids(scenario);
+    ids.recording = live_recording_id(scenario, options);
+    let mut builder = ids.builder()?.enabled(true); // streaming was asked for: ignore the RERUN environment variable
+    if let Some(name) = &options.name {
+        // The builder's own properties chunk (sent first) carries the name.
+        builder = builder.recording_name(format!("{name} (live)")).send_properties(true);
+    }
+    Ok((builder, super::run_layout(scene, &stubs, None)))
 }
 
 /// One scenario's live recording.
@@ -57,13 +59,59 @@ pub struct LiveRecording {
     rec: RecordingStream,
     scene: Scene,
     scenario: String,
+    /// How its delivery stands (shared with its sink, see `live::Delivery`).
+    state: std::sync::Arc<DeliveryState>,
+    /// Set once [`Self::finish`] has delivered everything.
+    delivered: std::sync::atomic::AtomicBool,
+}
+
+/// How a live stream's delivery stands, shared by the stream and its sink.
+#[derive(Debug, Default)]
+pub struct DeliveryState {
+    /// Set when the stream could not be delivered in time (or a signal came, or it closed
+    /// undelivered): its sink then lets what is left go instead of waiting for it.
+    pub gave_up: std::sync::atomic::AtomicBool,
+    /// Set by a sink that delivers in the background (`live::Delivery`), which
+    /// [`LiveRecording::finish`] then waits for: whether a flush went through, and whether the
+    /// viewer confirmed the stream when it was closed.
+    pub background: std::sync::atomic::AtomicBool,
+    /// A flush went through.
+    pub flushed: std::sync::atomic::AtomicBool,
+    /// The stream was closed and the viewer confirmed it.
+    pub confirmed: std::sync::atomic::AtomicBool,
+    /// Until when closing may wait for the viewer's confirmation.
+    pub deadline: std::sync::Mutex<Option<std::time::Instant>>,
+}
+
+impl DeliveryState {
+    /// Whether waiting for the viewer must stop: given up, a signal, or past the deadline.
+    pub fn stop_waiting(&self) -> bool {
+        self.gave_up.load(std::sync::atomic::Ordering::SeqCst)
+            || crate::simulation::interrupt::requested()
+            || self.deadline.lock().unwrap_or_else(|e| e.into_inner()).is_some_and(|d| std::time::Instant::now() >= d)
+    }
+}
+
+impl Drop for LiveRecording {
+    /// A stream closed without its end delivered (an error on the way, a signal) does not wait
+    /// for a viewer that may not be there: its sink lets what is left go.
+    fn drop(&mut self) {
+        if !self.delivered.load(std::sync::atomic::Ordering::SeqCst) {
+            self.state.gave_up.store(true, std::sync::atomic::Ordering::SeqCst);
+        }
+    }
 }
 
 impl LiveRecording {
     /// Starts on `rec` (made from [`live_builder`]): logs the scene.
     pub fn start(rec: RecordingStream, scenario: &str, scene: &Scene) -> Result<Self> {
+        Self::start_giving_up(rec, scenario, scene, Default::default())
+    }
+
+    /// [`Self::start`] with the delivery `state` its sink shares.
+    pub fn start_giving_up(rec: RecordingStream, scenario: &str, scene: &Scene, state: std::sync::Arc<DeliveryState>) -> Result<Self> {
         log_world(&rec, scene, std::iter::empty())?;
-        Ok(LiveRecording { rec, scene: scene.clone(), scenario: scenario.to_string() })
+        Ok(LiveRecording { rec, scene: scene.clone(), scenario: scenario.to_string(), state, delivered: Default::default() })
     }
 
     /// A run to feed.
@@ -72,10 +120,40 @@ impl LiveRecording {
     }
 
     /// Frames the scene around every finished run (their `positions`, for 2D views), and waits up
-    /// to `timeout` for everything to leave: a viewer that went away is an error here.
+    /// to `timeout` for everything to leave: a viewer that went away (or one that never answers)
+    /// is an error here. The wait is in slices, between which a signal ends it.
     pub fn finish<'a>(&self, positions: impl Iterator<Item = &'a [f32; 3]>, timeout: Duration) -> Result<()> {
+        use std::sync::atomic::Ordering;
         log_world(&self.rec, &self.scene, positions)?;
-        self.rec.flush_with_timeout(timeout).with_context(|| format!("scenario {}: the live stream was not delivered", self.scenario))
+        let deadline = std::time::Instant::now().checked_add(timeout);
+        *self.state.deadline.lock().unwrap_or_else(|e| e.into_inner()) = deadline;
+        let failed = |state: &DeliveryState, what: &str| {
+            state.gave_up.store(true, Ordering::SeqCst);
+            let why = if crate::simulation::interrupt::requested() { format!("stopped by a signal before it was {what}") } else { format!("not {what} within {} s", timeout.as_secs()) };
+            anyhow::anyhow!("scenario {}: the live stream was {why}", self.scenario)
+        };
+        if !self.state.background.load(Ordering::SeqCst) {
+            // A sink of this process (a file, the server's stream): one flush, as long as asked.
+            self.rec.flush_with_timeout(timeout).with_context(|| format!("scenario {}: the live stream was not delivered", self.scenario))?;
+            self.delivered.store(true, Ordering::SeqCst);
+            return Ok(());
+        }
+        // One flush: a sink that delivers in the background says when it went through.
+        let flushed = self.rec.flush_with_timeout(Duration::from_millis(250)).is_ok();
+        while !flushed && !self.state.flushed.load(Ordering::SeqCst) {
+            if self.state.stop_waiting() {
+                return Err(failed(&self.state, "delivered"));
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        // Sent is not received: the viewer confirms the stream when it is closed (until the
+        // deadline; the sink is swapped for a buffer).
+        self.rec.disconnect();
+        if !self.state.confirmed.load(Ordering::SeqCst) {
+            return Err(failed(&self.state, "confirmed by the viewer"));
+        }
+        self.delivered.store(true, Ordering::SeqCst);
+        Ok(())
     }
 }
 
@@ -122,7 +200,9 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("live.rrd");
         let full = arc_trace("hybrid", 100, 0.0, 1.0);
-        let rec = live_builder("circle", &circle_scene(), &["hybrid"], false, &RecordOptions::default()).unwrap().save(&path).unwrap();
+        let (builder, layout) = live_builder("circle", &circle_scene(), &["hybrid"], false, &RecordOptions::default()).unwrap();
+        let rec = builder.save(&path).unwrap();
+        super::super::send_layout(&rec, layout).unwrap();
         let live = LiveRecording::start(rec, "circle", &circle_scene()).unwrap();
         let mut run = live.run();
         for n in [1, 7, 7, 40, 99] {
