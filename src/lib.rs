@@ -69,6 +69,9 @@
 //! crate's `examples/` folder holds complete programs.
 #![warn(missing_docs)]
 
+/// synseek's version (the crate's), as `--version` and the Python front say it.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
 pub mod app;
 #[cfg(feature = "cli")]
 pub mod cli;

@@ -124,6 +124,7 @@ impl ScenarioArgs {
             seed: self.seed,
             t_end: self.t_end,
             controllers: self.controllers.clone(),
+            stop: None,
         }
     }
 }
@@ -198,9 +199,13 @@ pub struct ServeCommand {
     /// Port of the page, the API and the web viewer (with --web).
     #[arg(long = "web-port", default_value_t = crate::io::record::DEFAULT_WEB_PORT)]
     pub web_port: u16,
-    /// Token that the page and every API call must present (at least 16 letters, digits or - . _ ~).
-    #[arg(long)]
+    /// Token that the page and every API call must present (at least 16 letters, digits or - . _ ~);
+    /// other users of the machine see it in `ps`: prefer --token-file or SYNSEEK_TOKEN.
+    #[arg(long, conflicts_with = "token_file")]
     pub token: Option<String>,
+    /// A file whose first line is the token (default: the environment variable SYNSEEK_TOKEN, if set).
+    #[arg(long = "token-file", value_name = "FILE")]
+    pub token_file: Option<PathBuf>,
     /// Folder of the runs' folders (each run's recording, summary and arcs), kept across restarts.
     #[arg(long, default_value = "recordings/served")]
     pub out: PathBuf,
@@ -216,21 +221,48 @@ pub struct ServeCommand {
     /// Largest request body in bytes (a longer one is refused with 413).
     #[arg(long = "body-limit", default_value_t = 1 << 20)]
     pub body_limit: usize,
+    /// Most samples one run may record, over its controllers (t_end × samples_per_second each); a
+    /// run asking for more is refused with 400.
+    #[arg(long = "max-samples", default_value_t = crate::app::serve::runs::Limits::defaults().samples)]
+    pub max_samples: usize,
+    /// Most solver steps one run may take, over its controllers; a run asking for more is refused.
+    #[arg(long = "max-steps", default_value_t = crate::app::serve::runs::Limits::defaults().steps)]
+    pub max_steps: u64,
+    /// Bytes of finished runs the gRPC stream keeps for viewers that connect later (the oldest
+    /// runs leave it whole).
+    #[arg(long = "stream-memory", default_value_t = crate::app::serve::runs::Limits::defaults().stream)]
+    pub stream_memory: usize,
 }
 
 impl ServeCommand {
-    /// The library's request.
-    pub fn request(&self, registry: &Registry) -> ServeRequest {
+    /// The library's request (the token from --token, --token-file or SYNSEEK_TOKEN).
+    pub fn request(&self, registry: &Registry) -> Result<ServeRequest, InputError> {
         let defaults = crate::app::serve::runs::Limits::defaults();
-        ServeRequest {
+        let token = match (&self.token, &self.token_file) {
+            (Some(t), _) => Some(t.clone()),
+            (None, Some(file)) => {
+                let text = std::fs::read_to_string(file).map_err(|e| InputError::new("--token-file", format!("cannot read {}: {e}", file.display())))?;
+                Some(text.lines().next().unwrap_or("").trim().to_string())
+            }
+            (None, None) => std::env::var(crate::app::serve::auth::TOKEN_VARIABLE).ok().filter(|t| !t.is_empty()),
+        };
+        Ok(ServeRequest {
             selection: self.scenario.selection(registry),
             bind: self.bind.clone(),
             port: self.port,
             web: self.web.then_some(self.web_port),
-            token: self.token.clone(),
+            token,
             out: self.out.clone(),
-            limits: crate::app::serve::runs::Limits { jobs: self.jobs.unwrap_or(defaults.jobs), queue: self.queue, keep: self.keep, body: self.body_limit },
-        }
+            limits: crate::app::serve::runs::Limits {
+                jobs: self.jobs.unwrap_or(defaults.jobs),
+                queue: self.queue,
+                keep: self.keep,
+                body: self.body_limit,
+                samples: self.max_samples,
+                steps: self.max_steps,
+                stream: self.stream_memory,
+            },
+        })
     }
 }
 

@@ -17,16 +17,17 @@ const BIN: &str = env!("CARGO_BIN_EXE_synseek");
 use crate::free_port;
 
 /// A server on free loopback ports, stopped (SIGINT) when dropped.
-struct Server {
-    child: Option<Child>,
-    web: u16,
-    said: String,
+pub struct Server {
+    pub child: Option<Child>,
+    pub web: u16,
+    pub grpc: u16,
+    pub said: String,
 }
 
 impl Server {
-    fn start(out: &Path, extra: &[&str]) -> Server {
+    pub fn start(out: &Path, extra: &[&str]) -> Server {
         let (grpc, web) = (free_port(), free_port());
-        let mut child = Command::new(BIN)
+        let mut child = Command::new(crate::bin())
             .args(["serve", "--web", "--port", &grpc.to_string(), "--web-port", &web.to_string()])
             .arg("--out")
             .arg(out)
@@ -44,28 +45,28 @@ impl Server {
             }
         }
         std::thread::spawn(move || for _ in lines {});
-        Server { child: Some(child), web, said }
+        Server { child: Some(child), web, grpc, said }
     }
 
-    fn call(&self, method: &str, path: &str, headers: &[(&str, &str)], body: &[u8]) -> (u16, Vec<(String, String)>, Vec<u8>) {
+    pub fn call(&self, method: &str, path: &str, headers: &[(&str, &str)], body: &[u8]) -> (u16, Vec<(String, String)>, Vec<u8>) {
         http(self.web, method, path, headers, body)
     }
 
-    fn json(&self, method: &str, path: &str, body: Option<Value>) -> (u16, Value) {
+    pub fn json(&self, method: &str, path: &str, body: Option<Value>) -> (u16, Value) {
         let bytes = body.map(|b| b.to_string().into_bytes()).unwrap_or_default();
         let (status, _, body) = self.call(method, path, &[("Content-Type", "application/json")], &bytes);
         (status, serde_json::from_slice(&body).unwrap_or_else(|e| panic!("{method} {path}: not JSON ({e}): {}", String::from_utf8_lossy(&body))))
     }
 
     /// Submits a run and returns its id.
-    fn submit(&self, body: Value) -> String {
+    pub fn submit(&self, body: Value) -> String {
         let (status, run) = self.json("POST", "/api/runs", Some(body.clone()));
         assert_eq!(status, 202, "{body}: {run}");
         run["id"].as_str().unwrap().to_string()
     }
 
     /// Polls a run until `done(status)`.
-    fn wait(&self, id: &str, until: impl Fn(&str) -> bool) -> Value {
+    pub fn wait(&self, id: &str, until: impl Fn(&str) -> bool) -> Value {
         let start = Instant::now();
         loop {
             let (code, run) = self.json("GET", &format!("/api/runs/{id}"), None);
@@ -79,7 +80,7 @@ impl Server {
     }
 
     /// SIGINT, then the exit code and standard error.
-    fn stop(mut self) -> (Option<i32>, String) {
+    pub fn stop(mut self) -> (Option<i32>, String) {
         crate::interrupt_and_wait(self.child.take().unwrap())
     }
 }
@@ -115,7 +116,7 @@ pub fn http(port: u16, method: &str, path: &str, headers: &[(&str, &str)], body:
     (status, headers, all[split + 4..].to_vec())
 }
 
-fn header<'a>(headers: &'a [(String, String)], name: &str) -> Option<&'a str> {
+pub fn header<'a>(headers: &'a [(String, String)], name: &str) -> Option<&'a str> {
     headers.iter().find(|(k, _)| k == name).map(|(_, v)| v.as_str())
 }
 
@@ -255,14 +256,15 @@ fn bad_input_is_a_400_with_the_cli_s_message_and_nothing_runs() {
     assert_eq!(code, 400, "malformed JSON");
     let (_, list) = server.json("GET", "/api/runs", None);
     assert_eq!(list["runs"], json!([]), "nothing ran");
-    assert!(out.path().read_dir().unwrap().all(|e| e.unwrap().file_name() == "cli"), "no run folder was made");
+    assert!(out.path().read_dir().unwrap().all(|e| { let n = e.unwrap().file_name(); n == "cli" || n == ".synseek-serve.lock" }), "no run folder was made");
     drop(server);
 }
 
 #[test]
 fn a_cancelled_run_ends_cancelled_with_whole_files_and_a_full_queue_answers_429() {
     let out = tempfile::tempdir().unwrap();
-    let server = Server::start(out.path(), &["--jobs", "1", "--queue", "1"]);
+    // Limits raised for a run long enough to cancel mid-way.
+    let server = Server::start(out.path(), &["--jobs", "1", "--queue", "1", "--max-samples", "5000000", "--max-steps", "1000000000"]);
     // Long enough to be cancelled mid-way (the circle runs about 5,000 simulated seconds per second).
     let long = json!({"scenario": "circle", "t_end": 100000, "controllers": ["hybrid"]});
     let running = server.submit(long.clone());
@@ -312,7 +314,7 @@ fn a_cancelled_run_ends_cancelled_with_whole_files_and_a_full_queue_answers_429(
 #[test]
 fn sigterm_cancels_what_runs_writes_it_and_exits_130() {
     let out = tempfile::tempdir().unwrap();
-    let mut server = Server::start(out.path(), &["--jobs", "1"]);
+    let mut server = Server::start(out.path(), &["--jobs", "1", "--max-samples", "5000000", "--max-steps", "1000000000"]);
     let id = server.submit(json!({"scenario": "circle", "t_end": 100000, "controllers": ["hybrid"]}));
     let queued = server.submit(json!({"scenario": "circle", "t_end": 1, "controllers": ["hybrid"]}));
     server.wait(&id, |s| s == "running");
@@ -347,7 +349,7 @@ fn beyond_loopback_every_call_needs_the_token_and_the_page_sets_its_cookie() {
     let token = "0123456789abcdef-token";
     let server = Server::start(out.path(), &["--bind", "0.0.0.0", "--token", token]);
     assert!(server.said.contains(&format!("/?token={token} in a browser")), "{}", server.said);
-    for path in ["/", "/api/server", "/api/runs", "/viewer/", "/api/openapi.json"] {
+    for path in ["/", "/api/server", "/api/runs", "/api/openapi.json"] {
         let (code, headers, _) = server.call("GET", path, &[], b"");
         assert_eq!(code, 401, "{path}");
         assert_eq!(header(&headers, "www-authenticate"), Some("Bearer"));
@@ -359,7 +361,10 @@ fn beyond_loopback_every_call_needs_the_token_and_the_page_sets_its_cookie() {
     let (code, headers, _) = server.call("GET", &format!("/?token={token}"), &[], b"");
     assert_eq!(code, 200);
     let cookie = header(&headers, "set-cookie").unwrap().split(';').next().unwrap().to_string();
-    assert_eq!(cookie, format!("synseek_token={token}"));
+    assert_eq!(cookie, format!("synseek_token_{}={token}", server.web), "the cookie is named for the port");
+    // Rerun's web viewer is public (its files are Rerun's, its stream needs no token), so that the
+    // page can embed it from another name for the host, in a process of its own.
+    assert_eq!(server.call("GET", "/viewer/", &[], b"").0, 200);
     assert!(header(&headers, "set-cookie").unwrap().contains("HttpOnly"));
     let (code, _, _) = server.call("GET", "/api/runs", &[("Cookie", &cookie)], b"");
     assert_eq!(code, 200, "the page's own requests carry the cookie");

@@ -19,7 +19,7 @@ fn get(port: u16, path: &str) -> (u16, Vec<u8>) {
 fn serve_web_prints_the_viewer_url_and_serves_the_viewer_from_the_binary() {
     let (grpc, web) = (free_port(), free_port());
     let (child, said, _out) = crate::serve_until_done(&["circle", "--t-end", "2", "--web", "--port", &grpc.to_string(), "--web-port", &web.to_string()]);
-    let url = format!("http://127.0.0.1:{web}/viewer/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A{grpc}%2Fproxy");
+    let url = format!("http://127.0.0.1:{web}/viewer/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A{grpc}%2Fproxy&manifest_url=%2Fviewer%2Fexamples_manifest.json");
     assert!(said.contains(&format!("web viewer: open {url} in a browser")), "{said}");
     assert!(said.contains(&format!("control page: open http://127.0.0.1:{web}/ in a browser")), "{said}");
 

@@ -5,8 +5,16 @@
 
 use subtle::ConstantTimeEq as _;
 
-/// The cookie that carries the token after the page was opened with it.
-pub const COOKIE: &str = "synseek_token";
+/// The cookie that carries the token after the page was opened with it, for the server on
+/// `port`: each port a cookie of its own, since a browser sends a host's cookies to all its ports
+/// (one server's page would otherwise overwrite, and so log out, another's).
+pub fn cookie_name(port: u16) -> String {
+    format!("synseek_token_{port}")
+}
+
+/// The token from the environment variable of this name, if `--token` is not given: a token on
+/// the command line is visible to every user of the machine (`ps`).
+pub const TOKEN_VARIABLE: &str = "SYNSEEK_TOKEN";
 
 /// A fresh token: 24 random bytes from the operating system, as 48 hex digits.
 pub fn generate() -> anyhow::Result<String> {
@@ -39,13 +47,24 @@ pub fn query_token(query: Option<&str>) -> Option<&str> {
     query?.split('&').find_map(|kv| kv.strip_prefix("token="))
 }
 
-/// Whether the request presents `token` in any of the three places.
-pub fn allows(token: &str, presented: &Presented) -> bool {
-    let matches = |given: &str| bool::from(given.as_bytes().ct_eq(token.as_bytes()));
-    let header = presented.authorization.and_then(|h| h.strip_prefix("Bearer ")).map(str::trim);
-    let cookie = presented.cookie.and_then(|c| c.split(';').map(str::trim).find_map(|kv| kv.strip_prefix(COOKIE).and_then(|v| v.strip_prefix('='))));
+/// Whether `given` is `token`, compared in constant time.
+pub fn same(token: &str, given: &str) -> bool {
+    bool::from(given.as_bytes().ct_eq(token.as_bytes()))
+}
+
+/// The credentials of an `Authorization: Bearer TOKEN` header (the scheme in any case, as
+/// RFC 7235 has it).
+fn bearer(header: &str) -> Option<&str> {
+    let (scheme, rest) = header.trim().split_once(char::is_whitespace)?;
+    scheme.eq_ignore_ascii_case("bearer").then(|| rest.trim())
+}
+
+/// Whether the request presents `token` in any of the three places (the cookie named `cookie`).
+pub fn allows(token: &str, cookie: &str, presented: &Presented) -> bool {
+    let header = presented.authorization.and_then(bearer);
+    let from_cookie = presented.cookie.and_then(|c| c.split(';').map(str::trim).find_map(|kv| kv.strip_prefix(cookie).and_then(|v| v.strip_prefix('='))));
     // Every place is compared (no early return), so the time does not say which one matched.
-    let found = [header, query_token(presented.query), cookie].into_iter().flatten().fold(false, |any, given| matches(given) | any);
+    let found = [header, query_token(presented.query), from_cookie].into_iter().flatten().fold(false, |any, given| same(token, given) | any);
     found
 }
 
@@ -58,18 +77,22 @@ mod tests {
         let t = generate().unwrap();
         assert_eq!(t.len(), 48);
         assert_ne!(t, generate().unwrap());
+        let name = cookie_name(9090);
         let auth = format!("Bearer {t}");
+        let lower = format!("bearer {t}");
         let query = format!("a=1&token={t}");
-        let cookie = format!("x=1; {COOKIE}={t}");
-        assert!(allows(&t, &Presented { authorization: Some(&auth), ..Default::default() }));
-        assert!(allows(&t, &Presented { query: Some(&query), ..Default::default() }));
-        assert!(allows(&t, &Presented { cookie: Some(&cookie), ..Default::default() }));
-        assert!(!allows(&t, &Presented::default()));
+        let cookie = format!("x=1; {name}={t}");
+        assert!(allows(&t, &name, &Presented { authorization: Some(&auth), ..Default::default() }));
+        assert!(allows(&t, &name, &Presented { authorization: Some(&lower), ..Default::default() }), "the scheme in lower case");
+        assert!(allows(&t, &name, &Presented { query: Some(&query), ..Default::default() }));
+        assert!(allows(&t, &name, &Presented { cookie: Some(&cookie), ..Default::default() }));
+        assert!(!allows(&t, &cookie_name(9091), &Presented { cookie: Some(&cookie), ..Default::default() }), "another port's cookie");
+        assert!(!allows(&t, &name, &Presented::default()));
         // The same but for its last digit (a token that ends in 0 gets a 1).
         let almost = format!("{}{}", &t[..47], if t.ends_with('0') { '1' } else { '0' });
         let wrong = format!("Bearer {almost}");
-        assert!(!allows(&t, &Presented { authorization: Some(&wrong), query: Some("token="), cookie: Some("synseek_token_x=1") }));
-        assert!(!allows(&t, &Presented { authorization: Some(&t), ..Default::default() }), "without `Bearer `");
+        assert!(!allows(&t, &name, &Presented { authorization: Some(&wrong), query: Some("token="), cookie: Some("synseek_token_x=1") }));
+        assert!(!allows(&t, &name, &Presented { authorization: Some(&t), ..Default::default() }), "without `Bearer `");
     }
 
     #[test]

@@ -13,16 +13,16 @@ pub mod catalogue;
 pub mod http;
 pub mod routes;
 pub mod runs;
+pub mod stream;
 pub mod submit;
 
 use std::io::Write as _;
-use std::net::{IpAddr, SocketAddr, TcpListener};
+use std::net::{IpAddr, SocketAddr};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
 
 use anyhow::{Context, Result};
-use rerun::grpc_server::GrpcServerSink;
 
 use crate::app::run::{Outcome, prepare_all};
 use crate::error::InputError;
@@ -72,50 +72,48 @@ pub fn serve(args: &ServeRequest) -> Result<Outcome> {
         return Err(InputError::new("scenarios", "name the scenarios to serve (see `synseek list`), or give --web to take runs from a browser or the HTTP API").into());
     }
     let prepared = if named { prepare_all(&args.selection)? } else { Vec::new() };
-    let addr = SocketAddr::new(ip, args.port);
-    // The gRPC server reports a failure to listen only to a log: try the address first.
-    drop(TcpListener::bind(addr).with_context(|| format!("cannot listen on {addr}"))?);
-    let http_addr = args.web.map(|port| SocketAddr::new(ip, port));
-    if let Some(a) = http_addr {
-        drop(TcpListener::bind(a).with_context(|| format!("cannot listen on {a}"))?);
+    for p in &prepared {
+        args.limits.check_cost(p)?;
     }
+    let addr = SocketAddr::new(ip, args.port);
     let token = match (&args.token, ip.is_loopback()) {
         (Some(t), _) => Some(t.clone()),
         (None, false) if args.web.is_some() => Some(auth::generate()?),
         (None, _) => None,
     };
-    let grpc = GrpcServerSink::new(&args.bind, args.port, rerun::ServerOptions {
-        // A viewer that connects late still gets every run, up to this memory; beyond it the
-        // oldest data leave the stream first (static data are never dropped). The files stay.
-        memory_limit: rerun::MemoryLimit::from_fraction_of_total(0.25),
-        ..Default::default()
-    })
-    .with_context(|| format!("cannot serve on {addr}"))?;
-    let sink = Sink::Server(Arc::new(grpc));
-    let runs = Runs::open(&args.out, args.limits, Some(sink.clone()))?;
+    // The folder first (a second server on it, or one that cannot be written, is refused before
+    // anything listens), then the ports.
+    let runs = Runs::open(&args.out, args.limits)?;
+    let stream = Arc::new(stream::Stream::start(addr, args.limits.stream as u64)?);
+    let runs = runs.with_sink(Sink::Server(stream.clone()));
+    let http_addr = args.web.map(|port| SocketAddr::new(ip, port));
     let workers = runs.start_workers();
     let shown = crate::io::record::shown(addr);
     let grpc_url = format!("rerun+http://{shown}/proxy");
     if let Some(warning) = crate::io::record::exposure_warning(ip, args.port) {
         eprintln!("{warning}");
     }
-    say(&format!("serving on {addr}: view the runs with `rerun --connect {grpc_url}`{}; stop with Ctrl-C\n", if ip.is_unspecified() { " (or this machine's address)" } else { "" }))?;
+    say(&format!("serving on {addr}: view the runs with `rerun --connect {grpc_url}`{}; stop with Ctrl-C\n", if ip.is_unspecified() { " (or this machine's address)" } else { "" }));
     let http = match http_addr {
         Some(a) => {
+            let viewer = Arc::new(re_web_viewer_server::WebViewerData::load(None).context("the web viewer's files")?);
             let api = routes::Api {
                 runs: runs.clone(),
                 registry: args.selection.registry.clone(),
                 catalogue: catalogue::catalogue(&args.selection.registry)?,
                 grpc_url: grpc_url.clone(),
                 token: token.clone(),
-                viewer: Arc::new(re_web_viewer_server::WebViewerData::load(None).context("the web viewer's files")?),
+                cookie: auth::cookie_name(a.port()),
+                allowed_hosts: routes::allowed_hosts(ip),
+                viewer_index: routes::patched_viewer_index(viewer.index_html()),
+                viewer,
             };
             let viewer = api.viewer_path();
             let server = http::HttpServer::start(a, Arc::new(api), args.limits.body)?;
             let page = crate::io::record::shown(a);
-            let query = token.as_ref().map(|t| format!("?token={t}")).unwrap_or_default();
-            say(&format!("control page: open http://{page}/{query} in a browser\n"))?;
-            say(&format!("web viewer: open http://{page}{viewer} in a browser\n"))?;
+            // The token in both URLs: opening either sets the page's cookie.
+            say(&format!("control page: open http://{page}/{} in a browser\n", token.as_ref().map(|t| format!("?token={t}")).unwrap_or_default()));
+            say(&format!("web viewer: open http://{page}{viewer}{} in a browser\n", token.as_ref().map(|t| format!("&token={t}")).unwrap_or_default()));
             Some(server)
         }
         None => None,
@@ -135,9 +133,9 @@ pub fn serve(args: &ServeRequest) -> Result<Outcome> {
             }
             printed += &(info.line() + "\n");
         }
-        say(&printed)?;
+        say(&printed);
         if ended.iter().all(|i| i.status.is_final()) && !interrupt::requested() {
-            say(&format!("all runs done; still serving on {addr} until Ctrl-C\n"))?;
+            say(&format!("all runs done; still serving on {addr} until Ctrl-C\n"));
         }
     }
     while !interrupt::requested() {
@@ -154,7 +152,7 @@ pub fn serve(args: &ServeRequest) -> Result<Outcome> {
     // A run that was only writing its files when the signal came ends done, not cut.
     let cut = running.iter().filter(|id| runs.get(id).is_ok_and(|i| i.status == runs::Status::Cancelled)).count();
     drop(runs);
-    drop(sink); // the last handle on the gRPC server: it shuts down
+    drop(stream);
     if cut + queued > 0 {
         return Err(Interrupted(format!(
             "{cut} running run(s) stopped and {queued} queued run(s) cancelled; what they computed is written under {}",
@@ -165,8 +163,19 @@ pub fn serve(args: &ServeRequest) -> Result<Outcome> {
     Ok(outcome)
 }
 
-/// Prints to standard output at once (a server's messages must not wait in a buffer).
-fn say(text: &str) -> Result<()> {
-    let mut out = std::io::stdout().lock();
-    out.write_all(text.as_bytes()).and_then(|_| out.flush()).context("cannot write to standard output")
+/// Prints to standard output at once (a server's messages must not wait in a buffer). A server
+/// whose standard output was closed (`serve ... | head -1`) goes on serving: it says so once on
+/// standard error, where its later messages go.
+fn say(text: &str) {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    static CLOSED: AtomicBool = AtomicBool::new(false);
+    if !CLOSED.load(Ordering::Relaxed) {
+        let mut out = std::io::stdout().lock();
+        if out.write_all(text.as_bytes()).and_then(|_| out.flush()).is_ok() {
+            return;
+        }
+        CLOSED.store(true, Ordering::Relaxed);
+        eprintln!("synseek: standard output was closed; the server goes on, and says what it has to say here");
+    }
+    eprint!("{text}");
 }

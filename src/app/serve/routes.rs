@@ -34,6 +34,14 @@ pub struct Request<'a> {
     pub cookie: Option<&'a str>,
     /// The `Content-Type` header.
     pub content_type: Option<&'a str>,
+    /// The `Host` header: the name the client used for the server (see [`Api::allowed_hosts`]).
+    pub host: Option<&'a str>,
+    /// The `Origin` header of a browser's request (see [`cross_origin`]).
+    pub origin: Option<&'a str>,
+    /// The `Sec-Fetch-Site` header of a browser's request.
+    pub fetch_site: Option<&'a str>,
+    /// The client's address.
+    pub peer: Option<std::net::SocketAddr>,
     /// The body (at most the body limit; the HTTP layer refuses longer ones).
     pub body: &'a [u8],
 }
@@ -93,8 +101,67 @@ pub struct Api {
     pub grpc_url: String,
     /// The token every request must present, if any.
     pub token: Option<String>,
+    /// The cookie that carries the token, named for the server's port (a second server on another
+    /// port of the host has a cookie of its own; browsers share cookies between the ports of a
+    /// host).
+    pub cookie: String,
+    /// The `Host` names the server answers to (`None`: any, for a server bound to every
+    /// interface, which the token guards). A server on loopback answers only to names of
+    /// loopback: a page on another site that a browser resolves to 127.0.0.1 (DNS rebinding)
+    /// presents its own name and is refused.
+    pub allowed_hosts: Option<Vec<String>>,
     /// Rerun's web viewer.
     pub viewer: Arc<re_web_viewer_server::WebViewerData>,
+    /// The viewer's page as served: without its fonts from the internet (its own fallback fonts
+    /// are used), pointed at an examples list of this server's (empty) instead of rerun.io's.
+    pub viewer_index: Vec<u8>,
+}
+
+/// The `Host` names a server bound to `bind` answers to (see [`Api::allowed_hosts`]): the names
+/// of loopback and its own address, with any port (the name is what a rebinding page cannot
+/// choose: its own).
+pub fn allowed_hosts(bind: std::net::IpAddr) -> Option<Vec<String>> {
+    if bind.is_unspecified() {
+        return None;
+    }
+    let mut names = vec!["localhost".to_string(), "127.0.0.1".to_string(), "[::1]".to_string()];
+    let own = match bind {
+        std::net::IpAddr::V6(v6) => format!("[{v6}]"),
+        v4 => v4.to_string(),
+    };
+    if !names.contains(&own) {
+        names.push(own);
+    }
+    Some(names)
+}
+
+/// The name of a `Host` header, without its port (`[::1]:9090` is `[::1]`).
+fn host_name(host: &str) -> &str {
+    match host.rsplit_once(':') {
+        Some((name, port)) if port.bytes().all(|b| b.is_ascii_digit()) && (!name.starts_with('[') || name.ends_with(']')) => name,
+        _ => host,
+    }
+}
+
+/// The viewer's `index.html` as this server serves it (see [`Api::viewer_index`]).
+pub fn patched_viewer_index(original: &[u8]) -> Vec<u8> {
+    let text = String::from_utf8_lossy(original);
+    let kept: Vec<&str> = text.lines().filter(|l| !(l.contains("fonts.googleapis.com") || l.contains("fonts.gstatic.com"))).collect();
+    let mut page = kept.join("\n");
+    // A stylesheet link spans lines: drop what is left of it.
+    page = page.replace("<link\n      rel=\"stylesheet\"\n    />", "");
+    page.into_bytes()
+}
+
+/// Whether a browser's request comes from another site: its `Origin` is not this server's own
+/// (`http://` and the `Host` it used), or the browser says so (`Sec-Fetch-Site: cross-site`).
+/// Writes from another site are refused whatever they carry (a cookie, say).
+pub fn cross_origin(rq: &Request) -> bool {
+    let foreign_origin = rq.origin.is_some_and(|o| match rq.host {
+        Some(host) => !o.eq_ignore_ascii_case(&format!("http://{host}")),
+        None => true,
+    });
+    foreign_origin || rq.fetch_site.is_some_and(|s| s.eq_ignore_ascii_case("cross-site"))
 }
 
 impl Api {
@@ -106,8 +173,22 @@ impl Api {
 
 /// Answers one request.
 pub fn handle(api: &Api, rq: &Request) -> Reply {
+    if let (Some(allowed), Some(host)) = (&api.allowed_hosts, rq.host)
+        && !allowed.iter().any(|a| a.eq_ignore_ascii_case(host_name(host)))
+    {
+        return Reply::error(403, format!("this server answers to {} only, not to Host {host:?} (a page of another site reaching it through DNS?)", allowed.join(", ")));
+    }
+    if matches!(rq.method, "POST" | "PUT" | "DELETE" | "PATCH") && cross_origin(rq) {
+        return Reply::error(403, "a write from a page of another site is refused (its Origin is not this server's)");
+    }
+    // Rerun's web viewer is public: its files are Rerun's own, and the stream it reads needs no
+    // token. So the page can embed it from another site's name for this host (its own process in
+    // the browser: a viewer that ingests a long stream does not block the page), where no cookie
+    // of this site is sent.
+    let public = rq.path == "/viewer" || rq.path.starts_with("/viewer/") || rq.path == "/signed-in" || rq.path == "/signed-out";
     if let Some(token) = &api.token
-        && !auth::allows(token, &auth::Presented { authorization: rq.authorization, query: rq.query, cookie: rq.cookie })
+        && !public
+        && !auth::allows(token, &api.cookie, &auth::Presented { authorization: rq.authorization, query: rq.query, cookie: rq.cookie })
     {
         return Reply::error(401, "this server needs its token: open the URL it printed (with ?token=...), or send `Authorization: Bearer TOKEN`")
             .with("WWW-Authenticate", "Bearer");
@@ -119,7 +200,7 @@ pub fn handle(api: &Api, rq: &Request) -> Reply {
             let to = format!("/viewer/{}", rq.query.map(|q| format!("?{q}")).unwrap_or_default());
             Reply { status: 308, content_type: "text/plain", headers: vec![("Location".into(), to)], body: Body::Bytes(Vec::new()) }
         }),
-        ["viewer", file] => only(rq, &["GET"], || viewer(api, file)),
+        ["viewer", file] => only(rq, &["GET"], || with_cookie(api, rq, viewer(api, file))),
         // The viewer asks for these two at the root.
         ["signed-in"] => only(rq, &["GET"], || viewer_file(api, "text/html", |v| v.signed_in_html())),
         ["signed-out"] => only(rq, &["GET"], || viewer_file(api, "text/html", |v| v.signed_out_html())),
@@ -127,12 +208,12 @@ pub fn handle(api: &Api, rq: &Request) -> Reply {
         ["api", "server"] => only(rq, &["GET"], || server_info(api)),
         ["api", "scenarios"] => only(rq, &["GET"], || Reply::json(200, &api.catalogue)),
         ["api", "runs"] => match rq.method {
-            "GET" => Reply::json(200, &json!({ "runs": api.runs.list() })),
+            "GET" | "HEAD" => list_runs(api, rq),
             "POST" => submit_run(api, rq),
             _ => not_allowed(&["GET", "POST"]),
         },
         ["api", "runs", id] => match rq.method {
-            "GET" => refused(api.runs.get(id).map(|info| Reply::json(200, &json!(info)))),
+            "GET" | "HEAD" => refused(api.runs.get(id).map(|info| Reply::json(200, &json!(info)))),
             "DELETE" => refused(api.runs.cancel(id).map(|info| Reply::json(202, &json!(info)))),
             _ => not_allowed(&["GET", "DELETE"]),
         },
@@ -147,6 +228,42 @@ pub fn handle(api: &Api, rq: &Request) -> Reply {
             }
         }),
         _ => Reply::error(404, format!("no such page or API path: {}", rq.path)),
+    }
+}
+
+/// `GET /api/runs`: the newest runs (`limit`, default 100, at most 1000; older ones with
+/// `before=<id>`), how many there are, and the version of the table; with `since=<version>`,
+/// only the runs that changed after that version (and those running), so that a page that polls
+/// each second gets what changed, not every run each time.
+fn list_runs(api: &Api, rq: &Request) -> Reply {
+    let param = |name: &str| rq.query.and_then(|q| q.split('&').find_map(|kv| kv.strip_prefix(name).and_then(|v| v.strip_prefix('='))));
+    let number = |name: &str| -> Result<Option<u64>, Reply> {
+        param(name).map(|v| v.parse::<u64>().map_err(|_| Reply::error(400, format!("bad input: {name}: must be a non-negative integer, got {v:?}")))).transpose()
+    };
+    let (since, limit) = match (number("since"), number("limit")) {
+        (Ok(s), Ok(l)) => (s, l.unwrap_or(100)),
+        (Err(r), _) | (_, Err(r)) => return r,
+    };
+    if !(1..=1000).contains(&limit) {
+        return Reply::error(400, format!("bad input: limit: must be in 1..=1000, got {limit}"));
+    }
+    let before = match param("before") {
+        None => None,
+        Some(id) => match super::runs::number_of(id) {
+            Some(n) => Some(n),
+            None => return Reply::error(400, format!("bad input: before: must be a run's id such as r000012, got {id:?}")),
+        },
+    };
+    match since {
+        Some(v) => {
+            let (runs, version) = api.runs.changed_since(v);
+            Reply::json(200, &json!({ "runs": runs, "version": version }))
+        }
+        None => {
+            let version = api.runs.version();
+            let (runs, total) = api.runs.page(before, limit as usize);
+            Reply::json(200, &json!({ "runs": runs, "total": total, "version": version }))
+        }
     }
 }
 
@@ -175,8 +292,15 @@ fn static_file(content_type: &'static str, bytes: &'static [u8]) -> Reply {
 /// the viewer's) carry from then on.
 fn page(api: &Api, rq: &Request) -> Reply {
     let reply = Reply { status: 200, content_type: "text/html; charset=utf-8", headers: vec![("Cache-Control".into(), "no-store".into())], body: Body::Static(PAGE.as_bytes()) };
+    with_cookie(api, rq, reply)
+}
+
+/// `reply` with the token's cookie set, if the request's query carries the server's token (only
+/// that: `handle` has checked it, and only a valid token, whose characters `auth::check_token`
+/// limits, is ever written into a header).
+fn with_cookie(api: &Api, rq: &Request, reply: Reply) -> Reply {
     match (&api.token, auth::query_token(rq.query)) {
-        (Some(_), Some(given)) => reply.with("Set-Cookie", format!("{}={given}; HttpOnly; SameSite=Strict; Path=/", auth::COOKIE)),
+        (Some(token), Some(given)) if auth::same(token, given) => reply.with("Set-Cookie", format!("{}={token}; HttpOnly; SameSite=Strict; Path=/", api.cookie)),
         _ => reply,
     }
 }
@@ -186,7 +310,10 @@ type Pick = fn(&re_web_viewer_server::WebViewerData) -> &[u8];
 
 fn viewer(api: &Api, file: &str) -> Reply {
     let (content_type, pick): (&'static str, Pick) = match file {
-        "" | "index.html" => ("text/html", |v| v.index_html()),
+        "" | "index.html" => return Reply { status: 200, content_type: "text/html", headers: Vec::new(), body: Body::Bytes(api.viewer_index.clone()) }.with("rerun-final-length", api.viewer_index.len().to_string()),
+        // The viewer asks for the examples it lists on its welcome screen (by default from
+        // rerun.io; the served page points it here): none.
+        "examples_manifest.json" => return static_file("application/json", b"[]"),
         "favicon.ico" => ("image/x-icon", |v| v.favicon()),
         "apple-touch-icon.png" => ("image/png", |v| v.apple_touch_icon()),
         "sw.js" => ("text/javascript", |v| v.sw_js()),
@@ -228,6 +355,7 @@ fn submit_run(api: &Api, rq: &Request) -> Reply {
     let prepared = submit::parse(rq.body).and_then(|spec| {
         let selection = submit::selection(&api.registry, &spec)?;
         let prepared = scenario::prepare(selection.load_one("run")?)?;
+        api.runs.limits().check_cost(&prepared)?;
         Ok((spec, prepared))
     });
     let (spec, prepared) = match prepared {
@@ -239,7 +367,11 @@ fn submit_run(api: &Api, rq: &Request) -> Reply {
         Ok(info) => Reply::json(202, &json!(info)).with("Location", info.urls.this.clone()),
         Err(e) => match e.downcast::<Refusal>() {
             Ok(r) => refused(Err(r)),
-            Err(e) => Reply::error(500, format!("the run could not be accepted: {}", crate::error::one_line(&e))),
+            Err(e) => match e.downcast::<InputError>() {
+                Ok(input) => bad_input(&input),
+                // The disk (or the folder) would not take the run's request: nothing was taken.
+                Err(e) => Reply::error(507, format!("the run could not be accepted, and was not: {}", crate::error::one_line(&e))),
+            },
         },
     }
 }

@@ -20,6 +20,7 @@ use crate::io::files::{create_dir, write_json};
 use crate::io::live::{DELIVERY_TIMEOUT, Sink, open_as, run_scenario_reporting};
 use crate::math::hybrid::Termination;
 use crate::simulation::interrupt::Stop;
+use crate::simulation::checks::num;
 use crate::simulation::scenario::Prepared;
 
 /// How much the server takes on.
@@ -33,21 +34,63 @@ pub struct Limits {
     pub keep: usize,
     /// Bytes of a request body; a longer one is refused (`413`).
     pub body: usize,
+    /// Samples a run may record, summed over its controllers (`t_end × samples_per_second` each):
+    /// what its recording, arcs and stream cost grows with (about a kilobyte a sample).
+    pub samples: usize,
+    /// Solver steps a run may take, summed over its controllers: what its time grows with.
+    pub steps: u64,
+    /// Bytes of finished runs the stream keeps for viewers that connect later.
+    pub stream: usize,
 }
 
 impl Limits {
-    /// The defaults: as many runs at once as cores, 64 waiting, 200 finished kept, 1 MiB bodies.
+    /// The defaults: as many runs at once as cores, 64 waiting, 200 finished kept, 1 MiB bodies,
+    /// 500,000 samples and 10^8 steps a run (the circle's run has 3750 and 64,000), 512 MiB of
+    /// stream.
     pub fn defaults() -> Self {
-        Limits { jobs: std::thread::available_parallelism().map_or(1, |n| n.get()), queue: 64, keep: 200, body: 1 << 20 }
+        Limits { jobs: std::thread::available_parallelism().map_or(1, |n| n.get()), queue: 64, keep: 200, body: 1 << 20, samples: 500_000, steps: 100_000_000, stream: 512 << 20 }
     }
 
     /// Refuses limits outside what a server can honour, naming the flag.
     pub fn check(&self) -> Result<(), crate::error::InputError> {
         use crate::error::InputError;
-        for (flag, value, lo, hi) in [("--jobs", self.jobs, 1, 1024), ("--queue", self.queue, 1, 1_000_000), ("--keep", self.keep, 1, 1_000_000), ("--body-limit", self.body, 1024, 1 << 30)] {
+        for (flag, value, lo, hi) in [
+            ("--jobs", self.jobs, 1, 1024),
+            ("--queue", self.queue, 1, 1_000_000),
+            ("--keep", self.keep, 1, 1_000_000),
+            ("--body-limit", self.body, 1024, 1 << 30),
+            ("--max-samples", self.samples, 1, crate::simulation::checks::MAX_SAMPLES as usize),
+            ("--stream-memory", self.stream, 1 << 20, 1 << 40),
+        ] {
             if !(lo..=hi).contains(&value) {
                 return Err(InputError::new(flag, format!("must be in {lo}..={hi}, got {value}")));
             }
+        }
+        if !(1..=crate::simulation::checks::MAX_STEPS as u64).contains(&self.steps) {
+            return Err(InputError::new("--max-steps", format!("must be in 1..={}, got {}", crate::simulation::checks::MAX_STEPS as u64, self.steps)));
+        }
+        Ok(())
+    }
+
+    /// Refuses a run that would cost more than these limits allow (its samples or its steps),
+    /// before it is accepted: one request must not take the machine's memory, disk or time.
+    pub fn check_cost(&self, p: &Prepared) -> Result<(), crate::error::InputError> {
+        let c = &p.config;
+        let laws = c.controllers.len();
+        let samples = c.t_end * c.solver.samples_per_second * laws as f64;
+        if !(samples <= self.samples as f64) {
+            return Err(crate::error::InputError::new(
+                "solver.samples_per_second",
+                format!("t_end × samples_per_second × controllers = {} × {} × {laws} = {} samples; this server takes runs of at most {} samples (--max-samples): a shorter t_end, fewer samples per second or fewer controllers", num(c.t_end), num(c.solver.samples_per_second), num(samples), self.samples),
+            ));
+        }
+        let s = &p.settings;
+        let steps: f64 = c.controllers.iter().map(|l| c.t_end / if l.is_oscillatory() { s.solver.step } else { s.smooth_step }).sum();
+        if !(steps <= self.steps as f64) {
+            return Err(crate::error::InputError::new(
+                "t_end",
+                format!("{} s takes {} solver steps over the {laws} controller(s); this server takes runs of at most {} steps (--max-steps): a shorter t_end or fewer controllers", num(c.t_end), num(steps.round()), self.steps),
+            ));
         }
         Ok(())
     }
@@ -102,7 +145,8 @@ pub struct RunInfo {
     pub seed: u64,
     /// Its horizon (s).
     pub t_end: f64,
-    /// Simulated seconds reached by the least advanced of its controllers that have started.
+    /// Simulated seconds reached, the mean over its controllers (one not started yet counts 0),
+    /// so that it only grows while the run proceeds.
     pub t: f64,
     /// When it was accepted, started and ended (Unix seconds).
     pub submitted: f64,
@@ -194,8 +238,12 @@ struct Entry {
     prepared: Option<Prepared>,
     /// Set to cancel it.
     cancel: Arc<AtomicBool>,
+    /// Set while its files are written (it can no longer be cancelled).
+    writing: Arc<AtomicBool>,
     /// Simulated time reached per controller (f64 bits), while it runs.
     reached: Arc<Vec<AtomicU64>>,
+    /// The table's change count when this run last changed state (see [`Runs::changed_since`]).
+    version: u64,
 }
 
 #[derive(Default)]
@@ -209,41 +257,64 @@ struct Table {
     reserved: usize,
     next: u64,
     closing: bool,
+    /// Counts every change of a run's state.
+    version: u64,
+    /// Seconds the last runs took, newest last (what `Retry-After` is estimated from).
+    durations: VecDeque<f64>,
+}
+
+impl Table {
+    /// A new version number, for a change.
+    fn bump(&mut self) -> u64 {
+        self.version += 1;
+        self.version
+    }
 }
 
 /// The server's runs (shared by the HTTP threads and the workers).
 pub struct Runs {
     out: PathBuf,
     limits: Limits,
-    sink: Option<Sink>,
+    sink: std::sync::OnceLock<Sink>,
     table: Mutex<Table>,
     /// The threads that simulate, at a lower priority than those that answer requests.
     pool: rayon::ThreadPool,
     /// Wakes the workers (a new run, or closing) and those waiting for runs to end.
     changed: Condvar,
+    /// This server's hold on `out`: two servers on one folder would hand out the same ids.
+    _lock: crate::io::files::FolderLock,
 }
+
+/// The lock a server holds on its folder.
+pub const SERVE_LOCK: &str = ".synseek-serve.lock";
 
 /// Unix seconds now.
 fn now() -> f64 {
     SystemTime::now().duration_since(UNIX_EPOCH).map_or(0.0, |d| d.as_secs_f64())
 }
 
+/// `r` and the run's number in at least six digits (`r000012`, `r1234567`).
 fn id_of(n: u64) -> String {
     format!("r{n:06}")
 }
 
-/// The number of a run's id (`r000012` is 12).
+/// The number of a run's id (`r000012` is 12): `r` and six digits, or more without a leading
+/// zero (as [`id_of`] writes them, so that each number has one id).
 pub fn number_of(id: &str) -> Option<u64> {
     let digits = id.strip_prefix('r')?;
-    (digits.len() == 6 && digits.bytes().all(|b| b.is_ascii_digit())).then(|| digits.parse().ok()).flatten()
+    let shaped = digits.bytes().all(|b| b.is_ascii_digit()) && (digits.len() == 6 || (digits.len() > 6 && digits.len() <= 19 && !digits.starts_with('0')));
+    shaped.then(|| digits.parse().ok()).flatten()
 }
 
 impl Runs {
-    /// Opens the runs kept in `out` (created if missing): every finished run found there is
-    /// listed, and a run left unfinished by a server that was killed is marked failed (its
-    /// temporary files are removed; it is not resumed). `sink` is where runs are streamed live.
-    pub fn open(out: &Path, limits: Limits, sink: Option<Sink>) -> anyhow::Result<Arc<Runs>> {
+    /// Opens the runs kept in `out` (created if missing), refusing a folder that another server
+    /// holds or that cannot be written: every finished run found there is listed, and a run left
+    /// unfinished by a server that was killed is marked failed (its temporary files are removed;
+    /// it is not resumed). A folder a refused submission left without its request is removed.
+    pub fn open(out: &Path, limits: Limits) -> anyhow::Result<Arc<Runs>> {
         create_dir(out)?;
+        let lock = crate::io::files::FolderLock::try_take(out, SERVE_LOCK)?
+            .ok_or_else(|| anyhow::anyhow!("another synseek serve uses {} (its runs' ids would collide with this one's); give this one another --out", out.display()))?;
         let mut found = Vec::new();
         for entry in std::fs::read_dir(out).map_err(|e| anyhow::anyhow!("cannot read the output folder {}: {e}", out.display()))? {
             let entry = entry?;
@@ -258,16 +329,35 @@ impl Runs {
         for n in found {
             let dir = out.join(id_of(n));
             // Removes the temporary files of processes that are gone (a killed server's).
-            create_dir(&dir)?;
+            for stale in crate::io::files::stale_temporary_files(&dir) {
+                let _ = std::fs::remove_file(stale);
+            }
+            if !dir.join("request.json").exists() && !dir.join("status.json").exists() {
+                // Never accepted (its request could not be written): not a run.
+                let _ = std::fs::remove_dir_all(&dir);
+                continue;
+            }
             let status = dir.join("status.json");
             if !status.exists() {
                 let info = unfinished(&dir, n);
-                write_json(&status, &info)?;
+                if let Err(e) = write_json(&status, &info) {
+                    // Listed from memory until the disk takes it.
+                    eprintln!("synseek: run {}: cannot write its status: {}", info.id, crate::error::one_line(&e));
+                    let version = table.bump();
+                    table.entries.insert(n, Entry { info, prepared: None, cancel: Arc::default(), writing: Arc::default(), reached: Arc::new(Vec::new()), version });
+                    continue;
+                }
             }
             table.evicted.push(n);
         }
         let pool = rayon::ThreadPoolBuilder::new().thread_name(|k| format!("synseek-sim-{k}")).start_handler(|_| lower_priority()).build()?;
-        Ok(Arc::new(Runs { out: out.to_path_buf(), limits, sink, table: Mutex::new(table), pool, changed: Condvar::new() }))
+        Ok(Arc::new(Runs { out: out.to_path_buf(), limits, sink: std::sync::OnceLock::new(), table: Mutex::new(table), pool, changed: Condvar::new(), _lock: lock }))
+    }
+
+    /// Streams every run from now on to `sink` (set once).
+    pub fn with_sink(self: Arc<Self>, sink: Sink) -> Arc<Self> {
+        let _ = self.sink.set(sink);
+        self
     }
 
     fn lock(&self) -> MutexGuard<'_, Table> {
@@ -298,32 +388,28 @@ impl Runs {
     /// Queues `prepared` (checked); `asked` (the request as it came) is kept beside its files in
     /// `request.json`, with the scenario, seed, horizon and controllers it resolved to (what a
     /// restart says of a run that never ended). A full queue refuses it unless `force` (the runs
-    /// named on the command line).
+    /// named on the command line), and so does a run over the limits of its cost. A run whose
+    /// folder or request cannot be written is not accepted, and takes no id.
     pub fn submit(&self, prepared: Prepared, asked: serde_json::Value, force: bool) -> Result<RunInfo, anyhow::Error> {
+        self.limits.check_cost(&prepared)?;
         let mut table = self.lock();
         if table.closing {
             return Err(Refusal::Conflict("the server is stopping; it takes no more runs".into()).into());
         }
         let waiting = table.queue.len() + table.reserved;
         if !force && waiting >= self.limits.queue {
-            // A guess at when a place frees, not a promise: a second per run ahead per job.
-            return Err(Refusal::Full(waiting, 1 + (waiting / self.limits.jobs.max(1)) as u64).into());
+            return Err(Refusal::Full(waiting, retry_after(&table, self.limits.jobs)).into());
         }
-        // The number is taken now; the folder is made without holding the table, so that the
-        // answers to others do not wait for the disk.
-        let n = table.next;
-        table.next += 1;
         table.reserved += 1;
         drop(table);
-        let id = id_of(n);
-        let dir = self.out.join(&id);
         let c = &prepared.config;
         let request = serde_json::json!({"scenario": prepared.name(), "seed": c.seed, "t_end": c.t_end, "controllers": c.controllers, "request": asked});
-        let made = create_dir(&dir).and_then(|()| write_json(&dir.join("request.json"), &request));
+        let made = self.make_folder(&request);
         let mut table = self.lock();
         table.reserved -= 1;
         drop(table);
-        made?;
+        let n = made?;
+        let id = id_of(n);
         let controllers: Vec<String> = prepared.config.controllers.iter().map(|l| l.name().to_string()).collect();
         let info = RunInfo {
             id: id.clone(),
@@ -344,11 +430,49 @@ impl Runs {
         // NaN: not started (the controllers of a run share the cores, so some wait).
         let reached = Arc::new(info.controllers.iter().map(|_| AtomicU64::new(f64::NAN.to_bits())).collect());
         let mut table = self.lock();
-        table.entries.insert(n, Entry { info: info.clone(), prepared: Some(prepared), cancel: Arc::new(AtomicBool::new(false)), reached });
+        let version = table.bump();
+        table.entries.insert(n, Entry { info: info.clone(), prepared: Some(prepared), cancel: Arc::new(AtomicBool::new(false)), writing: Arc::default(), reached, version });
         table.queue.push_back(n);
         drop(table);
         self.changed.notify_all();
         Ok(info)
+    }
+
+    /// Makes the folder of the next run with its `request.json`, and returns its number: the next
+    /// number whose folder does not exist yet (so no run's files are ever mixed with another's).
+    /// The number is only taken if both are written; otherwise the folder is removed.
+    fn make_folder(&self, request: &serde_json::Value) -> anyhow::Result<u64> {
+        loop {
+            let n = {
+                let mut table = self.lock();
+                let n = table.next;
+                table.next += 1;
+                n
+            };
+            let dir = self.out.join(id_of(n));
+            match std::fs::create_dir(&dir) {
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+                Err(e) => {
+                    self.give_back(n);
+                    return Err(anyhow::Error::from(e).context(format!("cannot create {}", dir.display())));
+                }
+                Ok(()) => {}
+            }
+            if let Err(e) = write_json(&dir.join("request.json"), request) {
+                let _ = std::fs::remove_dir_all(&dir);
+                self.give_back(n);
+                return Err(e);
+            }
+            return Ok(n);
+        }
+    }
+
+    /// Gives number `n` back if it is still the last one taken.
+    fn give_back(&self, n: u64) {
+        let mut table = self.lock();
+        if table.next == n + 1 {
+            table.next = n;
+        }
     }
 
     /// A run's state now, from memory or, for one beyond `keep`, from its folder.
@@ -370,6 +494,32 @@ impl Runs {
         let path = self.out.join(id_of(n)).join("status.json");
         let text = std::fs::read(&path).map_err(|e| Refusal::NotFound(format!("run {}: cannot read {}: {e}", id_of(n), path.display())))?;
         serde_json::from_slice(&text).map_err(|e| Refusal::NotFound(format!("run {}: {} is not a run's status ({e})", id_of(n), path.display())))
+    }
+
+    /// The runs in memory whose state changed after version `since` (every run in memory for 0),
+    /// newest first, and the version now: a page that polls gets what changed, not every run
+    /// each time. Runs beyond `keep` have ended and never change: they are in [`Runs::page`].
+    pub fn changed_since(&self, since: u64) -> (Vec<RunInfo>, u64) {
+        let table = self.lock();
+        let runs = table.entries.values().rev().filter(|e| e.version > since || (e.info.status == Status::Running)).map(view).collect();
+        (runs, table.version)
+    }
+
+    /// The version of the table now (see [`Runs::changed_since`]).
+    pub fn version(&self) -> u64 {
+        self.lock().version
+    }
+
+    /// At most `limit` runs, newest first, of those numbered below `before` (all for `None`),
+    /// and how many runs there are in all.
+    pub fn page(&self, before: Option<u64>, limit: usize) -> (Vec<RunInfo>, usize) {
+        let table = self.lock();
+        let mut numbers: Vec<u64> = table.entries.keys().copied().chain(table.evicted.iter().copied()).collect();
+        let total = numbers.len();
+        numbers.sort_unstable_by(|a, b| b.cmp(a));
+        let chosen: Vec<(u64, Option<RunInfo>)> = numbers.into_iter().filter(|n| before.is_none_or(|b| *n < b)).take(limit).map(|n| (n, table.entries.get(&n).map(view))).collect();
+        drop(table);
+        (chosen.into_iter().filter_map(|(n, info)| info.or_else(|| self.read_status(n).ok())).collect(), total)
     }
 
     /// Every run, newest first.
@@ -408,12 +558,16 @@ impl Runs {
         match e.info.status {
             Status::Queued => {
                 table.queue.retain(|k| *k != n);
-                let info = cancel_queued(table.entries.get_mut(&n).expect("present"), "cancelled before it started");
+                let version = table.bump();
+                let e = table.entries.get_mut(&n).expect("present");
+                e.version = version;
+                let info = cancel_queued(e, "cancelled before it started");
                 drop(table);
                 self.persist(&info);
                 self.changed.notify_all();
                 Ok(info)
             }
+            Status::Running if e.writing.load(Ordering::SeqCst) => Err(Refusal::Conflict(format!("run {id} has finished running and is writing its files; it ends done in a moment"))),
             Status::Running => {
                 e.cancel.store(true, Ordering::SeqCst);
                 Ok(view(e))
@@ -454,7 +608,9 @@ impl Runs {
         let queued: Vec<u64> = table.queue.drain(..).collect();
         let mut ended = Vec::new();
         for n in queued {
+            let version = table.bump();
             if let Some(e) = table.entries.get_mut(&n) {
+                e.version = version;
                 ended.push(cancel_queued(e, "cancelled before it started: the server stopped"));
             }
         }
@@ -494,17 +650,26 @@ impl Runs {
                 }
                 table = self.changed.wait(table).unwrap_or_else(|e| e.into_inner());
             };
+            let version = table.bump();
             let e = table.entries.get_mut(&n).expect("a queued run is in the table");
             let prepared = e.prepared.take().expect("a queued run keeps its scenario");
             e.info.status = Status::Running;
             e.info.started = Some(now());
-            let (cancel, reached) = (e.cancel.clone(), e.reached.clone());
+            e.version = version;
+            let (cancel, writing, reached) = (e.cancel.clone(), e.writing.clone(), e.reached.clone());
             drop(table);
-            let info = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.pool.install(|| self.execute(n, prepared, cancel, &reached))))
+            let started = std::time::Instant::now();
+            let info = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.pool.install(|| self.execute(n, prepared, cancel, &writing, &reached))))
                 .unwrap_or_else(|_| Err(anyhow::anyhow!("internal error while running (this is a bug; the message is on the server's standard error)")));
             let mut table = self.lock();
+            table.durations.push_back(started.elapsed().as_secs_f64());
+            if table.durations.len() > 32 {
+                table.durations.pop_front();
+            }
+            let version = table.bump();
             let e = table.entries.get_mut(&n).expect("a running run is in the table");
-            e.info.t = slowest(&reached);
+            e.version = version;
+            e.info.t = progress(&reached, e.info.t_end);
             e.info.finished = Some(now());
             match info {
                 Ok((status, summary, outcome)) => {
@@ -531,14 +696,14 @@ impl Runs {
 
     /// Runs one queued run: streams it (if there is a sink), writes its files, and returns its
     /// final state, summary and outcome.
-    fn execute(&self, n: u64, mut p: Prepared, cancel: Arc<AtomicBool>, reached: &[AtomicU64]) -> anyhow::Result<(Status, serde_json::Value, Option<String>)> {
+    fn execute(&self, n: u64, mut p: Prepared, cancel: Arc<AtomicBool>, writing: &AtomicBool, reached: &[AtomicU64]) -> anyhow::Result<(Status, serde_json::Value, Option<String>)> {
         let id = id_of(n);
         let dir = self.out.join(&id);
         p.settings.interrupt = Stop::on_signal().or(cancel.clone());
         // The viewer is a convenience: a stream that cannot be opened or delivered is said on
         // standard error, and the run and its files go on.
         // Tagged with the run's id: two runs of one scenario and seed are two recordings in the viewer.
-        let live = self.sink.as_ref().and_then(|sink| match open_as(sink, &p, Some(&id)) {
+        let live = self.sink.get().and_then(|sink| match open_as(sink, &p, Some(&id)) {
             Ok(live) => Some(live),
             Err(e) => {
                 eprintln!("synseek: run {id}: not streamed: {}", crate::error::one_line(&e));
@@ -550,8 +715,11 @@ impl Runs {
         if let Err(e) = streamed {
             eprintln!("synseek: run {id}: the live stream was not delivered: {}", crate::error::one_line(&e));
         }
+        // The stream's recording is closed: the stream may let the run go as a whole.
+        drop(live);
         let summary = scenario_summary(&p, &outputs);
         let traces: Vec<_> = outputs.into_iter().map(|o| o.trace).collect();
+        writing.store(true, Ordering::SeqCst);
         write_files(&dir, &p, &summary, &traces, &Files { recording: true, export: FORMATS.to_vec() })?;
         let cut = summary.runs.iter().any(|r| matches!(r.termination_detail, Termination::Interrupted { .. }));
         let abnormal = summary.runs.iter().any(|r| !r.termination_detail.is_normal() && !matches!(r.termination_detail, Termination::Interrupted { .. }));
@@ -603,16 +771,31 @@ fn lower_priority() {
 fn view(e: &Entry) -> RunInfo {
     let mut info = e.info.clone();
     if info.status == Status::Running {
-        info.t = slowest(&e.reached);
+        info.t = progress(&e.reached, info.t_end);
     }
     info
 }
 
-/// The least simulated time reached among the controllers that have started (0 before any has).
-fn slowest(reached: &[AtomicU64]) -> f64 {
-    let started = reached.iter().map(|r| f64::from_bits(r.load(Ordering::Relaxed))).filter(|t| !t.is_nan());
-    let least = started.fold(f64::INFINITY, f64::min);
-    if least.is_finite() { least.max(0.0) } else { 0.0 }
+/// The mean simulated time its controllers have reached, one not started counting 0: each
+/// controller's time only grows, so this does too (the least of the started ones fell back
+/// whenever another controller started).
+fn progress(reached: &[AtomicU64], t_end: f64) -> f64 {
+    if reached.is_empty() {
+        return 0.0;
+    }
+    let sum: f64 = reached.iter().map(|r| f64::from_bits(r.load(Ordering::Relaxed))).map(|t| if t.is_nan() { 0.0 } else { t.clamp(0.0, t_end) }).sum();
+    sum / reached.len() as f64
+}
+
+/// Seconds after which a full queue has likely room again: a place frees when a running run
+/// ends, which with `jobs` runs at once comes about every (a run's duration / jobs) seconds; the
+/// duration is the median of the recent runs' (one second before any ended), the answer between
+/// 1 and 600 seconds.
+fn retry_after(table: &Table, jobs: usize) -> u64 {
+    let mut recent: Vec<f64> = table.durations.iter().copied().collect();
+    recent.sort_by(f64::total_cmp);
+    let typical = recent.get(recent.len() / 2).copied().unwrap_or(1.0);
+    ((typical / jobs.max(1) as f64).ceil() as u64).clamp(1, 600)
 }
 
 /// The state of a run whose folder has no `status.json`: a server stopped before the run ended
@@ -644,12 +827,56 @@ mod tests {
     use super::*;
 
     #[test]
-    fn ids_are_r_and_six_digits() {
+    fn ids_are_r_and_six_digits_or_more_without_a_leading_zero() {
         assert_eq!(id_of(12), "r000012");
         assert_eq!(number_of("r000012"), Some(12));
-        for bad in ["r12", "000012", "r00001x", "r0000123", "../r000001"] {
+        assert_eq!(id_of(1_000_000), "r1000000");
+        for n in [0, 999_999, 1_000_000, 123_456_789] {
+            assert_eq!(number_of(&id_of(n)), Some(n), "every id is read back");
+        }
+        for bad in ["r12", "000012", "r00001x", "r0000123", "../r000001", "r01000000"] {
             assert_eq!(number_of(bad), None, "{bad}");
         }
+    }
+
+    #[test]
+    fn retry_after_follows_how_long_the_recent_runs_took() {
+        let mut table = Table::default();
+        assert_eq!(retry_after(&table, 2), 1, "one second before any run ended");
+        table.durations.extend([0.2, 0.3, 0.25]);
+        assert_eq!(retry_after(&table, 2), 1, "short runs: a place frees within a second");
+        table.durations = [40.0, 60.0, 50.0].into();
+        assert_eq!(retry_after(&table, 2), 25, "a place frees about every 50 / 2 s");
+    }
+
+    #[test]
+    fn progress_only_grows_as_controllers_start_and_proceed() {
+        let reached: Vec<AtomicU64> = (0..3).map(|_| AtomicU64::new(f64::NAN.to_bits())).collect();
+        let mut last = progress(&reached, 10.0);
+        for (k, t) in [(0, 4.0), (1, 0.0), (1, 2.0), (2, 0.5), (0, 10.0), (2, 9.0)] {
+            reached[k].store(f64::to_bits(t), Ordering::Relaxed);
+            let now = progress(&reached, 10.0);
+            assert!(now >= last, "{now} after {last}");
+            last = now;
+        }
+    }
+
+    #[test]
+    fn a_run_writing_its_files_cannot_be_cancelled() {
+        let dir = tempfile::tempdir().unwrap();
+        let runs = Runs::open(dir.path(), Limits::defaults()).unwrap();
+        let p = crate::simulation::scenario::prepare(crate::simulation::scenario::load(Some("circle"), None, &["t_end=1".into()]).unwrap()).unwrap();
+        let id = runs.submit(p, serde_json::json!("test"), false).unwrap().id;
+        {
+            let mut table = runs.lock();
+            let n = table.queue.pop_front().unwrap();
+            let e = table.entries.get_mut(&n).unwrap();
+            e.info.status = Status::Running;
+            e.writing.store(true, Ordering::SeqCst);
+        }
+        assert!(matches!(runs.cancel(&id), Err(Refusal::Conflict(why)) if why.contains("writing its files")));
+        let second = Runs::open(dir.path(), Limits::defaults());
+        assert!(second.is_err_and(|e| e.to_string().contains("another synseek serve")), "the folder is held");
     }
 
     #[test]

@@ -67,6 +67,7 @@ pub fn selection(registry: &Registry, spec: &RunSpec) -> Result<Selection, Input
         seed: spec.seed,
         t_end: spec.t_end,
         controllers: spec.controllers.clone(),
+        stop: None,
     })
 }
 
