@@ -1,18 +1,36 @@
 //! Rust work run with the GIL released, so that other Python threads and Jupyter's kernel go on,
 //! while the calling thread still answers Ctrl-C: it waits in slices of [`POLL`], and between
-//! slices it checks Python's signals (a pending KeyboardInterrupt sets synseek's interrupt flag,
-//! which the solvers poll, and is raised once the work has stopped) and reports progress.
+//! slices it checks Python's signals and reports progress.
+//!
+//! Each call has a stop flag of its own, which its runs poll (none of them polls the process's):
+//! a call that is stopped (its Ctrl-C, its progress callback raising) stops itself only, and
+//! raises; a call beside it in another thread goes on and returns whole. Python delivers Ctrl-C to
+//! the main thread only; the package's SIGINT handler counts it ([`sigint`]), and a call in any
+//! other thread that sees the count move stops too, with a `KeyboardInterrupt` of its own.
+//!
+//! Each call's work runs on a thread pool of its own, ended with the call: a process that forks
+//! after a call (`multiprocessing` with `fork`) has no pool in the child whose threads the fork
+//! did not copy, which would wait for them for ever.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 
 use pyo3::prelude::*;
-use synseek::simulation::interrupt::INTERRUPTED;
+use synseek::simulation::interrupt::Stop;
 
 /// How often the waiting thread looks at Python's signals and the progress counter: well within
 /// the second that Ctrl-C may take.
 pub const POLL: Duration = Duration::from_millis(100);
+
+/// SIGINTs the package's handler has seen (see the module's notes).
+static SIGINTS: AtomicU64 = AtomicU64::new(0);
+
+/// Counts one SIGINT (called by the package's SIGINT handler, in the main thread).
+pub fn sigint() {
+    SIGINTS.fetch_add(1, Ordering::SeqCst);
+}
 
 /// Progress of a study: `callback(done, total)` with `done` read from the counter that the work
 /// increments (from any thread).
@@ -25,12 +43,20 @@ pub struct Progress<'a, 'py> {
     pub done: &'a AtomicUsize,
 }
 
-/// Runs `work` on its own thread with the GIL released, until it returns; see the module doc.
-pub fn run<T: Send>(py: Python<'_>, progress: Option<Progress<'_, '_>>, work: impl FnOnce() -> T + Send) -> PyResult<T> {
+/// Runs `work` (given this call's stop) on its own thread and thread pool with the GIL released,
+/// until it returns; see the module's notes.
+pub fn run<T: Send>(py: Python<'_>, progress: Option<Progress<'_, '_>>, work: impl FnOnce(Stop) -> T + Send) -> PyResult<T> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let stop = Stop::own(flag.clone());
+    let sigints = SIGINTS.load(Ordering::SeqCst);
+    let main = py.import("threading").and_then(|t| Ok(t.call_method0("current_thread")?.is(&t.call_method0("main_thread")?))).unwrap_or(true);
     std::thread::scope(|scope| {
         let (done_tx, mut done_rx) = mpsc::channel::<()>();
         let handle = scope.spawn(move || {
-            let out = work();
+            let out = match rayon::ThreadPoolBuilder::new().thread_name(|k| format!("synseek-py-{k}")).build() {
+                Ok(pool) => Ok(pool.install(|| work(stop))),
+                Err(e) => Err(e),
+            };
             let _ = done_tx.send(());
             out
         });
@@ -56,23 +82,25 @@ pub fn run<T: Send>(py: Python<'_>, progress: Option<Progress<'_, '_>>, work: im
             if finished {
                 break;
             }
-            if failure.is_none()
-                && let Err(e) = py.check_signals()
-            {
-                failure = Some(e);
+            if failure.is_none() {
+                if main {
+                    if let Err(e) = py.check_signals() {
+                        failure = Some(e);
+                    }
+                } else if SIGINTS.load(Ordering::SeqCst) != sigints {
+                    failure = Some(pyo3::exceptions::PyKeyboardInterrupt::new_err("interrupted (Ctrl-C): the synseek call in this thread stopped"));
+                }
             }
             if failure.is_some() {
-                // Stop the solvers, as a first SIGINT does in the command line, and wait for them.
-                INTERRUPTED.store(true, Ordering::SeqCst);
+                // Stop this call's runs only, and wait for them.
+                flag.store(true, Ordering::SeqCst);
             }
         }
         let out = py.detach(|| handle.join());
-        if failure.is_some() {
-            INTERRUPTED.store(false, Ordering::SeqCst);
-        }
         match (failure, out) {
             (Some(e), _) => Err(e),
-            (None, Ok(v)) => Ok(v),
+            (None, Ok(Ok(v))) => Ok(v),
+            (None, Ok(Err(e))) => Err(pyo3::exceptions::PyRuntimeError::new_err(format!("synseek: cannot start the call's threads: {e}"))),
             (None, Err(_)) => Err(pyo3::exceptions::PyRuntimeError::new_err("synseek: internal error (a worker thread panicked)")),
         }
     })

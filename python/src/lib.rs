@@ -52,7 +52,12 @@ fn json<T: serde::Serialize>(value: &T) -> String {
 /// The scenario of a call, as the command line's options give it.
 #[allow(clippy::too_many_arguments)]
 fn selection(scenario: Option<String>, config: Option<String>, config_text: Option<String>, set: Vec<String>, seed: Option<u64>, t_end: Option<f64>, controllers: Option<Vec<String>>) -> Selection {
-    Selection { registry: registry(), names: scenario.into_iter().collect(), config: config.map(PathBuf::from), config_text, sets: set, seed, t_end, controllers }
+    Selection { registry: registry(), names: scenario.into_iter().collect(), config: config.map(PathBuf::from), config_text, sets: set, seed, t_end, controllers, stop: None }
+}
+
+/// `selection` stopping on the call's own `stop` (see `detached`).
+fn stopping(selection: &Selection, stop: synseek::simulation::interrupt::Stop) -> Selection {
+    Selection { stop: Some(stop), ..selection.clone() }
 }
 
 /// Every registered scenario (name, description, example, controllers) as JSON, `synseek list --json`.
@@ -67,7 +72,7 @@ fn scenarios_json() -> PyResult<String> {
 #[allow(clippy::too_many_arguments)]
 fn run(py: Python<'_>, scenario: Option<String>, config: Option<String>, config_text: Option<String>, set: Vec<String>, seed: Option<u64>, t_end: Option<f64>, controllers: Option<Vec<String>>, record: Option<PathBuf>) -> PyResult<(String, Vec<(String, ArrowStream)>)> {
     let selection = selection(scenario, config, config_text, set, seed, t_end, controllers);
-    detached::run(py, None, move || run_arcs(&selection, record.as_deref()))?.map_err(py_err)
+    detached::run(py, None, move |stop| run_arcs(&stopping(&selection, stop), record.as_deref()))?.map_err(py_err)
 }
 
 /// The work of [`run`] without Python: what the speed comparison times on its Rust side.
@@ -75,7 +80,7 @@ fn run_arcs(selection: &Selection, record: Option<&std::path::Path>) -> anyhow::
     let done = synseek::run::run_in_memory(selection, record)?;
     let p = &done.prepared;
     let traces: Vec<_> = done.traces.iter().collect();
-    let arcs = synseek::export::arcs_of_runs(p.name(), p.config.seed, &traces).into_iter().map(|a| (a.controller.clone(), ArrowStream::new(synseek::export::arrow::arc_batch(a)))).collect();
+    let arcs = synseek::export::arcs_of_runs(p.name(), p.config.seed, &p.stream_options().recording_id(p.name()), &traces).into_iter().map(|a| (a.controller.clone(), ArrowStream::new(synseek::export::arrow::arc_batch(a)))).collect();
     Ok((json(&done.summary), arcs))
 }
 
@@ -107,8 +112,8 @@ fn monte_carlo(py: Python<'_>, scenario: Option<String>, runs: usize, config: Op
     let done = AtomicUsize::new(0);
     let counter = &done;
     let watch = progress.as_ref().map(|callback| detached::Progress { callback, total: runs, done: counter });
-    let work = move || {
-        let (mut mc, _) = synseek::study::monte_carlo_study(&selection, runs, threads, synseek::simulation::lanes::LaneChoice::auto(), Shard::WHOLE, &|| {
+    let work = move |stop| {
+        let (mut mc, _) = synseek::study::monte_carlo_study(&stopping(&selection, stop), runs, threads, synseek::simulation::lanes::LaneChoice::auto(), Shard::WHOLE, &|| {
             counter.fetch_add(1, Ordering::Relaxed);
         })?;
         let table = ArrowStream::new(synseek::sweep::monte_carlo::batch(&mc));
@@ -127,13 +132,14 @@ fn sweep_eps(py: Python<'_>, scenario: Option<String>, factors: Vec<f64>, config
     let done = AtomicUsize::new(0);
     let counter = &done;
     let watch = progress.as_ref().map(|callback| detached::Progress { callback, total: 2 * factors.len(), done: counter });
-    let work = move || {
-        let source = selection.load_one("sweep eps")?;
+    let work = move |stop| {
+        let source = stopping(&selection, stop).load_one("sweep eps")?;
         synseek::scenario::prepare(source.clone())?;
+        synseek::sweep::eps::check_factors(&factors)?;
         let (result, _) = synseek::sweep::eps::eps_sweep_with(&source, &factors, &|| {
             counter.fetch_add(1, Ordering::Relaxed);
         })?;
-        synseek::study::check_not_interrupted()?;
+        synseek::study::stopped_early(&source)?;
         anyhow::Ok((json(&result), ArrowStream::new(synseek::sweep::eps::batch(&result))))
     };
     detached::run(py, watch, work)?.map_err(py_err)
@@ -149,21 +155,28 @@ fn sweep_noise(py: Python<'_>, scenario: Option<String>, levels: Vec<f64>, delta
     let done = AtomicUsize::new(0);
     let counter = &done;
     let watch = progress.as_ref().map(|callback| detached::Progress { callback, total: levels.len() * deltas.len() * runs, done: counter });
-    let work = move || {
+    let work = move |stop| {
         let kind = synseek::sweep::noise::parse_kind(&kind)?;
-        let source = selection.load_one("sweep noise")?;
+        let source = stopping(&selection, stop).load_one("sweep noise")?;
         synseek::scenario::prepare(source.clone())?;
         let request = synseek::sweep::noise::NoiseRequest { levels, deltas, runs, kind, hold };
         let (mut result, _) = synseek::sweep::noise::noise_sweep_with(&source, &request, &|| {
             counter.fetch_add(1, Ordering::Relaxed);
         })?;
-        synseek::study::check_not_interrupted()?;
+        synseek::study::stopped_early(&source)?;
         let cells = ArrowStream::new(synseek::sweep::noise::cells_batch(&result));
         let per_run = ArrowStream::new(synseek::sweep::noise::runs_batch(&result));
         result.runs.clear();
         anyhow::Ok((json(&result), cells, per_run))
     };
     detached::run(py, watch, work)?.map_err(py_err)
+}
+
+/// Counts a Ctrl-C for the calls running in other threads than the main one (the package's
+/// SIGINT handler calls it; see `detached`).
+#[pyfunction]
+fn _sigint() {
+    detached::sigint();
 }
 
 /// Fills `m` with synseek's calls, working on `registry`: what a user's crate calls from its own
@@ -183,7 +196,8 @@ pub fn init_module(m: &Bound<'_, PyModule>, registry: Registry) -> PyResult<()> 
         return Err(PyRuntimeError::new_err("synseek: this extension's registry is already set to another one"));
     }
     m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
-    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // synseek's own version: the package is a front of the library, and says which.
+    m.add("__version__", synseek::VERSION)?;
     m.add_class::<ArrowStream>()?;
     m.add_function(wrap_pyfunction!(scenarios_json, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
@@ -191,6 +205,7 @@ pub fn init_module(m: &Bound<'_, PyModule>, registry: Registry) -> PyResult<()> 
     m.add_function(wrap_pyfunction!(monte_carlo, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_eps, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_noise, m)?)?;
+    m.add_function(wrap_pyfunction!(_sigint, m)?)?;
     Ok(())
 }
 

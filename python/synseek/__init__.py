@@ -17,8 +17,12 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
+import operator
 import os
+import signal
 import sys
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
@@ -106,8 +110,31 @@ def scenarios() -> List[Scenario]:
     return [Scenario(s["name"], s["description"], s["example"], list(s["controllers"])) for s in json.loads(_call("scenarios_json"))]
 
 
+def _plain(value: Any, key: str) -> Any:
+    """`value` as plain Python data: numpy's scalars and arrays (``np.float64(0.2)``,
+    ``np.int64(3)``, ``np.bool_``, an ``ndarray`` for a point) become floats, ints, bools and
+    lists, as a ``np.linspace`` grid gives them."""
+    if isinstance(value, (bool, str)) or value is None:
+        return value
+    kind = getattr(getattr(value, "dtype", None), "kind", None)
+    if kind == "b" and not hasattr(value, "__len__"):
+        return bool(value)
+    if isinstance(value, numbers.Integral):
+        return operator.index(value)
+    if isinstance(value, numbers.Real):
+        return float(value)
+    if isinstance(value, Mapping):
+        return {str(k): _plain(v, f"{key}.{k}") for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v, key) for v in value]
+    if hasattr(value, "tolist") and callable(value.tolist):  # an ndarray, or a numpy scalar
+        return _plain(value.tolist(), key)
+    return value
+
+
 def _toml(value: Any, key: str) -> str:
     """`value` as a TOML value (the right-hand side of ``--set key=value``)."""
+    value = _plain(value, key)
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, int):
@@ -137,20 +164,58 @@ def _sets(overrides: Overrides) -> List[str]:
     return [str(s) for s in overrides]
 
 
+def _integer(value: Any) -> Optional[int]:
+    """`value` as an int if it is an integer (numpy's included), else None."""
+    if isinstance(value, bool) or getattr(getattr(value, "dtype", None), "kind", None) == "b":
+        return None
+    if isinstance(value, numbers.Integral):
+        return operator.index(value)
+    return None
+
+
 def _seed(seed: Optional[int]) -> Optional[int]:
     if seed is None:
         return None
-    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= SEED_MAX:
+    n = _integer(seed)
+    if n is None or not 0 <= n <= SEED_MAX:
         raise ScenarioError(f"seed: must be an integer in 0..={SEED_MAX}, got {seed!r}")
-    return seed
+    return n
 
 
 def _count(name: str, value: Optional[int]) -> Optional[int]:
     if value is None:
         return None
-    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+    n = _integer(value)
+    if n is None or n < 0:
         raise ScenarioError(f"{name}: must be a non-negative integer, got {value!r}")
-    return value
+    return n
+
+
+def _numbers(name: str, values: Any) -> List[float]:
+    """A list of numbers (a list, a tuple or an ndarray); one number or a string is refused with
+    what to give instead."""
+    values = _plain(values, name)
+    if not isinstance(values, list):
+        raise ScenarioError(f"{name}: give a list of numbers, e.g. {name}=[1, 0.5], got {values!r}")
+    out = []
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise ScenarioError(f"{name}: every entry must be a number, got {v!r}")
+        out.append(float(v))
+    return out
+
+
+def _seconds(name: str, value: Any) -> Optional[float]:
+    if value is None:
+        return None
+    t = _plain(value, name)
+    if isinstance(t, bool) or not isinstance(t, (int, float)):
+        raise ScenarioError(f"{name}: must be a number of seconds, got {value!r}")
+    return float(t)
+
+
+def _t_end(t_end: Any) -> Optional[float]:
+    return _seconds("t_end", t_end)
 
 
 def _controllers(controllers: Union[str, Sequence[str], None]) -> Optional[List[str]]:
@@ -162,12 +227,15 @@ def _controllers(controllers: Union[str, Sequence[str], None]) -> Optional[List[
 
 
 def _config(config: Union[str, "os.PathLike[str]", None]) -> Tuple[Optional[str], Optional[str]]:
-    """A path (``os.PathLike``, or a string without a newline or ``=``), or TOML text."""
+    """A path (``os.PathLike``, or a string of one line, which may hold ``=`` as a file name may),
+    or TOML text (a string of several lines: a scenario has one key a line)."""
     if config is None:
         return None, None
     if isinstance(config, os.PathLike):
         return os.fspath(config), None
-    if "\n" in config or "=" in config:
+    if not isinstance(config, str):
+        raise ScenarioError(f"config: give a path or a scenario's TOML text, got {config!r}")
+    if "\n" in config:
         return None, config
     return config, None
 
@@ -293,7 +361,7 @@ def run(
     path = None if record is None else os.fspath(record)
     summary, arcs = _call(
         "run",
-        **_scenario(scenario, config), set=_sets(set), seed=_seed(seed), t_end=t_end, controllers=_controllers(controllers), record=path
+        **_scenario(scenario, config), set=_sets(set), seed=_seed(seed), t_end=_t_end(t_end), controllers=_controllers(controllers), record=path
     )
     return RunResult(json.loads(summary), {c: _table(s) for c, s in arcs}, None if path is None else Path(path))
 
@@ -325,7 +393,7 @@ def monte_carlo(
     `threads` (default: every core)."""
     return _study(
         "monte_carlo", progress, **_scenario(scenario, config), runs=_count("runs", runs) or 0, set=_sets(set), seed=_seed(seed),
-        t_end=t_end, controllers=_controllers(controllers), threads=_count("threads", threads),
+        t_end=_t_end(t_end), controllers=_controllers(controllers), threads=_count("threads", threads),
     )
 
 
@@ -342,7 +410,7 @@ def sweep_eps(
     """The ES runs against the averaged runs as ε = f ε_paper shrinks (Theorem 2, ``synseek sweep
     eps``): one row per factor, and the fitted slope in the summary."""
     return _study(
-        "sweep_eps", progress, **_scenario(scenario, config), factors=[float(f) for f in factors], set=_sets(set), seed=_seed(seed), t_end=t_end
+        "sweep_eps", progress, **_scenario(scenario, config), factors=_numbers("factors", factors), set=_sets(set), seed=_seed(seed), t_end=_t_end(t_end)
     )
 
 
@@ -363,6 +431,33 @@ def sweep_noise(
     """The q-logic's hysteresis under measurement noise (``synseek sweep noise``): ``table`` has one
     row per (δ, level) cell as its CSV, ``runs`` one row per run."""
     return _study(
-        "sweep_noise", progress, **_scenario(scenario, config), levels=[float(x) for x in levels], deltas=[float(x) for x in deltas],
-        runs=_count("runs", runs) or 0, kind=kind, hold=hold, set=_sets(set), seed=_seed(seed), t_end=t_end,
+        "sweep_noise", progress, **_scenario(scenario, config), levels=_numbers("levels", levels), deltas=_numbers("deltas", deltas),
+        runs=_count("runs", runs) or 0, kind=kind, hold=_seconds("hold", hold), set=_sets(set), seed=_seed(seed), t_end=_t_end(t_end),
     )
+
+
+def _install_sigint_handler() -> None:
+    """Counts Ctrl-C for the synseek calls that run in other threads than the main one (Python
+    delivers SIGINT to the main thread only; see ``detached`` in the extension), then does what
+    Python does (raise KeyboardInterrupt in the main thread). A handler of the user's own is left
+    as it is."""
+    if threading.current_thread() is not threading.main_thread():
+        return
+    try:
+        previous = signal.getsignal(signal.SIGINT)
+    except (ValueError, OSError):
+        return
+    if previous is not signal.default_int_handler:
+        return
+
+    def handler(signum: int, frame: Any) -> None:
+        for module in {id(_synseek): _synseek, id(_backend): _backend}.values():
+            count = getattr(module, "_sigint", None)
+            if count is not None:
+                count()
+        signal.default_int_handler(signum, frame)
+
+    signal.signal(signal.SIGINT, handler)
+
+
+_install_sigint_handler()

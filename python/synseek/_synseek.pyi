@@ -2,7 +2,7 @@
 
 from typing import Any, Callable, Optional, final
 
-__all__ = ["ScenarioError", "__version__", "ArrowStream", "scenarios_json", "run", "library_run_seconds", "monte_carlo", "sweep_eps", "sweep_noise"]
+__all__ = ["ScenarioError", "__version__", "ArrowStream", "scenarios_json", "run", "library_run_seconds", "monte_carlo", "sweep_eps", "sweep_noise", "_sigint"]
 
 __version__: str
 
@@ -65,3 +65,4 @@ def sweep_noise(
     t_end: Optional[float] = None,
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> tuple[str, ArrowStream, ArrowStream]: ...
+def _sigint() -> None: ...
