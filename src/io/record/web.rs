@@ -14,13 +14,16 @@ pub fn shown(addr: SocketAddr) -> SocketAddr {
     if addr.ip().is_unspecified() { SocketAddr::new(IpAddr::from([127, 0, 0, 1]), addr.port()) } else { addr }
 }
 
-/// `/viewer/?url=STREAM`: the viewer's page with the stream's URL percent-encoded as a query value.
+/// `/viewer/?url=STREAM&manifest_url=...`: the viewer's page with the stream's URL
+/// percent-encoded as a query value, and its list of examples taken from the server (an empty
+/// one) rather than fetched from rerun.io.
 pub fn viewer_path(grpc_url: &str) -> String {
-    let encoded: String = grpc_url
-        .bytes()
-        .map(|b| if b.is_ascii_alphanumeric() || b"-._~".contains(&b) { (b as char).to_string() } else { format!("%{b:02X}") })
-        .collect();
-    format!("/viewer/?url={encoded}")
+    format!("/viewer/?url={}&manifest_url={}", encode(grpc_url), encode("/viewer/examples_manifest.json"))
+}
+
+/// `text` percent-encoded as a query value.
+fn encode(text: &str) -> String {
+    text.bytes().map(|b| if b.is_ascii_alphanumeric() || b"-._~".contains(&b) { (b as char).to_string() } else { format!("%{b:02X}") }).collect()
 }
 
 /// The one-line warning for a server reachable from other machines: its gRPC stream (on `port`)
@@ -44,7 +47,7 @@ mod tests {
         let web: SocketAddr = "127.0.0.1:9090".parse().unwrap();
         assert_eq!(
             format!("http://{web}{}", viewer_path("rerun+http://127.0.0.1:9876/proxy")),
-            "http://127.0.0.1:9090/viewer/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A9876%2Fproxy"
+            "http://127.0.0.1:9090/viewer/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A9876%2Fproxy&manifest_url=%2Fviewer%2Fexamples_manifest.json"
         );
         assert_eq!(shown("0.0.0.0:9090".parse().unwrap()), web);
     }

@@ -122,7 +122,7 @@ impl Registry {
     fn source(&self, table: toml::Table, origin: String, sets: &[String]) -> Result<Source, InputError> {
         let what = if sets.is_empty() { origin.clone() } else { format!("{origin} (with the command line's overrides)") };
         let config = overridden(table, sets, &what)?;
-        Ok(Source { config, origin, registry: self.clone() })
+        Ok(Source { config, origin, registry: self.clone(), stop: crate::simulation::interrupt::Stop::on_signal() })
     }
 
     /// Built-in scenario `name` with its defaults, to change with [`Source`]'s typed setters.
