@@ -2,6 +2,7 @@
 abnormal runs as terminations, Ctrl-C within a second, the GIL released, progress, recordings."""
 
 import _thread
+import re
 import subprocess
 import threading
 import time
@@ -118,7 +119,13 @@ def test_a_recording_is_written_whole_and_opens_in_the_rerun_sdk(cli, tmp_path):
 
     assert rerun.__version__ == "0.36.3"
     reader = RrdReader(result.record)
-    assert [r.recording_id for r in reader.recordings()] == ["circle-seed-1"]
+    # The run's name and seed, then a digest of its whole scenario: another horizon is another
+    # recording, not a second set of curves in this one.
+    (rid,) = [r.recording_id for r in reader.recordings()]
+    assert re.fullmatch(r"circle-seed-1-[0-9a-f]{16}", rid), rid
+    other = synseek.run("circle", t_end=5, record=tmp_path / "rec" / "circle-5.rrd")
+    (other_id,) = [r.recording_id for r in RrdReader(other.record).recordings()]
+    assert other_id.startswith("circle-seed-1-") and other_id != rid
     assert len(reader.blueprints()) == 1
     summary = reader.store().summary()
     for controller in result.arcs:

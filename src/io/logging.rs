@@ -8,11 +8,13 @@ use rerun::external::re_log;
 /// The level without `RUST_LOG`.
 pub const DEFAULT_LEVEL: &str = "warn";
 
-/// Installs the logger once for the process (later calls do nothing). Colours only on a terminal:
-/// the SDK's formatter honours `NO_COLOR`, which is set here when standard error is a file or a
-/// pipe (and the user did not set it).
+/// Installs the logger once for the process (later calls do nothing). Colours only on a terminal,
+/// and not when `NO_COLOR` is set to anything, the empty string too (the SDK's formatter takes an
+/// empty `NO_COLOR` as unset, as no-color.org now reads; a user who writes `NO_COLOR=` means no
+/// colour): `NO_COLOR=1` is set here for the formatter in both cases.
 pub fn install() {
-    if !std::io::IsTerminal::is_terminal(&std::io::stderr()) && std::env::var_os("NO_COLOR").is_none() {
+    let asked = std::env::var_os("NO_COLOR").is_some_and(|v| v.is_empty());
+    if asked || (!std::io::IsTerminal::is_terminal(&std::io::stderr()) && std::env::var_os("NO_COLOR").is_none()) {
         // SAFETY: called from `cli::main` before any thread is started.
         unsafe { std::env::set_var("NO_COLOR", "1") };
     }

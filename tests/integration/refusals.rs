@@ -258,3 +258,19 @@ mod five {
     example!(Five, 5);
     example!(Four, 4);
 }
+
+/// `NO_COLOR=` (set, empty) means no colour on a terminal, for clap's messages and the SDK's log
+/// alike; on the same terminal without it the message is coloured (so the check can fail). The
+/// terminal is `script`'s pseudo-terminal (util-linux).
+#[test]
+fn an_empty_no_color_turns_colour_off_on_a_terminal() {
+    let on_terminal = |env: &str| {
+        let line = format!("env -u NO_COLOR {env} RUST_LOG=debug '{}' run circle --no-such-flag", bin());
+        let o = Command::new("script").args(["-qec", &line, "/dev/null"]).stdin(Stdio::null()).output().expect("util-linux `script` runs");
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let coloured = on_terminal("");
+    assert!(coloured.contains("--no-such-flag") && coloured.contains('\u{1b}'), "a terminal without NO_COLOR is coloured: {coloured:?}");
+    let plain = on_terminal("NO_COLOR=");
+    assert!(plain.contains("--no-such-flag") && !plain.contains('\u{1b}'), "NO_COLOR= is plain: {plain:?}");
+}
