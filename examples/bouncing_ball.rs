@@ -6,8 +6,8 @@
 //! cargo run --release --example bouncing_ball [-- OUT.rrd]
 
 use synseek::nalgebra::Vector2;
-use synseek::hybrid::test_models::TextbookBall;
-use synseek::hybrid::{HybridArc, HybridSystem, SolverOptions, State, Termination, simulate};
+use synseek::math::hybrid::test_models::TextbookBall;
+use synseek::math::hybrid::{HybridArc, HybridSystem, SolverOptions, State, Termination, simulate};
 
 struct Ball {
     gravity: f64,
@@ -55,7 +55,7 @@ fn main() -> anyhow::Result<()> {
     if let Some(dir) = std::path::Path::new(&out).parent() {
         std::fs::create_dir_all(dir)?;
     }
-    synseek::record::write_arc(out.as_ref(), "bouncing_ball", &arc, &["h", "v"])?;
+    synseek::io::record::write_arc(out.as_ref(), "bouncing_ball", &arc, &["h", "v"])?;
     println!("wrote {out} ({} rows)", arc.len());
     Ok(())
 }

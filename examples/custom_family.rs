@@ -14,13 +14,13 @@
 use std::f64::consts::PI;
 
 use synseek::nalgebra::{RealField, SVector, Vector2};
-use synseek::controller::Law;
+use synseek::math::controller::Law;
 use synseek::example::{CirclePlant, Example};
-use synseek::manifold::Sphere;
-use synseek::record::{RecordOptions, write_recording};
-use synseek::scene::{Scene, SceneDim, SceneItem};
+use synseek::math::manifold::UnitSphere;
+use synseek::io::record::{RecordOptions, write_recording};
+use synseek::example::scene::{Scene, SceneDim, SceneItem};
 use synseek::simulation::{RunSettings, run};
-use synseek::synergy::{PotentialFamily, verify};
+use synseek::math::synergy::{PotentialFamily, verify};
 
 /// {V_1, V_2}: W tilted by ±k along p*⊥.
 #[derive(Clone, Copy)]
@@ -36,7 +36,7 @@ impl Tilted {
     fn new(target: Vector2<f64>, k: f64) -> (Self, verify::SynergyGap<2>) {
         let mut f = Tilted { target, k, gap: 0.0 };
         let starts: Vec<Vector2<f64>> = (0..90).map(|i| { let a = 0.01 + 2.0 * PI * i as f64 / 90.0; Vector2::new(a.cos(), a.sin()) }).collect();
-        let gap = verify::synergy_gap_on(&f, &Sphere, &target, &starts);
+        let gap = verify::synergy_gap_on(&f, &UnitSphere, &target, &starts);
         f.gap = gap.delta_star;
         (f, gap)
     }
@@ -44,13 +44,13 @@ impl Tilted {
 
 impl PotentialFamily<2> for Tilted {
     fn v_q<T: RealField + Copy>(&self, p: &SVector<T, 2>, q: usize) -> T {
-        let k: T = synseek::synergy::c(if q == 1 { self.k } else { -self.k });
-        let (t0, t1): (T, T) = (synseek::synergy::c(self.target[0]), synseek::synergy::c(self.target[1]));
+        let k: T = synseek::math::synergy::c(if q == 1 { self.k } else { -self.k });
+        let (t0, t1): (T, T) = (synseek::math::synergy::c(self.target[0]), synseek::math::synergy::c(self.target[1]));
         // p*⊥ = (-p*_2, p*_1).
         self.w(p) * (T::one() + k * (p[1] * t0 - p[0] * t1))
     }
     fn w<T: RealField + Copy>(&self, p: &SVector<T, 2>) -> T {
-        let (t0, t1): (T, T) = (synseek::synergy::c(self.target[0]), synseek::synergy::c(self.target[1]));
+        let (t0, t1): (T, T) = (synseek::math::synergy::c(self.target[0]), synseek::math::synergy::c(self.target[1]));
         T::one() - (t0 * p[0] + t1 * p[1])
     }
     fn delta_range(&self) -> (f64, f64) {
@@ -115,7 +115,7 @@ fn main() -> anyhow::Result<()> {
     // The circle's settings of Section 4.1 (the builder's defaults: γ = 1, κ = 4, ε = 1/sqrt(4π),
     // T = 1, θ from (14) with seed 1), its δ and the pull of NOTES towards p#.
     let example = TiltedCircle { family };
-    let settings = RunSettings::builder(25.0).delta(delta).pull(3.0, 0.3).build(&example)?;
+    let settings = RunSettings::builder(25.0).delta(delta).perturbation(3.0, 0.3).build(&example)?;
     let traces: Vec<_> = [Law::Hybrid, Law::Nonhybrid, Law::Averaged].into_iter().map(|law| run(&example, law, &settings).map(|o| o.trace)).collect::<Result<_, _>>()?;
     for tr in &traces {
         println!("{:9}: final distance {:.3}, {}", tr.controller, tr.distance.last().copied().unwrap_or(f64::NAN), tr.termination);

@@ -4,15 +4,22 @@
 //!
 //! The crate is in layers, each using only those below it:
 //!
-//! 1. [`math`]: a generic hybrid system (C, F, D, G) and its solver ([`hybrid`]), the manifolds,
-//!    the synergistic potentials and the q-logic ([`synergy`]), the unknown directions θ and
-//!    measurement noise ([`uncertainty`]), obstacles, plants and the control laws ([`controller`]).
-//! 2. [`example`]: the paper's five examples (and the [`scene`]s they are drawn on).
-//! 3. [`simulation`]: one run: scenario files and the registry of examples ([`scenario`]), the
-//!    closed loop, the solver's sampler into a [`trace`], a run's [`summary`].
-//! 4. [`io`]: recordings ([`record`]), hybrid arcs ([`export`]), files written whole, live streams.
-//! 5. [`app`]: what the commands do, as library calls: [`run`], `serve`, the studies ([`sweep`],
-//!    [`study`]), `report`, [`bench`](mod@bench); and on top the command line itself (`cli`, feature `cli`).
+//! 1. [`math`]: a generic hybrid system (C, F, D, G) and its solver ([`math::hybrid`]), the
+//!    manifolds, the synergistic potentials and the q-logic ([`math::synergy`]), the unknown
+//!    directions θ and measurement noise ([`math::uncertainty`]), obstacles, plants and the control
+//!    laws ([`math::controller`]), and the SIMD lanes' numbers and models ([`math::lanes`]).
+//! 2. [`example`]: the paper's five examples (and the [`example::scene`]s they are drawn on).
+//! 3. [`simulation`]: one run: scenario files and the registry of examples
+//!    ([`simulation::scenario`]), the closed loop, the solver's sampler into a
+//!    [`simulation::trace`], a run's [`simulation::summary`], ensembles in lanes.
+//! 4. [`io`]: recordings ([`io::record`]), hybrid arcs ([`io::export`]), files written whole, live
+//!    streams.
+//! 5. [`app`]: what the commands do, as library calls: [`app::run`], `serve`, the studies
+//!    ([`app::sweep`], [`app::study`]), `report`, [`app::bench`]; and on top the command line
+//!    itself (`cli`, feature `cli`).
+//!
+//! Every item has one path, its layer's (`synseek::math::manifold::UnitSphere`); [`prelude`] holds
+//! the dozen names a system of one's own starts from.
 //!
 //! # A hybrid system of your own
 //!
@@ -52,14 +59,14 @@
 //! ```
 //! use synseek::prelude::*;
 //!
-//! let source = synseek::scenario::load(Some("circle"), None, &["t_end=2.0".to_string()]).unwrap();
-//! let scenario = synseek::scenario::prepare(source).unwrap();
+//! let source = synseek::simulation::scenario::load(Some("circle"), None, &["t_end=2.0".to_string()]).unwrap();
+//! let scenario = synseek::simulation::scenario::prepare(source).unwrap();
 //! let traces: Vec<Trace> = scenario.config.controllers.iter().map(|&law| scenario.run(law).trace).collect();
 //! assert!(traces.iter().all(|t| t.termination == Termination::TimeReached));
 //! // Written whole (through a temporary file), readable by the Rerun viewer and `synseek inspect`.
 //! let path = std::env::temp_dir().join(format!("synseek-doc-{}.rrd", std::process::id()));
-//! write_recording(&path, scenario.name(), &scenario.scene(), &traces, &RecordOptions::default()).unwrap();
-//! let info = synseek::record::inspect(&path).unwrap();
+//! synseek::io::record::write_recording(&path, scenario.name(), &scenario.scene(), &traces, &synseek::io::record::RecordOptions::default()).unwrap();
+//! let info = synseek::io::record::inspect(&path).unwrap();
 //! assert!(info.entities.iter().any(|e| e.path == "/hybrid/V"));
 //! # std::fs::remove_file(&path).unwrap();
 //! ```
@@ -81,16 +88,6 @@ pub mod io;
 pub mod math;
 pub mod simulation;
 
-// Every module is also at the crate root under its own name (`synseek::hybrid`,
-// `synseek::scenario`, ...): the layers order the tree, the names stay short.
-#[cfg(feature = "cli")]
-pub use app::{noise_study, report, serve};
-pub use app::{bench, run, study, sweep};
-pub use example::scene;
-pub use io::{export, files, live, record};
-pub use math::{controller, hybrid, manifold, obstacle, perturbation, plant, rng, synergy, uncertainty};
-pub use simulation::{checks, closed_loop, interrupt, scenario, summary, trace};
-
 /// The linear algebra crate synseek's types are written in, re-exported so that a user's
 /// `SVector` is synseek's (no second, mismatched version of nalgebra).
 pub use nalgebra;
@@ -100,20 +97,16 @@ pub use nalgebra;
 /// version.
 pub use rerun;
 
-/// What a user's program needs, in one import: `use synseek::prelude::*;`.
+/// What a user's program needs to write and run a system of its own, in one import:
+/// `use synseek::prelude::*;`. Everything else is at its layer's path.
 pub mod prelude {
-    pub use crate::math::controller::{EsInput, Law, MinimumSeeking, Oscillator};
-    pub use crate::example::{Example, Initial, StudyExample, TrackingMetric};
-    pub use crate::math::hybrid::{HybridArc, HybridSystem, HybridTime, NoObserver, Observer, Priority, Solution, SolverOptions, State, Termination, simulate};
-    pub use crate::math::manifold::{Cylinder, Manifold, Product, Rotations, Sphere};
+    pub use crate::example::{Example, StudyExample};
+    pub use crate::math::controller::Law;
+    pub use crate::math::hybrid::{HybridSystem, NoObserver, SolverOptions, State, Termination, simulate};
+    pub use crate::math::manifold::Manifold;
     pub use crate::math::plant::Plant;
-    pub use crate::io::record::{RecordOptions, write_arc, write_recording};
-    pub use crate::app::run::RunRequest;
-    pub use crate::simulation::scenario::{Prepared, Selection};
-    pub use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
-    pub use crate::simulation::{RunOutput, RunSettings, Runnable, Typed};
-    pub use crate::math::synergy::{CircleFamily, CylinderFamily, PotentialFamily, ProductFamily, RotationFamily, SphereFamily};
+    pub use crate::math::synergy::PotentialFamily;
     pub use crate::simulation::trace::Trace;
-    pub use crate::math::uncertainty::{Rng, Schedule};
-    pub use nalgebra::{Matrix3, SVector, Vector2, Vector3};
+    pub use crate::simulation::{RunSettings, run};
+    pub use nalgebra::SVector;
 }

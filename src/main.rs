@@ -3,5 +3,5 @@
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    synseek::cli::main(synseek::scenario::Registry::builtin())
+    synseek::cli::main(synseek::simulation::scenario::Registry::builtin())
 }

@@ -23,14 +23,14 @@ use std::f64::consts::PI;
 use serde::Deserialize;
 use synseek::error::InputError;
 use synseek::example::{Example, Initial, StudyExample, TrackingMetric};
-use synseek::manifold::{Product, Sphere};
+use synseek::math::manifold::{Product, UnitSphere};
 use synseek::nalgebra::{SVector, Vector2, Vector4};
-use synseek::plant::Plant;
-use synseek::scenario::{Built, Checker, Registration, Registry, ScenarioConfig, system_params};
-use synseek::scene::{Projection, Scene, SceneDim, SceneItem};
-use synseek::synergy::{CircleFamily, ProductFamily};
-use synseek::uncertainty::Rng;
-use synseek::uncertainty::noise::Displacement;
+use synseek::math::plant::Plant;
+use synseek::simulation::scenario::{Built, Checker, Registration, Registry, ScenarioConfig, system_params};
+use synseek::example::scene::{Projection, Scene, SceneDim, SceneItem};
+use synseek::math::synergy::{CircleFamily, ProductFamily};
+use synseek::math::uncertainty::Rng;
+use synseek::math::uncertainty::displacement::{Displacement, TorusRotations};
 
 /// Link lengths (m).
 const L1: f64 = 1.0;
@@ -39,8 +39,8 @@ const L2: f64 = 0.8;
 /// drawn to the right of the arm: a = (-π/2, -π/2) at `CHART_ORIGIN`, a side of `CHART_SIDE`.
 const CHART_ORIGIN: [f64; 2] = [2.4, -1.8];
 const CHART_SIDE: f64 = 3.6;
-type Torus = Product<Sphere, Sphere, 2, 2>;
-const TORUS: Torus = Product { first: Sphere, second: Sphere };
+type Torus = Product<UnitSphere, UnitSphere, 2, 2>;
+const TORUS: Torus = Product { first: UnitSphere, second: UnitSphere };
 
 /// The arm's joints as a plant on T²: input i turns joint i, b_i(p) = S p_i.
 pub struct ArmPlant;
@@ -135,8 +135,8 @@ impl Example<4> for Arm {
         Scene { dim: SceneDim::Two, items, rigid_body: false }
     }
     /// Each joint turned by its own noise angle.
-    fn displacement(&self) -> Option<Displacement> {
-        Some(Displacement::Circles(2))
+    fn displacement(&self) -> Option<std::sync::Arc<dyn Displacement>> {
+        Some(std::sync::Arc::new(TorusRotations(2)))
     }
 }
 

@@ -17,9 +17,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use synseek::error::{InputError, one_line};
-use synseek::scenario::{Registry, Selection};
+use synseek::simulation::scenario::{Registry, Selection};
 use synseek::simulation::interrupt::Interrupted;
-use synseek::sweep::monte_carlo::Shard;
+use synseek::app::sweep::monte_carlo::Shard;
 
 use stream::ArrowStream;
 
@@ -63,7 +63,7 @@ fn stopping(selection: &Selection, stop: synseek::simulation::interrupt::Stop) -
 /// Every registered scenario (name, description, example, controllers) as JSON, `synseek list --json`.
 #[pyfunction]
 fn scenarios_json() -> PyResult<String> {
-    synseek::run::list_json(&registry()).map_err(|e| py_err(e.into()))
+    synseek::app::run::list_json(&registry()).map_err(|e| py_err(e.into()))
 }
 
 /// Runs one scenario; returns its summary (JSON) and each controller's hybrid arc.
@@ -77,10 +77,10 @@ fn run(py: Python<'_>, scenario: Option<String>, config: Option<String>, config_
 
 /// The work of [`run`] without Python: what the speed comparison times on its Rust side.
 fn run_arcs(selection: &Selection, record: Option<&std::path::Path>) -> anyhow::Result<(String, Vec<(String, ArrowStream)>)> {
-    let done = synseek::run::run_in_memory(selection, record)?;
+    let done = synseek::app::run::run_in_memory(selection, record)?;
     let p = &done.prepared;
     let traces: Vec<_> = done.traces.iter().collect();
-    let arcs = synseek::export::arcs_of_runs(p.name(), p.config.seed, &p.stream_options().recording_id(p.name()), &traces).into_iter().map(|a| (a.controller.clone(), ArrowStream::new(synseek::export::arrow::arc_batch(a)))).collect();
+    let arcs = synseek::io::export::arcs_of_runs(p.name(), p.config.seed, &synseek::io::record::RecordOptions::stream_of(&p).recording_id(p.name()), &traces).into_iter().map(|a| (a.controller.clone(), ArrowStream::new(synseek::io::export::arrow::arc_batch(a)))).collect();
     Ok((json(&done.summary), arcs))
 }
 
@@ -113,10 +113,10 @@ fn monte_carlo(py: Python<'_>, scenario: Option<String>, runs: usize, config: Op
     let counter = &done;
     let watch = progress.as_ref().map(|callback| detached::Progress { callback, total: runs, done: counter });
     let work = move |stop| {
-        let (mut mc, _) = synseek::study::monte_carlo_study(&stopping(&selection, stop), runs, threads, synseek::simulation::lanes::LaneChoice::auto(), Shard::WHOLE, &|| {
+        let (mut mc, _) = synseek::app::study::monte_carlo_study(&stopping(&selection, stop), runs, threads, synseek::simulation::lanes::LaneChoice::auto(), Shard::WHOLE, &|| {
             counter.fetch_add(1, Ordering::Relaxed);
         })?;
-        let table = ArrowStream::new(synseek::sweep::monte_carlo::batch(&mc));
+        let table = ArrowStream::new(synseek::app::sweep::monte_carlo::batch(&mc));
         mc.runs.clear();
         anyhow::Ok((json(&mc), table))
     };
@@ -134,13 +134,13 @@ fn sweep_eps(py: Python<'_>, scenario: Option<String>, factors: Vec<f64>, config
     let watch = progress.as_ref().map(|callback| detached::Progress { callback, total: 2 * factors.len(), done: counter });
     let work = move |stop| {
         let source = stopping(&selection, stop).load_one("sweep eps")?;
-        synseek::scenario::prepare(source.clone())?;
-        synseek::sweep::eps::check_factors(&factors)?;
-        let (result, _) = synseek::sweep::eps::eps_sweep_with(&source, &factors, &|| {
+        synseek::simulation::scenario::prepare(source.clone())?;
+        synseek::app::sweep::eps::check_factors(&factors)?;
+        let (result, _) = synseek::app::sweep::eps::eps_sweep_with(&source, &factors, &|| {
             counter.fetch_add(1, Ordering::Relaxed);
         })?;
-        synseek::study::stopped_early(&source)?;
-        anyhow::Ok((json(&result), ArrowStream::new(synseek::sweep::eps::batch(&result))))
+        synseek::app::study::stopped_early(&source)?;
+        anyhow::Ok((json(&result), ArrowStream::new(synseek::app::sweep::eps::batch(&result))))
     };
     detached::run(py, watch, work)?.map_err(py_err)
 }
@@ -156,16 +156,16 @@ fn sweep_noise(py: Python<'_>, scenario: Option<String>, levels: Vec<f64>, delta
     let counter = &done;
     let watch = progress.as_ref().map(|callback| detached::Progress { callback, total: levels.len() * deltas.len() * runs, done: counter });
     let work = move |stop| {
-        let kind = synseek::sweep::noise::parse_kind(&kind)?;
+        let kind = synseek::app::sweep::noise::parse_kind(&kind)?;
         let source = stopping(&selection, stop).load_one("sweep noise")?;
-        synseek::scenario::prepare(source.clone())?;
-        let request = synseek::sweep::noise::NoiseRequest { levels, deltas, runs, kind, hold };
-        let (mut result, _) = synseek::sweep::noise::noise_sweep_with(&source, &request, &|| {
+        synseek::simulation::scenario::prepare(source.clone())?;
+        let request = synseek::app::sweep::noise::NoiseRequest { levels, deltas, runs, kind, hold };
+        let (mut result, _) = synseek::app::sweep::noise::noise_sweep_with(&source, &request, &|| {
             counter.fetch_add(1, Ordering::Relaxed);
         })?;
-        synseek::study::stopped_early(&source)?;
-        let cells = ArrowStream::new(synseek::sweep::noise::cells_batch(&result));
-        let per_run = ArrowStream::new(synseek::sweep::noise::runs_batch(&result));
+        synseek::app::study::stopped_early(&source)?;
+        let cells = ArrowStream::new(synseek::app::sweep::noise::cells_batch(&result));
+        let per_run = ArrowStream::new(synseek::app::sweep::noise::runs_batch(&result));
         result.runs.clear();
         anyhow::Ok((json(&result), cells, per_run))
     };

@@ -3,7 +3,7 @@
 
 use pyo3::prelude::*;
 use pyo3::types::PyCapsule;
-use synseek::export::arrow::RecordBatch;
+use synseek::io::export::arrow::RecordBatch;
 use synseek::rerun::external::arrow::array::RecordBatchIterator;
 use synseek::rerun::external::arrow::ffi_stream::FFI_ArrowArrayStream;
 

@@ -162,7 +162,7 @@ pub fn run(request: &RunRequest) -> anyhow::Result<(String, Outcome)> {
     if args.stdout && args.record {
         let mut pipe = crate::io::record::Pipe::new(std::io::BufWriter::new(std::io::stdout().lock()))?;
         for (p, (_, traces)) in prepared.iter().zip(&done) {
-            pipe.append(p.name(), &p.scene(), traces.as_deref().unwrap_or_default(), &p.record_options())?;
+            pipe.append(p.name(), &p.scene(), traces.as_deref().unwrap_or_default(), &crate::io::record::RecordOptions::of(&p))?;
         }
         pipe.finish()?;
     }
@@ -213,7 +213,7 @@ pub struct Files {
 /// recording, after `--no-record`; an arc of another controller) is removed with the commit.
 pub fn write_files(out: &std::path::Path, p: &Prepared, summary: &ScenarioSummary, traces: &[crate::simulation::trace::Trace], files: &Files) -> anyhow::Result<()> {
     let mut set = OutputSet::new(out, run_family(p.name()));
-    let options = p.record_options();
+    let options = crate::io::record::RecordOptions::of(&p);
     if !files.export.is_empty() {
         // Built once, written in each format.
         let arcs = crate::io::export::arcs_of_runs(p.name(), p.config.seed, &options.recording_id(p.name()), &traces.iter().collect::<Vec<_>>());
@@ -276,7 +276,7 @@ pub fn run_in_memory(selection: &Selection, record: Option<&std::path::Path>) ->
     let summary = scenario_summary(&prepared, &outputs);
     let traces: Vec<_> = outputs.into_iter().map(|o| o.trace).collect();
     if let Some(path) = record {
-        write_recording(path, prepared.name(), &prepared.scene(), &traces, &prepared.record_options())
+        write_recording(path, prepared.name(), &prepared.scene(), &traces, &crate::io::record::RecordOptions::of(&prepared))
             .with_context(|| format!("cannot write the recording {}", path.display()))?;
     }
     Ok(InMemory { prepared, summary, traces })

@@ -36,7 +36,7 @@ pub enum Command {
     Run(RunCommand),
     /// Serve runs to Rerun viewers over gRPC until interrupted; with --web, take runs from a page and an HTTP API.
     Serve(ServeCommand),
-    /// Studies over many runs: the eps-sweep, Monte Carlo success rates, merging shards.
+    /// Studies over many runs: the eps-sweep, Monte Carlo success rates, the noise sweep, merging shards.
     #[command(subcommand)]
     Sweep(SweepCommand),
     /// Run every scenario for a range of seeds plus each eps-sweep; write REPORT.md and SVG figures.

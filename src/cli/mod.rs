@@ -7,7 +7,7 @@
 //!
 //! ```no_run
 //! use std::process::ExitCode;
-//! use synseek::scenario::Registry;
+//! use synseek::simulation::scenario::Registry;
 //!
 //! fn main() -> ExitCode {
 //!     // The paper's examples; add a user's own with `.with(registration)?`.
@@ -21,7 +21,7 @@ use std::ffi::OsString;
 use std::io::Write as _;
 use std::process::ExitCode;
 
-use clap::Parser;
+
 
 use args::{Cli, Command, SweepCommand};
 use crate::error::InputError;
@@ -32,8 +32,10 @@ use crate::simulation::scenario::Registry;
 /// The program's `main`: the command line of the process, for the systems of `registry`. Installs
 /// the one-line panic message, the Rerun SDK's logger and the signal handler (once per process).
 pub fn main(registry: Registry) -> ExitCode {
+    let program = program_name(std::env::args_os().next());
+    let named = program.clone();
     // One line for a panic, wherever it happens (rayon passes worker panics on to `dispatch`).
-    std::panic::set_hook(Box::new(|info| {
+    std::panic::set_hook(Box::new(move |info| {
         let what = info
             .payload()
             .downcast_ref::<&str>()
@@ -41,13 +43,13 @@ pub fn main(registry: Registry) -> ExitCode {
             .or_else(|| info.payload().downcast_ref::<String>().cloned())
             .unwrap_or_else(|| "unknown cause".into());
         let at = info.location().map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
-        say_err(&format!("synseek: internal error: {what}{at} (this is a bug; please report it with the command that caused it)"));
+        say_err(&format!("{named}: internal error: {what}{at} (this is a bug; please report it with the command that caused it)"));
     }));
     // The Rerun SDK's own warnings (a viewer that went away, dropped data) reach the user on
     // standard error; RUST_LOG chooses how much (default: warnings and errors).
     crate::io::logging::install();
     if let Err(e) = interrupt::install() {
-        say_err(&format!("synseek: warning: cannot handle interrupts ({e}); Ctrl-C will stop at once"));
+        say_err(&format!("{program}: warning: cannot handle interrupts ({e}); Ctrl-C will stop at once"));
     }
     let code = run(registry, std::env::args_os());
     report_peak_memory();
@@ -67,15 +69,32 @@ fn report_peak_memory() {
     }
 }
 
+/// The program's name: its binary's file name without the folder and extension ("synseek" if
+/// there is none).
+fn program_name(arg0: Option<OsString>) -> String {
+    arg0.as_deref().map(std::path::Path::new).and_then(|p| p.file_stem()).map(|s| s.to_string_lossy().to_string()).filter(|s| !s.is_empty()).unwrap_or_else(|| "synseek".into())
+}
+
 /// One command, `args` as a process's (the program's name first), for the systems of
 /// `registry`: what [`main`] does after its set-up, callable from a test or a program. Messages go
-/// to standard output and standard error; the exit code is returned.
+/// to standard output and standard error, starting with the program's name (the first of
+/// `args`); the exit code is returned.
 pub fn run<I, T>(registry: Registry, args: I) -> u8
 where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
-    let cli = match Cli::try_parse_from(args) {
+    use clap::{CommandFactory as _, FromArgMatches as _};
+    let args: Vec<OsString> = args.into_iter().map(Into::into).collect();
+    let program = program_name(args.first().cloned());
+    let registry = registry.named(&program);
+    // `--version` and the usage lines say the program's name; a program other than synseek says
+    // which synseek it is built on.
+    let version = if program == "synseek" { env!("CARGO_PKG_VERSION").to_string() } else { format!("(synseek {})", env!("CARGO_PKG_VERSION")) };
+    // clap keeps `&'static str`s: a program's name and version, a few bytes once per call.
+    let (name, version): (&'static str, &'static str) = (Box::leak(program.clone().into_boxed_str()), Box::leak(version.into_boxed_str()));
+    let parsed = Cli::command().name(name).version(version).try_get_matches_from(args).and_then(|m| Cli::from_arg_matches(&m));
+    let cli = match parsed {
         Ok(cli) => cli,
         Err(e) => {
             let _ = e.print();
@@ -86,17 +105,17 @@ where
         Ok(Ok(code)) => code,
         Ok(Err(e)) => {
             if let Some(input) = e.downcast_ref::<InputError>() {
-                say_err(&format!("synseek: bad input: {input}"));
+                say_err(&format!("{program}: bad input: {input}"));
                 2
             } else if let Some(stop) = e.downcast_ref::<Interrupted>() {
-                say_err(&format!("synseek: {stop}"));
+                say_err(&format!("{program}: {stop}"));
                 interrupt::EXIT_CODE
             } else if closed_pipe(&e) {
                 // The reader went away (`| head`): end quietly, with the status of a process that
                 // SIGPIPE would have ended (128 + 13).
                 141
             } else {
-                say_err(&format!("synseek: error: {}", crate::error::one_line(&e)));
+                say_err(&format!("{program}: error: {}", crate::error::one_line(&e)));
                 1
             }
         }

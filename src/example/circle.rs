@@ -4,31 +4,39 @@
 use nalgebra::{SVector, Vector2};
 
 use super::{Example, Initial, StudyExample, TrackingMetric, point3};
-use crate::math::manifold::{Sphere, sampler};
+use crate::math::manifold::{UnitSphere, sampler};
 use crate::math::plant::Plant;
 use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
 use crate::math::uncertainty::Rng;
 use crate::math::synergy::CircleFamily;
 use crate::math::lanes::Real;
 use crate::math::perturbation::ambient_lanes;
-use crate::math::plant::MAX_INPUTS;
-use crate::simulation::lanes::{Ensemble, LaneModel, MAX_CONSTANTS};
+use crate::math::plant::{MAX_INPUTS, drive_sum};
+use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
 
 /// The plant on S1: one input, b_1(p) = S p.
 #[derive(Debug, Clone, Copy)]
 pub struct CirclePlant;
 
 impl Plant<2> for CirclePlant {
-    type M = Sphere;
-    fn manifold(&self) -> &Sphere {
-        &Sphere
+    type M = UnitSphere;
+    fn manifold(&self) -> &UnitSphere {
+        &UnitSphere
     }
     fn inputs(&self) -> usize {
         1
     }
-    /// b_1(p) = S p = (p_2, -p_1).
-    fn b(&self, p: &SVector<f64, 2>, _i: usize) -> SVector<f64, 2> {
-        Vector2::new(p[1], -p[0])
+    /// b_1(p) = S p ([`CirclePlant::columns`]).
+    fn b(&self, p: &SVector<f64, 2>, i: usize) -> SVector<f64, 2> {
+        SVector::from(Self::columns(&p.data.0[0])[i])
+    }
+}
+
+impl CirclePlant {
+    /// b_1(p) = S p = (p_2, -p_1) (eq. (21)), for one point and in lanes.
+    #[inline(always)]
+    pub fn columns<R: Real>(p: &[R; 2]) -> [[R; 2]; 1] {
+        [[p[1], -p[0]]]
     }
 }
 
@@ -46,8 +54,8 @@ impl Example<2> for Circle {
     type Family = CircleFamily;
 
     /// Noise displaces the point as `uncertainty::noise` describes for this space.
-    fn displacement(&self) -> Option<crate::math::uncertainty::noise::Displacement> {
-        Some(crate::math::uncertainty::noise::Displacement::Circle)
+    fn displacement(&self) -> Option<std::sync::Arc<dyn crate::math::uncertainty::displacement::Displacement>> {
+        Some(std::sync::Arc::new(crate::math::uncertainty::displacement::CircleRotation))
     }
     fn plant(&self) -> &CirclePlant {
         &CirclePlant
@@ -98,9 +106,6 @@ impl StudyExample<2> for Circle {
     fn tracking_metric(&self) -> TrackingMetric {
         TrackingMetric::State
     }
-    fn lanes(&self) -> Option<&dyn Ensemble<2>> {
-        Some(self)
-    }
 }
 
 /// The circle's closed loop in lanes: k = p*.
@@ -110,11 +115,11 @@ impl LaneModel<2> for Circle {
         k[..2].copy_from_slice(self.family.target.as_slice());
         k
     }
-    /// b_1(p) w_1 = S p w_1 (eq. (21)), added to zero as `plant::drive` does.
+    /// b_1(p) w_1 = S p w_1 (eq. (21)), summed as `plant::drive` sums it.
     #[inline(always)]
     fn drive<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 2], w: &[R; MAX_INPUTS]) -> [R; 2] {
-        let zero = R::splat(0.0);
-        [zero + p[1] * w[0], zero + (-p[0]) * w[0]]
+        let b = CirclePlant::columns(p);
+        drive_sum(1, w, |i| b[i])
     }
     #[inline(always)]
     fn w<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 2]) -> R {
@@ -124,18 +129,18 @@ impl LaneModel<2> for Circle {
     fn value_and_min<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 2], q: R) -> (R, R) {
         CircleFamily::value_and_min_lanes(&[k[0], k[1]], p, q)
     }
-    /// The ambient pull projected on T_pS1 (`Example::disturbance_toward`'s default).
+    /// The ambient pull projected on T_pS1 (`Example::perturbation_toward`'s default).
     #[inline(always)]
-    fn pull<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 2], a: R, r: R, toward: &[R; 2]) -> [R; 2] {
-        Sphere::project_tangent_lanes(p, &ambient_lanes(p, a, r, toward))
+    fn perturbation<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 2], a: R, r: R, toward: &[R; 2]) -> [R; 2] {
+        UnitSphere::project_tangent_lanes(p, &ambient_lanes(p, a, r, toward))
     }
     #[inline(always)]
     fn retract<R: Real>(p: &[R; 2]) -> [R; 2] {
-        Sphere::retract_lanes(p)
+        UnitSphere::retract_lanes(p)
     }
     const DISPLACES: bool = true;
     #[inline(always)]
-    fn displace<R: Real>(m: &[R; crate::math::uncertainty::noise::LANE_MAP], p: &[R; 2]) -> [R; 2] {
-        crate::math::uncertainty::noise::circle_lanes(m, p)
+    fn displace<R: Real>(m: &[R; crate::math::uncertainty::displacement::LANE_MAP], p: &[R; 2]) -> [R; 2] {
+        crate::math::uncertainty::displacement::circle_lanes(m, p)
     }
 }

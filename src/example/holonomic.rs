@@ -7,9 +7,10 @@
 use nalgebra::{SVector, Vector2};
 
 use super::{Example, Initial, StudyExample, TrackingMetric, Vehicle, vehicle};
-use crate::math::lanes::{Real, build};
-use crate::math::plant::MAX_INPUTS;
-use crate::simulation::lanes::{Ensemble, LaneModel, MAX_CONSTANTS};
+use crate::math::lanes::Real;
+use crate::math::plant::{MAX_INPUTS, drive_sum};
+use crate::math::obstacle::diffeomorphism::jacobian_lanes;
+use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
 use crate::math::controller::EsInput;
 use crate::math::manifold::Cylinder;
 use crate::math::obstacle::Diffeomorphism;
@@ -33,9 +34,18 @@ impl Plant<3> for HolonomicPlant {
     fn inputs(&self) -> usize {
         2
     }
-    /// b_i(p) = Dφ(φ^-1(p)) e_i, the i-th column of Dφ (Section 4.2).
+    /// b_i(p) = Dφ(φ^-1(p)) e_i ([`HolonomicPlant::columns`]).
     fn b(&self, p: &SVector<f64, 3>, i: usize) -> SVector<f64, 3> {
-        self.chart.jacobian_at(p).column(i).into_owned()
+        SVector::from(Self::columns(self.chart.d0, &p.data.0[0])[i])
+    }
+}
+
+impl HolonomicPlant {
+    /// b_i(p) = Dφ(φ^-1(p)) e_i, the columns of Dφ (Section 4.2), for one point and in lanes.
+    #[inline(always)]
+    pub fn columns<R: Real>(d0: R, p: &[R; 3]) -> [[R; 3]; 2] {
+        let j = jacobian_lanes(d0, p);
+        [[j[0][0], j[1][0], j[2][0]], [j[0][1], j[1][1], j[2][1]]]
     }
 }
 
@@ -61,8 +71,8 @@ impl Example<3> for Holonomic {
     type Family = CylinderFamily;
 
     /// Noise displaces the point as `uncertainty::noise` describes for this space.
-    fn displacement(&self) -> Option<crate::math::uncertainty::noise::Displacement> {
-        Some(crate::math::uncertainty::noise::Displacement::Plane(self.vehicle.chart))
+    fn displacement(&self) -> Option<std::sync::Arc<dyn crate::math::uncertainty::displacement::Displacement>> {
+        Some(std::sync::Arc::new(crate::math::uncertainty::displacement::PlaneShift(self.vehicle.chart)))
     }
     fn plant(&self) -> &HolonomicPlant {
         &self.plant
@@ -96,8 +106,8 @@ impl Example<3> for Holonomic {
         Scene { dim: SceneDim::Two, items: self.vehicle.scene_items(), rigid_body: false }
     }
     /// The pull of NOTES towards φ^-1(toward) (z# by default) in the plane, pushed forward by Dφ.
-    fn disturbance_toward(&self, p: &SVector<f64, 3>, amplitude: f64, radius: f64, toward: &SVector<f64, 3>) -> SVector<f64, 3> {
-        self.vehicle.pull(p.as_slice(), amplitude, radius, toward.as_slice())
+    fn perturbation_toward(&self, p: &SVector<f64, 3>, amplitude: f64, radius: f64, toward: &SVector<f64, 3>) -> SVector<f64, 3> {
+        self.vehicle.perturbation(p.as_slice(), amplitude, radius, toward.as_slice())
     }
     fn clearance(&self, p: &SVector<f64, 3>) -> Option<f64> {
         Some(self.vehicle.clearance(p.as_slice()))
@@ -124,20 +134,17 @@ impl StudyExample<3> for Holonomic {
     fn tracking_metric(&self) -> TrackingMetric {
         TrackingMetric::Display
     }
-    fn lanes(&self) -> Option<&dyn Ensemble<3>> {
-        Some(self)
-    }
 }
 
 impl LaneModel<3> for Holonomic {
     fn constants(&self) -> [f64; MAX_CONSTANTS] {
         self.vehicle.lane_constants()
     }
-    /// b_1 w_1 + b_2 w_2 with b_i the columns of Dφ, added to zero as `plant::drive` does.
+    /// b_1 w_1 + b_2 w_2 with b_i the columns of Dφ, summed as `plant::drive` sums it.
     #[inline(always)]
     fn drive<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 3], w: &[R; MAX_INPUTS]) -> [R; 3] {
-        let j = vehicle::lanes::jacobian(k, p);
-        build(R::splat(0.0), |n| (R::splat(0.0) + j[n][0] * w[0]) + j[n][1] * w[1])
+        let b = HolonomicPlant::columns(vehicle::lanes::d0(k), p);
+        drive_sum(2, w, |i| b[i])
     }
     #[inline(always)]
     fn w<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 3]) -> R {
@@ -148,8 +155,8 @@ impl LaneModel<3> for Holonomic {
         CylinderFamily::value_and_min_lanes(&vehicle::lanes::family(k), p, q)
     }
     #[inline(always)]
-    fn pull<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 3], a: R, r: R, toward: &[R; 3]) -> [R; 3] {
-        vehicle::lanes::pull(k, p, a, r, toward)
+    fn perturbation<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 3], a: R, r: R, toward: &[R; 3]) -> [R; 3] {
+        vehicle::lanes::perturbation(k, p, a, r, toward)
     }
     #[inline(always)]
     fn retract<R: Real>(p: &[R; 3]) -> [R; 3] {
@@ -220,8 +227,8 @@ mod tests {
         fn scene(&self) -> Scene {
             self.0.scene()
         }
-        fn disturbance_toward(&self, p: &SVector<f64, 3>, amplitude: f64, radius: f64, toward: &SVector<f64, 3>) -> SVector<f64, 3> {
-            self.0.disturbance_toward(p, amplitude, radius, toward)
+        fn perturbation_toward(&self, p: &SVector<f64, 3>, amplitude: f64, radius: f64, toward: &SVector<f64, 3>) -> SVector<f64, 3> {
+            self.0.perturbation_toward(p, amplitude, radius, toward)
         }
         fn clearance(&self, p: &SVector<f64, 3>) -> Option<f64> {
             self.0.clearance(p)
@@ -241,7 +248,7 @@ mod tests {
         let e = Holonomic::new(Vehicle::new(o, Vector2::new(0.3, -1.33), Vector2::new(0.0, 1.2)));
         let every = EveryStep(e.clone());
         for law in [crate::math::controller::Law::Hybrid, crate::math::controller::Law::Nonhybrid] {
-            let settings = crate::simulation::RunSettings::builder(20.0).epsilon(0.23).gamma(2.0).pull(1.5, 0.5).build(&e).unwrap();
+            let settings = crate::simulation::RunSettings::builder(20.0).epsilon(0.23).gamma(2.0).perturbation(1.5, 0.5).build(&e).unwrap();
             let skipped = crate::simulation::run(&e, law, &settings).unwrap().trace;
             let exact = crate::simulation::run(&every, law, &settings).unwrap().trace;
             assert_eq!(skipped, exact, "{law:?}");

@@ -30,7 +30,7 @@ use crate::math::plant::Plant;
 use crate::example::scene::{Projection, Scene};
 use crate::math::rng::Rng;
 use crate::math::synergy::PotentialFamily;
-use crate::math::uncertainty::noise::Displacement;
+use crate::math::uncertainty::displacement::Displacement;
 
 /// One of the paper's examples, instantiated from a scenario.
 pub trait Example<const N: usize>: Sync {
@@ -74,14 +74,14 @@ pub trait Example<const N: usize>: Sync {
     fn scene(&self) -> Scene;
 
     /// The adversarial perturbation d(p) with amplitude a and radius r (NOTES), towards p#.
-    fn disturbance(&self, p: &SVector<f64, N>, amplitude: f64, radius: f64) -> SVector<f64, N> {
-        self.disturbance_toward(p, amplitude, radius, &self.bad_point())
+    fn perturbation(&self, p: &SVector<f64, N>, amplitude: f64, radius: f64) -> SVector<f64, N> {
+        self.perturbation_toward(p, amplitude, radius, &self.bad_point())
     }
 
     /// The same pull towards another point of M (`perturbation.toward`, e.g. a critical point of
     /// V_q rather than of W): by default the ambient pull projected on T_pM. An example whose pull
     /// lives elsewhere (the vehicles, in the plane) overrides it.
-    fn disturbance_toward(&self, p: &SVector<f64, N>, amplitude: f64, radius: f64, toward: &SVector<f64, N>) -> SVector<f64, N> {
+    fn perturbation_toward(&self, p: &SVector<f64, N>, amplitude: f64, radius: f64, toward: &SVector<f64, N>) -> SVector<f64, N> {
         Perturbation { amplitude, radius, toward: *toward }.at(self.plant().manifold(), p)
     }
 
@@ -100,9 +100,10 @@ pub trait Example<const N: usize>: Sync {
         None
     }
 
-    /// How measurement noise displaces a point of this example's space (`uncertainty::noise`);
-    /// `None`: the example takes no `[noise]`.
-    fn displacement(&self) -> Option<Displacement> {
+    /// How measurement noise displaces a point of this example's space (`uncertainty::noise`),
+    /// checked at registration (`displacement::check`); `None`: the example refuses `[noise]`
+    /// and `sweep noise`.
+    fn displacement(&self) -> Option<std::sync::Arc<dyn Displacement>> {
         None
     }
 
@@ -125,8 +126,9 @@ pub trait Example<const N: usize>: Sync {
 }
 
 /// What the studies (Monte Carlo, the eps-sweep), the report and its figures need to know about
-/// an example beyond running it. Every example registered as a built-in implements it (the
-/// registration requires it); only `lanes` has a default (no ensembles in SIMD lanes).
+/// an example beyond running it. Every registered example implements it (the registration
+/// requires it), with no defaults. (Its ensembles in SIMD lanes come with its lane model,
+/// `math::lanes::model::LaneModel`, registered by `Built::with_lanes`.)
 pub trait StudyExample<const N: usize>: Example<N> {
     /// A uniformly drawn start for Monte Carlo studies (global practical stability is checked
     /// by sampling), as the scenario file writes it.
@@ -138,12 +140,6 @@ pub trait StudyExample<const N: usize>: Example<N> {
     /// How the eps-sweep measures the distance between the ES run and the averaged run.
     fn tracking_metric(&self) -> TrackingMetric;
 
-    /// The example's ensembles in SIMD lanes, if it has a lane model
-    /// (`simulation::lanes::LaneModel`): `Some(self)` registers it. The studies then step many
-    /// runs at once, with the same results.
-    fn lanes(&self) -> Option<&dyn crate::simulation::lanes::Ensemble<N>> {
-        None
-    }
 }
 
 /// A drawn initial state, as scenario values.

@@ -11,10 +11,10 @@
 use nalgebra::{SVector, Vector2, Vector3};
 
 use super::{Example, Initial, StudyExample, TrackingMetric, Vehicle, vehicle};
-use crate::math::lanes::{Real, build};
-use crate::math::obstacle::diffeomorphism::push_forward_lanes;
-use crate::math::plant::MAX_INPUTS;
-use crate::simulation::lanes::{Ensemble, LaneModel, MAX_CONSTANTS};
+use crate::math::lanes::Real;
+use crate::math::obstacle::diffeomorphism::{jacobian_lanes, push_forward_lanes};
+use crate::math::plant::{MAX_INPUTS, drive_sum};
+use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
 use crate::math::controller::EsInput;
 use crate::math::manifold::{Cylinder, sampler};
 use crate::math::obstacle::Diffeomorphism;
@@ -34,13 +34,20 @@ fn mu(p: &SVector<f64, 5>) -> Vector3<f64> {
     Vector3::new(p[0], p[1], p[2])
 }
 
-fn psi(p: &SVector<f64, 5>) -> Vector2<f64> {
-    Vector2::new(p[3], p[4])
-}
-
 /// (v, 0, 0): a velocity of μ as a vector of R^5 (the heading unchanged).
 fn lift(v: &Vector3<f64>) -> SVector<f64, 5> {
     SVector::<f64, 5>::new(v[0], v[1], v[2], 0.0, 0.0)
+}
+
+impl NonholonomicPlant {
+    /// b_1 = (Dφ(φ^-1(μ)) ψ, 0, 0) and b_2 = (0, 0, 0, S ψ), S ψ = (ψ_2, -ψ_1) (Section 4.5), for
+    /// one point and in lanes.
+    #[inline(always)]
+    pub fn columns<R: Real>(d0: R, p: &[R; 5]) -> [[R; 5]; 2] {
+        let zero = R::splat(0.0);
+        let drive = lift_lanes(&push_forward_lanes(&jacobian_lanes(d0, &mu_lanes(p)), &[p[3], p[4]]));
+        [drive, [zero, zero, zero, p[4], -p[3]]]
+    }
 }
 
 impl Plant<5> for NonholonomicPlant {
@@ -58,14 +65,9 @@ impl Plant<5> for NonholonomicPlant {
     fn direction_of(&self, i: usize) -> Option<usize> {
         (i == 0).then_some(0)
     }
-    /// b_1 = (Dφ(φ^-1(μ)) ψ, 0, 0) and b_2 = (0, 0, 0, S ψ), S ψ = (ψ_2, -ψ_1).
+    /// b_1 and b_2 ([`NonholonomicPlant::columns`]).
     fn b(&self, p: &SVector<f64, 5>, i: usize) -> SVector<f64, 5> {
-        let h = psi(p);
-        if i == 0 {
-            lift(&self.chart.push_forward(&mu(p), &h))
-        } else {
-            SVector::<f64, 5>::new(0.0, 0.0, 0.0, h[1], -h[0])
-        }
+        SVector::from(Self::columns(self.chart.d0, &p.data.0[0])[i])
     }
     /// The averaged flow of the proof of Prop. 5, μ' = -(θ_1² γ / 2) Σ_{i=1,2} <b_i, ∇V_q> b_i with
     /// b_i = Dφ e_i. The heading is frozen (ψ' = 0): H_V of the proof has no heading (it is averaged
@@ -108,8 +110,8 @@ impl Example<5> for Nonholonomic {
     type Family = CylinderFamily;
 
     /// Noise displaces the point as `uncertainty::noise` describes for this space.
-    fn displacement(&self) -> Option<crate::math::uncertainty::noise::Displacement> {
-        Some(crate::math::uncertainty::noise::Displacement::Plane(self.vehicle.chart))
+    fn displacement(&self) -> Option<std::sync::Arc<dyn crate::math::uncertainty::displacement::Displacement>> {
+        Some(std::sync::Arc::new(crate::math::uncertainty::displacement::PlaneShift(self.vehicle.chart)))
     }
     fn plant(&self) -> &NonholonomicPlant {
         &self.plant
@@ -152,8 +154,8 @@ impl Example<5> for Nonholonomic {
     }
     /// The pull of NOTES towards φ^-1(toward) (z# by default) in the plane, pushed forward to μ; it
     /// does not turn the heading.
-    fn disturbance_toward(&self, p: &SVector<f64, 5>, amplitude: f64, radius: f64, toward: &SVector<f64, 5>) -> SVector<f64, 5> {
-        lift(&self.vehicle.pull(p.as_slice(), amplitude, radius, toward.as_slice()))
+    fn perturbation_toward(&self, p: &SVector<f64, 5>, amplitude: f64, radius: f64, toward: &SVector<f64, 5>) -> SVector<f64, 5> {
+        lift(&self.vehicle.perturbation(p.as_slice(), amplitude, radius, toward.as_slice()))
     }
     fn clearance(&self, p: &SVector<f64, 5>) -> Option<f64> {
         Some(self.vehicle.clearance(p.as_slice()))
@@ -182,9 +184,6 @@ impl StudyExample<5> for Nonholonomic {
     fn tracking_metric(&self) -> TrackingMetric {
         TrackingMetric::Display
     }
-    fn lanes(&self) -> Option<&dyn Ensemble<5>> {
-        Some(self)
-    }
 }
 
 /// μ of p = (μ, ψ) in lanes.
@@ -204,14 +203,12 @@ impl LaneModel<5> for Nonholonomic {
     fn constants(&self) -> [f64; MAX_CONSTANTS] {
         self.vehicle.lane_constants()
     }
-    /// b_1 w_1 + b_2 w_2 with b_1 = (Dφ ψ, 0, 0) and b_2 = (0, 0, 0, S ψ), added to zero input by
-    /// input as `plant::drive` does (the zeros included, so that signed zeros agree).
+    /// b_1 w_1 + b_2 w_2, summed as `plant::drive` sums it (the zeros included, so that signed
+    /// zeros agree).
     #[inline(always)]
     fn drive<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 5], w: &[R; MAX_INPUTS]) -> [R; 5] {
-        let zero = R::splat(0.0);
-        let b1 = lift_lanes(&push_forward_lanes(&vehicle::lanes::jacobian(k, &mu_lanes(p)), &[p[3], p[4]]));
-        let b2 = [zero, zero, zero, p[4], -p[3]];
-        build(zero, |n| (zero + b1[n] * w[0]) + b2[n] * w[1])
+        let b = NonholonomicPlant::columns(vehicle::lanes::d0(k), p);
+        drive_sum(2, w, |i| b[i])
     }
     #[inline(always)]
     fn w<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 5]) -> R {
@@ -223,8 +220,8 @@ impl LaneModel<5> for Nonholonomic {
     }
     /// The plane's pull pushed forward to μ; the heading is not pulled.
     #[inline(always)]
-    fn pull<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 5], a: R, r: R, toward: &[R; 5]) -> [R; 5] {
-        lift_lanes(&vehicle::lanes::pull(k, &mu_lanes(p), a, r, &mu_lanes(toward)))
+    fn perturbation<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 5], a: R, r: R, toward: &[R; 5]) -> [R; 5] {
+        lift_lanes(&vehicle::lanes::perturbation(k, &mu_lanes(p), a, r, &mu_lanes(toward)))
     }
     #[inline(always)]
     fn retract<R: Real>(p: &[R; 5]) -> [R; 5] {
@@ -265,7 +262,7 @@ mod tests {
             let h = 1e-6;
             let fd = (chart.phi(&(z + zdot * h)) - chart.phi(&(z - zdot * h))) / (2.0 * h);
             assert!((mu(&v) - fd).norm() < 1e-7, "θ = {theta}");
-            assert!((psi(&v) - Vector2::new(a.sin(), -a.cos()) * u2).norm() < 1e-15);
+            assert!((Vector2::new(v[3], v[4]) - Vector2::new(a.sin(), -a.cos()) * u2).norm() < 1e-15);
         }
     }
 

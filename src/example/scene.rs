@@ -100,6 +100,9 @@ pub struct PaperView {
     pub target: Vec<f64>,
     /// p* as displayed.
     pub target_shown: [f32; 3],
+    /// The example's space as its registration names it (`Built::new`'s manifold, e.g. "S2"),
+    /// the title of the `Sphere` layout's view.
+    pub space: String,
 }
 
 /// The two runs the paper draws in an example's figure, and in its colours: the hybrid law red,

@@ -6,11 +6,11 @@ use nalgebra::{Matrix3, SVector, Vector3};
 
 use super::{Example, Initial, StudyExample, TrackingMetric};
 use crate::math::lanes::Real;
-use crate::math::manifold::{Rotations, sampler};
+use crate::math::manifold::{SO3, sampler};
 use crate::math::manifold::rotation::{unvec, vec};
 use crate::math::perturbation::ambient_lanes;
-use crate::math::plant::{MAX_INPUTS, Plant};
-use crate::simulation::lanes::{Ensemble, LaneModel, MAX_CONSTANTS};
+use crate::math::plant::{MAX_INPUTS, Plant, drive_sum};
+use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
 use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
 use crate::math::uncertainty::Rng;
 use crate::math::synergy::RotationFamily;
@@ -20,9 +20,9 @@ use crate::math::synergy::RotationFamily;
 pub struct AttitudePlant;
 
 impl Plant<9> for AttitudePlant {
-    type M = Rotations;
-    fn manifold(&self) -> &Rotations {
-        &Rotations
+    type M = SO3;
+    fn manifold(&self) -> &SO3 {
+        &SO3
     }
     fn inputs(&self) -> usize {
         3
@@ -71,8 +71,8 @@ impl Example<9> for RigidBody {
     type Family = RotationFamily;
 
     /// Noise displaces the point as `uncertainty::noise` describes for this space.
-    fn displacement(&self) -> Option<crate::math::uncertainty::noise::Displacement> {
-        Some(crate::math::uncertainty::noise::Displacement::Body)
+    fn displacement(&self) -> Option<std::sync::Arc<dyn crate::math::uncertainty::displacement::Displacement>> {
+        Some(std::sync::Arc::new(crate::math::uncertainty::displacement::BodyRotation))
     }
     fn plant(&self) -> &AttitudePlant {
         &AttitudePlant
@@ -123,9 +123,6 @@ impl StudyExample<9> for RigidBody {
     fn tracking_metric(&self) -> TrackingMetric {
         TrackingMetric::State
     }
-    fn lanes(&self) -> Option<&dyn Ensemble<9>> {
-        Some(self)
-    }
 }
 
 /// The rigid body's closed loop in lanes: k = (diag A, w).
@@ -137,17 +134,10 @@ impl LaneModel<9> for RigidBody {
         k[3..6].copy_from_slice(&axis);
         k
     }
-    /// Σ_i b_i(p) w_i, added to zero input by input as `plant::drive` does.
+    /// Σ_i b_i(p) w_i, summed as `plant::drive` sums it.
     #[inline(always)]
     fn drive<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 9], w: &[R; MAX_INPUTS]) -> [R; 9] {
-        let mut acc = [R::splat(0.0); 9];
-        for (i, w) in w.iter().enumerate().take(3) {
-            let b = AttitudePlant::b_lanes(p, i);
-            for n in 0..9 {
-                acc[n] = acc[n] + b[n] * *w;
-            }
-        }
-        acc
+        drive_sum(3, w, |i| AttitudePlant::b_lanes(p, i))
     }
     #[inline(always)]
     fn w<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 9]) -> R {
@@ -157,18 +147,18 @@ impl LaneModel<9> for RigidBody {
     fn value_and_min<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 9], q: R) -> (R, R) {
         RotationFamily::value_and_min_lanes(&[k[0], k[1], k[2]], &[k[3], k[4], k[5]], p, q)
     }
-    /// The ambient pull projected on T_R SO(3) (`Example::disturbance_toward`'s default).
+    /// The ambient pull projected on T_R SO(3) (`Example::perturbation_toward`'s default).
     #[inline(always)]
-    fn pull<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 9], a: R, r: R, toward: &[R; 9]) -> [R; 9] {
-        Rotations::project_tangent_lanes(p, &ambient_lanes(p, a, r, toward))
+    fn perturbation<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 9], a: R, r: R, toward: &[R; 9]) -> [R; 9] {
+        SO3::project_tangent_lanes(p, &ambient_lanes(p, a, r, toward))
     }
     #[inline(always)]
     fn retract<R: Real>(p: &[R; 9]) -> [R; 9] {
-        Rotations::retract_lanes(p)
+        SO3::retract_lanes(p)
     }
     const DISPLACES: bool = true;
     #[inline(always)]
-    fn displace<R: Real>(m: &[R; crate::math::uncertainty::noise::LANE_MAP], p: &[R; 9]) -> [R; 9] {
-        crate::math::uncertainty::noise::body_lanes(m, p)
+    fn displace<R: Real>(m: &[R; crate::math::uncertainty::displacement::LANE_MAP], p: &[R; 9]) -> [R; 9] {
+        crate::math::uncertainty::displacement::body_lanes(m, p)
     }
 }

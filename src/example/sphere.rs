@@ -4,32 +4,41 @@
 use nalgebra::{SVector, Vector3};
 
 use super::{Example, Initial, StudyExample, TrackingMetric, point3};
-use crate::math::manifold::{Sphere, sampler};
+use crate::math::manifold::{UnitSphere, sampler};
 use crate::math::plant::Plant;
 use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
 use crate::math::uncertainty::Rng;
 use crate::math::synergy::SphereFamily;
 use crate::math::lanes::Real;
 use crate::math::perturbation::ambient_lanes;
-use crate::math::plant::MAX_INPUTS;
-use crate::simulation::lanes::{Ensemble, LaneModel, MAX_CONSTANTS};
+use crate::math::plant::{MAX_INPUTS, drive_sum};
+use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
 
 /// The plant on S2: three inputs, b_i(p) = e_i - <p, e_i> p (the projected coordinate axes).
 #[derive(Debug, Clone, Copy)]
 pub struct SpherePlant;
 
 impl Plant<3> for SpherePlant {
-    type M = Sphere;
-    fn manifold(&self) -> &Sphere {
-        &Sphere
+    type M = UnitSphere;
+    fn manifold(&self) -> &UnitSphere {
+        &UnitSphere
     }
     fn inputs(&self) -> usize {
         3
     }
+    /// b_i(p) = e_i - <p, e_i> p ([`SpherePlant::columns`]).
     fn b(&self, p: &SVector<f64, 3>, i: usize) -> SVector<f64, 3> {
-        let mut e = Vector3::zeros();
-        e[i] = 1.0;
-        e - p * p[i]
+        SVector::from(Self::columns(&p.data.0[0])[i])
+    }
+}
+
+impl SpherePlant {
+    /// b_i(p) = e_i - p p_i, i = 1, 2, 3 (Section 4.3), for one point and in lanes.
+    #[inline(always)]
+    pub fn columns<R: Real>(p: &[R; 3]) -> [[R; 3]; 3] {
+        let e = |n: usize, i: usize| R::splat(if n == i { 1.0 } else { 0.0 });
+        let column = |i: usize| [e(0, i) - p[0] * p[i], e(1, i) - p[1] * p[i], e(2, i) - p[2] * p[i]];
+        [column(0), column(1), column(2)]
     }
 }
 
@@ -47,8 +56,8 @@ impl Example<3> for Sphere2 {
     type Family = SphereFamily;
 
     /// Noise displaces the point as `uncertainty::noise` describes for this space.
-    fn displacement(&self) -> Option<crate::math::uncertainty::noise::Displacement> {
-        Some(crate::math::uncertainty::noise::Displacement::Sphere)
+    fn displacement(&self) -> Option<std::sync::Arc<dyn crate::math::uncertainty::displacement::Displacement>> {
+        Some(std::sync::Arc::new(crate::math::uncertainty::displacement::SphereRotation))
     }
     fn plant(&self) -> &SpherePlant {
         &SpherePlant
@@ -93,9 +102,6 @@ impl StudyExample<3> for Sphere2 {
     fn tracking_metric(&self) -> TrackingMetric {
         TrackingMetric::State
     }
-    fn lanes(&self) -> Option<&dyn Ensemble<3>> {
-        Some(self)
-    }
 }
 
 /// The sphere's closed loop in lanes: k = (p*, p*_⊥).
@@ -106,18 +112,11 @@ impl LaneModel<3> for Sphere2 {
         k[3..6].copy_from_slice(self.family.perp.as_slice());
         k
     }
-    /// Σ_i b_i(p) w_i with b_i(p) = e_i - p p_i, added to zero input by input as `plant::drive`
-    /// does.
+    /// Σ_i b_i(p) w_i, summed as `plant::drive` sums it.
     #[inline(always)]
     fn drive<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 3], w: &[R; MAX_INPUTS]) -> [R; 3] {
-        let mut acc = [R::splat(0.0); 3];
-        for i in 0..3 {
-            for n in 0..3 {
-                let e = R::splat(if n == i { 1.0 } else { 0.0 });
-                acc[n] = acc[n] + (e - p[n] * p[i]) * w[i];
-            }
-        }
-        acc
+        let b = SpherePlant::columns(p);
+        drive_sum(3, w, |i| b[i])
     }
     #[inline(always)]
     fn w<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 3]) -> R {
@@ -127,18 +126,18 @@ impl LaneModel<3> for Sphere2 {
     fn value_and_min<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 3], q: R) -> (R, R) {
         SphereFamily::value_and_min_lanes(&[k[0], k[1], k[2]], &[k[3], k[4], k[5]], p, q)
     }
-    /// The ambient pull projected on T_pS2 (`Example::disturbance_toward`'s default).
+    /// The ambient pull projected on T_pS2 (`Example::perturbation_toward`'s default).
     #[inline(always)]
-    fn pull<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 3], a: R, r: R, toward: &[R; 3]) -> [R; 3] {
-        Sphere::project_tangent_lanes(p, &ambient_lanes(p, a, r, toward))
+    fn perturbation<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 3], a: R, r: R, toward: &[R; 3]) -> [R; 3] {
+        UnitSphere::project_tangent_lanes(p, &ambient_lanes(p, a, r, toward))
     }
     #[inline(always)]
     fn retract<R: Real>(p: &[R; 3]) -> [R; 3] {
-        Sphere::retract_lanes(p)
+        UnitSphere::retract_lanes(p)
     }
     const DISPLACES: bool = true;
     #[inline(always)]
-    fn displace<R: Real>(m: &[R; crate::math::uncertainty::noise::LANE_MAP], p: &[R; 3]) -> [R; 3] {
-        crate::math::uncertainty::noise::sphere_lanes(m, p)
+    fn displace<R: Real>(m: &[R; crate::math::uncertainty::displacement::LANE_MAP], p: &[R; 3]) -> [R; 3] {
+        crate::math::uncertainty::displacement::sphere_lanes(m, p)
     }
 }

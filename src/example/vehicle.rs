@@ -9,7 +9,7 @@ use crate::math::lanes::{Real, build};
 use crate::math::obstacle::diffeomorphism::{jacobian_lanes, phi_inv_lanes, push_forward_lanes};
 use crate::math::obstacle::{Diffeomorphism, Obstacle};
 use crate::math::perturbation::{Perturbation, ambient_lanes};
-use crate::simulation::lanes::MAX_CONSTANTS;
+use crate::math::lanes::model::MAX_CONSTANTS;
 use crate::example::scene::SceneItem;
 use crate::math::synergy::{CircleFamily, CylinderFamily};
 use crate::math::uncertainty::Rng;
@@ -76,7 +76,7 @@ impl Vehicle {
     /// The pull of NOTES in the plane, d_z(z) = a β(|z - z#| / r) (z# - z), pushed forward to
     /// μ = φ(z) by Dφ(z) (the same vector field in the chart, as b_i = Dφ e_i is); z# = φ^-1 of
     /// the first three coordinates of `toward` (the bad point (ρ*, -ϑ*) by default).
-    pub fn pull(&self, p: &[f64], amplitude: f64, radius: f64, toward: &[f64]) -> Vector3<f64> {
+    pub fn perturbation(&self, p: &[f64], amplitude: f64, radius: f64, toward: &[f64]) -> Vector3<f64> {
         // No pull without its Jacobian either (as the lanes compute it, `lanes::pull` below).
         if amplitude == 0.0 {
             return Vector3::zeros();
@@ -161,21 +161,27 @@ pub(crate) mod lanes {
         [k[3], k[4], k[5], k[6]]
     }
 
+    /// d0 within k.
+    #[inline(always)]
+    pub fn d0<R: Real>(k: &[R; MAX_CONSTANTS]) -> R {
+        k[2]
+    }
+
     /// Dφ at μ, as [`Diffeomorphism::jacobian_at`].
     #[inline(always)]
     pub fn jacobian<R: Real>(k: &[R; MAX_CONSTANTS], mu: &[R; 3]) -> [[R; 2]; 3] {
-        jacobian_lanes(k[2], mu)
+        jacobian_lanes(d0(k), mu)
     }
 
     /// z = φ^-1(μ), as [`Vehicle::position`].
     #[inline(always)]
     pub fn position<R: Real>(k: &[R; MAX_CONSTANTS], mu: &[R; 3]) -> [R; 2] {
-        phi_inv_lanes([k[0], k[1]], k[2], mu)
+        phi_inv_lanes([k[0], k[1]], d0(k), mu)
     }
 
     /// The pull in the chart, as [`Vehicle::pull`] computes it (zero where a = 0).
     #[inline(always)]
-    pub fn pull<R: Real>(k: &[R; MAX_CONSTANTS], mu: &[R; 3], a: R, r: R, toward: &[R; 3]) -> [R; 3] {
+    pub fn perturbation<R: Real>(k: &[R; MAX_CONSTANTS], mu: &[R; 3], a: R, r: R, toward: &[R; 3]) -> [R; 3] {
         let dz = ambient_lanes(&position(k, mu), a, r, &position(k, toward));
         let d = push_forward_lanes(&jacobian(k, mu), &dz);
         let none = a.eq(R::splat(0.0));
@@ -217,12 +223,12 @@ mod tests {
         let z = Vector2::new(0.2, -2.3);
         let mu = v.chart.phi(&z);
         let bad = v.bad_mu();
-        let d = v.pull(mu.as_slice(), 1.5, 0.5, bad.as_slice());
+        let d = v.perturbation(mu.as_slice(), 1.5, 0.5, bad.as_slice());
         let dz = Perturbation { amplitude: 1.5, radius: 0.5, toward: Vector2::new(0.0, -2.0) }.ambient(&z);
         assert!(dz.norm() > 0.1, "inside the pull's radius");
         let h = 1e-6;
         let fd = (v.chart.phi(&(z + dz * h)) - v.chart.phi(&(z - dz * h))) / (2.0 * h);
         assert!((fd - d).norm() < 1e-7 * d.norm(), "{fd:?} vs {d:?}");
-        assert_eq!(v.pull(v.chart.phi(&Vector2::new(0.0, 3.0)).as_slice(), 1.5, 0.5, bad.as_slice()), Vector3::zeros());
+        assert_eq!(v.perturbation(v.chart.phi(&Vector2::new(0.0, 3.0)).as_slice(), 1.5, 0.5, bad.as_slice()), Vector3::zeros());
     }
 }

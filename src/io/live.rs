@@ -72,7 +72,7 @@ pub fn open(sink: &Sink, p: &Prepared) -> Result<LiveRecording> {
 /// scenario and seed are distinct recordings in the viewer, so each is tagged with its run's id).
 pub fn open_as(sink: &Sink, p: &Prepared, tag: Option<&str>) -> Result<LiveRecording> {
     let names: Vec<&str> = p.config.controllers.iter().map(|l| l.name()).collect();
-    let mut options = p.stream_options();
+    let mut options = crate::io::record::RecordOptions::stream_of(&p);
     if let (Some(tag), Some(name)) = (tag, options.name.as_mut()) {
         *name = format!("{name}, run {tag}");
     }

@@ -8,8 +8,9 @@ use nalgebra::SVector;
 use crate::math::lanes::{Real, dot};
 use crate::math::manifold::Manifold;
 
-/// [`Perturbation::ambient`] in lanes, operation for operation (its early returns become zeros
-/// chosen lane by lane, with the same comparisons, NaN included).
+/// a β(|p - p#| / r) (p# - p), β(s) = (1 - s²)² for s < 1, else 0: the pull before projection, for
+/// one point ([`Perturbation::ambient`]) and in lanes. |p - p#|² is summed left to right
+/// (`lanes::dot`; nalgebra's own order for up to three components, not for the nine of SO(3)).
 #[inline(always)]
 pub fn ambient_lanes<R: Real, const N: usize>(p: &[R; N], amplitude: R, radius: R, toward: &[R; N]) -> [R; N] {
     let (zero, one) = (R::splat(0.0), R::splat(1.0));
@@ -52,20 +53,13 @@ impl<const N: usize> Perturbation<N> {
     /// vehicles' plane).
     pub fn ambient(&self, p: &SVector<f64, N>) -> SVector<f64, N> {
         let offset = p - self.toward;
-        // |p - p#|² summed left to right as the lanes sum it (`lanes::dot`; nalgebra's own order
-        // for up to three components, not for the nine of SO(3)).
         let squared: f64 = dot(&offset.data.0[0], &offset.data.0[0]);
-        // Clearly outside the ball (the margin covers the rounding of the norm and the division
-        // below): zero without a square root, as almost everywhere along a run.
+        // Clearly outside the ball (the margin covers the rounding of the norm and the division):
+        // zero, as the formula gives it, without its square root, as almost everywhere along a run.
         if self.amplitude == 0.0 || squared > self.radius * self.radius * (1.0 + 1e-9) {
             return SVector::zeros();
         }
-        let s = squared.sqrt() / self.radius;
-        if s >= 1.0 {
-            return SVector::zeros();
-        }
-        let beta = (1.0 - s * s).powi(2);
-        (self.toward - p) * (self.amplitude * beta)
+        SVector::from(ambient_lanes(&p.data.0[0], self.amplitude, self.radius, &self.toward.data.0[0]))
     }
 }
 
@@ -74,18 +68,18 @@ mod tests {
     use nalgebra::Vector2;
 
     use super::*;
-    use crate::math::manifold::Sphere;
+    use crate::math::manifold::UnitSphere;
 
     #[test]
     fn vanishes_outside_its_radius_and_pulls_towards_p_sharp() {
         let d = Perturbation { amplitude: 3.0, radius: 0.3, toward: Vector2::new(0.0, -1.0) };
         let far = Vector2::new(1.0, 0.0);
-        assert_eq!(d.at(&Sphere, &far), Vector2::zeros());
+        assert_eq!(d.at(&UnitSphere, &far), Vector2::zeros());
         let a = 0.1f64;
         let near = Vector2::new(a.sin(), -a.cos());
-        let v = d.at(&Sphere, &near);
+        let v = d.at(&UnitSphere, &near);
         assert!(v.dot(&near).abs() < 1e-15, "tangent");
         assert!(v[0] < 0.0, "towards p# = (0, -1)");
-        assert_eq!(d.at(&Sphere, &d.toward), Vector2::zeros(), "p# is an equilibrium of d");
+        assert_eq!(d.at(&UnitSphere, &d.toward), Vector2::zeros(), "p# is an equilibrium of d");
     }
 }

@@ -4,6 +4,7 @@
 
 use nalgebra::SVector;
 
+use crate::math::lanes::Real;
 use crate::math::manifold::Manifold;
 
 /// The most inputs a plant may have (the examples have at most 3).
@@ -44,10 +45,26 @@ pub trait Plant<const N: usize>: Sync {
     }
 }
 
-/// The sum Σ_i b_i(p) θ_{σ(i)} u_i for given inputs.
+/// The sum Σ_i b_i(p) θ_{σ(i)} u_i for given inputs (eq. (16)), by [`drive_sum`].
 pub fn drive<const N: usize, P: Plant<N>>(plant: &P, p: &SVector<f64, N>, theta: &[i8], u: &[f64]) -> SVector<f64, N> {
-    (0..plant.inputs()).fold(SVector::zeros(), |acc, i| {
-        let th = plant.direction_of(i).map_or(1.0, |k| theta[k] as f64);
-        acc + plant.b(p, i) * (th * u[i])
-    })
+    let mut w = [0.0; MAX_INPUTS];
+    for (i, w) in w.iter_mut().enumerate().take(plant.inputs()) {
+        *w = plant.direction_of(i).map_or(1.0, |k| theta[k] as f64) * u[i];
+    }
+    SVector::from(drive_sum(plant.inputs(), &w, |i| plant.b(p, i).data.0[0]))
+}
+
+/// Σ_i b_i w_i over the first `inputs` inputs, w_i = θ_σ(i) u_i, summed from zero input by input:
+/// the one sum of the scalar path ([`drive`]) and the lanes' (`LaneModel::drive`), so that both
+/// give the same bits (signed zeros included).
+#[inline(always)]
+pub fn drive_sum<R: Real, const N: usize>(inputs: usize, w: &[R; MAX_INPUTS], b: impl Fn(usize) -> [R; N]) -> [R; N] {
+    let mut acc = [R::splat(0.0); N];
+    for (i, &wi) in w.iter().enumerate().take(inputs) {
+        let bi = b(i);
+        for n in 0..N {
+            acc[n] = acc[n] + bi[n] * wi;
+        }
+    }
+    acc
 }

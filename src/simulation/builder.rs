@@ -4,7 +4,7 @@
 
 use nalgebra::Vector2;
 
-use super::RunSettings;
+use super::{RunSettings, defaults};
 use crate::simulation::checks::Checker;
 use crate::math::controller::{MinimumSeeking, Oscillator, oscillators_used};
 use crate::error::InputError;
@@ -13,7 +13,7 @@ use crate::math::hybrid::SolverOptions;
 use crate::math::plant::Plant;
 use crate::math::uncertainty::{AutomatonParams, check_bounds, generate};
 
-/// The parameters of a run, with defaults: the law (11) with γ = 1, κ = 4, ε = 1/sqrt(4π) (the
+/// The parameters of a run, with the defaults of [`super::defaults`] (a scenario file's): the law (11) with γ = 1, κ = 4, ε = 1/sqrt(4π) (the
 /// circle's), periods T_i = 1, 2, ... (one per oscillator the example's inputs use), δ = 1/4;
 /// θ from the automaton (14) with χ1 = 1, χ2 = 1/2, T_0 = 1, seed 1, every direction switching;
 /// q(0) = 1, no pull, and the solver's defaults (64 steps per shortest period, 50 samples per
@@ -40,20 +40,20 @@ impl RunSettings {
     /// A run of `t_end` seconds with the defaults of [`RunSettingsBuilder`].
     pub fn builder(t_end: f64) -> RunSettingsBuilder {
         RunSettingsBuilder {
-            gamma: 1.0,
-            kappa: 4.0,
-            epsilon: 1.0 / (4.0 * std::f64::consts::PI).sqrt(),
-            delta: 0.25,
+            gamma: defaults::GAMMA,
+            kappa: defaults::KAPPA,
+            epsilon: defaults::EPSILON,
+            delta: defaults::DELTA,
             periods: None,
-            chi: (1.0, 0.5, 1.0),
+            chi: (defaults::CHI_1, defaults::CHI_2, defaults::T_0),
             theta0: None,
-            seed: 1,
+            seed: defaults::SEED,
             t_end,
-            q0: 1,
+            q0: defaults::Q0,
             pull: None,
-            steps_per_period: 64.0,
-            samples_per_second: 50.0,
-            smooth_step: 1e-3,
+            steps_per_period: defaults::STEPS_PER_PERIOD,
+            samples_per_second: defaults::SAMPLES_PER_SECOND,
+            smooth_step: defaults::SMOOTH_STEP,
         }
     }
 }
@@ -105,7 +105,7 @@ impl RunSettingsBuilder {
         self
     }
     /// The adversarial pull towards the example's p#: amplitude a and radius r (NOTES).
-    pub fn pull(mut self, amplitude: f64, radius: f64) -> Self {
+    pub fn perturbation(mut self, amplitude: f64, radius: f64) -> Self {
         self.pull = Some((amplitude, radius));
         self
     }
@@ -128,7 +128,7 @@ impl RunSettingsBuilder {
         let ck = Checker { origin: super::validate::ORIGIN };
         let inputs = example.es_inputs();
         let count = oscillators_used(&inputs);
-        let periods = self.periods.unwrap_or_else(|| (1..=count).map(|k| k as f64).collect());
+        let periods = self.periods.unwrap_or_else(|| super::defaults::periods(count));
         let oscillators = periods.iter().map(|&t| Oscillator::new(t, self.epsilon, Vector2::new(1.0, 0.0))).collect();
         let es = MinimumSeeking { gamma: self.gamma, kappa: self.kappa, epsilon: self.epsilon, oscillators, inputs };
         let sample = 1.0 / ck.positive("samples_per_second", self.samples_per_second)?;

@@ -15,6 +15,7 @@ use nalgebra::{SVector, Vector2};
 use crate::math::controller::{Drives, Law, MinimumSeeking, StageEtas, averaged_inputs, synergistic_inputs};
 use crate::example::Example;
 use crate::math::hybrid::{HybridSystem, State};
+use crate::math::lanes::Real;
 use crate::math::manifold::Manifold;
 use crate::math::plant::{MAX_INPUTS, Plant, drive};
 use crate::math::synergy::{PotentialFamily, best_mode, grad_v_q, mu};
@@ -77,11 +78,18 @@ pub struct Measurement {
 }
 
 impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
-    /// The closed loop of `example` under `law`.
-    pub fn new(example: &'a E, law: Law, es: &'a MinimumSeeking, delta: f64, schedule: &'a Schedule, perturbation: Option<(f64, f64)>) -> Self {
-        assert!(es.oscillators.len() <= MAX_INPUTS, "at most {MAX_INPUTS} oscillators");
-        assert_eq!(es.inputs.len(), example.plant().inputs(), "the law (11) drives every input of the plant");
-        ClosedLoop {
+    /// The closed loop of `example` under `law`; refused (not a panic) where the law cannot drive
+    /// the plant: more than `MAX_INPUTS` inputs or oscillators, or not one input rule per input.
+    /// (`simulation::run` checks the whole of the settings first, see `simulation::validate`.)
+    pub fn new(example: &'a E, law: Law, es: &'a MinimumSeeking, delta: f64, schedule: &'a Schedule, perturbation: Option<(f64, f64)>) -> Result<Self, crate::error::InputError> {
+        let inputs = example.plant().inputs();
+        if inputs > MAX_INPUTS || es.oscillators.len() > MAX_INPUTS || es.inputs.len() != inputs {
+            return Err(crate::error::InputError::new(
+                "example",
+                format!("the plant has {inputs} input(s), the law {} input rule(s) and {} oscillator(s); the law (11) drives every input of the plant, at most {MAX_INPUTS}, with at most as many oscillators", es.inputs.len(), es.oscillators.len()),
+            ));
+        }
+        Ok(ClosedLoop {
             example,
             plant: example.plant(),
             family: example.family(),
@@ -95,7 +103,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
             drives: es.drives(),
             etas: RefCell::new(StageEtas::new(&es.oscillators)),
             v_memo: Cell::new(None),
-        }
+        })
     }
 
     /// The measured potential V(x): V_q(p) with q-logic, W(p) without (memoised for one state).
@@ -145,7 +153,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     /// p̃_L, the point the q-logic sees at time t (p without noise).
     pub fn logic_point(&self, t: f64, p: &SVector<f64, N>, q: usize) -> SVector<f64, N> {
         match (&self.noise, self.held(self.interval(t), p, q)) {
-            (Some(n), Some(h)) if n.settings.logic > 0.0 => n.displacement.apply(p, &h.logic),
+            (Some(n), Some(h)) if n.settings.logic > 0.0 => n.displacement.displaced(p, &h.logic),
             _ => *p,
         }
     }
@@ -153,7 +161,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     /// p̃_M, the point the law measures at in noise interval k (p without noise).
     fn measured_point(&self, k: u64, p: &SVector<f64, N>, q: usize) -> SVector<f64, N> {
         match (&self.noise, self.held(k, p, q)) {
-            (Some(n), Some(h)) if n.settings.measurement > 0.0 => n.displacement.apply(p, &h.measurement),
+            (Some(n), Some(h)) if n.settings.measurement > 0.0 => n.displacement.displaced(p, &h.measurement),
             _ => *p,
         }
     }
@@ -183,7 +191,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
 
     /// What the closed loop shows at (t, s): V, μ, the inputs and |d|.
     pub fn measure(&self, t: f64, s: &State<N, Mode>) -> Measurement {
-        let d = self.disturbance(&s.x);
+        let d = self.perturbation(&s.x);
         Measurement {
             v: self.potential(&s.x, s.d.q),
             // μ is shown for fixed-mode too: where it exceeds δ the logic it lacks would jump.
@@ -193,10 +201,10 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
         }
     }
 
-    fn disturbance(&self, p: &SVector<f64, N>) -> SVector<f64, N> {
+    fn perturbation(&self, p: &SVector<f64, N>) -> SVector<f64, N> {
         self.perturbation.map_or(SVector::zeros(), |(a, r)| match &self.toward {
-            Some(toward) => self.example.disturbance_toward(p, a, r, toward),
-            None => self.example.disturbance(p, a, r),
+            Some(toward) => self.example.perturbation_toward(p, a, r, toward),
+            None => self.example.perturbation(p, a, r),
         })
     }
 
@@ -220,12 +228,6 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
         &self.drives
     }
 
-    /// The guards (C, D) from the θ schedule's part and the q-logic's part (`logic`, -∞ without
-    /// q-logic).
-    pub(crate) fn combine_guards(sched: f64, logic: f64) -> (f64, f64) {
-        ((-sched).min(-logic), sched.max(logic))
-    }
-
     /// t minus the end of θ interval k (-∞ in the last one).
     pub(crate) fn schedule_guard(&self, t: f64, k: usize) -> f64 {
         self.schedule.times.get(k).map_or(f64::NEG_INFINITY, |&ts| t - ts)
@@ -243,6 +245,14 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     }
 }
 
+/// The guards (C, D) of the closed loop from the θ schedule's part `sched` (t less the end of the
+/// current interval) and the q-logic's part `logic` (μ - δ, -∞ without q-logic): C where neither
+/// is due, D where either is; for one run or for an ensemble's lanes.
+#[inline(always)]
+pub(crate) fn combine_guards<R: Real>(sched: R, logic: R) -> (R, R) {
+    ((-sched).min(-logic), sched.max(logic))
+}
+
 impl<const N: usize, E: Example<N>> HybridSystem<N> for ClosedLoop<'_, N, E> {
     type Discrete = Mode;
 
@@ -256,7 +266,7 @@ impl<const N: usize, E: Example<N>> HybridSystem<N> for ClosedLoop<'_, N, E> {
             }
             _ => drive(self.plant, p, theta, &self.inputs_in(t, p, d, k)),
         };
-        flow + self.disturbance(p)
+        flow + self.perturbation(p)
     }
 
     /// G: a due θ switch first (k + 1), else the q-logic's reset q⁺ ∈ argmin V_q(p̃_L).
@@ -282,7 +292,7 @@ impl<const N: usize, E: Example<N>> HybridSystem<N> for ClosedLoop<'_, N, E> {
 
     /// μ is computed once for both guards.
     fn guards(&self, t: f64, s: &State<N, Mode>) -> (f64, f64) {
-        Self::combine_guards(self.schedule_guard(t, s.d.k), self.logic_guard(t, s))
+        combine_guards(self.schedule_guard(t, s.d.k), self.logic_guard(t, s))
     }
 
     /// The held noise of a step is that of its start; the oscillators are prepared at its stages.

@@ -6,7 +6,8 @@ use std::any::Any;
 use std::fmt::Debug;
 
 use super::reference::{Overhead, overhead};
-use super::lanes::LaneChoice;
+use super::lanes::{LaneChoice, RunMany};
+use crate::math::lanes::model::LaneModel;
 use super::{RunOutput, RunSettings, run_watched};
 use crate::math::controller::{EsInput, Law};
 use crate::error::InputError;
@@ -62,76 +63,102 @@ pub trait Runnable: Send + Sync + Debug {
     fn as_any(&self) -> &dyn Any;
 }
 
-/// An example `E` on R^N, erased to [`Runnable`].
-#[derive(Debug, Clone)]
-pub struct Typed<const N: usize, E>(pub E);
+/// An example `E` on R^N, erased to [`Runnable`], with its ensembles in SIMD lanes if it has a
+/// lane model (`Built::with_lanes`).
+#[derive(Clone)]
+pub struct Typed<const N: usize, E> {
+    /// The example.
+    pub example: E,
+    lanes: Option<RunMany<N, E>>,
+}
+
+impl<const N: usize, E: Debug> Debug for Typed<N, E> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Typed").field("example", &self.example).field("lanes", &self.lanes.is_some()).finish()
+    }
+}
+
+impl<const N: usize, E: StudyExample<N>> Typed<N, E> {
+    /// `example`, its runs each on the scalar solver.
+    pub fn new(example: E) -> Self {
+        Typed { example, lanes: None }
+    }
+}
+
+impl<const N: usize, E: StudyExample<N> + LaneModel<N>> Typed<N, E> {
+    /// `example`, its studies' runs stepped in SIMD lanes (`simulation::lanes`).
+    pub fn with_lanes(example: E) -> Self {
+        Typed { example, lanes: Some(super::lanes::run_ensemble::<N, E>) }
+    }
+}
 
 impl<const N: usize, E> Runnable for Typed<N, E>
 where
     E: StudyExample<N> + Debug + Send + Sync + 'static,
 {
     fn run_watched(&self, law: Law, settings: &RunSettings, watch: Option<&mut dyn FnMut(&Trace)>) -> RunOutput {
-        run_watched(&self.0, law, settings, watch)
+        run_watched(&self.example, law, settings, watch)
     }
     fn run_many(&self, law: Law, jobs: &[(&dyn Runnable, &RunSettings)], lanes: LaneChoice) -> Vec<RunOutput> {
         if lanes.width > 1
-            && let Some(ensemble) = self.0.lanes()
+            && let Some(run_many) = self.lanes
         {
-            let any: Vec<(&dyn Any, &RunSettings)> = jobs.iter().map(|(r, s)| (r.as_any(), *s)).collect();
-            if let Some(out) = ensemble.run_many(law, &any, lanes) {
-                return out;
+            // Every job an example of this type (else each runs alone).
+            let typed: Option<Vec<(&E, &RunSettings)>> = jobs.iter().map(|(r, s)| r.as_any().downcast_ref::<Self>().map(|t| (&t.example, *s))).collect();
+            if let Some(typed) = typed {
+                return run_many(law, &typed, lanes);
             }
         }
         jobs.iter().map(|(r, s)| r.run_watched(law, s, None)).collect()
     }
     fn has_lanes(&self) -> bool {
-        self.0.lanes().is_some()
+        self.lanes.is_some()
     }
     fn scene(&self) -> Scene {
-        self.0.scene()
+        self.example.scene()
     }
     fn es_inputs(&self) -> Vec<EsInput> {
-        self.0.es_inputs()
+        self.example.es_inputs()
     }
     fn draw_initial(&self, rng: &mut Rng) -> Initial {
-        self.0.draw_initial(rng)
+        self.example.draw_initial(rng)
     }
     fn projection(&self) -> Projection {
-        self.0.projection()
+        self.example.projection()
     }
     fn tracking_metric(&self) -> TrackingMetric {
-        self.0.tracking_metric()
+        self.example.tracking_metric()
     }
     fn has_obstacle(&self) -> bool {
-        self.0.clearance(&self.0.initial()).is_some()
+        self.example.clearance(&self.example.initial()).is_some()
     }
     fn has_rigid_body(&self) -> bool {
-        self.0.attitude(&self.0.initial()).is_some()
+        self.example.attitude(&self.example.initial()).is_some()
     }
     fn modes(&self) -> usize {
-        crate::math::synergy::PotentialFamily::modes(self.0.family())
+        crate::math::synergy::PotentialFamily::modes(self.example.family())
     }
     fn display(&self, p: &[f64]) -> [f32; 3] {
-        self.0.display(&nalgebra::SVector::<f64, N>::from_column_slice(p))
+        self.example.display(&nalgebra::SVector::<f64, N>::from_column_slice(p))
     }
     fn validate(&self, law: Law, settings: &RunSettings) -> Result<(), InputError> {
-        super::validate::validate(&self.0, law, settings)
+        super::validate::validate(&self.example, law, settings)
     }
     fn solver_overhead(&self, law: Law, settings: &RunSettings, repeats: usize) -> Overhead {
-        overhead(&self.0, law, settings, repeats)
+        overhead(&self.example, law, settings, repeats)
     }
     fn initial_state(&self) -> Vec<f64> {
-        self.0.initial().as_slice().to_vec()
+        self.example.initial().as_slice().to_vec()
     }
     fn mu_lipschitz(&self, trace: &Trace) -> f64 {
-        lipschitz_along(&self.0, &trace.state, &trace.q)
+        lipschitz_along(&self.example, &trace.state, &trace.q)
     }
     fn target_state(&self) -> Vec<f64> {
-        self.0.target().as_slice().to_vec()
+        self.example.target().as_slice().to_vec()
     }
     fn potential_grid(&self, q: usize, xs: &[f64], ys: &[f64]) -> Option<Vec<f64>> {
         use crate::math::synergy::PotentialFamily as _;
-        let e = &self.0;
+        let e = &self.example;
         // Planar at all: the target has a state in the plane.
         let t = e.display(&e.target());
         e.from_display([t[0] as f64, t[1] as f64])?;
@@ -160,8 +187,8 @@ pub fn lipschitz_along<const N: usize, E: crate::example::Example<N>>(e: &E, sta
         let m0 = crate::math::synergy::mu(e.family(), &x, q);
         for w in &dirs {
             for sign in [1e-4, -1e-4] {
-                let y = d.apply(&x, &[w[0] * sign, w[1] * sign, w[2] * sign]);
-                let dist = d.distance(&x, &y);
+                let y = d.displaced(&x, &[w[0] * sign, w[1] * sign, w[2] * sign]);
+                let dist = d.between(&x, &y);
                 if dist > 0.0 {
                     l = l.max((crate::math::synergy::mu(e.family(), &y, q) - m0).abs() / dist);
                 }

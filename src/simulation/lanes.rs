@@ -26,70 +26,22 @@
 //! rules out a new smallest clearance and a collision (`Sampler::clear_ball`) is plain, and the
 //! others go to their run's sampler for the exact query, as on the scalar path.
 
-use std::any::Any;
 use std::time::Instant;
 
 use nalgebra::SVector;
 
-use super::closed_loop::{ClosedLoop, Mode};
-use super::{RunOutput, RunSettings, Sampler, closed_loop, initial, solver_options};
+use super::closed_loop::{ClosedLoop, Mode, combine_guards};
+use super::{RunOutput, RunSettings, Sampler, closed_loop, initial, sample_slack, solver_options};
 use crate::example::StudyExample;
-use crate::math::controller::{Drive, Law, phase};
-use crate::math::hybrid::{FlowStep, HybridSystem, Next, Observer, SolverOptions, State, Stepper};
+use crate::math::controller::{CHAIN, Drive, Law, phase};
+use crate::math::hybrid::{FlowStep, HybridSystem, Next, Observer, SolverOptions, Stages, State, Stepper, grid_after, rk4};
 use crate::math::lanes::isa::{self, Isa, Kernel};
-use crate::math::lanes::{Lanes, Real, dot};
+use crate::math::lanes::{Lanes, Mask, Real, floor_nonneg};
+use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS, within};
 use crate::math::manifold::exp_as_lanes;
 use crate::math::plant::{MAX_INPUTS, Plant};
-use crate::math::uncertainty::noise::{LANE_MAP, UNMOVED};
-
-/// How many numbers of an example its lane formulas may read (p*, a centre, a radius, ...).
-pub const MAX_CONSTANTS: usize = 8;
-
-/// An example whose closed loop (12) can be stepped in lanes: its plant, family, pull and
-/// retraction written once over [`Real`], operation for operation as its scalar code computes
-/// them (`Plant::b` through `plant::drive`, `PotentialFamily::value_and_min` and `w`,
-/// `Example::disturbance_toward`, `Manifold::retract`), so that lanes and scalar agree bit for
-/// bit. Register it with `fn lanes(&self) -> Option<&dyn Ensemble<N>> { Some(self) }` in the
-/// example's [`StudyExample`] implementation.
-pub trait LaneModel<const N: usize>: StudyExample<N> + Sized + 'static {
-    /// The numbers of this example that the formulas read, e.g. p* (the rest zero).
-    fn constants(&self) -> [f64; MAX_CONSTANTS];
-    /// Σ_i b_i(p) w_i with w_i = θ_σ(i) u_i, as `plant::drive` sums it (from zero, input by input).
-    fn drive<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; N], w: &[R; MAX_INPUTS]) -> [R; N];
-    /// W(p).
-    fn w<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; N]) -> R;
-    /// (V_q(p), min_q' V_q'(p)), q per lane as a number.
-    fn value_and_min<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; N], q: R) -> (R, R);
-    /// The pull of amplitude a and radius r towards `toward` (zero where a = 0 or outside the ball).
-    fn pull<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; N], a: R, r: R, toward: &[R; N]) -> [R; N];
-    /// The retraction onto M.
-    fn retract<R: Real>(p: &[R; N]) -> [R; N];
-    /// Whether the runs watch a clearance at [`Self::watched`] (`Example::clearance_point`).
-    const WATCHES: bool = false;
-    /// The point of the plane whose clearance the runs watch, as `Example::clearance_point`
-    /// computes it (for examples with an obstacle; never called where `WATCHES` is false).
-    #[inline(always)]
-    fn watched<R: Real>(_k: &[R; MAX_CONSTANTS], _p: &[R; N]) -> [R; 2] {
-        [R::splat(0.0); 2]
-    }
-    /// Whether runs with measurement noise go into the lanes: the example's `Displacement` has a
-    /// lane map (`Displacement::lane_map`) and [`Self::displace`] is its formula.
-    const DISPLACES: bool = false;
-    /// D(p, w) from the lane map of a held w, as `Displacement::apply` computes it (e.g.
-    /// `noise::circle_lanes`; never called where `DISPLACES` is false).
-    #[inline(always)]
-    fn displace<R: Real>(_m: &[R; LANE_MAP], p: &[R; N]) -> [R; N] {
-        *p
-    }
-}
-
-/// |z - centre| < radius per lane (or for one value): where the sampler's 1-Lipschitz bound shows
-/// that a step's end needs no exact clearance (`Sampler::clear_ball`). Both paths decide with it.
-#[inline(always)]
-pub fn within<R: Real>(z: &[R; 2], centre: &[R; 2], radius: R) -> R::Mask {
-    let d = [z[0] - centre[0], z[1] - centre[1]];
-    dot(&d, &d).sqrt().lt(radius)
-}
+use crate::math::uncertainty::displacement::{LANE_MAP, UNMOVED};
+use crate::math::uncertainty::noise::interval_position;
 
 thread_local! {
     /// Runs this thread has put into lanes (see [`entered_here`]).
@@ -141,25 +93,13 @@ impl LaneChoice {
     }
 }
 
-/// An example's ensembles, as the erased examples call them (`Runnable::run_many`).
-pub trait Ensemble<const N: usize>: Sync {
-    /// Runs every job under `law` in lanes; `None` if a job is not of this example's type.
-    /// Jobs the lanes do not take (see the module's notes) run alone; outputs are in job order.
-    fn run_many(&self, law: Law, jobs: &[(&dyn Any, &RunSettings)], lanes: LaneChoice) -> Option<Vec<RunOutput>>;
-}
-
-impl<const N: usize, E: LaneModel<N>> Ensemble<N> for E {
-    fn run_many(&self, law: Law, jobs: &[(&dyn Any, &RunSettings)], lanes: LaneChoice) -> Option<Vec<RunOutput>> {
-        let typed: Vec<(&E, &RunSettings)> = jobs
-            .iter()
-            .map(|(any, s)| any.downcast_ref::<super::Typed<N, E>>().map(|t| (&t.0, *s)))
-            .collect::<Option<_>>()?;
-        Some(run_ensemble(law, &typed, lanes))
-    }
-}
+/// An example's ensembles, as the erased examples call them (`Runnable::run_many`): runs every
+/// job under a law in lanes (see [`run_ensemble`]). `Built::with_lanes` stores it for the
+/// example's type.
+pub type RunMany<const N: usize, E> = fn(Law, &[(&E, &RunSettings)], LaneChoice) -> Vec<RunOutput>;
 
 /// Runs `jobs` under `law` in `lanes`; outputs in job order, each what `run_watched` gives alone.
-pub fn run_ensemble<const N: usize, E: LaneModel<N>>(law: Law, jobs: &[(&E, &RunSettings)], lanes: LaneChoice) -> Vec<RunOutput> {
+pub fn run_ensemble<const N: usize, E: LaneModel<N> + StudyExample<N>>(law: Law, jobs: &[(&E, &RunSettings)], lanes: LaneChoice) -> Vec<RunOutput> {
     let mut out: Vec<Option<RunOutput>> = (0..jobs.len()).map(|_| None).collect();
     let mut in_lanes: Vec<bool> = jobs.iter().map(|&job| lanes.width > 1 && takes(law, jobs[0], job)).collect();
     // A run alone in an ensemble is slower than on the scalar solver (the kernel's work is the
@@ -193,7 +133,7 @@ pub fn run_ensemble<const N: usize, E: LaneModel<N>>(law: Law, jobs: &[(&E, &Run
 /// Whether a job runs in lanes beside `first`: an oscillatory law, with the same drives
 /// (oscillator and quadrature of each input) as the ensemble's first job, and with noise if and
 /// only if the first has it (and then where the example displaces in lanes).
-fn takes<const N: usize, E: LaneModel<N>>(law: Law, first: (&E, &RunSettings), job: (&E, &RunSettings)) -> bool {
+fn takes<const N: usize, E: LaneModel<N> + StudyExample<N>>(law: Law, first: (&E, &RunSettings), job: (&E, &RunSettings)) -> bool {
     let shape = |s: &RunSettings| {
         s.es.drives().as_slice().iter().map(|d| match *d {
             Drive::Dither { oscillator, quadrature, .. } => (oscillator, quadrature, false),
@@ -208,7 +148,7 @@ fn takes<const N: usize, E: LaneModel<N>>(law: Law, first: (&E, &RunSettings), j
 }
 
 /// A run in a lane: its closed loop, sampler and solver.
-struct Run<'a, const N: usize, E: LaneModel<N>> {
+struct Run<'a, const N: usize, E: LaneModel<N> + StudyExample<N>> {
     job: usize,
     system: &'a ClosedLoop<'a, N, E>,
     sampler: Sampler<'a, 'static, N, E>,
@@ -246,10 +186,10 @@ struct Batch<const N: usize, const W: usize> {
     theta: [Lanes<W>; MAX_INPUTS],
     /// η_k at the three stage times t, t + h/2, t + h: [stage][oscillator][component].
     eta: [[[Lanes<W>; 2]; MAX_INPUTS]; 3],
-    /// V at x where `v0_known` is 1: where the lane's state is the last step's end (the guard
+    /// V at x where `v0_known`: where the lane's state is the last step's end (the guard
     /// measured it), the first stage takes it, as the scalar path takes its memo.
     v0: Lanes<W>,
-    v0_known: Lanes<W>,
+    v0_known: Mask<W>,
     // What decides whether a lane's next step is plain (see `Fast`).
     fast: Fast<W>,
     // What the last step gives.
@@ -305,8 +245,8 @@ struct Fast<const W: usize> {
     chained: Lanes<W>,
     rot_h: [Lanes<W>; 2],
     rot: [[[Lanes<W>; 2]; MAX_INPUTS]; 4],
-    /// 1 in a lane with a run, 0 in an idle one (which never holds the others back).
-    busy: Lanes<W>,
+    /// The lanes with a run (an idle one never holds the others back).
+    busy: Mask<W>,
 }
 
 /// The most samples a lane takes in the kernel before its solver sees them (a lane leaves at
@@ -329,43 +269,47 @@ struct Sample<const N: usize, const W: usize> {
 /// sampler's instants come first at the paper's rates).
 const MAX_FAST_STEPS: usize = 256;
 
-/// `CHAIN` of `controller::StageEtas`: rotations in a row before the closed form.
-const CHAIN: f64 = 64.0;
-
-/// 1 where `m`, else 0.
-#[inline(always)]
-fn flag<const W: usize>(m: [bool; W]) -> Lanes<W> {
-    Lanes::select(m, Lanes::splat(1.0), Lanes::splat(0.0))
+/// The closed loop's field at the RK4 stages of a step in every lane (see `hybrid::Stages`: no
+/// closure, so that it stays inside the kernel's instruction set).
+struct KernelStages<'a, const N: usize, const W: usize, E> {
+    batch: &'a Batch<N, W>,
+    /// Where V at the first stage's x is known: the guard's, where the lane goes on from its last
+    /// step.
+    known: Mask<W>,
+    example: std::marker::PhantomData<E>,
 }
 
-/// 1 where a <= b, else 0.
-#[inline(always)]
-fn at_most<const W: usize>(a: Lanes<W>, b: Lanes<W>) -> Lanes<W> {
-    flag(a.lt(b)) + flag(a.eq(b))
+impl<const N: usize, const W: usize, E: LaneModel<N>> Stages<Lanes<W>, N> for KernelStages<'_, N, W, E> {
+    #[inline(always)]
+    fn slope(&mut self, stage: usize, y: &[Lanes<W>; N]) -> [Lanes<W>; N] {
+        let b = self.batch;
+        let v = if Lanes::all(self.known) {
+            b.v0
+        } else {
+            let m = b.measured::<E>(y);
+            if Lanes::all(!self.known) { m } else { Lanes::select(self.known, b.v0, m) }
+        };
+        self.known = Mask::splat(false);
+        b.field::<E>([0, 1, 1, 2][stage], y, v)
+    }
 }
 
 impl<const N: usize, const W: usize> Batch<N, W> {
     /// F(t, x) of eq. (12) at oscillator stage `stage` (0: t, 1: t + h/2, 2: t + h), as
-    /// `ClosedLoop::flow_map` computes it, with `v` the measured V at x.
+    /// `ClosedLoop::flow_map` computes it (each u_i by `Drive::value_with`, Σ b_i θ u_i by the
+    /// example's `drive`), with `v` the measured V at x.
     #[inline(always)]
     fn field<E: LaneModel<N>>(&self, stage: usize, x: &[Lanes<W>; N], v: Lanes<W>) -> [Lanes<W>; N] {
-        let (c, s) = phase(self.kappa, v);
+        let phase = phase(self.kappa, v);
         let mut w = [Lanes::<W>::splat(0.0); MAX_INPUTS];
         for i in 0..self.inputs {
-            let u = match self.drives[i] {
-                Drive::Constant(_) => self.gain[i],
-                Drive::Dither { oscillator, quadrature, .. } => {
-                    let [e0, e1] = self.eta[stage][oscillator];
-                    let (e0, e1) = if quadrature { (e1, -e0) } else { (e0, e1) };
-                    self.gain[i] * (c * e0 + s * e1)
-                }
-            };
+            let u = self.drives[i].value_with(self.gain[i], phase, |o| self.eta[stage][o]);
             w[i] = self.theta[i] * u;
         }
         let f = E::drive(&self.k, x, &w);
         let mut out = f;
         if self.pulls {
-            let d = E::pull(&self.k, x, self.pull.0, self.pull.1, &self.pull.2);
+            let d = E::perturbation(&self.k, x, self.pull.0, self.pull.1, &self.pull.2);
             for n in 0..N {
                 out[n] = f[n] + d[n];
             }
@@ -386,50 +330,12 @@ impl<const N: usize, const W: usize> Batch<N, W> {
         if self.law.uses_family() { E::value_and_min(&self.k, &p, self.q).0 } else { E::w(&self.k, &p) }
     }
 
-    /// One RK4 step from (t, x) by h in every lane (as `hybrid::rk4_step`), then the q-logic's
-    /// guard at its end.
+    /// One RK4 step from (t, x) by h in every lane (`hybrid::rk4`, as `hybrid::rk4_step`), then
+    /// the q-logic's guard at its end.
     #[inline(always)]
     fn step<E: LaneModel<N>>(&mut self) {
-        let (x, h) = (self.x, self.h);
-        let zero = Lanes::<W>::splat(0.0);
-        let (half, two) = (Lanes::splat(0.5) * h, Lanes::splat(2.0));
-        // The four stages as a loop, not written out: the closed loop's formulas are then
-        // compiled once per kernel instead of four times (a kernel four times the size took LLVM
-        // far more than four times as long to optimise). The sums are `rk4_step`'s, in its order:
-        // k1 + 2 k2 + 2 k3 + k4 from the left.
-        let mut known = self.v0_known;
-        let mut k = [zero; N];
-        let mut acc = [zero; N];
-        for stage in 0..4 {
-            let mut y = x;
-            if stage > 0 {
-                let by = if stage == 3 { h } else { half };
-                for n in 0..N {
-                    y[n] = x[n] + k[n] * by;
-                }
-            }
-            // V at the first stage's x is the guard's where the lane goes on from its last step.
-            let v = if known.0.iter().all(|k| *k == 1.0) {
-                self.v0
-            } else {
-                let m = self.measured::<E>(&y);
-                if known.0.iter().all(|k| *k == 0.0) { m } else { Lanes::select(known.eq(Lanes::splat(1.0)), self.v0, m) }
-            };
-            known = zero;
-            k = self.field::<E>([0, 1, 1, 2][stage], &y, v);
-            for n in 0..N {
-                acc[n] = match stage {
-                    0 => k[n],
-                    3 => acc[n] + k[n],
-                    _ => acc[n] + k[n] * two,
-                };
-            }
-        }
-        let sixth = h / Lanes::splat(6.0);
-        let mut sum = x;
-        for n in 0..N {
-            sum[n] = x[n] + acc[n] * sixth;
-        }
+        let mut stages = KernelStages::<N, W, E> { batch: self, known: self.v0_known, example: std::marker::PhantomData };
+        let sum = rk4(&self.x, self.h, &mut stages);
         self.x_next = E::retract(&sum);
         if self.law.has_logic() {
             // μ at the logic point p̃_L, as `ClosedLoop::logic_guard` measures.
@@ -444,53 +350,51 @@ impl<const N: usize, const W: usize> Batch<N, W> {
 
     /// Moves each lane whose next step is plain (see [`Fast`]) on to it, as the solver and
     /// `StageEtas::begin_step` would, and marks the others as waiting for their solvers; whether
-    /// every busy lane moved on.
+    /// every busy lane moved on. Each decision is the scalar path's own formula: the guards
+    /// (`closed_loop::combine_guards`), the grid (`hybrid::grid_after`), a sample's slack
+    /// (`simulation::sample_slack`), the noise's interval (`noise::interval_position`).
     #[inline(always)]
     fn next_plain<E: LaneModel<N>>(&mut self) -> bool {
         let f = &mut self.fast;
         let one = Lanes::<W>::splat(1.0);
         let zero = Lanes::<W>::splat(0.0);
         let t = self.t_next;
-        // The guards at the step's end, as `ClosedLoop::guards` combines them.
-        let sched = t - f.switch;
-        let g_c = (-sched).min(-self.logic);
-        let g_d = sched.max(self.logic);
-        let grid = (crate::math::lanes::floor_nonneg(t / f.grid + Lanes::splat(1e-9)) + one) * f.grid;
-        let t_new = grid.min(f.t_end);
+        // The guards at the step's end; the solver's next step, to the grid or t_end.
+        let (g_c, g_d) = combine_guards(t - f.switch, self.logic);
+        let t_new = grid_after(t, f.grid).min(f.t_end);
         let h_new = t_new - t;
-        let mut ok = at_most(zero, g_c);
-        ok = ok * flag(g_d.lt(zero)) * flag(t.lt(f.t_end)) * flag(t_new.lt(f.scheduled));
-        // A sample due at the step's end (`Sampler::flow_step`: t >= next - 1e-9 period) is kept
-        // for the sampler where a slot is free and the sampler samples by its instants (not a
+        let mut ok = zero.le(g_c) & g_d.lt(zero) & t.lt(f.t_end) & t_new.lt(f.scheduled);
+        // A sample due at the step's end (`Sampler::flow_step`: t >= next - slack) is kept for
+        // the sampler where a slot is free and the sampler samples by its instants (not a
         // watched run), and the next instant moves on as the sampler's loop moves it, once; a
         // second time (never at the paper's rates) goes to the solver.
-        let due = one - flag(t.lt(f.sample));
-        let slack = Lanes::splat(1e-9) * f.period;
+        let due = !t.lt(f.sample);
+        let slack = sample_slack(f.period);
         let limit = t + slack;
-        let moved = Lanes::select(at_most(f.next_sample, limit).eq(one), f.next_sample + f.period, f.next_sample);
-        let keeps = flag(self.sampled.lt(Lanes::splat(SAMPLES as f64))) * flag(Lanes::splat(f64::NEG_INFINITY).lt(f.sample)) * (one - at_most(moved, limit));
-        ok = ok * ((one - due) + due * keeps);
-        ok = ok * flag(f.chained.lt(Lanes::splat(CHAIN)));
+        let moved = Lanes::select(f.next_sample.le(limit), f.next_sample + f.period, f.next_sample);
+        let keeps = self.sampled.lt(Lanes::splat(SAMPLES as f64)) & Lanes::splat(f64::NEG_INFINITY).lt(f.sample) & !moved.le(limit);
+        ok = ok & (!due | keeps);
+        ok = ok & f.chained.lt(Lanes::splat(f64::from(CHAIN)));
         if E::WATCHES {
-            ok = ok * flag(within(&E::watched(&self.k, &self.x_next), &f.clear_z, f.clear_r));
+            ok = ok & within(&E::watched(&self.k, &self.x_next), &f.clear_z, f.clear_r);
         }
         if self.noise {
             // The next step's end is in the interval the lane holds (`NoiseSettings::interval`).
-            let k = crate::math::lanes::floor_nonneg(t_new / self.hold + Lanes::splat(1e-9));
-            ok = ok * flag(k.eq(self.interval));
+            ok = ok & floor_nonneg(interval_position(t_new, self.hold)).eq(self.interval);
         }
-        let first = flag(h_new.eq(f.rot_h[0]));
-        ok = ok * (first + (one - first) * flag(h_new.eq(f.rot_h[1])));
+        let first = h_new.eq(f.rot_h[0]);
+        ok = ok & (first | h_new.eq(f.rot_h[1]));
         for n in 0..N {
-            let a = self.x_next[n].abs();
-            ok = ok * at_most(a, f.bound);
+            ok = ok & self.x_next[n].abs().le(f.bound);
         }
-        // Idle lanes never hold the others back.
-        let ok = (ok + (one - f.busy)).eq(one);
+        // Only lanes with a run move on (an idle one waits, for nothing), and idle lanes never
+        // hold the others back.
+        let moves = ok & f.busy;
+        let go_on = Lanes::all(ok | !f.busy);
         // The samples kept: the step that ends at t, before the lane moves on from it.
-        let keep = (due * flag(ok)).eq(one);
+        let keep = due & moves;
         for (slot, sample) in self.samples.iter_mut().enumerate() {
-            let here = Lanes::select(keep, flag(self.sampled.eq(Lanes::splat(slot as f64))), zero).eq(one);
+            let here = keep & self.sampled.eq(Lanes::splat(slot as f64));
             sample.t = Lanes::select(here, self.t, sample.t);
             sample.h = Lanes::select(here, self.h, sample.h);
             sample.t_next = Lanes::select(here, t, sample.t_next);
@@ -508,34 +412,34 @@ impl<const N: usize, const W: usize> Batch<N, W> {
         f.sample = Lanes::select(keep, moved - slack, f.sample);
         // `begin_step(t, h_new)`: the stages rotate on from the last step's end by the rotation
         // kept for h_new (the first of the two that matches).
-        let pick = |r0: Lanes<W>, r1: Lanes<W>| Lanes::select(first.eq(one), r0, r1);
+        let pick = |r0: Lanes<W>, r1: Lanes<W>| Lanes::select(first, r0, r1);
         for o in 0..self.oscillators {
             let start = self.eta[2][o];
             let (hc, hs) = (pick(f.rot[0][o][0], f.rot[1][o][0]), pick(f.rot[0][o][1], f.rot[1][o][1]));
             let (fc, fs) = (pick(f.rot[2][o][0], f.rot[3][o][0]), pick(f.rot[2][o][1], f.rot[3][o][1]));
             let (mid, end) = (exp_as_lanes(hc, hs, &start), exp_as_lanes(fc, fs, &start));
             for c in 0..2 {
-                self.eta[0][o][c] = Lanes::select(ok, start[c], self.eta[0][o][c]);
-                self.eta[1][o][c] = Lanes::select(ok, mid[c], self.eta[1][o][c]);
-                self.eta[2][o][c] = Lanes::select(ok, end[c], self.eta[2][o][c]);
+                self.eta[0][o][c] = Lanes::select(moves, start[c], self.eta[0][o][c]);
+                self.eta[1][o][c] = Lanes::select(moves, mid[c], self.eta[1][o][c]);
+                self.eta[2][o][c] = Lanes::select(moves, end[c], self.eta[2][o][c]);
             }
         }
-        f.chained = Lanes::select(ok, f.chained + one, f.chained);
+        f.chained = Lanes::select(moves, f.chained + one, f.chained);
         for n in 0..N {
-            self.x[n] = Lanes::select(ok, self.x_next[n], self.x[n]);
+            self.x[n] = Lanes::select(moves, self.x_next[n], self.x[n]);
         }
-        self.t = Lanes::select(ok, t, self.t);
-        self.h = Lanes::select(ok, h_new, self.h);
-        self.t_next = Lanes::select(ok, t_new, self.t_next);
+        self.t = Lanes::select(moves, t, self.t);
+        self.h = Lanes::select(moves, h_new, self.h);
+        self.t_next = Lanes::select(moves, t_new, self.t_next);
         // With noise the guard measured the logic point, not the measured one.
         if self.law.has_logic() && !self.noise {
-            self.v0 = Lanes::select(ok, self.v_next, self.v0);
-            self.v0_known = Lanes::select(ok, one, self.v0_known);
+            self.v0 = Lanes::select(moves, self.v_next, self.v0);
+            self.v0_known = self.v0_known | moves;
         }
         for l in 0..W {
-            self.waits[l] = !ok[l];
+            self.waits[l] = !moves[l];
         }
-        ok.iter().all(|&k| k)
+        go_on
     }
 }
 
@@ -545,7 +449,7 @@ struct Steps<'b, const N: usize, const W: usize, E> {
     example: std::marker::PhantomData<E>,
 }
 
-impl<const N: usize, const W: usize, E: LaneModel<N>> Kernel for Steps<'_, N, W, E> {
+impl<const N: usize, const W: usize, E: LaneModel<N> + StudyExample<N>> Kernel for Steps<'_, N, W, E> {
     #[inline(always)]
     fn compute(&mut self) {
         let b = &mut *self.batch;
@@ -567,7 +471,7 @@ impl<const N: usize, const W: usize, E: LaneModel<N>> Kernel for Steps<'_, N, W,
 /// The ensemble of W lanes.
 struct Lockstep<const N: usize, E, const W: usize>(std::marker::PhantomData<E>);
 
-impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
+impl<const N: usize, E: LaneModel<N> + StudyExample<N>, const W: usize> Lockstep<N, E, W> {
     fn run(law: Law, jobs: &[(&E, &RunSettings)], which: &[usize], isa: Isa) -> Vec<RunOutput> {
         // The closed loops live here for the whole ensemble; the samplers borrow them.
         let systems: Vec<ClosedLoop<'_, N, E>> = which.iter().map(|&i| closed_loop(jobs[i].0, law, jobs[i].1)).collect();
@@ -592,8 +496,8 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
             theta: [zero; MAX_INPUTS],
             eta: [[[zero; 2]; MAX_INPUTS]; 3],
             v0: zero,
-            v0_known: zero,
-            fast: Fast { grid: Lanes::splat(1.0), t_end: zero, switch: zero, scheduled: zero, sample: zero, next_sample: zero, period: Lanes::splat(1.0), clear_z: [zero; 2], clear_r: zero, bound: zero, chained: zero, rot_h: [zero; 2], rot: [[[zero; 2]; MAX_INPUTS]; 4], busy: zero },
+            v0_known: Mask::splat(false),
+            fast: Fast { grid: Lanes::splat(1.0), t_end: zero, switch: zero, scheduled: zero, sample: zero, next_sample: zero, period: Lanes::splat(1.0), clear_z: [zero; 2], clear_r: zero, bound: zero, chained: zero, rot_h: [zero; 2], rot: [[[zero; 2]; MAX_INPUTS]; 4], busy: Mask::splat(false) },
             x_next: [zero; N],
             logic: zero,
             v_next: zero,
@@ -648,13 +552,13 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
                     Some(run) => {
                         let carried = law.has_logic() && !batch.noise && ended[l].is_some_and(|(x, q)| x == run.stepper.state().x && q == run.stepper.state().d.q);
                         batch.v0.0[l] = batch.v_next.0[l];
-                        batch.v0_known.0[l] = if carried { 1.0 } else { 0.0 };
+                        batch.v0_known.0[l] = carried;
                     }
                     None => {
                         // An idle lane computes a harmless step that nobody reads.
                         batch.h.0[l] = 0.0;
-                        batch.fast.busy.0[l] = 0.0;
-                        batch.v0_known.0[l] = 1.0;
+                        batch.fast.busy.0[l] = false;
+                        batch.v0_known.0[l] = true;
                     }
                 }
             }
@@ -687,7 +591,7 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
                         // The guards at the end are the next interval's (see the module's notes).
                         run.system.guards(step.t_next, &State { x, d })
                     } else {
-                        ClosedLoop::<N, E>::combine_guards(run.system.schedule_guard(step.t_next, d.k), batch.logic.0[l])
+                        combine_guards(run.system.schedule_guard(step.t_next, d.k), batch.logic.0[l])
                     };
                     run.stepper.flowed(run.system, &run.options, &mut run.sampler, x, guards);
                 }
@@ -749,7 +653,7 @@ impl<const N: usize, E: LaneModel<N>, const W: usize> Lockstep<N, E, W> {
         batch.q.0[l] = s.d.q as f64;
         // What the solver checks between steps (see `Fast`).
         let f = &mut batch.fast;
-        f.busy.0[l] = 1.0;
+        f.busy.0[l] = true;
         f.grid.0[l] = run.options.step;
         f.t_end.0[l] = run.options.t_end;
         f.bound.0[l] = run.options.divergence_bound;

@@ -8,6 +8,7 @@
 mod builder;
 pub mod checks;
 pub mod closed_loop;
+pub mod defaults;
 mod erased;
 pub mod interrupt;
 pub mod lanes;
@@ -86,7 +87,7 @@ pub fn run<const N: usize, E: Example<N>>(example: &E, law: Law, settings: &RunS
 /// Runs `law` on `example`, calling `watch` with the trace so far at most every [`WATCH_PERIOD`]
 /// (after a sample, so the trace's columns have equal lengths): a live viewer is fed this way
 /// while the run proceeds. The complete trace is the returned one.
-pub fn run_watched<const N: usize, E: Example<N>>(
+pub(crate) fn run_watched<const N: usize, E: Example<N>>(
     example: &E,
     law: Law,
     settings: &RunSettings,
@@ -115,9 +116,16 @@ pub(crate) struct Quiet {
     pub clear_within: Option<([f64; 2], f64)>,
 }
 
+/// The slack of a sample instant: a step that ends this little before an instant k / rate (a
+/// rounding error of t) samples it, for one run and in the lanes alike.
+#[inline(always)]
+pub(crate) fn sample_slack<R: crate::math::lanes::Real>(period: R) -> R {
+    R::splat(1e-9) * period
+}
+
 /// The closed loop of a run (with its pull and noise).
 fn closed_loop<'a, const N: usize, E: Example<N>>(example: &'a E, law: Law, settings: &'a RunSettings) -> ClosedLoop<'a, N, E> {
-    let mut system = ClosedLoop::new(example, law, &settings.es, settings.delta, &settings.schedule, settings.perturbation);
+    let mut system = ClosedLoop::new(example, law, &settings.es, settings.delta, &settings.schedule, settings.perturbation).expect("the settings were validated");
     system.toward = settings.toward.as_deref().map(nalgebra::SVector::<f64, N>::from_column_slice);
     // An example without a displacement takes no noise (the scenario checks refuse it).
     system.noise = settings.noise.clone().zip(example.displacement()).map(|(n, d)| crate::math::uncertainty::noise::HeldNoise::new(n, d));
@@ -182,7 +190,7 @@ impl<'a, 'w, const N: usize, E: Example<N>> Sampler<'a, 'w, N, E> {
         }
         // A run with a clearance has its smallest from the start on.
         let clear_within = self.trace.min_clearance.is_some().then(|| self.clear_ball().unwrap_or(([0.0; 2], f64::NEG_INFINITY)));
-        Some(Quiet { until: self.next - 1e-9 * self.period, next: self.next, period: self.period, clear_within })
+        Some(Quiet { until: self.next - sample_slack(self.period), next: self.next, period: self.period, clear_within })
     }
 
     /// The disk of points z where the clearance can neither be a new minimum nor a collision,
@@ -211,7 +219,7 @@ impl<'a, 'w, const N: usize, E: Example<N>> Sampler<'a, 'w, N, E> {
         let point = self.example.clearance_point(x);
         // Within the disk of `clear_ball` the exact query would change nothing.
         if let (Some(z), Some((centre, radius))) = (point, self.clear_ball())
-            && lanes::within(&z, &centre, radius)
+            && crate::math::lanes::model::within(&z, &centre, radius)
         {
             return;
         }
@@ -275,9 +283,9 @@ impl<const N: usize, E: Example<N>> Observer<N, Mode> for Sampler<'_, '_, N, E> 
     fn flow_step(&mut self, time: HybridTime, s: &State<N, Mode>) {
         self.watch_clearance(time, &s.x);
         // A small slack so that samples at k/rate are not lost to rounding of t.
-        if time.t >= self.next - 1e-9 * self.period {
+        if time.t >= self.next - sample_slack(self.period) {
             self.sample(time, s);
-            while self.next <= time.t + 1e-9 * self.period {
+            while self.next <= time.t + sample_slack(self.period) {
                 self.next += self.period;
             }
         }

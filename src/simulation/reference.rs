@@ -63,7 +63,7 @@ fn plain_loop<const N: usize, E: Example<N>>(system: &ClosedLoop<'_, N, E>, x0: 
 
 /// The solver against the plain loop for `law` on `example`, each the fastest of `repeats`.
 pub fn overhead<const N: usize, E: Example<N>>(example: &E, law: Law, st: &RunSettings, repeats: usize) -> Overhead {
-    let system = ClosedLoop::new(example, law, &st.es, st.delta, &st.schedule, st.perturbation);
+    let system = ClosedLoop::new(example, law, &st.es, st.delta, &st.schedule, st.perturbation).expect("a scenario's settings");
     let s0 = State { x: example.initial(), d: Mode { q: st.q0, k: 0 } };
     let (solver_seconds, sol) = fastest(repeats, || simulate(&system, s0, &st.solver, &mut NoObserver));
     let (plain_seconds, (plain_steps, _)) = fastest(repeats, || plain_loop(&system, example.initial(), st.q0, st.solver.step, st.solver.t_end));

@@ -9,17 +9,17 @@ mod two_link_arm;
 
 use std::path::Path;
 
-use synseek::controller::Law;
+use synseek::math::controller::Law;
 use synseek::example::Example;
-use synseek::scenario::{Prepared, Registry};
+use synseek::simulation::scenario::{Prepared, Registry};
 use synseek::simulation::Typed;
-use synseek::trace::{EventKind, Trace};
+use synseek::simulation::trace::{EventKind, Trace};
 use two_link_arm::Arm;
 
 fn arm(name: &str, sets: &[&str]) -> Prepared {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     let registry = two_link_arm::registry().expect("the arm's registration passes its checks");
-    synseek::scenario::prepare(registry.load(Some(name), None, &sets).expect("loads")).expect("valid")
+    synseek::simulation::scenario::prepare(registry.load(Some(name), None, &sets).expect("loads")).expect("valid")
 }
 
 fn q_jumps(trace: &Trace) -> usize {
@@ -27,7 +27,7 @@ fn q_jumps(trace: &Trace) -> usize {
 }
 
 fn typed(p: &Prepared) -> &Arm {
-    &p.example.as_any().downcast_ref::<Typed<4, Arm>>().expect("the arm").0
+    &p.example.as_any().downcast_ref::<Typed<4, Arm>>().expect("the arm").example
 }
 
 #[test]
@@ -55,8 +55,8 @@ fn hybrid_reaches_the_stretched_arm_and_nonhybrid_stays_folded_on_seeds_1_to_5()
 /// to another mode and reaches the target from there.
 #[test]
 fn from_the_maximum_of_v_1_1_the_hybrid_law_jumps_at_once_and_reaches_the_target() {
-    use synseek::plant::Plant;
-    use synseek::synergy::{PotentialFamily, verify};
+    use synseek::math::plant::Plant;
+    use synseek::math::synergy::{PotentialFamily, verify};
     let p = arm("arm-escape", &[]);
     let e = typed(&p);
     let grid: Vec<_> = (0..144).map(|k| two_link_arm::pose(0.1 + 0.52 * (k / 12) as f64, 0.1 + 0.52 * (k % 12) as f64)).collect();
@@ -99,7 +99,7 @@ fn the_arm_gets_every_command_through_the_registered_command_line() {
     assert!(runs.iter().all(|r| r["p0"].as_array().unwrap().len() == 4), "starts on T² in R^4");
     assert!(runs.iter().any(|r| r["q0"].as_u64().unwrap() > 2), "q(0) from all four modes");
     assert!(dir.path().join("mc/arm.monte-carlo.csv").exists() && dir.path().join("mc/arm.monte-carlo.rrd").exists());
-    synseek::record::inspect(&dir.path().join("mc/arm.monte-carlo.rrd")).expect("the study's recording decodes");
+    synseek::io::record::inspect(&dir.path().join("mc/arm.monte-carlo.rrd")).expect("the study's recording decodes");
 
     // Measurement noise on T²: each joint turned within the budget.
     assert_eq!(cli(&["sweep", "noise", "arm", "--levels", "0,0.05", "--deltas", "0.25", "--runs", "2", "--t-end", "3", "--no-record", "--out", &out("noise")]), 0);

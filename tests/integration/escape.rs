@@ -2,9 +2,9 @@
 //! held there by the pull, the hybrid law jumps to q = 2 at once and reaches the target; the same
 //! law with the q-logic removed (fixed-mode) stays trapped. Seeds 1..10.
 
-use synseek::controller::Law;
-use synseek::summary::{RunSummary, summarize};
-use synseek::trace::EventKind;
+use synseek::math::controller::Law;
+use synseek::simulation::summary::{RunSummary, summarize};
+use synseek::simulation::trace::EventKind;
 
 use crate::prepared;
 

@@ -3,15 +3,15 @@
 //! the non-hybrid law stays trapped; and invariants of the simulation itself.
 
 use nalgebra::SVector;
-use synseek::closed_loop::{ClosedLoop, Mode};
-use synseek::controller::Law;
+use synseek::simulation::closed_loop::{ClosedLoop, Mode};
+use synseek::math::controller::Law;
 use synseek::example::Example;
-use synseek::hybrid::{HybridTime, Observer, State, simulate};
-use synseek::manifold::Manifold;
-use synseek::plant::Plant;
+use synseek::math::hybrid::{HybridTime, Observer, State, simulate};
+use synseek::math::manifold::Manifold;
+use synseek::math::plant::Plant;
 use synseek::example::{Circle, RigidBody, Sphere2};
 use synseek::simulation::Typed;
-use synseek::summary::{RunSummary, summarize};
+use synseek::simulation::summary::{RunSummary, summarize};
 
 use crate::prepared;
 
@@ -84,9 +84,9 @@ impl<const N: usize, E: Example<N>> Observer<N, Mode> for Watch<'_, N, E> {
 }
 
 /// (drift from M over the run, largest rise of V along flows) for `law` without perturbation.
-fn watch<const N: usize, E: Example<N>>(e: &E, p: &synseek::scenario::Prepared, law: Law) -> (f64, f64) {
+fn watch<const N: usize, E: Example<N>>(e: &E, p: &synseek::simulation::scenario::Prepared, law: Law) -> (f64, f64) {
     let st = &p.settings;
-    let system = ClosedLoop::new(e, law, &st.es, st.delta, &st.schedule, None);
+    let system = ClosedLoop::new(e, law, &st.es, st.delta, &st.schedule, None).unwrap();
     let mut solver = st.solver.clone();
     if !law.is_oscillatory() {
         solver.step = st.smooth_step;
@@ -100,11 +100,11 @@ fn watch<const N: usize, E: Example<N>>(e: &E, p: &synseek::scenario::Prepared, 
 fn watch_any(name: &str, law: Law) -> (f64, f64) {
     let p = prepared(name, &[]);
     let any = p.example.as_any();
-    if let Some(Typed(e)) = any.downcast_ref::<Typed<2, Circle>>() {
+    if let Some(e) = any.downcast_ref::<Typed<2, Circle>>().map(|t| &t.example) {
         watch(e, &p, law)
-    } else if let Some(Typed(e)) = any.downcast_ref::<Typed<3, Sphere2>>() {
+    } else if let Some(e) = any.downcast_ref::<Typed<3, Sphere2>>().map(|t| &t.example) {
         watch(e, &p, law)
-    } else if let Some(Typed(e)) = any.downcast_ref::<Typed<9, RigidBody>>() {
+    } else if let Some(e) = any.downcast_ref::<Typed<9, RigidBody>>().map(|t| &t.example) {
         watch(e, &p, law)
     } else {
         panic!("{name} is not one of the three manifold examples")
@@ -136,8 +136,8 @@ fn along_the_averaged_flow_v_does_not_increase() {
 /// V_1 cannot start, so the hybrid law must jump to q = 2 at once, then reach the target.
 #[test]
 fn from_a_critical_point_of_v1_the_hybrid_law_jumps_to_q2_and_escapes() {
-    use synseek::synergy::{CircleFamily, grad_v_q, mu};
-    use synseek::trace::EventKind;
+    use synseek::math::synergy::{CircleFamily, grad_v_q, mu};
+    use synseek::simulation::trace::EventKind;
     let family = CircleFamily { target: nalgebra::Vector2::new(0.0, 1.0) };
     let at = |a: f64| nalgebra::Vector2::new(a.cos(), a.sin());
     let slope = |a: f64| {

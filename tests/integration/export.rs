@@ -6,18 +6,18 @@
 use std::path::Path;
 use std::process::Command;
 
-use synseek::export::{self, Format, ArcTable};
-use synseek::record::write_recording;
-use synseek::trace::EventKind;
+use synseek::io::export::{self, Format, ArcTable};
+use synseek::io::record::write_recording;
+use synseek::simulation::trace::EventKind;
 
 use crate::prepared;
 
 /// The runs of a scenario, their recording in `dir`, and the arcs of both.
-fn both_ways(name: &str, sets: &[&str], dir: &Path) -> (Vec<ArcTable>, Vec<ArcTable>, Vec<synseek::trace::Trace>) {
+fn both_ways(name: &str, sets: &[&str], dir: &Path) -> (Vec<ArcTable>, Vec<ArcTable>, Vec<synseek::simulation::trace::Trace>) {
     let p = prepared(name, sets);
     let traces: Vec<_> = p.config.controllers.iter().map(|&l| p.run(l).trace).collect();
     let path = dir.join(format!("{name}.rrd"));
-    let options = p.record_options();
+    let options = synseek::io::record::RecordOptions::of(&p);
     write_recording(&path, name, &p.scene(), &traces, &options).unwrap();
     let refs: Vec<_> = traces.iter().collect();
     let mut direct = export::arcs_of_runs(name, p.config.seed, &options.recording_id(name), &refs);
@@ -54,7 +54,7 @@ fn write_one_entity_per_component(path: &Path, arc: &ArcTable) {
     use synseek::rerun::{Scalars, TimeColumn};
     let id = arc.recording_id.clone();
     let blueprint = synseek::rerun::blueprint::Blueprint::new(synseek::rerun::blueprint::TimeSeriesView::new("V"));
-    synseek::record::save_atomically(path, "synseek", &id, blueprint, |rec| {
+    synseek::io::record::save_atomically(path, "synseek", &id, blueprint, |rec| {
         for c in &arc.columns {
             let leaf = match c.name.split_once('_') {
                 Some((leaf @ ("theta" | "u"), i)) => format!("{leaf}/{i}"),
@@ -76,7 +76,7 @@ fn a_recording_with_an_entity_per_component_still_exports() {
     assert_eq!(recorded, direct);
     let old = dir.path().join("old.rrd");
     write_one_entity_per_component(&old, &direct[0]);
-    let info = synseek::record::inspect(&old).unwrap();
+    let info = synseek::io::record::inspect(&old).unwrap();
     assert!(info.entity(&format!("/{}/state/9", direct[0].controller)).is_some(), "the old layout: {info}");
     let read = export::arcs_from_rrd(&mut std::fs::File::open(&old).unwrap(), false).unwrap();
     assert_eq!(read, direct[..1]);

@@ -8,8 +8,8 @@ use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use synseek::controller::Law;
-use synseek::hybrid::Termination;
+use synseek::math::controller::Law;
+use synseek::math::hybrid::Termination;
 
 use crate::prepared;
 
@@ -46,7 +46,7 @@ fn assert_complete(dir: &Path) -> Vec<String> {
         assert!(!f.starts_with('.') && !f.contains(".tmp-"), "a temporary file is left: {f} in {files:?}");
         let path = dir.join(f);
         if f.ends_with(".rrd") {
-            synseek::record::inspect(&path).unwrap_or_else(|e| panic!("{f} does not decode: {e:#}"));
+            synseek::io::record::inspect(&path).unwrap_or_else(|e| panic!("{f} does not decode: {e:#}"));
         } else if f.ends_with(".json") {
             let text = std::fs::read_to_string(&path).unwrap();
             serde_json::from_str::<serde_json::Value>(&text).unwrap_or_else(|e| panic!("{f} is not complete JSON: {e}"));
@@ -201,7 +201,7 @@ fn interrupting_run_all_writes_complete_files_and_exits_130() {
     assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
     let out_dir = dir.path().join("o");
     let files = assert_complete(&out_dir);
-    for name in synseek::scenario::builtin_names() {
+    for name in synseek::simulation::scenario::builtin_names() {
         let v = summary(&out_dir, name);
         let runs = v["runs"].as_array().unwrap();
         assert_eq!(runs.len(), prepared(name, &[]).config.controllers.len(), "{name}");

@@ -22,15 +22,15 @@ fn without_wall_time(mut v: Value) -> Value {
 fn summaries() -> serde_json::Map<String, Value> {
     let mut out = serde_json::Map::new();
     for seed in 1..=3u64 {
-        let selection = synseek::scenario::Selection {
+        let selection = synseek::simulation::scenario::Selection {
             names: ["circle", "sphere", "so3", "holonomic", "nonholonomic"].map(String::from).to_vec(),
             seed: Some(seed),
             ..Default::default()
         };
-        let prepared = synseek::run::prepare_all(&selection).unwrap();
-        let outputs = synseek::run::simulate_all(&prepared);
+        let prepared = synseek::app::run::prepare_all(&selection).unwrap();
+        let outputs = synseek::app::run::simulate_all(&prepared);
         for (p, outs) in prepared.iter().zip(&outputs) {
-            out.insert(format!("{}/seed-{seed}", p.name()), serde_json::to_value(synseek::run::scenario_summary(p, outs)).unwrap());
+            out.insert(format!("{}/seed-{seed}", p.name()), serde_json::to_value(synseek::app::run::scenario_summary(p, outs)).unwrap());
         }
     }
     out
@@ -42,7 +42,7 @@ fn the_five_examples_summaries_for_seeds_1_to_3_are_unchanged() {
     let now = summaries();
     if std::env::var_os("SYNSEEK_WRITE_GOLDEN").is_some() {
         let text = serde_json::to_string_pretty(&Value::Object(now.clone())).unwrap() + "\n";
-        synseek::files::write_atomically(std::path::Path::new(path), text.as_bytes()).unwrap();
+        synseek::io::files::write_atomically(std::path::Path::new(path), text.as_bytes()).unwrap();
     }
     let text = std::fs::read_to_string(path).unwrap();
     let golden: serde_json::Map<String, Value> = serde_json::from_str(&text).unwrap();

@@ -33,11 +33,11 @@ fn two_outputs_with_one_name_are_refused_before_anything_is_written() {
 #[test]
 fn every_write_has_its_own_temporary_name() {
     let p = Path::new("/tmp/x/circle.rrd");
-    let (a, b) = (synseek::files::temporary_name(p), synseek::files::temporary_name(p));
+    let (a, b) = (synseek::io::files::temporary_name(p), synseek::io::files::temporary_name(p));
     assert_ne!(a, b);
     let name = a.file_name().unwrap().to_string_lossy().to_string();
     assert!(name.starts_with(".circle.rrd.synseek-tmp."), "{name}");
-    assert_eq!(synseek::files::temporary_owner(&name), Some((synseek::files::host_tag(), std::process::id())), "{name} says whose it is");
+    assert_eq!(synseek::io::files::temporary_owner(&name), Some((synseek::io::files::host_tag(), std::process::id())), "{name} says whose it is");
 }
 
 /// Shards of studies that differ in anything (the horizon, ε, the number of runs) are refused by
@@ -187,7 +187,7 @@ fn stale_temporary_files_of_dead_processes_are_removed() {
     let out = dir.path().join("o");
     std::fs::create_dir(&out).unwrap();
     let dead = (4_000_000u32..).find(|pid| !Path::new(&format!("/proc/{pid}")).exists()).unwrap();
-    let host = synseek::files::host_tag();
+    let host = synseek::io::files::host_tag();
     let stale = out.join(format!(".circle.rrd.synseek-tmp.{host}.{dead}.0"));
     let live = out.join(format!(".circle.rrd.synseek-tmp.{host}.{}.0", std::process::id()));
     std::fs::write(&stale, b"partial").unwrap();
@@ -250,7 +250,7 @@ mod pairs {
                     let f = path.file_name().unwrap().to_string_lossy().to_string();
                     prop_assert!(!f.starts_with('.'), "{:?}: a temporary file is left: {}", args, f);
                     if f.ends_with(".rrd") {
-                        prop_assert!(synseek::record::inspect(&path).is_ok(), "{:?}: {} is not whole", args, f);
+                        prop_assert!(synseek::io::record::inspect(&path).is_ok(), "{:?}: {} is not whole", args, f);
                     } else if f.ends_with(".json") {
                         prop_assert!(serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(&path).unwrap()).is_ok(), "{:?}: {}", args, f);
                     }

@@ -4,8 +4,8 @@
 
 use synseek::simulation::lanes::LaneChoice;
 use synseek::simulation::{RunSettings, Runnable};
-use synseek::scenario::{self, Prepared};
-use synseek::sweep::monte_carlo::{self, Shard};
+use synseek::simulation::scenario::{self, Prepared};
+use synseek::app::sweep::monte_carlo::{self, Shard};
 
 /// `n` Monte Carlo variants of `name` (drawn starts, q(0) and θ seeds, as the study draws them).
 fn variants(name: &str, n: usize, overrides: &[&str]) -> Vec<Prepared> {
@@ -20,8 +20,8 @@ fn variants(name: &str, n: usize, overrides: &[&str]) -> Vec<Prepared> {
     (0..n)
         .map(|i| {
             let seed = monte_carlo::run_seed(source.config.seed, i);
-            let (init, q0) = monte_carlo::draw_initial(&base, &mut synseek::rng::Rng::new(seed));
-            synseek::sweep::variant(&source, |c| {
+            let (init, q0) = monte_carlo::draw_initial(&base, &mut synseek::math::rng::Rng::new(seed));
+            synseek::app::sweep::variant(&source, |c| {
                 c.set_system_vector("p0", &init.p0);
                 c.q0 = q0;
                 c.seed = seed;
@@ -33,7 +33,7 @@ fn variants(name: &str, n: usize, overrides: &[&str]) -> Vec<Prepared> {
 
 /// Where two traces differ, bit for bit (their debug forms: a NaN equals a NaN there, as a run
 /// that ends non-finite must in both paths, and -0 differs from 0), with the text around it.
-fn difference(a: &synseek::trace::Trace, b: &synseek::trace::Trace) -> Option<String> {
+fn difference(a: &synseek::simulation::trace::Trace, b: &synseek::simulation::trace::Trace) -> Option<String> {
     let (a, b) = (format!("{a:?}"), format!("{b:?}"));
     let at = a.bytes().zip(b.bytes()).position(|(x, y)| x != y).or((a.len() != b.len()).then(|| a.len().min(b.len())))?;
     let from = at.saturating_sub(300);
@@ -159,8 +159,8 @@ fn runs_with_noise_in_lanes_are_the_scalar_runs() {
 /// The noise sweep (a cell's runs in one ensemble) is the same in lanes and alone.
 #[test]
 fn the_noise_sweep_in_lanes_is_its_runs_alone() {
-    use synseek::uncertainty::noise::NoiseKind;
-    use synseek::sweep::noise::{NoiseRequest, noise_sweep_in};
+    use synseek::math::uncertainty::noise::NoiseKind;
+    use synseek::app::sweep::noise::{NoiseRequest, noise_sweep_in};
     for (name, kind) in [("circle", NoiseKind::Adversarial), ("sphere", NoiseKind::Uniform), ("so3", NoiseKind::Uniform)] {
         let source = scenario::load(Some(name), None, &["t_end=6".to_string()]).unwrap();
         let request = NoiseRequest { levels: vec![0.0, 0.1], deltas: vec![0.25, 0.01], runs: 6, kind, hold: None };
@@ -204,7 +204,7 @@ fn a_study_is_the_same_for_any_lanes_and_threads() {
 /// of each run alone: every seed's error at every factor, bit for bit.
 #[test]
 fn the_eps_sweep_over_seeds_in_lanes_is_its_runs_alone() {
-    use synseek::sweep::eps_seeds::eps_sweep_seeds_in;
+    use synseek::app::sweep::eps_seeds::eps_sweep_seeds_in;
     for name in ["sphere", "so3"] {
         let source = scenario::load(Some(name), None, &["t_end=6".to_string()]).unwrap();
         let seeds = [1, 2, 3, 4, 5, 6];

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 use re_log_channel::{DataSourceMessage, LogReceiver};
 use rerun::external::{re_grpc_client, re_grpc_server, re_uri};
 use rerun::log::{Chunk, LogMsg};
-use synseek::controller::Law;
+use synseek::math::controller::Law;
 
 use crate::prepared;
 
@@ -133,7 +133,7 @@ fn run_connect_streams_every_row_of_every_run_while_it_proceeds() {
     });
     assert_eq!(received.recordings.len(), 1, "{:?}", received.recordings);
     let first = received.recordings.first().unwrap().clone();
-    let file_id = crate::prepared("circle", &[sets[0], sets[1], "controllers=[\"hybrid\", \"averaged\"]"]).record_options().recording_id("circle");
+    let file_id = synseek::io::record::RecordOptions::of(&crate::prepared("circle", &[sets[0], sets[1], "controllers=[\"hybrid\", \"averaged\"]"])).recording_id("circle");
     assert!(first.starts_with(&format!("{file_id}-live-")), "the file's id ({file_id}), then the stream's own: {first}");
     assert!(received.blueprints > 0, "the layout is sent");
     for e in ["/world/S1", "/world/target", "/hybrid/path", "/hybrid/point", "/hybrid/theta", "/hybrid/events", "/averaged/q"] {

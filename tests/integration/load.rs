@@ -1,7 +1,7 @@
 //! Load on `serve`: 32 gRPC clients connect at once on loopback while the runs proceed, and each
 //! receives every row of every run; 8 more clients go away mid-stream and the others do not
-//! notice; the server's peak resident memory stays below its buffer limit (a quarter of the
-//! machine's memory), and every client is done within a bounded time.
+//! notice; the server's peak resident memory stays below a quarter of the machine's memory (its stream
+//! keeps at most `--stream-memory`, 512 MiB by default), and every client is done within a bounded time.
 
 use std::collections::BTreeMap;
 use std::io::{BufRead as _, BufReader};
@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 use re_log_channel::DataSourceMessage;
 use rerun::external::{re_grpc_client, re_uri};
 use rerun::log::{Chunk, LogMsg};
-use synseek::controller::Law;
+use synseek::math::controller::Law;
 
 use crate::prepared;
 
@@ -122,8 +122,8 @@ const BIN: &str = env!("CARGO_BIN_EXE_synseek");
 /// answers 429, and the client tries again after its Retry-After) while 8 gRPC viewers watch the
 /// stream. Every accepted run reaches `done`, every viewer receives every run (its recording with
 /// each controller's termination), `GET /api/runs/{id}` answers within 50 ms at the 99th
-/// percentile, and the server's peak resident memory stays below its stream's limit (a quarter of
-/// the machine's memory). The figures are printed for the README.
+/// percentile, and the server's peak resident memory stays below a quarter of the machine's
+/// memory (its stream keeps at most `--stream-memory`, 512 MiB by default). The figures are printed for the README.
 #[test]
 fn sixteen_clients_submit_two_hundred_runs_while_eight_viewers_watch() {
     const SUBMITTERS: usize = 16;

@@ -17,6 +17,7 @@ mod properties;
 mod recording;
 mod refusals;
 mod registry;
+mod s3;
 mod lanes;
 mod settings;
 mod studies;
@@ -25,7 +26,7 @@ mod server;
 mod server_guard;
 mod web;
 
-use synseek::scenario::{self, Prepared};
+use synseek::simulation::scenario::{self, Prepared};
 
 /// The binary the command-line tests run: this build's, or the one named by
 /// `SYNSEEK_TEST_BIN` (an older build, to show that a test fails on it).

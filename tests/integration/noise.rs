@@ -5,14 +5,14 @@
 use std::collections::BTreeMap;
 use std::process::Command;
 
-use synseek::closed_loop::{ClosedLoop, Mode};
-use synseek::controller::Law;
+use synseek::simulation::closed_loop::{ClosedLoop, Mode};
+use synseek::math::controller::Law;
 use synseek::example::Example;
-use synseek::hybrid::{HybridTime, Observer, State, simulate};
+use synseek::math::hybrid::{HybridTime, Observer, State, simulate};
 use synseek::example::{Circle, Nonholonomic, Sphere2};
-use synseek::scenario::Prepared;
+use synseek::simulation::scenario::Prepared;
 use synseek::simulation::Typed;
-use synseek::uncertainty::noise::{Held, HeldNoise};
+use synseek::math::uncertainty::noise::{Held, HeldNoise};
 
 use crate::prepared;
 
@@ -38,7 +38,7 @@ fn seen<const N: usize, E: Example<N>>(e: &E, p: &Prepared, law: Law) -> BTreeMa
     let st = &p.settings;
     let noise = st.noise.clone().expect("noise on");
     let hold = noise.hold;
-    let mut system = ClosedLoop::new(e, law, &st.es, st.delta, &st.schedule, st.perturbation);
+    let mut system = ClosedLoop::new(e, law, &st.es, st.delta, &st.schedule, st.perturbation).unwrap();
     system.noise = Some(HeldNoise::new(noise, e.displacement().expect("a built-in takes noise")));
     let mut solver = st.solver.clone();
     if !law.is_oscillatory() {
@@ -51,11 +51,11 @@ fn seen<const N: usize, E: Example<N>>(e: &E, p: &Prepared, law: Law) -> BTreeMa
 
 fn seen_any(p: &Prepared, law: Law) -> BTreeMap<u64, Held> {
     let any = p.example.as_any();
-    if let Some(Typed(e)) = any.downcast_ref::<Typed<2, Circle>>() {
+    if let Some(e) = any.downcast_ref::<Typed<2, Circle>>().map(|t| &t.example) {
         seen(e, p, law)
-    } else if let Some(Typed(e)) = any.downcast_ref::<Typed<3, Sphere2>>() {
+    } else if let Some(e) = any.downcast_ref::<Typed<3, Sphere2>>().map(|t| &t.example) {
         seen(e, p, law)
-    } else if let Some(Typed(e)) = any.downcast_ref::<Typed<5, Nonholonomic>>() {
+    } else if let Some(e) = any.downcast_ref::<Typed<5, Nonholonomic>>().map(|t| &t.example) {
         seen(e, p, law)
     } else {
         panic!("{}: an example this test does not run", p.name())
@@ -101,7 +101,7 @@ fn the_noise_sweep_is_identical_for_one_and_two_threads_and_writes_its_files() {
         assert_eq!(read("one/circle.noise-sweep.csv"), read("two/circle.noise-sweep.csv"));
         let svg = read("one/circle.noise-sweep.svg");
         assert_eq!(roxmltree::Document::parse(&svg).expect("XML").root_element().tag_name().name(), "svg");
-        let info = synseek::record::inspect(&dir.path().join("one/circle.noise-sweep.rrd")).expect("decodes");
+        let info = synseek::io::record::inspect(&dir.path().join("one/circle.noise-sweep.rrd")).expect("decodes");
         assert!(info.entity("/delta-0_01/q").is_some(), "the run of the narrowest delta is recorded");
         let v: serde_json::Value = serde_json::from_str(&read("one/circle.noise-sweep.json")).unwrap();
         assert_eq!(v["cells"].as_array().unwrap().len(), 4);

@@ -27,8 +27,8 @@ fn one_run_set(dir: &Path, name: &str) -> Option<u64> {
     let seed = serde_json::from_slice::<serde_json::Value>(&std::fs::read(&summary).unwrap()).unwrap()["seed"].as_u64().unwrap();
     let recording = dir.join(format!("{name}.rrd"));
     let id = recording.exists().then(|| {
-        let info = synseek::record::inspect(&recording).unwrap_or_else(|e| panic!("{name}.rrd does not decode: {e:#}"));
-        assert_eq!(synseek::record::scenario_and_seed(&info.recording_id), Some((name, seed)), "the recording is of another run than the summary ({})", info.recording_id);
+        let info = synseek::io::record::inspect(&recording).unwrap_or_else(|e| panic!("{name}.rrd does not decode: {e:#}"));
+        assert_eq!(synseek::io::record::scenario_and_seed(&info.recording_id), Some((name, seed)), "the recording is of another run than the summary ({})", info.recording_id);
         info.recording_id
     });
     for f in mine.iter().filter(|f| f.ends_with(".arc.json")) {
@@ -52,7 +52,7 @@ fn only_this_hosts_dead_writers_temporary_files_are_removed() {
     let out = dir.path().join("o");
     std::fs::create_dir(&out).unwrap();
     let dead = dead_pid();
-    let host = synseek::files::host_tag();
+    let host = synseek::io::files::host_tag();
     let users = out.join(format!(".results.tmp-{dead}-backup.csv"));
     let other_host = out.join(format!(".circle.rrd.synseek-tmp.elsewhere-1.{dead}.0"));
     let stale = out.join(format!(".circle.rrd.synseek-tmp.{host}.{dead}.0"));

@@ -23,7 +23,7 @@ fn run_stdout_pipes_a_recording_that_inspect_reads_from_stdin() {
     let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let rec = &json[0]["recording"];
     assert_eq!(json[0]["file"], "-");
-    assert_eq!(rec["recording_id"], crate::prepared("circle", &["t_end=4"]).record_options().recording_id("circle").as_str(), "the first scenario's recording");
+    assert_eq!(rec["recording_id"], synseek::io::record::RecordOptions::of(&crate::prepared("circle", &["t_end=4"])).recording_id("circle").as_str(), "the first scenario's recording");
     assert_eq!(rec["recordings"], 2, "one stream holds both scenarios");
     let entities: Vec<&str> = rec["entities"].as_array().unwrap().iter().map(|e| e["path"].as_str().unwrap()).collect();
     for e in ["/hybrid/V", "/hybrid/state", "/world/S1"] {

@@ -5,7 +5,7 @@
 
 use proptest::prelude::*;
 use proptest::test_runner::Config;
-use synseek::scenario::{self, Prepared};
+use synseek::simulation::scenario::{self, Prepared};
 
 /// Every key a scenario file has, dotted for tables, plus the obstacle's, in the `[system]` table and
 /// at the top level where older files wrote them.

@@ -1,7 +1,7 @@
 //! Recordings read back with the rerun crate itself (no Python): every run's entities under its
 //! prefix, both timelines, the blueprint, and the expected number of samples.
 
-use synseek::record::{RecordOptions, inspect, write_recording};
+use synseek::io::record::{RecordOptions, inspect, write_recording};
 
 use crate::prepared;
 
@@ -60,7 +60,7 @@ fn a_file_that_is_not_a_recording_is_an_error() {
 /// runs' own entities.
 #[test]
 fn recordings_have_the_tab_as_in_the_paper_and_its_entities() {
-    use synseek::record::PAPER_TAB;
+    use synseek::io::record::PAPER_TAB;
     let dir = tempfile::tempdir().unwrap();
     let cases: [(&str, &str, &[&str]); 5] = [
         ("circle", "S1 × [0, T], time upwards", &["/paper/cylinder/frame", "/paper/cylinder/target", "/paper/cylinder/hybrid", "/paper/cylinder/nonhybrid"]),
@@ -73,7 +73,7 @@ fn recordings_have_the_tab_as_in_the_paper_and_its_entities() {
         let p = prepared(name, &["t_end=3"]);
         let traces: Vec<_> = p.config.controllers.iter().map(|&l| p.run(l).trace).collect();
         let path = dir.path().join(format!("{name}.rrd"));
-        write_recording(&path, name, &p.scene(), &traces, &p.record_options()).unwrap();
+        write_recording(&path, name, &p.scene(), &traces, &synseek::io::record::RecordOptions::of(&p)).unwrap();
         let info = inspect(&path).unwrap();
         let names = &info.blueprint.as_ref().unwrap().names;
         for tab in [PAPER_TAB, "side by side", view, "θ"] {
@@ -88,7 +88,7 @@ fn recordings_have_the_tab_as_in_the_paper_and_its_entities() {
     }
     // Without the paper's view (a library user's `RecordOptions::default()`), one layout only.
     let p = prepared("circle", &["t_end=1"]);
-    let traces = vec![p.run(synseek::controller::Law::Hybrid).trace];
+    let traces = vec![p.run(synseek::math::controller::Law::Hybrid).trace];
     let path = dir.path().join("plain.rrd");
     write_recording(&path, "circle", &p.scene(), &traces, &RecordOptions::default()).unwrap();
     let info = inspect(&path).unwrap();

@@ -184,22 +184,24 @@ fn a_five_input_plant_is_refused_on_the_library_path() {
     assert!(e.to_string().contains("at most 4"), "{e}");
     let four = five::Four;
     let settings = RunSettings::builder(1.0).build(&four).unwrap();
-    let e = synseek::simulation::run(&five, synseek::controller::Law::Hybrid, &settings).unwrap_err();
+    let e = synseek::simulation::run(&five, synseek::math::controller::Law::Hybrid, &settings).unwrap_err();
     assert!(e.to_string().contains("input"), "{e}");
 }
 
 mod five {
     //! Plants with every tangent direction of S^4 as an input (five) and four of them.
     use nalgebra::{RealField, SVector};
+    use synseek::example::scene::{Scene, SceneDim};
+    use synseek::math::manifold::UnitSphere;
     use synseek::prelude::*;
 
     /// b_i(p) = e_i - <p, e_i> p for the first `inputs` axes of R^5.
     pub struct Tangent(pub usize);
 
     impl Plant<5> for Tangent {
-        type M = Sphere;
-        fn manifold(&self) -> &Sphere {
-            &Sphere
+        type M = UnitSphere;
+        fn manifold(&self) -> &UnitSphere {
+            &UnitSphere
         }
         fn inputs(&self) -> usize {
             self.0
@@ -212,7 +214,7 @@ mod five {
     /// W = 1 - p_5 for both modes (enough for checks that come before any run).
     pub struct Flat;
 
-    impl synseek::synergy::PotentialFamily<5> for Flat {
+    impl synseek::math::synergy::PotentialFamily<5> for Flat {
         fn v_q<T: RealField + Copy>(&self, p: &SVector<T, 5>, _q: usize) -> T {
             self.w(p)
         }

@@ -4,8 +4,8 @@
 
 use std::collections::BTreeSet;
 
-use synseek::scenario::{self, Registry};
-use synseek::uncertainty::Rng;
+use synseek::simulation::scenario::{self, Registry};
+use synseek::math::uncertainty::Rng;
 
 #[test]
 fn every_registered_example_has_a_claim_a_scenario_a_sampler_and_a_figure() {
@@ -42,7 +42,7 @@ fn every_registered_example_has_a_claim_a_scenario_a_sampler_and_a_figure() {
         let p = scenario::prepare(short).unwrap();
         let traces: Vec<_> = p.config.controllers.iter().map(|&l| p.run(l).trace).collect();
         let path = dir.path().join(format!("{}.svg", r.name));
-        synseek::report::figures::render(&path, r.name, p.example.projection(), &p.scene(), &traces).unwrap();
+        synseek::app::report::figures::render(&path, r.name, p.example.projection(), &p.scene(), &traces).unwrap();
         assert!(std::fs::metadata(&path).unwrap().len() > 1000, "{}: the figure has content", r.name);
     }
 }
@@ -108,12 +108,12 @@ fn the_old_top_level_keys_still_work_and_a_key_given_twice_is_refused() {
 #[test]
 fn a_registration_whose_scenario_fails_its_checks_is_refused_when_the_registry_is_built() {
     let circle = Registry::builtin().examples()[0].clone();
-    let bad = synseek::scenario::Registration { name: "circle-copy", scenarios: vec![("bad-circle", "name = \"bad-circle\"\nexample = \"circle-copy\"\n")], ..circle.clone() };
+    let bad = synseek::simulation::scenario::Registration { name: "circle-copy", scenarios: vec![("bad-circle", "name = \"bad-circle\"\nexample = \"circle-copy\"\n")], ..circle.clone() };
     let e = Registry::empty().with(bad).unwrap_err();
     assert!(e.context.contains("registration `circle-copy`") && e.context.contains("bad-circle"), "{e}");
     let e = Registry::builtin().with(circle.clone()).unwrap_err();
     assert!(e.context.contains("circle") && e.message.contains("registered already"), "{e}");
-    let twice = synseek::scenario::Registration { name: "circle-again", ..circle };
+    let twice = synseek::simulation::scenario::Registration { name: "circle-again", ..circle };
     let e = Registry::builtin().with(twice).unwrap_err();
     assert!(e.message.contains("`circle`"), "scenario names are unique: {e}");
 }
@@ -139,20 +139,20 @@ fn the_counts_of_periods_and_theta_come_from_the_example() {
 mod five_inputs {
     //! A user's plant with more inputs than the law's arrays hold is refused before any run.
     use synseek::example::{Example, Initial, StudyExample, TrackingMetric};
-    use synseek::manifold::Sphere;
+    use synseek::math::manifold::UnitSphere;
     use synseek::nalgebra::{SVector, Vector2};
-    use synseek::plant::Plant;
-    use synseek::scenario::{Built, Checker, Registration, Registry, ScenarioConfig};
-    use synseek::scene::{Projection, Scene, SceneDim};
-    use synseek::synergy::CircleFamily;
-    use synseek::uncertainty::Rng;
+    use synseek::math::plant::Plant;
+    use synseek::simulation::scenario::{Built, Checker, Registration, Registry, ScenarioConfig};
+    use synseek::example::scene::{Projection, Scene, SceneDim};
+    use synseek::math::synergy::CircleFamily;
+    use synseek::math::uncertainty::Rng;
 
     /// S1 driven five times over: b_i(p) = S p for i = 1..5.
     struct Five;
     impl Plant<2> for Five {
-        type M = Sphere;
-        fn manifold(&self) -> &Sphere {
-            &Sphere
+        type M = UnitSphere;
+        fn manifold(&self) -> &UnitSphere {
+            &UnitSphere
         }
         fn inputs(&self) -> usize {
             5
@@ -218,6 +218,6 @@ mod five_inputs {
 /// overrides): the refusal names the field inside it, `system.obstacle.shape`.
 #[test]
 fn a_missing_field_of_a_table_written_as_an_array_is_named_inside_it() {
-    let e = synseek::scenario::load(Some("holonomic"), None, &["obstacle=[]".into()]).and_then(synseek::scenario::prepare).unwrap_err();
+    let e = synseek::simulation::scenario::load(Some("holonomic"), None, &["obstacle=[]".into()]).and_then(synseek::simulation::scenario::prepare).unwrap_err();
     assert!(e.to_string().contains("system.obstacle.shape: missing field `shape`"), "{e}");
 }

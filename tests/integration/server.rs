@@ -140,7 +140,7 @@ fn every_endpoint_answers_as_described_and_the_files_equal_those_of_synseek_run(
     let (code, catalogue) = server.json("GET", "/api/scenarios", None);
     assert_eq!(code, 200);
     let names: Vec<&str> = catalogue["scenarios"].as_array().unwrap().iter().map(|s| s["name"].as_str().unwrap()).collect();
-    assert_eq!(names, synseek::scenario::Registry::builtin().scenario_names());
+    assert_eq!(names, synseek::simulation::scenario::Registry::builtin().scenario_names());
 
     // A run with a changed ε, and the same run by `synseek run`.
     let id = server.submit(json!({"scenario": "circle", "set": {"epsilon": 0.1}, "t_end": 5, "seed": 3, "controllers": ["hybrid", "nonhybrid"]}));
@@ -390,8 +390,9 @@ fn beyond_loopback_every_call_needs_the_token_and_the_page_sets_its_cookie() {
 
 #[test]
 fn the_openapi_description_names_every_route_and_status_the_server_answers() {
-    let doc: Value = serde_json::from_str(synseek::serve::routes::OPENAPI).unwrap();
+    let doc: Value = serde_json::from_str(synseek::app::serve::routes::OPENAPI).unwrap();
     assert!(doc["openapi"].as_str().unwrap().starts_with("3."));
+    assert_eq!(doc["info"]["version"], env!("CARGO_PKG_VERSION"), "the description's version is the program's");
     let paths = doc["paths"].as_object().unwrap();
     // The routes of `routes::handle` under /api, with the statuses each can answer.
     let routes: [(&str, &str, &[&str]); 10] = [

@@ -300,7 +300,7 @@ fn recordings_of_different_runs_have_their_own_ids_names_and_layouts() {
     }
     let o = crate::synseek_in(&["run", "sphere", "--t-end", "1", "--controllers", "hybrid", "--out", "c"], dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr_of(&o));
-    let info = |f: &str| synseek::record::inspect(&dir.path().join(f)).unwrap();
+    let info = |f: &str| synseek::io::record::inspect(&dir.path().join(f)).unwrap();
     let (a, b, c) = (info("a/circle.rrd"), info("b/circle.rrd"), info("c/sphere.rrd"));
     assert_ne!(a.recording_id, b.recording_id);
     assert_eq!(a.application_id, "synseek circle [hybrid nonhybrid averaged]");

@@ -2,13 +2,13 @@
 //! built-in scenario's prepared settings pass them, and a value a file would refuse is refused
 //! in code with the same words.
 
-use synseek::controller::Law;
+use synseek::math::controller::Law;
 
 use crate::prepared;
 
 #[test]
 fn every_built_in_scenarios_settings_pass_the_checks_for_settings_built_in_code() {
-    for name in synseek::scenario::builtin_names() {
+    for name in synseek::simulation::scenario::builtin_names() {
         let p = prepared(name, &[]);
         for law in Law::ALL {
             p.example.validate(law, &p.settings).unwrap_or_else(|e| panic!("{name} {law}: {e}"));
@@ -23,7 +23,7 @@ fn a_delta_outside_the_familys_range_is_refused_in_code_as_in_a_file() {
     settings.delta = 5.0;
     let in_code = p.example.validate(Law::Hybrid, &settings).unwrap_err();
     assert_eq!(in_code.context, "run settings: delta");
-    let in_file = synseek::scenario::prepare(synseek::scenario::load(Some("circle"), None, &["delta=5".into()]).unwrap()).unwrap_err();
+    let in_file = synseek::simulation::scenario::prepare(synseek::simulation::scenario::load(Some("circle"), None, &["delta=5".into()]).unwrap()).unwrap_err();
     assert!(in_file.context.ends_with(": delta"), "{in_file}");
     assert_eq!(in_code.message, in_file.message, "the same words");
     assert!(in_code.message.contains("(0, 1)"), "{in_code}");

@@ -4,8 +4,8 @@
 use std::path::Path;
 use std::process::Command;
 
-use synseek::scenario;
-use synseek::sweep::eps::eps_sweep;
+use synseek::simulation::scenario;
+use synseek::app::sweep::eps::eps_sweep;
 
 fn synseek(args: &[&str], cwd: &Path) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_synseek")).args(args).current_dir(cwd).output().expect("runs")
@@ -79,11 +79,11 @@ fn monte_carlo_is_identical_for_one_and_two_threads_and_shards_merge_to_the_whol
 /// a repeated run.
 #[test]
 fn runs_are_deterministic_across_thread_counts_and_repeats() {
-    let selection = synseek::scenario::Selection { seed: Some(3), t_end: Some(6.0), ..synseek::scenario::Selection::builtin("all") };
-    let prepared = synseek::run::prepare_all(&selection).unwrap();
+    let selection = synseek::simulation::scenario::Selection { seed: Some(3), t_end: Some(6.0), ..synseek::simulation::scenario::Selection::builtin("all") };
+    let prepared = synseek::app::run::prepare_all(&selection).unwrap();
     let traces = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| synseek::run::simulate_all(&prepared))
+        pool.install(|| synseek::app::run::simulate_all(&prepared))
             .into_iter()
             .map(|runs| runs.into_iter().map(|o| o.trace).collect::<Vec<_>>())
             .collect::<Vec<_>>()
@@ -109,7 +109,7 @@ fn report_writes_a_table_row_per_example_and_controller_and_an_svg_per_example()
         let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{name}.svg is not XML: {e}"));
         assert_eq!(doc.root_element().tag_name().name(), "svg");
         for law in &p.config.controllers {
-            let [r, g, b, _] = synseek::scene::controller_color(law.name());
+            let [r, g, b, _] = synseek::example::scene::controller_color(law.name());
             let stroke = format!("#{r:02X}{g:02X}{b:02X}");
             let paths = doc.descendants().filter(|n| n.tag_name().name() == "polyline" && n.attribute("stroke").is_some_and(|s| s.eq_ignore_ascii_case(&stroke))).count();
             assert!(paths >= 1, "{name}.svg: no path of {law} (stroke {stroke})");
@@ -122,7 +122,7 @@ fn report_writes_a_table_row_per_example_and_controller_and_an_svg_per_example()
 /// red and its baseline blue, the wireframes or the dashed level sets of its layout, the θ series
 /// in their colours, and time on an axis.
 fn paper_figure_has_its_structure(path: &std::path::Path, p: &scenario::Prepared, md: &str) {
-    use synseek::report::paper_figure::{BLUE, GREY, Layout, RED, THETA, hex, layout};
+    use synseek::app::report::paper_figure::{BLUE, GREY, Layout, RED, THETA, hex, layout};
     let svg = std::fs::read_to_string(path).unwrap();
     let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{}: not XML: {e}", path.display()));
     let name = p.name();
@@ -161,17 +161,17 @@ fn paper_figure_has_its_structure(path: &std::path::Path, p: &scenario::Prepared
 /// file it came from.
 #[test]
 fn study_tables_have_the_columns_and_rows_of_their_csv() {
-    use synseek::sweep::{monte_carlo, noise};
+    use synseek::app::sweep::{monte_carlo, noise};
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/circle.toml")).unwrap();
-    let selection = synseek::scenario::Selection { config_text: Some(text), t_end: Some(3.0), controllers: Some(vec!["hybrid".into()]), ..Default::default() };
-    let (mc, _) = synseek::study::monte_carlo_study(&selection, 6, Some(1), synseek::simulation::lanes::LaneChoice::auto(), monte_carlo::Shard::WHOLE, &|| {}).unwrap();
+    let selection = synseek::simulation::scenario::Selection { config_text: Some(text), t_end: Some(3.0), controllers: Some(vec!["hybrid".into()]), ..Default::default() };
+    let (mc, _) = synseek::app::study::monte_carlo_study(&selection, 6, Some(1), synseek::simulation::lanes::LaneChoice::auto(), monte_carlo::Shard::WHOLE, &|| {}).unwrap();
     let csv = monte_carlo::csv(&mc);
     let batch = monte_carlo::batch(&mc);
     let names: Vec<String> = batch.schema().fields().iter().map(|f| f.name().clone()).collect();
     assert_eq!(names.join(","), csv.lines().next().unwrap());
     assert_eq!(batch.num_rows(), csv.lines().count() - 1);
     let source = scenario::load(Some("circle"), None, &["t_end=3.0".into()]).unwrap();
-    let request = noise::NoiseRequest { levels: vec![0.0, 0.05], deltas: vec![0.25], runs: 2, kind: synseek::uncertainty::noise::NoiseKind::Uniform, hold: None };
+    let request = noise::NoiseRequest { levels: vec![0.0, 0.05], deltas: vec![0.25], runs: 2, kind: synseek::math::uncertainty::noise::NoiseKind::Uniform, hold: None };
     let (sweep, _) = noise::noise_sweep(&source, &request).unwrap();
     let csv = noise::csv(&sweep);
     let cells = noise::cells_batch(&sweep);
@@ -180,7 +180,7 @@ fn study_tables_have_the_columns_and_rows_of_their_csv() {
     assert_eq!(cells.num_rows(), csv.lines().count() - 1);
     assert_eq!(noise::runs_batch(&sweep).num_rows(), sweep.runs.len());
     // The same study from the built-in name gives the same rows.
-    let named = synseek::scenario::Selection { t_end: Some(3.0), controllers: Some(vec!["hybrid".into()]), ..synseek::scenario::Selection::builtin("circle") };
-    let (again, _) = synseek::study::monte_carlo_study(&named, 6, Some(1), synseek::simulation::lanes::LaneChoice::auto(), monte_carlo::Shard::WHOLE, &|| {}).unwrap();
+    let named = synseek::simulation::scenario::Selection { t_end: Some(3.0), controllers: Some(vec!["hybrid".into()]), ..synseek::simulation::scenario::Selection::builtin("circle") };
+    let (again, _) = synseek::app::study::monte_carlo_study(&named, 6, Some(1), synseek::simulation::lanes::LaneChoice::auto(), monte_carlo::Shard::WHOLE, &|| {}).unwrap();
     assert_eq!(mc.runs, again.runs);
 }

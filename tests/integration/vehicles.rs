@@ -5,9 +5,9 @@
 
 use std::path::Path;
 
-use synseek::controller::Law;
-use synseek::scenario::{self, Prepared};
-use synseek::summary::{RunSummary, summarize};
+use synseek::math::controller::Law;
+use synseek::simulation::scenario::{self, Prepared};
+use synseek::simulation::summary::{RunSummary, summarize};
 
 use super::prepared;
 

@@ -21,7 +21,7 @@ pub const BLUE: RGBColor = RGBColor(PAPER_BLUE[0], PAPER_BLUE[1], PAPER_BLUE[2])
 /// The level sets of V_q and the wireframes.
 pub const GREY: RGBColor = RGBColor(150, 150, 150);
 /// θ_1, θ_2, θ_3 (Fig. 3's three colours).
-pub const THETA: [RGBColor; 3] = [RGBColor(211, 54, 130), RGBColor(42, 161, 152), RGBColor(203, 75, 22)];
+pub const THETA: [RGBColor; 4] = [RGBColor(211, 54, 130), RGBColor(42, 161, 152), RGBColor(203, 75, 22), RGBColor(108, 113, 196)];
 
 /// A colour as the SVG writes it (`#RRGGBB`), for tests that read the figures back.
 pub fn hex(c: RGBColor) -> String {
@@ -96,7 +96,7 @@ pub fn render(path: &Path, title: &str, p: &Prepared, traces: &[Trace]) -> Resul
                         runs.iter().map(|(t, c)| (t.controller.clone(), *c, t.position.iter().map(|q| (q[0] as f64, q[1] as f64, q[2] as f64)).collect())).collect();
                     let target = p.example.display(&p.example.target_state());
                     let arrows = [("p*", RGBColor(230, 170, 0), (target[0] as f64, target[1] as f64, target[2] as f64))];
-                    sphere(&left, "S2 (z up)", &paths, &arrows, false).map_err(err)?;
+                    sphere(&left, &format!("{} (z up)", p.shape.manifold), &paths, &arrows, false).map_err(err)?;
                 }
                 _ => plane(&left, &runs, p).map_err(err)?,
             }
@@ -106,7 +106,7 @@ pub fn render(path: &Path, title: &str, p: &Prepared, traces: &[Trace]) -> Resul
                 theta_upwards(&a, runs[0].0, t_end, 1).map_err(err)?;
                 magnitude_upwards(&b, &runs, t_end).map_err(err)?;
             } else {
-                let shown = if layout == Layout::Sphere { runs[0].0.theta.len().min(3) } else { 1 };
+                let shown = if layout == Layout::Sphere { runs[0].0.theta.len() } else { 1 };
                 theta_upwards(&right, runs[0].0, t_end, shown).map_err(err)?;
             }
         }
@@ -227,7 +227,7 @@ fn theta_upwards(area: &Area, run: &Trace, t_end: f64, shown: usize) -> Result<(
     let mut chart = ChartBuilder::on(area).caption(caption, ("sans-serif", 14)).margin(10).x_label_area_size(26).y_label_area_size(36).build_cartesian_2d(-1.4..1.6, 0.0..t_end)?;
     chart.configure_mesh().x_desc("θ").y_desc("t (s)").light_line_style(TRANSPARENT).label_style(("sans-serif", 11)).draw()?;
     for (i, col) in run.theta.iter().enumerate().take(shown) {
-        let c = THETA[i % 3];
+        let c = THETA[i % THETA.len()];
         let dx = 0.06 * i as f64;
         chart.draw_series(LineSeries::new(col.iter().zip(&run.t).map(|(v, t)| (v + dx, *t)), c.stroke_width(2)))?.label(format!("θ{}", i + 1)).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], c.stroke_width(2)));
     }
@@ -251,7 +251,7 @@ fn theta_against_time(area: &Area, run: &Trace, t_end: f64) -> Result<(), Err> {
     let mut chart = ChartBuilder::on(area).caption("θ against time (θ_i drawn 0.06 (i - 1) higher)", ("sans-serif", 14)).margin(10).x_label_area_size(26).y_label_area_size(36).build_cartesian_2d(0.0..t_end, -1.4..1.8)?;
     chart.configure_mesh().x_desc("t (s)").y_desc("θ").light_line_style(TRANSPARENT).label_style(("sans-serif", 11)).draw()?;
     for (i, col) in run.theta.iter().enumerate() {
-        let c = THETA[i % 3];
+        let c = THETA[i % THETA.len()];
         let dy = 0.06 * i as f64;
         chart.draw_series(LineSeries::new(run.t.iter().zip(col).map(|(t, v)| (*t, v + dy)), c.stroke_width(2)))?.label(format!("θ{}", i + 1)).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], c.stroke_width(2)));
     }

@@ -31,7 +31,8 @@ pub struct EpsRow {
     pub interval: f64,
     /// Solver steps of the ES run.
     pub hybrid_steps: u64,
-    /// Wall-clock seconds of both runs.
+    /// The two runs' own wall-clock seconds, added: their work, not the sweep's elapsed time
+    /// (the runs of a sweep go in parallel, so the rows add up to more than it took).
     pub wall_seconds: f64,
 }
 
@@ -268,7 +269,7 @@ pub fn batch(s: &EpsSweep) -> crate::io::export::arrow::RecordBatch {
 pub fn table(s: &EpsSweep) -> String {
     let mut out = format!(
         "eps-sweep {} (seed {}, t_end {} s, eps_paper {:.6}; error = max |x_ES - x_avg| while the q sequences agree)\n{:>8} {:>10} {:>10} {:>10} {:>10} {:>8}\n",
-        s.scenario, s.seed, s.t_end, s.epsilon_paper, "factor", "epsilon", "error", "interval", "steps", "wall s"
+        s.scenario, s.seed, s.t_end, s.epsilon_paper, "factor", "epsilon", "error", "interval", "steps", "runs' s"
     );
     for r in &s.rows {
         out += &format!("{:>8.4} {:>10.5} {:>10.5} {:>10.2} {:>10} {:>8.3}\n", r.factor, r.epsilon, r.error, r.interval, r.hybrid_steps, r.wall_seconds);

@@ -17,14 +17,14 @@ use crate::math::hybrid::HybridArc;
 ///
 /// ```no_run
 /// use nalgebra::Vector2;
-/// use synseek::hybrid::{HybridArc, SolverOptions, State, simulate};
-/// use synseek::hybrid::test_models::TextbookBall;
+/// use synseek::math::hybrid::{HybridArc, SolverOptions, State, simulate};
+/// use synseek::math::hybrid::test_models::TextbookBall;
 ///
 /// let ball = TextbookBall { gravity: 9.81, restitution: 0.8 };
 /// let mut arc = HybridArc::new();
 /// let opts = SolverOptions { t_end: 3.0, ..Default::default() };
 /// simulate(&ball, State { x: Vector2::new(1.0, 0.0), d: () }, &opts, &mut arc);
-/// synseek::record::write_arc("ball.rrd".as_ref(), "ball", &arc, &["h", "v"]).unwrap();
+/// synseek::io::record::write_arc("ball.rrd".as_ref(), "ball", &arc, &["h", "v"]).unwrap();
 /// ```
 pub fn write_arc<const N: usize, D: Copy + PartialEq>(path: &Path, name: &str, arc: &HybridArc<N, D>, labels: &[&str]) -> Result<()> {
     check_labels::<N>(name, labels)?;

@@ -146,7 +146,7 @@ fn paper_tab(paper: &PaperView, traces: &[Trace]) -> Vertical {
     let space: Vec<ContainerLike> = match paper.layout {
         PaperLayout::Cylinder => vec![Spatial3DView::new("S1 × [0, T], time upwards").with_origin("/paper/cylinder").with_contents(["/paper/cylinder/**"]).into()],
         PaperLayout::Plane => vec![Spatial2DView::new("the plane over the level sets of V_q").with_origin("/").with_contents(runs(&["/world/**", "/paper/level_sets"])).into()],
-        PaperLayout::Sphere => vec![Spatial3DView::new("S2, both runs").with_origin("/").with_contents(runs(&["/world/**"])).into()],
+        PaperLayout::Sphere => vec![Spatial3DView::new(format!("{}, both runs", paper.space)).with_origin("/").with_contents(runs(&["/world/**"])).into()],
         PaperLayout::Columns => (1..=3)
             .map(|k| Spatial3DView::new(format!("column {k} of R")).with_origin(format!("/paper/column_{k}")).with_contents([format!("/paper/column_{k}/**")]).into())
             .collect(),

@@ -9,6 +9,7 @@ use rerun::RecordingStream;
 use super::run::log_trace;
 use super::world::log_world;
 use crate::example::scene::Scene;
+use crate::simulation::scenario::Prepared;
 use crate::simulation::trace::Trace;
 
 /// How a recording is identified, so that viewers group, name and lay it out consistently.
@@ -16,7 +17,7 @@ use crate::simulation::trace::Trace;
 pub struct RecordOptions {
     /// Rerun application id: recordings of one application share their layout (blueprint) in the
     /// viewer, so recordings whose layouts differ need their own (see
-    /// `Prepared::record_options`).
+    /// `RecordOptions::of`).
     pub application_id: String,
     /// Seed of the runs, part of the recording id so that reruns of the same inputs get the same id.
     pub seed: u64,
@@ -38,6 +39,27 @@ impl Default for RecordOptions {
 }
 
 impl RecordOptions {
+    /// How the recordings of `p` are identified and laid out (with the "as in the paper" tab): an
+    /// application id per scenario and set of controllers (a viewer lays out every recording of
+    /// one application with the latest layout it received, and the layout is one view per
+    /// controller), a recording id from the seed and the whole scenario's
+    /// [`Prepared::fingerprint`], and a name.
+    pub fn of(p: &Prepared) -> Self {
+        RecordOptions { paper: Some(p.paper_view()), ..Self::stream_of(p) }
+    }
+
+    /// [`Self::of`] without the "as in the paper" tab (a live stream's).
+    pub fn stream_of(p: &Prepared) -> Self {
+        let laws: Vec<&str> = p.config.controllers.iter().map(|l| l.name()).collect();
+        RecordOptions {
+            application_id: format!("synseek {} [{}]", p.name(), laws.join(" ")),
+            seed: p.config.seed,
+            fingerprint: Some(p.fingerprint()),
+            name: Some(format!("{} seed {}", p.name(), p.config.seed)),
+            paper: None,
+        }
+    }
+
     /// The recording id of `scenario`: `<scenario>-seed-<seed>`, then `-<fingerprint>` if there is
     /// one; a function of the inputs only (never random), so the same inputs give the same id.
     pub fn recording_id(&self, scenario: &str) -> String {

@@ -6,6 +6,7 @@
 use nalgebra::Vector2;
 
 use super::Oscillator;
+use crate::math::lanes::Real;
 use crate::math::plant::MAX_INPUTS;
 
 /// How input i is driven: by oscillator `oscillator`, either η_k itself or S η_k (quadrature, used
@@ -48,15 +49,25 @@ pub enum Drive {
 
 impl Drive {
     /// u_i given exp(-κVS) e1 = (cos κV, sin κV) and the oscillators' states.
-    pub fn value(&self, (c, s): (f64, f64), etas: &[Vector2<f64>]) -> f64 {
-        match *self {
+    pub fn value(&self, phase: (f64, f64), etas: &[Vector2<f64>]) -> f64 {
+        let gain = match *self {
             Drive::Constant(u) => u,
-            Drive::Dither { gain, oscillator, quadrature } => {
-                let mut eta = etas[oscillator];
-                if quadrature {
-                    eta = Vector2::new(eta[1], -eta[0]);
-                }
-                gain * (c * eta[0] + s * eta[1])
+            Drive::Dither { gain, .. } => gain,
+        };
+        self.value_with(gain, phase, |k| [etas[k][0], etas[k][1]])
+    }
+
+    /// u_i with `gain` its gain (or, for a constant input, its value) and `eta(k)` oscillator
+    /// k's state, for one run or an ensemble's lanes (each lane its own gain and oscillators):
+    /// gain ((cos κV) η_k,1 + (sin κV) η_k,2), with S η_k = (η_k,2, -η_k,1) in quadrature.
+    #[inline(always)]
+    pub fn value_with<R: Real>(&self, gain: R, (c, s): (R, R), eta: impl Fn(usize) -> [R; 2]) -> R {
+        match *self {
+            Drive::Constant(_) => gain,
+            Drive::Dither { oscillator, quadrature, .. } => {
+                let [e0, e1] = eta(oscillator);
+                let (e0, e1) = if quadrature { (e1, -e0) } else { (e0, e1) };
+                gain * (c * e0 + s * e1)
             }
         }
     }

@@ -43,7 +43,7 @@ impl Oscillator {
 /// a few rounding errors (about 1e-16) to η, so 64 of them stay near 1e-14, below the rounding of
 /// the closed form's own angle ω t (its last bit is worth about 2e-13 at the circle's ω t ≈ 2000),
 /// while the closed form costs a sine and cosine only once every 64 steps.
-const CHAIN: u32 = 64;
+pub(crate) const CHAIN: u32 = 64;
 
 /// exp(ω h/2 S) and exp(ω h S) of every oscillator, as (cos, sin), for one step length h.
 #[derive(Debug, Clone, Copy)]

@@ -13,7 +13,8 @@ pub mod test_models;
 
 pub use arc::{ArcRow, HybridArc};
 pub use observer::{NoObserver, Observer};
-pub use solver::{FlowStep, Next, Priority, Solution, SolverOptions, Stepper, rk4_step, simulate};
+pub use solver::{FlowStep, Next, Priority, Solution, SolverOptions, Stages, Stepper, rk4, rk4_step, simulate};
+pub(crate) use solver::grid_after;
 pub use termination::Termination;
 
 use nalgebra::SVector;
@@ -55,7 +56,7 @@ pub struct State<const N: usize, Dsc> {
 ///
 /// ```
 /// use nalgebra::Vector1;
-/// use synseek::hybrid::{HybridSystem, NoObserver, SolverOptions, State, simulate};
+/// use synseek::math::hybrid::{HybridSystem, NoObserver, SolverOptions, State, simulate};
 ///
 /// struct Clock;
 /// impl HybridSystem<1> for Clock {

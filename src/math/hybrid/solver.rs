@@ -11,6 +11,7 @@ use std::collections::VecDeque;
 use nalgebra::SVector;
 
 use super::{HybridSystem, HybridTime, Observer, State, Termination};
+use crate::math::lanes::{Real, floor_nonneg};
 
 /// What to do on C ∩ D, where both flowing and jumping are allowed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -72,7 +73,8 @@ pub struct Solution<const N: usize, Dsc> {
     pub steps: u64,
 }
 
-/// One classical RK4 step of length `h` from `(t, x)` with discrete state `d`, then retracted.
+/// One classical RK4 step of length `h` from `(t, x)` with discrete state `d`, then retracted: [`rk4`]
+/// with F at the stage times t, t + h/2, t + h/2, t + h.
 pub fn rk4_step<const N: usize, H: HybridSystem<N>>(
     sys: &H,
     t: f64,
@@ -80,11 +82,68 @@ pub fn rk4_step<const N: usize, H: HybridSystem<N>>(
     d: &H::Discrete,
     h: f64,
 ) -> SVector<f64, N> {
-    let k1 = sys.flow_map(t, x, d);
-    let k2 = sys.flow_map(t + 0.5 * h, &(x + k1 * (0.5 * h)), d);
-    let k3 = sys.flow_map(t + 0.5 * h, &(x + k2 * (0.5 * h)), d);
-    let k4 = sys.flow_map(t + h, &(x + k3 * h), d);
-    sys.retract(&(x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)))
+    let mut flow = Flow { sys, times: [t, t + 0.5 * h, t + 0.5 * h, t + h], d };
+    let sum = rk4(&x.data.0[0], h, &mut flow);
+    sys.retract(&SVector::from(sum))
+}
+
+/// F of a hybrid system at [`rk4_step`]'s stage times.
+struct Flow<'a, H: HybridSystem<N>, const N: usize> {
+    sys: &'a H,
+    times: [f64; 4],
+    d: &'a H::Discrete,
+}
+
+impl<H: HybridSystem<N>, const N: usize> Stages<f64, N> for Flow<'_, H, N> {
+    #[inline(always)]
+    fn slope(&mut self, stage: usize, y: &[f64; N]) -> [f64; N] {
+        self.sys.flow_map(self.times[stage], &SVector::from(*y), self.d).data.0[0]
+    }
+}
+
+/// The vector field at the four stages of [`rk4`]. A trait with an `#[inline(always)]` method
+/// rather than a closure: the ensembles' kernel is compiled per instruction set
+/// (`lanes::isa::Kernel`), and a closure is a function of its own that LLVM may leave out of
+/// line, compiled for the baseline instruction set (it did: the lanes ran at half speed).
+pub trait Stages<R: Real, const N: usize> {
+    /// F at stage `stage` (0: x itself; 1, 2: x + h/2 k1, x + h/2 k2; 3: x + h k3) at `y`.
+    fn slope(&mut self, stage: usize, y: &[R; N]) -> [R; N];
+}
+
+/// The classical Runge-Kutta combination x + h/6 (k1 + 2 k2 + 2 k3 + k4), before retraction:
+/// `stages.slope(stage, y)` is F at stage 0 (x itself), 1 and 2 (x + h/2 k1, x + h/2 k2) and 3 (x + h k3).
+/// Written once over the lanes' [`Real`], so that the scalar solver ([`rk4_step`]) and the
+/// ensembles' kernel (`simulation::lanes`, one run per SIMD lane) step with the same operations in
+/// the same order, bit for bit. The stages are a loop, not written out: a kernel's closed loop is
+/// then compiled once instead of four times.
+#[inline(always)]
+pub fn rk4<R: Real, const N: usize, S: Stages<R, N>>(x: &[R; N], h: R, stages: &mut S) -> [R; N] {
+    let (half, two) = (R::splat(0.5) * h, R::splat(2.0));
+    let mut k = [R::splat(0.0); N];
+    let mut acc = k;
+    for stage in 0..4 {
+        let mut y = *x;
+        if stage > 0 {
+            let by = if stage == 3 { h } else { half };
+            for n in 0..N {
+                y[n] = x[n] + k[n] * by;
+            }
+        }
+        k = stages.slope(stage, &y);
+        for n in 0..N {
+            acc[n] = match stage {
+                0 => k[n],
+                3 => acc[n] + k[n],
+                _ => acc[n] + k[n] * two,
+            };
+        }
+    }
+    let sixth = h / R::splat(6.0);
+    let mut sum = *x;
+    for n in 0..N {
+        sum[n] = x[n] + acc[n] * sixth;
+    }
+    sum
 }
 
 /// Simulates `sys` from `s0` at (0, 0) until a termination cause, reporting to `observer`.
@@ -123,8 +182,8 @@ pub fn rk4_step<const N: usize, H: HybridSystem<N>>(
 ///
 /// ```
 /// use nalgebra::Vector2;
-/// use synseek::hybrid::{HybridArc, SolverOptions, State, Termination, simulate};
-/// use synseek::hybrid::test_models::TextbookBall;
+/// use synseek::math::hybrid::{HybridArc, SolverOptions, State, Termination, simulate};
+/// use synseek::math::hybrid::test_models::TextbookBall;
 ///
 /// let ball = TextbookBall { gravity: 9.81, restitution: 0.8 };
 /// let opts = SolverOptions { step: 1e-3, t_end: 10.0, j_max: 5, ..Default::default() };
@@ -233,7 +292,7 @@ impl<const N: usize, Dsc: Copy + PartialEq + std::fmt::Debug> Stepper<N, Dsc> {
     /// lanes of `simulation::lanes`, which take them only where `advance` and `flowed` would
     /// have done nothing but step: no jump, cut, sample or termination): the state is now `x` at
     /// `step.t`, and `step` is the flow step asked for, whose start is in C \ D.
-    pub fn take_plain_steps(&mut self, extra: u64, x: SVector<f64, N>, step: FlowStep) {
+    pub(crate) fn take_plain_steps(&mut self, extra: u64, x: SVector<f64, N>, step: FlowStep) {
         assert!(self.asked.is_some(), "a flow step was asked for");
         self.time.t = step.t;
         self.s.x = x;
@@ -474,18 +533,21 @@ fn locate_crossing<const N: usize, H: HybridSystem<N>>(
     (a, b)
 }
 
-/// The first grid point k·h after t (by more than a rounding error). The slack 1e-9 on t / h
-/// keeps a t that fell a rounding error short of a grid point from taking a step of that
-/// rounding error; where t / h is so large that 1e-9 is below its own rounding (t = 16384 s with
-/// h = 1e-4 s: t / h = 1.6e8, whose last bit is 3e-8), the point found can be t itself, and the
-/// solver would take steps of length 0 for ever. There the next point above t is taken.
-pub(crate) fn grid_after(t: f64, h: f64) -> f64 {
-    let mut k = crate::math::lanes::floor(t / h + 1e-9) + 1.0;
-    while k * h <= t {
-        k += 1.0;
-    }
-    k * h
+/// The first grid point k·h after t (by more than a rounding error), for the solver and the
+/// ensembles' kernel alike. The slack 1e-9 on t / h keeps a t that fell a rounding error short of
+/// a grid point from taking a step of that rounding error; where t / h is so large that 1e-9 is
+/// below its own rounding (t = 16384 s with h = 1e-4 s: t / h = 1.6e8, whose last bit is 3e-8), the
+/// point found can be t itself, and the solver would take steps of length 0 for ever: there the
+/// next point is taken (one is enough while h is more than the rounding of t).
+#[inline(always)]
+pub(crate) fn grid_after<R: Real>(t: R, h: R) -> R {
+    let k = floor_nonneg(t / h + R::splat(GRID_SLACK)) + R::splat(1.0);
+    let point = k * h;
+    R::select(point.le(t), (k + R::splat(1.0)) * h, point)
 }
+
+/// The relative slack of [`grid_after`].
+const GRID_SLACK: f64 = 1e-9;
 
 fn is_finite<const N: usize>(x: &SVector<f64, N>, bound: f64) -> bool {
     x.iter().all(|v| v.is_finite() && v.abs() <= bound)

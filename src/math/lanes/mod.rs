@@ -9,20 +9,26 @@
 
 pub mod exp;
 pub mod isa;
+pub mod model;
 pub mod trig;
 
-use std::ops::{Add, Div, Mul, Neg, Sub};
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
 /// A number, or W numbers in lockstep: what lane-generic formulas are written in.
 pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self> {
-    /// The comparison result, one bool per lane.
-    type Mask: Copy;
+    /// The comparison result, one bool per lane (`bool` for one value, [`Mask`] for lanes),
+    /// combined with `&`, `|` and `!`.
+    type Mask: Copy + BitAnd<Output = Self::Mask> + BitOr<Output = Self::Mask> + Not<Output = Self::Mask>;
     /// The same value in every lane.
     fn splat(x: f64) -> Self;
     /// self < other, per lane.
     fn lt(self, other: Self) -> Self::Mask;
+    /// self <= other, per lane.
+    fn le(self, other: Self) -> Self::Mask;
     /// self == other, per lane.
     fn eq(self, other: Self) -> Self::Mask;
+    /// Whether `m` holds in every lane.
+    fn all(m: Self::Mask) -> bool;
     /// Where `m`, `a`, else `b`.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
     /// The square root (correctly rounded, as `f64::sqrt`).
@@ -56,8 +62,16 @@ impl Real for f64 {
         self < other
     }
     #[inline(always)]
+    fn le(self, other: Self) -> bool {
+        self <= other
+    }
+    #[inline(always)]
     fn eq(self, other: Self) -> bool {
         self == other
+    }
+    #[inline(always)]
+    fn all(m: bool) -> bool {
+        m
     }
     #[inline(always)]
     fn select(m: bool, a: Self, b: Self) -> Self {
@@ -184,23 +198,73 @@ pub fn build<T: Copy, const N: usize>(fill: T, mut f: impl FnMut(usize) -> T) ->
     r
 }
 
+/// A comparison of W lanes, one bool per lane, combined with `&`, `|` and `!` (lane by lane).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Mask<const W: usize>(pub [bool; W]);
+
+impl<const W: usize> Mask<W> {
+    /// The same in every lane.
+    #[inline(always)]
+    pub fn splat(b: bool) -> Self {
+        Mask([b; W])
+    }
+}
+
+macro_rules! maskwise {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl<const W: usize> $tr for Mask<W> {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, o: Self) -> Self {
+                Mask(build(false, |l| self.0[l] $op o.0[l]))
+            }
+        }
+    };
+}
+maskwise!(BitAnd, bitand, &);
+maskwise!(BitOr, bitor, |);
+
+impl<const W: usize> Not for Mask<W> {
+    type Output = Self;
+    #[inline(always)]
+    fn not(self) -> Self {
+        Mask(build(false, |l| !self.0[l]))
+    }
+}
+
+impl<const W: usize> std::ops::Index<usize> for Mask<W> {
+    type Output = bool;
+    #[inline(always)]
+    fn index(&self, l: usize) -> &bool {
+        &self.0[l]
+    }
+}
+
 impl<const W: usize> Real for Lanes<W> {
-    type Mask = [bool; W];
+    type Mask = Mask<W>;
     #[inline(always)]
     fn splat(x: f64) -> Self {
         Lanes([x; W])
     }
     #[inline(always)]
-    fn lt(self, o: Self) -> [bool; W] {
-        build(false, |l| self.0[l] < o.0[l])
+    fn lt(self, o: Self) -> Mask<W> {
+        Mask(build(false, |l| self.0[l] < o.0[l]))
     }
     #[inline(always)]
-    fn eq(self, o: Self) -> [bool; W] {
-        build(false, |l| self.0[l] == o.0[l])
+    fn le(self, o: Self) -> Mask<W> {
+        Mask(build(false, |l| self.0[l] <= o.0[l]))
     }
     #[inline(always)]
-    fn select(m: [bool; W], a: Self, b: Self) -> Self {
-        Lanes(build(0.0, |l| if m[l] { a.0[l] } else { b.0[l] }))
+    fn eq(self, o: Self) -> Mask<W> {
+        Mask(build(false, |l| self.0[l] == o.0[l]))
+    }
+    #[inline(always)]
+    fn all(m: Mask<W>) -> bool {
+        m.0.iter().all(|&b| b)
+    }
+    #[inline(always)]
+    fn select(m: Mask<W>, a: Self, b: Self) -> Self {
+        Lanes(build(0.0, |l| if m.0[l] { a.0[l] } else { b.0[l] }))
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
@@ -232,8 +296,8 @@ impl<const W: usize> Real for Lanes<W> {
         self.0[l] = v;
     }
     #[inline(always)]
-    fn holds(m: [bool; W], l: usize) -> bool {
-        m[l]
+    fn holds(m: Mask<W>, l: usize) -> bool {
+        m.0[l]
     }
 }
 

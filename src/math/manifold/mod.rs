@@ -11,8 +11,8 @@ mod sphere;
 
 pub use cylinder::Cylinder;
 pub use product::Product;
-pub use rotation::Rotations;
-pub use sphere::{Sphere, exp_as, exp_as_lanes};
+pub use rotation::SO3;
+pub use sphere::{UnitSphere, exp_as, exp_as_lanes};
 
 use nalgebra::SVector;
 
@@ -24,7 +24,7 @@ use nalgebra::SVector;
 ///
 /// ```
 /// use nalgebra::{SVector, Vector2};
-/// use synseek::manifold::Manifold;
+/// use synseek::math::manifold::Manifold;
 ///
 /// struct BigCircle;
 /// impl Manifold<2> for BigCircle {

@@ -1,6 +1,6 @@
 //! The product M1 × M2 of two embedded manifolds, embedded in R^(N1 + N2) by stacking the
 //! coordinates p = (p1, p2): T_p(M1 × M2) = T_p1 M1 × T_p2 M2, so projection and retraction act on each
-//! block alone. The torus T² = S1 × S1 ⊂ R^4 of the two-link arm is `Product<Sphere, Sphere, 2, 2>`.
+//! block alone. The torus T² = S1 × S1 ⊂ R^4 of the two-link arm is `Product<UnitSphere, UnitSphere, 2, 2>`.
 //!
 //! Rust has no arithmetic on const generics yet, so the ambient dimension N is the trait's
 //! parameter, `Manifold<N>`, and N = N1 + N2 is checked when the code is compiled (a mismatched N
@@ -14,9 +14,9 @@ use super::Manifold;
 ///
 /// ```
 /// use nalgebra::Vector4;
-/// use synseek::manifold::{Manifold, Product, Sphere};
+/// use synseek::math::manifold::{Manifold, Product, UnitSphere};
 ///
-/// let torus = Product::<Sphere, Sphere, 2, 2>::new(Sphere, Sphere);
+/// let torus = Product::<UnitSphere, UnitSphere, 2, 2>::new(UnitSphere, UnitSphere);
 /// let p = torus.retract(&Vector4::new(3.0, 4.0, 0.0, -2.0));
 /// assert_eq!(p, Vector4::new(0.6, 0.8, 0.0, -1.0));
 /// // A tangent vector of T² has no radial part in either circle.
@@ -84,18 +84,18 @@ mod tests {
     use nalgebra::{Vector2, Vector3, Vector5};
 
     use super::*;
-    use crate::math::manifold::{Cylinder, Sphere};
+    use crate::math::manifold::{Cylinder, UnitSphere};
 
     #[test]
     fn blocks_act_alone_as_on_each_factor() {
         // S1 × (R × S1) in R^5: the same as the cylinder R × S1 × S1 with its blocks reordered.
-        let m = Product::<Sphere, Cylinder, 2, 3>::new(Sphere, Cylinder);
+        let m = Product::<UnitSphere, Cylinder, 2, 3>::new(UnitSphere, Cylinder);
         let p = Vector5::new(0.0, 2.0, -1.5, 3.0, 4.0);
         let r = m.retract(&p);
         assert_eq!(r, Vector5::new(0.0, 1.0, -1.5, 0.6, 0.8));
         let v = Vector5::new(1.0, 2.0, 3.0, 4.0, 5.0);
         let pv = m.project_tangent(&r, &v);
-        assert_eq!(split::<f64, 2, 3, 5>(&pv).0, Manifold::<2>::project_tangent(&Sphere, &Vector2::new(0.0, 1.0), &Vector2::new(1.0, 2.0)));
+        assert_eq!(split::<f64, 2, 3, 5>(&pv).0, Manifold::<2>::project_tangent(&UnitSphere, &Vector2::new(0.0, 1.0), &Vector2::new(1.0, 2.0)));
         assert_eq!(split::<f64, 2, 3, 5>(&pv).1, Manifold::<3>::project_tangent(&Cylinder, &Vector3::new(-1.5, 0.6, 0.8), &Vector3::new(3.0, 4.0, 5.0)));
         // An orthogonal projection: idempotent, and the residual is normal to the result.
         assert!((m.project_tangent(&r, &pv) - pv).norm() < 1e-15);

@@ -8,7 +8,7 @@ use crate::math::lanes::{Real, dot};
 
 /// SO(3) in R^9; T_R SO(3) = {R Ω : Ω skew-symmetric}.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct Rotations;
+pub struct SO3;
 
 /// R from vec(R) (column-major: the first three entries are the first column).
 pub fn unvec(p: &SVector<f64, 9>) -> Matrix3<f64> {
@@ -47,7 +47,7 @@ fn cross<R: Real>(a: &[R; 3], b: &[R; 3]) -> [R; 3] {
     [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 }
 
-impl Rotations {
+impl SO3 {
     /// `retract` in lanes, and for one point (the scalar path calls it too, so that both agree
     /// bit for bit): the polar factor of X by Newton's iteration X ← (X + X^{-T}) / 2 where X is
     /// near SO(3) ([`NEWTON_REACH`]), with X^{-T} = cof(X) / det X, whose columns are
@@ -115,14 +115,14 @@ pub fn retract_svd(p: &SVector<f64, 9>) -> SVector<f64, 9> {
     vec(&(u * fix * v_t))
 }
 
-impl Manifold<9> for Rotations {
+impl Manifold<9> for SO3 {
     /// P(V) = R skew(R^T V): the Frobenius-orthogonal projection onto R·so(3)
-    /// ([`Rotations::project_tangent_lanes`]).
+    /// ([`SO3::project_tangent_lanes`]).
     fn project_tangent(&self, p: &SVector<f64, 9>, v: &SVector<f64, 9>) -> SVector<f64, 9> {
         SVector::from(Self::project_tangent_lanes(&p.data.0[0], &v.data.0[0]))
     }
 
-    /// The nearest rotation, the polar factor of X ([`Rotations::retract_lanes`]).
+    /// The nearest rotation, the polar factor of X ([`SO3::retract_lanes`]).
     fn retract(&self, p: &SVector<f64, 9>) -> SVector<f64, 9> {
         SVector::from(Self::retract_lanes(&p.data.0[0]))
     }
@@ -138,9 +138,9 @@ mod tests {
     fn retraction_returns_a_rotation_and_fixes_rotations() {
         let r = Rotation3::from_scaled_axis(Vector3::new(0.3, -1.2, 2.0)).into_inner();
         let p = vec(&r);
-        assert!((Rotations.retract(&p) - p).norm() < 1e-13);
+        assert!((SO3.retract(&p) - p).norm() < 1e-13);
         let noisy = p + SVector::<f64, 9>::from_fn(|i, _| 1e-3 * ((i as f64) * 1.7).sin());
-        let back = unvec(&Rotations.retract(&noisy));
+        let back = unvec(&SO3.retract(&noisy));
         assert!((back.transpose() * back - Matrix3::identity()).norm() < 1e-13);
         assert!((back.determinant() - 1.0).abs() < 1e-13);
     }
@@ -153,7 +153,7 @@ mod tests {
         let r = Rotation3::from_scaled_axis(Vector3::new(1.1, 0.4, -2.5)).into_inner();
         for (scale, near) in [(1e-9, true), (1e-5, true), (1e-3, true), (3e-3, true), (2e-2, false), (0.3, false)] {
             let p = vec(&r) + SVector::<f64, 9>::from_fn(|i, _| scale * ((i as f64) * 2.3 + 0.5).cos());
-            let (newton, svd) = (Rotations.retract(&p), retract_svd(&p));
+            let (newton, svd) = (SO3.retract(&p), retract_svd(&p));
             assert!((newton - svd).amax() < 1e-15, "scale {scale}: {:e}", (newton - svd).amax());
             assert_eq!(newton == svd, !near, "scale {scale}: Newton's side is {near}");
             let back = unvec(&newton);
@@ -162,8 +162,8 @@ mod tests {
         }
         let flip = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0));
         let reflection = vec(&(r * flip));
-        assert_eq!(Rotations.retract(&reflection), retract_svd(&reflection));
-        assert!((unvec(&Rotations.retract(&reflection)).determinant() - 1.0).abs() < 1e-13);
+        assert_eq!(SO3.retract(&reflection), retract_svd(&reflection));
+        assert!((unvec(&SO3.retract(&reflection)).determinant() - 1.0).abs() < 1e-13);
     }
 
     /// `retract_lanes` in 8 lanes is the scalar retraction lane by lane, bit for bit, with some
@@ -179,9 +179,9 @@ mod tests {
             })
             .collect();
         let lanes: [Lanes<8>; 9] = std::array::from_fn(|n| Lanes(std::array::from_fn(|l| points[l][n])));
-        let out = Rotations::retract_lanes(&lanes);
+        let out = SO3::retract_lanes(&lanes);
         for (l, p) in points.iter().enumerate() {
-            let alone = Rotations.retract(p);
+            let alone = SO3.retract(p);
             for n in 0..9 {
                 assert_eq!(out[n].0[l].to_bits(), alone[n].to_bits(), "lane {l}, entry {n}");
             }
@@ -192,7 +192,7 @@ mod tests {
     fn projection_lands_in_r_times_skew() {
         let r = Rotation3::from_scaled_axis(Vector3::new(-0.4, 0.9, 0.2)).into_inner();
         let v = SVector::<f64, 9>::from_fn(|i, _| (i as f64 + 1.0).cos());
-        let pv = unvec(&Rotations.project_tangent(&vec(&r), &v));
+        let pv = unvec(&SO3.project_tangent(&vec(&r), &v));
         let omega = r.transpose() * pv;
         assert!((omega + omega.transpose()).norm() < 1e-14);
         // Orthogonality: <v - Pv, Pv>_F = 0.

@@ -20,9 +20,9 @@ pub fn exp_as_lanes<R: Real>(c: R, s: R, p: &[R; 2]) -> [R; 2] {
 
 /// S^{N-1}, with T_pS = {v : <v, p> = 0}.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct Sphere;
+pub struct UnitSphere;
 
-impl Sphere {
+impl UnitSphere {
     /// `project_tangent` in lanes (operation for operation).
     #[inline(always)]
     pub fn project_tangent_lanes<R: Real, const N: usize>(p: &[R; N], v: &[R; N]) -> [R; N] {
@@ -38,13 +38,15 @@ impl Sphere {
     }
 }
 
-impl<const N: usize> Manifold<N> for Sphere {
+impl<const N: usize> Manifold<N> for UnitSphere {
+    /// v - <p, v> p ([`UnitSphere::project_tangent_lanes`]).
     fn project_tangent(&self, p: &SVector<f64, N>, v: &SVector<f64, N>) -> SVector<f64, N> {
-        v - p * p.dot(v)
+        SVector::from(Self::project_tangent_lanes(&p.data.0[0], &v.data.0[0]))
     }
 
+    /// p / |p| ([`UnitSphere::retract_lanes`]).
     fn retract(&self, p: &SVector<f64, N>) -> SVector<f64, N> {
-        p / p.norm()
+        SVector::from(Self::retract_lanes(&p.data.0[0]))
     }
 }
 
@@ -58,9 +60,9 @@ mod tests {
     fn projection_is_tangent_and_idempotent() {
         let p = Vector3::new(1.0, 2.0, 2.0) / 3.0;
         let v = Vector3::new(0.3, -1.0, 0.7);
-        let pv = Sphere.project_tangent(&p, &v);
+        let pv = UnitSphere.project_tangent(&p, &v);
         assert!(pv.dot(&p).abs() < 1e-15);
-        assert!((Sphere.project_tangent(&p, &pv) - pv).norm() < 1e-15);
-        assert!((Sphere.retract(&(p * 1.3)) - p).norm() < 1e-15);
+        assert!((UnitSphere.project_tangent(&p, &pv) - pv).norm() < 1e-15);
+        assert!((UnitSphere.retract(&(p * 1.3)) - p).norm() < 1e-15);
     }
 }

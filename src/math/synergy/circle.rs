@@ -73,7 +73,7 @@ mod tests {
     use std::f64::consts::PI;
 
     use super::*;
-    use crate::math::manifold::{Manifold, Sphere};
+    use crate::math::manifold::{Manifold, UnitSphere};
     use crate::math::synergy::{grad_v_q, mu, verify::gradient_error};
 
     fn family() -> CircleFamily {
@@ -138,7 +138,7 @@ mod tests {
         for q in 1..=2 {
             let dv = |k: usize| {
                 let p = at(2.0 * PI * k as f64 / n as f64);
-                let g = Sphere.project_tangent(&p, &grad_v_q(&f, &p, q));
+                let g = UnitSphere.project_tangent(&p, &grad_v_q(&f, &p, q));
                 g.dot(&Vector2::new(-p[1], p[0]))
             };
             let mut prev = dv(0);

@@ -36,13 +36,13 @@ use num_dual::DualSVec64;
 ///
 /// ```
 /// use synseek::nalgebra::{RealField, SVector, Vector2};
-/// use synseek::manifold::Sphere;
-/// use synseek::synergy::{PotentialFamily, best_mode, grad_v_q, mu, verify};
+/// use synseek::math::manifold::UnitSphere;
+/// use synseek::math::synergy::{PotentialFamily, best_mode, grad_v_q, mu, verify};
 ///
 /// struct Tilted { k: f64 }
 /// impl PotentialFamily<2> for Tilted {
 ///     fn v_q<T: RealField + Copy>(&self, p: &SVector<T, 2>, q: usize) -> T {
-///         let k: T = synseek::synergy::c(if q == 1 { self.k } else { -self.k });
+///         let k: T = synseek::math::synergy::c(if q == 1 { self.k } else { -self.k });
 ///         self.w(p) * (T::one() + k * p[1])
 ///     }
 ///     fn w<T: RealField + Copy>(&self, p: &SVector<T, 2>) -> T {
@@ -61,7 +61,7 @@ use num_dual::DualSVec64;
 /// // ∇V_2 = (-(1 - k p_2), -k W(p)).
 /// assert!((grad_v_q(&f, &p, 2) - Vector2::new(-0.6, -0.8)).norm() < 1e-15);
 /// let starts: Vec<_> = (0..32).map(|i| { let a = 0.1 + 0.196 * i as f64; Vector2::new(a.cos(), a.sin()) }).collect();
-/// let gap = verify::synergy_gap_on(&f, &Sphere, &Vector2::new(1.0, 0.0), &starts);
+/// let gap = verify::synergy_gap_on(&f, &UnitSphere, &Vector2::new(1.0, 0.0), &starts);
 /// assert!(gap.allows(f.delta_range().1), "Δ* = {}", gap.delta_star);
 /// ```
 pub trait PotentialFamily<const N: usize>: Sync {

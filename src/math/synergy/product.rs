@@ -20,7 +20,7 @@ use crate::math::manifold::product::split;
 ///
 /// ```
 /// use nalgebra::{Vector2, Vector4};
-/// use synseek::synergy::{CircleFamily, PotentialFamily, ProductFamily};
+/// use synseek::math::synergy::{CircleFamily, PotentialFamily, ProductFamily};
 ///
 /// // Two joint angles on the torus T² ⊂ R^4, each with the circle family of eq. (22).
 /// let joint = CircleFamily { target: Vector2::new(1.0, 0.0) };
@@ -96,7 +96,7 @@ mod tests {
     use nalgebra::{Vector2, Vector4};
 
     use super::*;
-    use crate::math::manifold::{Product, Sphere};
+    use crate::math::manifold::{Product, UnitSphere};
     use crate::math::synergy::verify::{gradient_error, synergy_gap_on, tangent_basis};
     use crate::math::synergy::{CircleFamily, best_mode, mu};
 
@@ -129,7 +129,7 @@ mod tests {
         (CircleFamily { target: at(0.0) }, Scaled(CircleFamily { target: at(2.0) }, 0.6))
     }
 
-    const TORUS: Product<Sphere, Sphere, 2, 2> = Product { first: Sphere, second: Sphere };
+    const TORUS: Product<UnitSphere, UnitSphere, 2, 2> = Product { first: UnitSphere, second: UnitSphere };
 
     /// Δ* of the product, found by Newton from a grid on T² with no knowledge of the factors, is
     /// min(Δ1*, Δ2*) of the factors found the same way on S1; and every critical point of the
@@ -138,8 +138,8 @@ mod tests {
     fn the_product_is_synergistic_with_the_smaller_gap_of_its_factors() {
         let (f1, f2) = factors();
         let circle_starts: Vec<Vector2<f64>> = (0..48).map(|k| at(0.05 + 2.0 * PI * k as f64 / 48.0)).collect();
-        let g1 = synergy_gap_on(&f1, &Sphere, &f1.target, &circle_starts);
-        let g2 = synergy_gap_on(&f2, &Sphere, &f2.0.target, &circle_starts);
+        let g1 = synergy_gap_on(&f1, &UnitSphere, &f1.target, &circle_starts);
+        let g2 = synergy_gap_on(&f2, &UnitSphere, &f2.0.target, &circle_starts);
         assert!((g2.delta_star - 0.6 * g1.delta_star).abs() < 1e-9, "scaling V scales Δ*: {} vs {}", g2.delta_star, g1.delta_star);
         assert!(g1.points.len() >= 2 && g2.points.len() >= 2, "{} {}", g1.points.len(), g2.points.len());
 

@@ -133,7 +133,7 @@ mod tests {
 
     use super::*;
     use crate::math::manifold::rotation::{hat, unvec, vec};
-    use crate::math::manifold::{Manifold, Rotations};
+    use crate::math::manifold::{Manifold, SO3};
     use crate::math::synergy::verify::{gradient_error, synergy_gap};
     use crate::math::uncertainty::Rng;
 
@@ -217,7 +217,7 @@ mod tests {
     #[test]
     fn synergy_gap_exceeds_delta() {
         let f = family();
-        let retract = |p: &SVector<f64, 9>| Rotations.retract(p);
+        let retract = |p: &SVector<f64, 9>| SO3.retract(p);
         let mut starts = haar(300, 11);
         // Include the critical points of W itself (rotations by π about each axis).
         for axis in [Vector3::x(), Vector3::y(), Vector3::z()] {

@@ -90,7 +90,7 @@ impl PotentialFamily<3> for SphereFamily {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::manifold::{Manifold, Sphere};
+    use crate::math::manifold::{Manifold, UnitSphere};
     use crate::math::synergy::verify::{gradient_error, synergy_gap};
 
     fn family() -> SphereFamily {
@@ -132,7 +132,7 @@ mod tests {
     #[test]
     fn synergy_gap_exceeds_delta() {
         let f = family();
-        let retract = |p: &Vector3<f64>| Manifold::<3>::retract(&Sphere, p);
+        let retract = |p: &Vector3<f64>| Manifold::<3>::retract(&UnitSphere, p);
         let found = synergy_gap(&f, &f.target, &fibonacci(400), &basis, &retract);
         let (gap, found) = (found.delta_star, found.points.len());
         assert!(found >= 2, "each V_q has critical points besides p*: found {found}");

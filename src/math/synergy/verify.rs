@@ -156,13 +156,13 @@ pub fn synergy_gap<const N: usize, F: PotentialFamily<N>>(
 ///
 /// ```
 /// use nalgebra::Vector2;
-/// use synseek::manifold::Sphere;
-/// use synseek::synergy::{CircleFamily, verify};
+/// use synseek::math::manifold::UnitSphere;
+/// use synseek::math::synergy::{CircleFamily, verify};
 ///
 /// let family = CircleFamily { target: Vector2::new(0.0, 1.0) };
 /// let starts: Vec<Vector2<f64>> =
 ///     (0..64).map(|k| { let a = 0.05 + k as f64 * 0.098; Vector2::new(a.cos(), a.sin()) }).collect();
-/// let gap = verify::synergy_gap_on(&family, &Sphere, &family.target, &starts);
+/// let gap = verify::synergy_gap_on(&family, &UnitSphere, &family.target, &starts);
 /// assert!(gap.points.len() >= 2);
 /// assert!(gap.allows(0.25), "the paper's δ = 1/4 is below Δ* = {}", gap.delta_star);
 /// ```

@@ -7,6 +7,7 @@
 
 mod automaton;
 mod bounds;
+pub mod displacement;
 pub mod noise;
 
 pub use automaton::{AutomatonParams, generate};

@@ -11,7 +11,7 @@
 //!   (11a) for the oscillatory laws, ∇V(p̃_M) for the averaged and model-based ones (d_2).
 //!
 //! **Held.** A perturbed point is p̃ = D(p, w) for a displacement w ∈ R^m (the example's
-//! [`Displacement`]: a rotation angle on S1, a rotation vector on S2, a body rotation vector on
+//! [`Displacement`](super::displacement): a rotation angle on S1, a rotation vector on S2, a body rotation vector on
 //! SO(3), a shift in the plane), and w is held for `hold` seconds: on [k·hold, (k+1)·hold) the
 //! same w_k. `hold` is a multiple of the solver's step, so the changes of w fall on step
 //! boundaries: a step never straddles two w's (the closed loop takes a step's w from its start,
@@ -37,14 +37,14 @@
 //!   ball). The measured point uses the same rule within its own budget (the adversary has one
 //!   strategy: favour the switch). It is deterministic, so it too is identical across threads.
 
-use nalgebra::{SVector, Vector2, Vector3};
+use std::sync::Arc;
+
+use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 use super::Rng;
-use crate::math::lanes::{Real, dot};
-use crate::math::manifold::rotation::hat;
-use crate::math::manifold::exp_as_lanes;
-use crate::math::obstacle::Diffeomorphism;
+pub use super::displacement::{Displacement, LANE_MAP, UNMOVED};
+use crate::math::lanes::Real;
 
 /// Which noise: random in the ball, or the maximiser of μ over it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -91,284 +91,6 @@ pub struct NoiseConfig {
     pub hold: Option<f64>,
 }
 
-/// How an example displaces a point of its manifold by a noise vector w ∈ R^m.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Displacement {
-    /// S1 ⊂ R^2: p̃ = exp(w S) p, m = 1.
-    Circle,
-    /// A torus T^k = S1 × ... × S1 ⊂ R^{2k} (k <= 3; e.g. a two-link arm's joints): each circle
-    /// turned by its own angle, p̃_i = exp(w_i S) p_i, m = k.
-    Circles(usize),
-    /// S2 ⊂ R^3: p̃ = exp(`[w]x`) p, m = 3.
-    Sphere,
-    /// SO(3) as vec(R) ∈ R^9: R̃ = R exp(`[w]x`), m = 3.
-    Body,
-    /// The vehicles: z̃ = z + w in the plane (z = φ^-1 of the first three coordinates), p̃ = φ(z̃)
-    /// with the other coordinates (the heading) unchanged, m = 2. A z̃ inside the ball φ is not
-    /// defined on is pulled back along w to just outside it (closer, so within the budget).
-    Plane(Diffeomorphism),
-}
-
-impl Displacement {
-    /// m, the dimension of w.
-    pub fn dim(&self) -> usize {
-        match self {
-            Displacement::Circle => 1,
-            Displacement::Circles(k) => *k,
-            Displacement::Sphere | Displacement::Body => 3,
-            Displacement::Plane(_) => 2,
-        }
-    }
-
-    /// r(b): the largest |w| whose D(p, w) is within distance b of p for every p.
-    pub fn radius(&self, budget: f64) -> f64 {
-        match self {
-            Displacement::Circle | Displacement::Sphere => 2.0 * (budget / 2.0).min(1.0).asin(),
-            // The chord is sqrt(Σ 4 sin²(w_i / 2)); 4 sin²(√s / 2) is concave in s = w_i², so over
-            // |w| = r it is largest for equal w_i: sqrt(k) 2 sin(r / (2 sqrt(k))) <= b.
-            Displacement::Circles(k) => {
-                let rk = (*k as f64).sqrt();
-                2.0 * rk * (budget / (2.0 * rk)).min(1.0).asin()
-            }
-            Displacement::Body => 2.0 * (budget / (2.0 * std::f64::consts::SQRT_2)).min(1.0).asin(),
-            Displacement::Plane(_) => budget,
-        }
-    }
-
-    /// D(p, w).
-    pub fn apply<const N: usize>(&self, p: &SVector<f64, N>, w: &[f64; 3]) -> SVector<f64, N> {
-        let mut out = *p;
-        match self {
-            Displacement::Circle => {
-                let q = circle_lanes(&self.moved(w), &[p[0], p[1]]);
-                out.as_mut_slice()[..2].copy_from_slice(&q);
-            }
-            Displacement::Circles(k) => {
-                for (i, wi) in w.iter().enumerate().take(*k) {
-                    let (s, c) = wi.sin_cos();
-                    let q = exp_as_lanes(c, s, &[p[2 * i], p[2 * i + 1]]);
-                    out.as_mut_slice()[2 * i..2 * i + 2].copy_from_slice(&q);
-                }
-            }
-            Displacement::Sphere => {
-                let q = sphere_lanes(&self.moved(w), &[p[0], p[1], p[2]]);
-                out.as_mut_slice()[..3].copy_from_slice(&q);
-            }
-            Displacement::Body => {
-                let q = body_lanes(&self.moved(w), &p.as_slice()[..9].try_into().expect("vec(R) has nine entries"));
-                out.as_mut_slice()[..9].copy_from_slice(&q);
-            }
-            Displacement::Plane(chart) => {
-                let z = chart.phi_inv(&Vector3::new(p[0], p[1], p[2]));
-                let mut dz = Vector2::new(w[0], w[1]);
-                let outside = |d: &Vector2<f64>| (z + d - chart.center).norm() > chart.d0 * (1.0 + 1e-9);
-                if !outside(&dz) {
-                    // Shorten along w: s = 0 is outside (z is), s = 1 is not.
-                    let (mut lo, mut hi) = (0.0, 1.0);
-                    for _ in 0..60 {
-                        let mid = 0.5 * (lo + hi);
-                        if outside(&(dz * mid)) { lo = mid } else { hi = mid }
-                    }
-                    dz *= lo;
-                }
-                let m = chart.phi(&(z + dz));
-                out.as_mut_slice()[..3].copy_from_slice(m.as_slice());
-            }
-        }
-        out
-    }
-
-    /// The example's distance between p and q (what the budget bounds).
-    pub fn distance<const N: usize>(&self, p: &SVector<f64, N>, q: &SVector<f64, N>) -> f64 {
-        match self {
-            Displacement::Circle | Displacement::Circles(_) | Displacement::Sphere | Displacement::Body => (p - q).norm(),
-            Displacement::Plane(chart) => {
-                let z = |x: &SVector<f64, N>| chart.phi_inv(&Vector3::new(x[0], x[1], x[2]));
-                (z(p) - z(q)).norm()
-            }
-        }
-    }
-
-    /// The numbers D(·, w) reads ([`LANE_MAP`] of them), worked out once per held w, for the lane
-    /// formulas [`circle_lanes`], [`sphere_lanes`] and [`body_lanes`] (which `apply` calls too):
-    /// [1, cos w, sin w] on S1; [1, k, cos a, sin a, 1 - cos a] with a = |w|, k = w / a on S2;
-    /// [1, E] with E = exp(`[w]x`) column by column on SO(3); [`UNMOVED`] where a = 0 (p as it
-    /// is). `None` for the displacements without a lane formula (the torus; the plane, whose
-    /// shortening near the ball is a bisection).
-    pub fn lane_map(&self, w: &[f64; 3]) -> Option<[f64; LANE_MAP]> {
-        let mut m = [0.0; LANE_MAP];
-        match self {
-            Displacement::Circle => {
-                let (s, c) = w[0].sin_cos();
-                m[..3].copy_from_slice(&[1.0, c, s]);
-            }
-            Displacement::Sphere | Displacement::Body => {
-                let v = Vector3::new(w[0], w[1], w[2]);
-                let a = v.norm();
-                if a > 0.0 {
-                    let k = v / a;
-                    m[0] = 1.0;
-                    if *self == Displacement::Sphere {
-                        m[1..7].copy_from_slice(&[k[0], k[1], k[2], a.cos(), a.sin(), 1.0 - a.cos()]);
-                    } else {
-                        // Rodrigues: E = I + sin a [k]x + (1 - cos a) [k]x².
-                        let kx = hat(&k);
-                        let e = nalgebra::Matrix3::identity() + kx * a.sin() + kx * kx * (1.0 - a.cos());
-                        m[1..].copy_from_slice(e.as_slice());
-                    }
-                }
-            }
-            Displacement::Circles(_) | Displacement::Plane(_) => return None,
-        }
-        Some(m)
-    }
-
-    /// [`Self::lane_map`] of a displacement that has one.
-    fn moved(&self, w: &[f64; 3]) -> [f64; LANE_MAP] {
-        self.lane_map(w).expect("the circle, the sphere and SO(3) have lane maps")
-    }
-
-    /// A w uniform in the ball |w| <= r of R^m.
-    fn uniform(&self, rng: &mut Rng, r: f64) -> [f64; 3] {
-        let m = self.dim();
-        let mut w = [0.0; 3];
-        if r <= 0.0 {
-            return w;
-        }
-        if m == 1 {
-            w[0] = r * (2.0 * rng.uniform() - 1.0);
-            return w;
-        }
-        let dir = loop {
-            let v: Vec<f64> = (0..m).map(|_| rng.normal()).collect();
-            let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if n > 1e-9 {
-                break v.into_iter().map(|x| x / n).collect::<Vec<_>>();
-            }
-        };
-        let rad = r * rng.uniform().powf(1.0 / m as f64);
-        for (k, d) in dir.iter().enumerate() {
-            w[k] = rad * d;
-        }
-        w
-    }
-
-    /// The fixed directions of the adversary's grid (unit vectors of R^m).
-    fn directions(&self) -> Vec<[f64; 3]> {
-        match self.dim() {
-            1 => vec![[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]],
-            2 => (0..24).map(|k| {
-                let a = std::f64::consts::TAU * k as f64 / 24.0;
-                [a.cos(), a.sin(), 0.0]
-            }).collect(),
-            _ => {
-                let mut d = Vec::new();
-                for x in -1..=1 {
-                    for y in -1..=1 {
-                        for z in -1..=1 {
-                            if (x, y, z) != (0, 0, 0) {
-                                let v = Vector3::new(x as f64, y as f64, z as f64).normalize();
-                                d.push([v[0], v[1], v[2]]);
-                            }
-                        }
-                    }
-                }
-                d
-            }
-        }
-    }
-
-    /// argmax_{|w| <= r} f(w) by the grid and compass search described in the module doc.
-    pub fn maximise(&self, r: f64, f: &dyn Fn(&[f64; 3]) -> f64) -> [f64; 3] {
-        let mut best = ([0.0; 3], f(&[0.0; 3]));
-        if r <= 0.0 {
-            return best.0;
-        }
-        let m = self.dim();
-        for d in self.directions() {
-            for frac in [1.0 / 3.0, 2.0 / 3.0, 1.0] {
-                let w = [d[0] * r * frac, d[1] * r * frac, d[2] * r * frac];
-                let v = f(&w);
-                if v > best.1 {
-                    best = (w, v);
-                }
-            }
-        }
-        let clamp = |mut w: [f64; 3]| {
-            let n = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
-            if n > r {
-                for x in w.iter_mut() {
-                    *x *= r / n;
-                }
-            }
-            w
-        };
-        let mut step = r / 4.0;
-        while step > r * 1e-3 {
-            let mut moved = false;
-            for k in 0..m {
-                for sign in [1.0, -1.0] {
-                    let mut w = best.0;
-                    w[k] += sign * step;
-                    let w = clamp(w);
-                    let v = f(&w);
-                    if v > best.1 {
-                        best = (w, v);
-                        moved = true;
-                    }
-                }
-            }
-            if !moved {
-                step /= 2.0;
-            }
-        }
-        best.0
-    }
-}
-
-/// How many numbers a displacement's lane map holds ([`Displacement::lane_map`]): a flag (1:
-/// displace, 0: leave p as it is) and, at most, SO(3)'s E.
-pub const LANE_MAP: usize = 10;
-
-/// The lane map of a point left as it is (a budget of 0, or w = 0 where the formula would divide
-/// by |w|).
-pub const UNMOVED: [f64; LANE_MAP] = [0.0; LANE_MAP];
-
-/// `moved` where the map's flag is 1, else p (so that p comes back bit for bit, -0 included).
-#[inline(always)]
-fn keep_unmoved<R: Real, const N: usize>(m: &[R; LANE_MAP], p: &[R; N], moved: [R; N]) -> [R; N] {
-    let on = m[0].eq(R::splat(1.0));
-    std::array::from_fn(|n| R::select(on, moved[n], p[n]))
-}
-
-/// D(p, w) on S1, exp(w S) p = (c p1 + s p2, -s p1 + c p2), from the lane map [1, c, s].
-#[inline(always)]
-pub fn circle_lanes<R: Real>(m: &[R; LANE_MAP], p: &[R; 2]) -> [R; 2] {
-    keep_unmoved(m, p, exp_as_lanes(m[1], m[2], p))
-}
-
-/// D(p, w) on S2 by Rodrigues, x cos a + (k × x) sin a + k (<k, x> (1 - cos a)), summed in that
-/// order with nalgebra's cross and dot products, from the lane map [1, k, cos a, sin a, 1 - cos a].
-#[inline(always)]
-pub fn sphere_lanes<R: Real>(m: &[R; LANE_MAP], x: &[R; 3]) -> [R; 3] {
-    let (k, ca, sa, omc) = ([m[1], m[2], m[3]], m[4], m[5], m[6]);
-    let cross = [k[1] * x[2] - k[2] * x[1], k[2] * x[0] - k[0] * x[2], k[0] * x[1] - k[1] * x[0]];
-    let along = dot(&k, x) * omc;
-    keep_unmoved(m, x, std::array::from_fn(|i| (x[i] * ca + cross[i] * sa) + k[i] * along))
-}
-
-/// D(R, w) on SO(3), vec(R E), from the lane map [1, E] (E column by column): each entry
-/// (R E)_ij = (R_i0 E_0j + R_i1 E_1j) + R_i2 E_2j, in the order of nalgebra's 3 × 3 product.
-#[inline(always)]
-pub fn body_lanes<R: Real>(m: &[R; LANE_MAP], p: &[R; 9]) -> [R; 9] {
-    let e = |k: usize, j: usize| m[1 + k + 3 * j];
-    let moved = std::array::from_fn(|n| {
-        let (i, j) = (n % 3, n / 3);
-        (p[i] * e(0, j) + p[i + 3] * e(1, j)) + p[i + 6] * e(2, j)
-    });
-    keep_unmoved(m, p, moved)
-}
-
 /// The validated noise of a run: kind, budgets as displacement radii, hold, seed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NoiseSettings {
@@ -394,6 +116,13 @@ pub struct Held {
 }
 
 /// The seed of interval k's uniform draw: SplitMix64 of the run's seed, a constant and k.
+/// t / hold with the rounding slack of [`NoiseSettings::interval`]: the interval index is its floor,
+/// for one run and for an ensemble's lanes alike.
+#[inline(always)]
+pub(crate) fn interval_position<R: Real>(t: R, hold: R) -> R {
+    t / hold + R::splat(1e-9)
+}
+
 fn interval_seed(seed: u64, k: u64) -> u64 {
     let mut z = seed ^ 0x6e6f_6973_655f_7631; // "noise_v1"
     z = z.wrapping_add(k.wrapping_mul(0x9E37_79B9_7F4A_7C15));
@@ -406,11 +135,11 @@ impl NoiseSettings {
     /// The interval index of time t: k with k·hold <= t < (k+1)·hold (a rounding slack of 1e-9
     /// hold, so that t on a step boundary that equals (k+1)·hold is in interval k+1).
     pub fn interval(&self, t: f64) -> u64 {
-        (t / self.hold + 1e-9).floor().max(0.0) as u64
+        crate::math::lanes::floor(interval_position(t, self.hold)).max(0.0) as u64
     }
 
     /// The uniform draw of interval k: a pure function of (seed, k).
-    pub fn uniform(&self, d: &Displacement, k: u64) -> Held {
+    pub fn uniform(&self, d: &dyn Displacement, k: u64) -> Held {
         let mut rng = Rng::new(interval_seed(self.seed, k));
         let logic = d.uniform(&mut rng, d.radius(self.logic));
         let measurement = d.uniform(&mut rng, d.radius(self.measurement));
@@ -419,8 +148,8 @@ impl NoiseSettings {
 
     /// The adversarial pair at (p, q): the maximisers of `gap` = g(·) = V_q - min_{q' ≠ q} V_q' (see
     /// the module doc) over each ball.
-    pub fn adversarial<const N: usize>(&self, d: &Displacement, p: &SVector<f64, N>, gap: &dyn Fn(&SVector<f64, N>) -> f64) -> Held {
-        let f = |w: &[f64; 3]| gap(&d.apply(p, w));
+    pub fn adversarial<const N: usize>(&self, d: &dyn Displacement, p: &SVector<f64, N>, gap: &dyn Fn(&SVector<f64, N>) -> f64) -> Held {
+        let f = |w: &[f64; 3]| gap(&d.displaced(p, w));
         let logic = d.maximise(d.radius(self.logic), &f);
         let measurement = if self.measurement == self.logic { logic } else { d.maximise(d.radius(self.measurement), &f) };
         Held { logic, measurement }
@@ -435,14 +164,14 @@ pub struct HeldNoise {
     /// Kind, budgets, hold and seed.
     pub settings: NoiseSettings,
     /// How the example displaces its points.
-    pub displacement: Displacement,
+    pub displacement: Arc<dyn Displacement>,
     cache: std::cell::RefCell<[(u64, Held); 4]>,
     step: std::cell::Cell<u64>,
 }
 
 impl HeldNoise {
     /// The held noise of a run, before its first interval.
-    pub fn new(settings: NoiseSettings, displacement: Displacement) -> Self {
+    pub fn new(settings: NoiseSettings, displacement: Arc<dyn Displacement>) -> Self {
         let empty = (u64::MAX, Held { logic: [0.0; 3], measurement: [0.0; 3] });
         HeldNoise { settings, displacement, cache: std::cell::RefCell::new([empty; 4]), step: std::cell::Cell::new(0) }
     }
@@ -469,8 +198,8 @@ impl HeldNoise {
             return h;
         }
         let h = match self.settings.kind {
-            NoiseKind::Uniform => self.settings.uniform(&self.displacement, k),
-            NoiseKind::Adversarial => self.settings.adversarial(&self.displacement, p, gap),
+            NoiseKind::Uniform => self.settings.uniform(&*self.displacement, k),
+            NoiseKind::Adversarial => self.settings.adversarial(&*self.displacement, p, gap),
         };
         let mut cache = self.cache.borrow_mut();
         // Replace the oldest interval (an empty slot has index u64::MAX, so it goes first).
@@ -483,7 +212,11 @@ impl HeldNoise {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::manifold::{Manifold, Rotations, Sphere};
+    use crate::math::obstacle::Diffeomorphism;
+    use crate::math::uncertainty::displacement::{BodyRotation, CircleRotation, PlaneShift, SphereRotation, TorusRotations, body_lanes, sphere_lanes};
+    use crate::math::manifold::rotation::hat;
+    use nalgebra::{Vector2, Vector3};
+    use crate::math::manifold::{Manifold, SO3, UnitSphere};
     use crate::math::synergy::{CircleFamily, PotentialFamily, SphereFamily, mu};
     use crate::math::manifold::sampler;
     use crate::math::manifold::rotation::{unvec, vec};
@@ -496,23 +229,44 @@ mod tests {
         Diffeomorphism { center: Vector2::zeros(), d0: 1.0 }
     }
 
+    /// The spaces of the tests: each built-in displacement.
+    #[derive(Debug, Clone, Copy)]
+    enum Space {
+        Circle,
+        Torus(usize),
+        Sphere,
+        Body,
+        Plane,
+    }
+
+    fn displacement(s: Space) -> Arc<dyn Displacement> {
+        match s {
+            Space::Circle => Arc::new(CircleRotation),
+            Space::Torus(k) => Arc::new(TorusRotations(k)),
+            Space::Sphere => Arc::new(SphereRotation),
+            Space::Body => Arc::new(BodyRotation),
+            Space::Plane => Arc::new(PlaneShift(chart())),
+        }
+    }
+
     /// Random points of each example's space, as states.
-    fn points<const N: usize>(d: &Displacement, n: usize, rng: &mut Rng) -> Vec<SVector<f64, N>> {
+    fn points<const N: usize>(d: Space, n: usize, rng: &mut Rng) -> Vec<SVector<f64, N>> {
         (0..n)
             .map(|_| match d {
-                Displacement::Circle | Displacement::Sphere => SVector::from_column_slice(&sampler::sphere(rng, N)),
-                Displacement::Circles(k) => {
+                Space::Circle | Space::Sphere => SVector::from_column_slice(&sampler::sphere(rng, N)),
+                Space::Torus(k) => {
                     let mut p = SVector::<f64, N>::zeros();
-                    for i in 0..*k {
+                    for i in 0..k {
                         p.as_mut_slice()[2 * i..2 * i + 2].copy_from_slice(&sampler::sphere(rng, 2));
                     }
                     p
                 }
-                Displacement::Body => {
+                Space::Body => {
                     let r = sampler::rotation(rng);
                     SVector::from_column_slice(&vec(&nalgebra::Matrix3::from_row_slice(&r)).as_slice()[..N])
                 }
-                Displacement::Plane(c) => {
+                Space::Plane => {
+                    let c = chart();
                     // Some close to the bounding ball, where D must shorten w.
                     let rad = 1.0 + 0.002 + 3.0 * rng.uniform().powi(3);
                     let a = std::f64::consts::TAU * rng.uniform();
@@ -530,27 +284,28 @@ mod tests {
 
     /// Whatever p and whichever kind, the perturbed point is within its budget of p (and on M);
     /// uniform draws fill the ball (some come within 10% of its edge).
-    fn budget_is_never_exceeded<const N: usize>(d: Displacement, check_manifold: &dyn Fn(&SVector<f64, N>) -> f64) {
+    fn budget_is_never_exceeded<const N: usize>(space: Space, check_manifold: &dyn Fn(&SVector<f64, N>) -> f64) {
         let mut rng = Rng::new(3);
+        let d = &*displacement(space);
         for b in [0.0, 0.01, 0.1, 0.5] {
             let s = settings(NoiseKind::Uniform, b);
             let mut largest: f64 = 0.0;
-            for (i, p) in points::<N>(&d, 200, &mut rng).iter().enumerate() {
-                let h = s.uniform(&d, i as u64);
+            for (i, p) in points::<N>(space, 200, &mut rng).iter().enumerate() {
+                let h = s.uniform(d, i as u64);
                 // An adversary with an arbitrary objective: the farthest point, which must still be
                 // within the budget.
-                let far = d.maximise(d.radius(b), &|w| d.distance(p, &d.apply(p, w)));
+                let far = d.maximise(d.radius(b), &|w| d.between(p, &d.displaced(p, w)));
                 for w in [h.logic, far] {
-                    let q = d.apply(p, &w);
-                    let dist = d.distance(p, &q);
+                    let q = d.displaced(p, &w);
+                    let dist = d.between(p, &q);
                     assert!(dist <= b + 1e-12, "{d:?}: {dist} > budget {b}");
                     assert!(check_manifold(&q) < 1e-12, "{d:?}: off M");
                 }
-                let dm = d.distance(p, &d.apply(p, &h.measurement));
+                let dm = d.between(p, &d.displaced(p, &h.measurement));
                 assert!(dm <= b / 2.0 + 1e-12, "{d:?}: measurement {dm} > {}", b / 2.0);
-                largest = largest.max(d.distance(p, &d.apply(p, &h.logic)));
+                largest = largest.max(d.between(p, &d.displaced(p, &h.logic)));
             }
-            if b > 0.0 && !matches!(d, Displacement::Sphere) {
+            if b > 0.0 && !matches!(space, Space::Sphere) {
                 assert!(largest > 0.9 * b, "{d:?}: the draws reach the edge of the ball ({largest} vs {b})");
             }
         }
@@ -558,13 +313,13 @@ mod tests {
 
     #[test]
     fn the_budget_is_never_exceeded_on_every_space() {
-        budget_is_never_exceeded::<2>(Displacement::Circle, &|q| Manifold::<2>::distance_to(&Sphere, q));
-        budget_is_never_exceeded::<3>(Displacement::Sphere, &|q| Manifold::<3>::distance_to(&Sphere, q));
-        budget_is_never_exceeded::<9>(Displacement::Body, &|q| Rotations.distance_to(q));
+        budget_is_never_exceeded::<2>(Space::Circle, &|q| Manifold::<2>::distance_to(&UnitSphere, q));
+        budget_is_never_exceeded::<3>(Space::Sphere, &|q| Manifold::<3>::distance_to(&UnitSphere, q));
+        budget_is_never_exceeded::<9>(Space::Body, &|q| SO3.distance_to(q));
         let on_torus = |q: &SVector<f64, 4>| (q[0].hypot(q[1]) - 1.0).abs() + (q[2].hypot(q[3]) - 1.0).abs();
-        budget_is_never_exceeded::<4>(Displacement::Circles(2), &on_torus);
-        budget_is_never_exceeded::<3>(Displacement::Plane(chart()), &|q| (q[1].hypot(q[2]) - 1.0).abs());
-        budget_is_never_exceeded::<5>(Displacement::Plane(chart()), &|q| (q[1].hypot(q[2]) - 1.0).abs() + (q[3] - 1.0).abs());
+        budget_is_never_exceeded::<4>(Space::Torus(2), &on_torus);
+        budget_is_never_exceeded::<3>(Space::Plane, &|q| (q[1].hypot(q[2]) - 1.0).abs());
+        budget_is_never_exceeded::<5>(Space::Plane, &|q| (q[1].hypot(q[2]) - 1.0).abs() + (q[3] - 1.0).abs());
     }
 
     /// The adversary's μ against a brute-force search of the ball (a fine grid, 2000 points on S1
@@ -574,23 +329,23 @@ mod tests {
         let circle = CircleFamily { target: Vector2::new(0.0, 1.0) };
         let s = settings(NoiseKind::Adversarial, 0.2);
         let mut rng = Rng::new(11);
-        let d = Displacement::Circle;
-        for p in points::<2>(&d, 100, &mut rng) {
+        let d = &*displacement(Space::Circle);
+        for p in points::<2>(Space::Circle, 100, &mut rng) {
             for q in 1..=2 {
                 let m = |x: &SVector<f64, 2>| mu(&circle, x, q);
                 let g = |x: &SVector<f64, 2>| circle.v_q(x, q) - circle.v_q(x, 3 - q);
-                let h = s.adversarial(&d, &p, &g);
+                let h = s.adversarial(d, &p, &g);
                 let r = d.radius(0.2);
-                let brute = (0..=2000).map(|k| m(&d.apply(&p, &[r * (2.0 * k as f64 / 2000.0 - 1.0), 0.0, 0.0]))).fold(f64::MIN, f64::max);
-                assert!(m(&d.apply(&p, &h.logic)) >= brute - 1e-3, "p = {p:?}, q = {q}");
+                let brute = (0..=2000).map(|k| m(&d.displaced(&p, &[r * (2.0 * k as f64 / 2000.0 - 1.0), 0.0, 0.0]))).fold(f64::MIN, f64::max);
+                assert!(m(&d.displaced(&p, &h.logic)) >= brute - 1e-3, "p = {p:?}, q = {q}");
             }
         }
         let sphere = SphereFamily { target: Vector3::z(), perp: Vector3::y() };
-        let d = Displacement::Sphere;
-        for p in points::<3>(&d, 40, &mut rng) {
+        let d = &*displacement(Space::Sphere);
+        for p in points::<3>(Space::Sphere, 40, &mut rng) {
             let m = |x: &SVector<f64, 3>| mu(&sphere, x, 1);
             let g = |x: &SVector<f64, 3>| sphere.v_q(x, 1) - sphere.v_q(x, 2);
-            let h = s.adversarial(&d, &p, &g);
+            let h = s.adversarial(d, &p, &g);
             // The rotations about axes ⊥ p move p; brute force over that disk, 80 x 80.
             let e1 = if p.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
             let e1 = (e1 - p * p.dot(&e1)).normalize();
@@ -602,11 +357,11 @@ mod tests {
                     let (a, b) = (r * (2.0 * i as f64 / 80.0 - 1.0), r * (2.0 * j as f64 / 80.0 - 1.0));
                     if a.hypot(b) <= r {
                         let w = e1 * a + e2 * b;
-                        brute = brute.max(m(&d.apply(&p, &[w[0], w[1], w[2]])));
+                        brute = brute.max(m(&d.displaced(&p, &[w[0], w[1], w[2]])));
                     }
                 }
             }
-            assert!(m(&d.apply(&p, &h.logic)) >= brute - 1e-3, "p = {p:?}: {} vs {brute}", m(&d.apply(&p, &h.logic)));
+            assert!(m(&d.displaced(&p, &h.logic)) >= brute - 1e-3, "p = {p:?}: {} vs {brute}", m(&d.displaced(&p, &h.logic)));
         }
     }
 
@@ -614,14 +369,14 @@ mod tests {
     /// asking, different for another seed or interval.
     #[test]
     fn uniform_draws_depend_on_seed_and_interval_only() {
-        let d = Displacement::Sphere;
+        let d = &SphereRotation as &dyn Displacement;
         let s = settings(NoiseKind::Uniform, 0.1);
-        let forward: Vec<Held> = (0..50).map(|k| s.uniform(&d, k)).collect();
-        let backward: Vec<Held> = (0..50).rev().map(|k| s.uniform(&d, k)).collect();
+        let forward: Vec<Held> = (0..50).map(|k| s.uniform(d, k)).collect();
+        let backward: Vec<Held> = (0..50).rev().map(|k| s.uniform(d, k)).collect();
         assert!(forward.iter().eq(backward.iter().rev()));
         assert_ne!(forward[0], forward[1]);
         let other = NoiseSettings { seed: 8, ..s.clone() };
-        assert_ne!(other.uniform(&d, 0), forward[0]);
+        assert_ne!(other.uniform(d, 0), forward[0]);
         // Interval boundaries: t = k hold belongs to interval k.
         assert_eq!(s.interval(0.0), 0);
         assert_eq!(s.interval(0.019999), 0);
@@ -645,19 +400,19 @@ mod tests {
                 x[1] = 0.0;
             }
             let rodrigues = x * a.cos() + k.cross(&x) * a.sin() + k * (k.dot(&x) * (1.0 - a.cos()));
-            let lanes = sphere_lanes(&Displacement::Sphere.lane_map(&w).unwrap(), &[x[0], x[1], x[2]]);
+            let lanes = sphere_lanes(&SphereRotation.lane_map(&w).unwrap(), &[x[0], x[1], x[2]]);
             assert_eq!(bits(&lanes), bits(rodrigues.as_slice()), "S2, w = {w:?}");
             let r = nalgebra::Matrix3::from_row_slice(&sampler::rotation(&mut rng));
             let p = vec(&r);
             let kx = hat(&k);
             let e = nalgebra::Matrix3::identity() + kx * a.sin() + kx * kx * (1.0 - a.cos());
             let product = vec(&(unvec(&p) * e));
-            let lanes = body_lanes(&Displacement::Body.lane_map(&w).unwrap(), &p.data.0[0]);
+            let lanes = body_lanes(&BodyRotation.lane_map(&w).unwrap(), &p.data.0[0]);
             assert_eq!(bits(&lanes), bits(product.as_slice()), "SO(3), w = {w:?}");
         }
         let p = [-0.0, 1.0, 0.0];
-        assert_eq!(bits(&sphere_lanes(&Displacement::Sphere.lane_map(&[0.0; 3]).unwrap(), &p)), bits(&p));
-        assert_eq!(Displacement::Sphere.lane_map(&[0.0; 3]), Some(UNMOVED));
-        assert!(Displacement::Circles(2).lane_map(&[0.1; 3]).is_none());
+        assert_eq!(bits(&sphere_lanes(&SphereRotation.lane_map(&[0.0; 3]).unwrap(), &p)), bits(&p));
+        assert_eq!(SphereRotation.lane_map(&[0.0; 3]), Some(UNMOVED));
+        assert!(TorusRotations(2).lane_map(&[0.1; 3]).is_none());
     }
 }

@@ -15,9 +15,12 @@ use crate::math::hybrid::{Priority, SolverOptions};
 use crate::example::scene::{PaperLayout, PaperView, Scene, square_window};
 use crate::simulation::{RunOutput, RunSettings, Runnable};
 
-/// The longest scenario name: its outputs' names (the longest, a Monte Carlo shard's temporary
-/// file `.NAME.monte-carlo.shard-K-of-N.json.tmp-PID-K`, adds at most 105 characters) must stay
-/// within the 255 bytes of a file name.
+/// The longest scenario name: its outputs' names must stay within the 255 bytes of a file name.
+/// The longest, a Monte Carlo shard's temporary file
+/// `.NAME.monte-carlo.shard-K-of-N.json.synseek-tmp.HOST-NS.PID.K`, adds at most 122: K and N
+/// of at most 8 digits (a study has at most 10^7 runs), HOST at most
+/// 24 characters, NS (a 32-bit inode) 10 digits, PID (Linux's `pid_max` is at most 2^22) 7, K a
+/// `u64`'s 20.
 pub const MAX_NAME: usize = 128;
 
 /// A scenario ready to run.
@@ -92,7 +95,7 @@ impl Prepared {
             let (x0, x1, y0, y1) = square_window(self.scene().points().chain([start]), 1.6, 1.0);
             level_sets = self.level_sets((x0, x1), (y0, y1), 120).into_iter().map(|l| l.into_iter().map(|(x, y)| [x as f32, y as f32, 0.0]).collect()).collect();
         }
-        PaperView { layout, level_sets, initial: self.example.initial_state(), target_shown: self.example.display(&target), target }
+        PaperView { layout, level_sets, initial: self.example.initial_state(), target_shown: self.example.display(&target), target, space: self.shape.manifold.to_string() }
     }
 
     /// The level sets of V_{q(0)} over [x0, x1] × [y0, y1] in the plane, sampled `n` × `n`, as
@@ -103,27 +106,6 @@ impl Prepared {
             self.example.potential_grid(self.config.q0, xs, ys).unwrap_or_else(|| vec![f64::NAN; xs.len() * ys.len()])
         });
         grid.levels(12, 0.6).into_iter().flat_map(|level| crate::math::level_sets::polylines(&grid.level_set(level))).collect()
-    }
-
-    /// How this scenario's recordings are identified and laid out (with the "as in the paper" tab):
-    /// an application id per scenario and set of controllers (a viewer lays out every recording
-    /// of one application with the latest layout it received, and the layout is one view per
-    /// controller), a recording id from the seed and the whole scenario's [`Self::fingerprint`],
-    /// and a name.
-    pub fn record_options(&self) -> crate::io::record::RecordOptions {
-        crate::io::record::RecordOptions { paper: Some(self.paper_view()), ..self.stream_options() }
-    }
-
-    /// [`Self::record_options`] without the "as in the paper" tab (a live stream's).
-    pub fn stream_options(&self) -> crate::io::record::RecordOptions {
-        let laws: Vec<&str> = self.config.controllers.iter().map(|l| l.name()).collect();
-        crate::io::record::RecordOptions {
-            application_id: format!("synseek {} [{}]", self.name(), laws.join(" ")),
-            seed: self.config.seed,
-            fingerprint: Some(self.fingerprint()),
-            name: Some(format!("{} seed {}", self.name(), self.config.seed)),
-            paper: None,
-        }
     }
 
     /// 16 hexadecimal digits of a digest (FNV-1a, 64 bits) of the whole scenario as checked: the
@@ -138,11 +120,11 @@ impl Prepared {
 
 /// Checks a parsed scenario and builds it: the example's own checks (its registered builder),
 /// then the checks every example shares.
-pub fn prepare(source: Source) -> Result<Prepared, InputError> {
+pub fn prepare(mut source: Source) -> Result<Prepared, InputError> {
     let c = &source.config;
     let ck = Checker { origin: &source.origin };
     if c.name.len() > MAX_NAME {
-        return refuse(&source.origin, "name", format!("has {} characters; at most {MAX_NAME} are allowed, because the outputs' file names add up to {} more (e.g. `.NAME.monte-carlo.shard-K-of-N.json.tmp-PID-K`) and file systems allow 255", c.name.len(), 255 - MAX_NAME));
+        return refuse(&source.origin, "name", format!("has {} characters; at most {MAX_NAME} are allowed, because the outputs' file names add up to {} more (e.g. `.NAME.monte-carlo.shard-K-of-N.json.synseek-tmp.HOST-NS.PID.K`) and file systems allow 255", c.name.len(), 255 - MAX_NAME));
     }
     if c.name.is_empty() || !c.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_') {
         return refuse(&source.origin, "name", format!("must be a non-empty file name of ASCII letters and digits, '-' and '_' (no accents, spaces or other characters), got {:?}", c.name));
@@ -152,6 +134,12 @@ pub fn prepare(source: Source) -> Result<Prepared, InputError> {
         // `Built::new` knows the example, not the file.
         if e.context == "example" { InputError::new(format!("{}: example", source.origin), e.message) } else { e }
     })?;
+    // Absent periods are the defaults' 1, 2, ..., one per oscillator: known only now, from the
+    // example's inputs. (The checked scenario, and so its fingerprint, holds them.)
+    if source.config.periods.is_empty() {
+        source.config.periods = crate::simulation::defaults::periods(shape.oscillators);
+    }
+    let c = &source.config;
     let schedule = validate_common(c, &source.origin, &shape)?;
     let eta0 = c.eta0.clone().unwrap_or_else(|| vec![[1.0, 0.0]; c.periods.len()]);
     let oscillators: Vec<Oscillator> = c

@@ -1,42 +1,56 @@
-//! The scenario file: one TOML document per scenario with the paper's names spelled out. The
-//! defaults of the built-in scenarios live in `assets/scenarios/*.toml` and are embedded in the
-//! binary; `--config FILE` replaces them and `--set key=value` overrides single values.
+//! The scenario file: one TOML document per scenario with the paper's names spelled out. A file
+//! states only what differs from [`crate::simulation::defaults`]; the built-in scenarios live in
+//! `assets/scenarios/*.toml` and are embedded in the binary; `--config FILE` replaces them and
+//! `--set key=value` overrides single values.
 
 use serde::{Deserialize, Serialize};
 
 use crate::math::controller::Law;
+use crate::simulation::defaults;
 
-/// Everything a scenario file may say. Unknown keys are refused.
+/// Everything a scenario file may say. Unknown keys are refused; only `name` and `example` are
+/// required, every other key has the default of [`crate::simulation::defaults`] (the builder's).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioConfig {
     /// Short name, also the recording's file name.
     pub name: String,
     /// One line shown by `synseek list`.
+    #[serde(default)]
     pub description: String,
     /// The example it instantiates: a registered name (`circle`, `sphere`, `so3`, `holonomic`,
     /// `nonholonomic`; see `scenario::registry`).
     pub example: String,
-    /// Controllers run side by side, in this order.
+    /// Controllers run side by side, in this order (default: hybrid and nonhybrid).
+    #[serde(default = "default_controllers")]
     pub controllers: Vec<Law>,
     /// γ of (11), the gain of the averaged flow.
+    #[serde(default = "default_gamma")]
     pub gamma: f64,
     /// κ of (11), the dither phase gain.
+    #[serde(default = "default_kappa")]
     pub kappa: f64,
     /// ε of (11): the oscillators' periods are T_i ε².
+    #[serde(default = "default_epsilon")]
     pub epsilon: f64,
     /// δ of (19): jump when μ >= δ.
+    #[serde(default = "default_delta")]
     pub delta: f64,
-    /// The oscillator periods T_i (distinct, positive).
+    /// The oscillator periods T_i (distinct, positive); empty or absent: 1, 2, ..., one per
+    /// oscillator the example's inputs use.
+    #[serde(default)]
     pub periods: Vec<f64>,
     /// η_i(0) on S1, one per oscillator (default (1, 0)).
     #[serde(default)]
     pub eta0: Option<Vec<[f64; 2]>>,
     /// χ1 of (14)-(15a): at most χ1 switches per second (plus one).
+    #[serde(default = "default_chi_1")]
     pub chi_1: f64,
     /// χ2 of (14)-(15b): the long-run fraction of time θ may have a zero entry.
+    #[serde(default = "default_chi_2")]
     pub chi_2: f64,
     /// T_0 of (14)-(15b): the time budget with a zero entry.
+    #[serde(default = "default_t_0")]
     pub t_0: f64,
     /// θ(0) (default all ones).
     #[serde(default)]
@@ -45,19 +59,24 @@ pub struct ScenarioConfig {
     #[serde(default)]
     pub schedule: Option<Vec<Vec<f64>>>,
     /// Horizon (seconds).
+    #[serde(default = "default_t_end")]
     pub t_end: f64,
     /// Seed of the θ generator.
+    #[serde(default = "default_seed")]
     pub seed: u64,
     /// A run succeeds if its mean distance to the target over the last 10% of the horizon is at
     /// most this.
+    #[serde(default = "default_tolerance")]
     pub tolerance: f64,
     /// Initial logic mode q(0).
+    #[serde(default = "default_q0")]
     pub q0: usize,
     /// The example's own parameters (its initial state, target, family data, obstacle...), parsed
     /// by the example's builder into its own type (see `scenario::system_params`).
     #[serde(default)]
     pub system: toml::Table,
-    /// The adversarial pull towards p#.
+    /// The adversarial pull towards p# (default: none).
+    #[serde(default)]
     pub perturbation: PerturbationConfig,
     /// Measurement noise (`uncertainty::noise`); absent: none.
     #[serde(default)]
@@ -104,15 +123,90 @@ pub struct SolverConfig {
 impl Default for SolverConfig {
     fn default() -> Self {
         SolverConfig {
-            steps_per_period: 64.0,
-            smooth_step: 1e-3,
-            samples_per_second: 50.0,
+            steps_per_period: defaults::STEPS_PER_PERIOD,
+            smooth_step: defaults::SMOOTH_STEP,
+            samples_per_second: defaults::SAMPLES_PER_SECOND,
             j_max: 100_000,
             zeno_jumps: 100,
             zeno_window: 1e-6,
             priority: "jump".into(),
         }
     }
+}
+
+impl Default for PerturbationConfig {
+    fn default() -> Self {
+        PerturbationConfig { amplitude: 0.0, radius: defaults::PULL_RADIUS, toward: None }
+    }
+}
+
+/// A scenario of every default: a name and an example are all it still needs.
+impl Default for ScenarioConfig {
+    fn default() -> Self {
+        ScenarioConfig {
+            name: String::new(),
+            description: String::new(),
+            example: String::new(),
+            controllers: default_controllers(),
+            gamma: defaults::GAMMA,
+            kappa: defaults::KAPPA,
+            epsilon: defaults::EPSILON,
+            delta: defaults::DELTA,
+            periods: Vec::new(),
+            eta0: None,
+            chi_1: defaults::CHI_1,
+            chi_2: defaults::CHI_2,
+            t_0: defaults::T_0,
+            theta0: None,
+            schedule: None,
+            t_end: defaults::T_END,
+            seed: defaults::SEED,
+            tolerance: defaults::TOLERANCE,
+            q0: defaults::Q0,
+            system: toml::Table::new(),
+            perturbation: PerturbationConfig::default(),
+            noise: None,
+            solver: SolverConfig::default(),
+        }
+    }
+}
+
+// serde's defaults are functions; each is the constant of `defaults`.
+fn default_controllers() -> Vec<Law> {
+    vec![Law::Hybrid, Law::Nonhybrid]
+}
+fn default_gamma() -> f64 {
+    defaults::GAMMA
+}
+fn default_kappa() -> f64 {
+    defaults::KAPPA
+}
+fn default_epsilon() -> f64 {
+    defaults::EPSILON
+}
+fn default_delta() -> f64 {
+    defaults::DELTA
+}
+fn default_chi_1() -> f64 {
+    defaults::CHI_1
+}
+fn default_chi_2() -> f64 {
+    defaults::CHI_2
+}
+fn default_t_0() -> f64 {
+    defaults::T_0
+}
+fn default_t_end() -> f64 {
+    defaults::T_END
+}
+fn default_seed() -> u64 {
+    defaults::SEED
+}
+fn default_tolerance() -> f64 {
+    defaults::TOLERANCE
+}
+fn default_q0() -> usize {
+    defaults::Q0
 }
 
 impl ScenarioConfig {

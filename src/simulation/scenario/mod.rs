@@ -2,7 +2,7 @@
 //! the checks that refuse bad values before anything runs.
 
 mod build;
-mod builders;
+pub mod builders;
 mod config;
 mod overrides;
 mod registration;
@@ -185,11 +185,11 @@ fn field_at(doc: &str, offset: usize) -> Option<String> {
 /// [`Source::prepare`]:
 ///
 /// ```
-/// use synseek::controller::Law;
-/// use synseek::scenario::Registry;
+/// use synseek::math::controller::Law;
+/// use synseek::simulation::scenario::Registry;
 ///
 /// let scenario = Registry::builtin().scenario("circle").unwrap()
-///     .t_end(2.0).seed(3).epsilon(0.2).controllers(&[Law::Hybrid]).pull(0.0, 0.3)
+///     .t_end(2.0).seed(3).epsilon(0.2).controllers(&[Law::Hybrid]).perturbation(0.0, 0.3)
 ///     .prepare().unwrap();
 /// assert!(scenario.run(Law::Hybrid).trace.termination.is_normal());
 /// ```
@@ -240,7 +240,7 @@ impl Source {
         self
     }
     /// The adversarial pull: amplitude a (0 turns it off) and radius r.
-    pub fn pull(mut self, amplitude: f64, radius: f64) -> Self {
+    pub fn perturbation(mut self, amplitude: f64, radius: f64) -> Self {
         self.config.perturbation.amplitude = amplitude;
         self.config.perturbation.radius = radius;
         self

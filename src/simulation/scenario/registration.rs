@@ -9,6 +9,7 @@ use serde::de::DeserializeOwned;
 use super::{Checker, ScenarioConfig, Dimensions};
 use crate::error::InputError;
 use crate::example::StudyExample;
+use crate::math::lanes::model::LaneModel;
 use crate::math::plant::{MAX_INPUTS, Plant};
 use crate::simulation::{Runnable, Typed};
 use crate::math::synergy::PotentialFamily;
@@ -64,12 +65,38 @@ impl Built {
     where
         E: StudyExample<N> + std::fmt::Debug + Send + Sync + 'static,
     {
+        Self::erase(Typed::new(example), manifold)
+    }
+
+    /// [`Built::new`] for an example with a lane model: its studies step their runs in SIMD lanes
+    /// (`simulation::lanes`), with the same results.
+    pub fn with_lanes<const N: usize, E>(example: E, manifold: &'static str) -> Result<Built, InputError>
+    where
+        E: StudyExample<N> + LaneModel<N> + std::fmt::Debug + Send + Sync + 'static,
+    {
+        Self::erase(Typed::with_lanes(example), manifold)
+    }
+
+    fn erase<const N: usize, E>(typed: Typed<N, E>, manifold: &'static str) -> Result<Built, InputError>
+    where
+        E: StudyExample<N> + std::fmt::Debug + Send + Sync + 'static,
+    {
+        let example = &typed.example;
         let inputs = example.plant().inputs();
         if inputs > MAX_INPUTS {
             return Err(InputError::new(
                 "example",
                 format!("its plant on {manifold} has {inputs} inputs; synseek's law (11) drives at most {MAX_INPUTS} (MAX_INPUTS)"),
             ));
+        }
+        let displacement = example.displacement();
+        if let Some(d) = &displacement {
+            // The contract of `Displacement`, on the example's own start and target: a user's
+            // displacement that does not fit its space is refused here, not in a run.
+            let manifold_of = example.plant().manifold();
+            let off = |q: &nalgebra::SVector<f64, N>| crate::math::manifold::Manifold::distance_to(manifold_of, q);
+            crate::math::uncertainty::displacement::check(&**d, &[example.initial(), example.target()], &off)
+                .map_err(|why| InputError::new("example", format!("on {manifold}, {why} (Example::displacement)")))?;
         }
         let oscillators = crate::math::controller::oscillators_used(&example.es_inputs());
         let directions = example.plant().directions();
@@ -81,8 +108,9 @@ impl Built {
             delta_range: family.delta_range(),
             modes: family.modes(),
             manifold,
+            displaces: displacement.is_some(),
         };
-        Ok(Built { example: Arc::new(Typed::<N, E>(example)), shape })
+        Ok(Built { example: Arc::new(typed), shape })
     }
 
     /// The same, with direction `i` (0-based) held at its θ(0): the automaton never switches it

@@ -18,6 +18,9 @@ struct Inner {
     examples: Vec<Registration>,
     /// Every built-in scenario: (name, TOML text, example), in registration order.
     scenarios: Vec<(&'static str, &'static str, &'static str)>,
+    /// The program whose command line serves these systems (its binary's name; "synseek" by
+    /// default): what its messages, `--version` and REPORT.md's commands call it.
+    program: String,
 }
 
 static BUILTIN: LazyLock<Registry> = LazyLock::new(|| {
@@ -30,7 +33,7 @@ static BUILTIN: LazyLock<Registry> = LazyLock::new(|| {
 impl Registry {
     /// No examples, no scenarios: a program that registers only its own systems starts here.
     pub fn empty() -> Registry {
-        Registry(Arc::new(Inner { examples: Vec::new(), scenarios: Vec::new() }))
+        Registry(Arc::new(Inner { examples: Vec::new(), scenarios: Vec::new(), program: "synseek".into() }))
     }
 
     /// The paper's five examples and their ten scenarios (the figures' and the escapes').
@@ -45,7 +48,7 @@ impl Registry {
         if self.0.examples.iter().any(|r| r.name == registration.name) {
             return Err(InputError::new(who, "an example of this name is registered already"));
         }
-        let mut inner = Inner { examples: self.0.examples.clone(), scenarios: self.0.scenarios.clone() };
+        let mut inner = Inner { examples: self.0.examples.clone(), scenarios: self.0.scenarios.clone(), program: self.0.program.clone() };
         for (name, text) in &registration.scenarios {
             if inner.scenarios.iter().any(|(n, _, _)| n == name) || *name == "all" {
                 return Err(InputError::new(who, format!("its scenario `{name}` has the name of another scenario (or `all`)")));
@@ -67,6 +70,19 @@ impl Registry {
             }
         }
         Ok(registry)
+    }
+
+    /// The same systems, served by the program `program` (see [`Registry::program`]).
+    pub fn named(self, program: &str) -> Registry {
+        if self.0.program == program {
+            return self;
+        }
+        Registry(Arc::new(Inner { examples: self.0.examples.clone(), scenarios: self.0.scenarios.clone(), program: program.to_string() }))
+    }
+
+    /// The program's name in messages, `--version` and the commands REPORT.md shows.
+    pub fn program(&self) -> &str {
+        &self.0.program
     }
 
     /// The registered examples, in registration order.

@@ -152,15 +152,15 @@ mod tests {
             use crate::example::{Circle, Holonomic, Nonholonomic, RigidBody, Sphere2};
             use crate::simulation::Typed;
             let any = p.example.as_any();
-            if let Some(Typed(e)) = any.downcast_ref::<Typed<2, Circle>>() {
+            if let Some(e) = any.downcast_ref::<Typed<2, Circle>>().map(|t| &t.example) {
                 check(name, e, &p, &sphere_basis::<2>);
-            } else if let Some(Typed(e)) = any.downcast_ref::<Typed<3, Sphere2>>() {
+            } else if let Some(e) = any.downcast_ref::<Typed<3, Sphere2>>().map(|t| &t.example) {
                 check(name, e, &p, &sphere_basis::<3>);
-            } else if let Some(Typed(e)) = any.downcast_ref::<Typed<9, RigidBody>>() {
+            } else if let Some(e) = any.downcast_ref::<Typed<9, RigidBody>>().map(|t| &t.example) {
                 check(name, e, &p, &body_basis);
-            } else if let Some(Typed(e)) = any.downcast_ref::<Typed<3, Holonomic>>() {
+            } else if let Some(e) = any.downcast_ref::<Typed<3, Holonomic>>().map(|t| &t.example) {
                 check(name, e, &p, &cylinder_basis::<3>);
-            } else if let Some(Typed(e)) = any.downcast_ref::<Typed<5, Nonholonomic>>() {
+            } else if let Some(e) = any.downcast_ref::<Typed<5, Nonholonomic>>().map(|t| &t.example) {
                 check(name, e, &p, &cylinder_basis::<5>);
             } else {
                 panic!("{name}: an example this test does not know");

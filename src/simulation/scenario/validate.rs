@@ -22,10 +22,16 @@ pub struct Dimensions {
     pub modes: usize,
     /// The manifold's name, for messages.
     pub manifold: &'static str,
+    /// Whether the example displaces its points for measurement noise (`Example::displacement`):
+    /// without, `[noise]` is refused.
+    pub displaces: bool,
 }
 
 /// Checks the fields every example shares and returns the θ schedule (generated or given).
 pub fn validate_common(c: &ScenarioConfig, origin: &str, shape: &Dimensions) -> Result<Schedule, InputError> {
+    if c.noise.is_some() && !shape.displaces {
+        return refuse(origin, "noise", format!("example `{}` on {} gives no displacement for measurement noise (Example::displacement), so it takes no [noise] and no `sweep noise`", c.example, shape.manifold));
+    }
     let ck = Checker { origin };
     ck.positive("gamma", c.gamma)?;
     ck.positive("kappa", c.kappa)?;

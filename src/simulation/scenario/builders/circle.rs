@@ -31,5 +31,5 @@ fn build(c: &ScenarioConfig, ck: &Checker) -> Result<Built, InputError> {
     let params: Params = system_params(c, ck)?;
     let p0 = unit::<2>(ck, "system.p0", &params.p0)?;
     let target = unit::<2>(ck, "system.target", &params.target)?;
-    Built::new::<2, _>(Circle { family: CircleFamily { target }, p0 }, "the circle S1")
+    Built::with_lanes::<2, _>(Circle { family: CircleFamily { target }, p0 }, "the circle S1")
 }

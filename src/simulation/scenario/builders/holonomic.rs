@@ -23,5 +23,5 @@ fn build(c: &ScenarioConfig, ck: &Checker) -> Result<Built, InputError> {
     }
     let params: VehicleParams = system_params(c, ck)?;
     let v = vehicle(ck, &params)?;
-    Ok(Built::new::<3, _>(Holonomic::new(v), "R x S1 (the plane outside the obstacle's bounding ball)")?.holding(1))
+    Ok(Built::with_lanes::<3, _>(Holonomic::new(v), "R x S1 (the plane outside the obstacle's bounding ball)")?.holding(1))
 }

@@ -14,7 +14,7 @@ use super::validate::num;
 use super::{Checker, Registration};
 use crate::error::{InputError, refuse};
 use crate::example::Vehicle;
-use crate::math::manifold::{Manifold, Rotations, Sphere};
+use crate::math::manifold::{Manifold, SO3, UnitSphere};
 use crate::math::obstacle::Obstacle;
 use crate::math::obstacle::ShapeConfig;
 
@@ -29,16 +29,16 @@ pub fn unit<const N: usize>(ck: &Checker, field: &str, v: &[f64]) -> Result<SVec
     if p.norm() == 0.0 {
         return refuse(ck.origin, field, "is the origin, which is not on the unit sphere and has no nearest point on it; give a unit vector");
     }
-    ck.on_manifold(field, Manifold::<N>::distance_to(&Sphere, &p), "the unit sphere")?;
-    Ok(Manifold::<N>::retract(&Sphere, &p))
+    ck.on_manifold(field, Manifold::<N>::distance_to(&UnitSphere, &p), "the unit sphere")?;
+    Ok(Manifold::<N>::retract(&UnitSphere, &p))
 }
 
 /// A rotation given as 9 numbers, row by row, within 1e-6 of SO(3), then projected onto it.
 pub fn rotation(ck: &Checker, field: &str, v: &[f64]) -> Result<Matrix3<f64>, InputError> {
     let r = Matrix3::from_row_slice(&ck.vector(field, v, 9)?);
     let p = crate::math::manifold::rotation::vec(&r);
-    ck.on_manifold(field, Rotations.distance_to(&p), "SO(3) (R^T R = I, det R = 1)")?;
-    Ok(crate::math::manifold::rotation::unvec(&Rotations.retract(&p)))
+    ck.on_manifold(field, SO3.distance_to(&p), "SO(3) (R^T R = I, det R = 1)")?;
+    Ok(crate::math::manifold::rotation::unvec(&SO3.retract(&p)))
 }
 
 /// The vehicles' own keys of `[system]`: the obstacle, the vehicle's radius, the start and the

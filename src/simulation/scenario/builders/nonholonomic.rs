@@ -36,5 +36,5 @@ fn build(c: &ScenarioConfig, ck: &Checker) -> Result<Built, InputError> {
     let psi0 = params.psi0.unwrap_or_else(|| vec![1.0, 0.0]);
     let psi0 = unit::<2>(ck, "system.psi0", &psi0)?;
     let v = vehicle(ck, &VehicleParams { p0: params.p0, target: params.target, obstacle: params.obstacle, vehicle_radius: params.vehicle_radius })?;
-    Built::new::<5, _>(Nonholonomic::new(v, psi0, c.epsilon), "R x S1 x S1 (position outside the obstacle's bounding ball, heading)")
+    Built::with_lanes::<5, _>(Nonholonomic::new(v, psi0, c.epsilon), "R x S1 x S1 (position outside the obstacle's bounding ball, heading)")
 }

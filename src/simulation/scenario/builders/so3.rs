@@ -42,5 +42,5 @@ fn build(c: &ScenarioConfig, ck: &Checker) -> Result<Built, InputError> {
         return refuse(ck.origin, "system.weights", format!("w~ must have positive entries, got {w:?}"));
     }
     let family = RotationFamily::from_weights(Vector3::from_column_slice(&w));
-    Built::new::<9, _>(RigidBody { family, r0 }, "SO(3)")
+    Built::with_lanes::<9, _>(RigidBody { family, r0 }, "SO(3)")
 }

@@ -39,5 +39,5 @@ fn build(c: &ScenarioConfig, ck: &Checker) -> Result<Built, InputError> {
     if perp.dot(&target).abs() > 1e-6 {
         return refuse(ck.origin, "system.target_perp", format!("must be orthogonal to the target; <p*_perp, p*> = {:.3e}", perp.dot(&target)));
     }
-    Built::new::<3, _>(Sphere2 { family: SphereFamily { target, perp }, p0 }, "the sphere S2")
+    Built::with_lanes::<3, _>(Sphere2 { family: SphereFamily { target, perp }, p0 }, "S2")
 }
