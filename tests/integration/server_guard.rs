@@ -81,7 +81,9 @@ fn slow_and_oversized_clients_hold_nobody_up() {
     let mut rest = Vec::new();
     let _ = silent.read_to_end(&mut rest);
     let pid = server.child.as_ref().unwrap().id();
-    let rss = || std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap().lines().find_map(|l| l.strip_prefix("VmRSS:").map(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().unwrap())).unwrap();
+    let rss = || {
+        std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap().lines().find_map(|l| l.strip_prefix("VmRSS:").map(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().unwrap())).unwrap()
+    };
     let before = rss();
     // Header lines of 100 MB: refused at the limit, not kept.
     for _ in 0..4 {
@@ -351,7 +353,9 @@ fn threads_and_mappings_stay_flat_over_five_thousand_runs() {
     let pid = server.child.as_ref().unwrap().id();
     let threads = || std::fs::read_dir(format!("/proc/{pid}/task")).unwrap().count();
     let maps = || std::fs::read_to_string(format!("/proc/{pid}/maps")).unwrap().lines().count();
-    let rss = || std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap().lines().find_map(|l| l.strip_prefix("VmRSS:").map(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().unwrap())).unwrap();
+    let rss = || {
+        std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap().lines().find_map(|l| l.strip_prefix("VmRSS:").map(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().unwrap())).unwrap()
+    };
     let body = json!({"scenario": "circle", "t_end": 0.05, "controllers": ["hybrid"]}).to_string();
     let mut samples = Vec::new();
     for k in 0..RUNS {
@@ -378,7 +382,11 @@ fn threads_and_mappings_stay_flat_over_five_thousand_runs() {
     let ((t0, m0, r0), (t1, m1, r1)) = (samples[0], samples[1]);
     eprintln!("after 500 runs: {t0} threads, {m0} mappings, {r0} kB; after {RUNS}: {t1} threads, {m1} mappings, {r1} kB");
     assert!(t1 <= t0 + 2, "threads grow with the runs: {t0} then {t1}");
-    assert!(m1 <= m0 + m0 / 20, "memory mappings grow with the runs: {m0} then {m1}");
+    // The leak this guards against left about 16 mappings per run (72,000 over these 4,500). The
+    // allowance is glibc's: its malloc opens arenas (up to 8 per core, a mapping or two each) as
+    // threads first allocate, which added 8 mappings in one run of this test and none in another.
+    let arenas = 2 * 8 * std::thread::available_parallelism().map_or(2, |n| n.get());
+    assert!(m1 <= m0 + arenas, "memory mappings grow with the runs: {m0} then {m1} (allowance {arenas} for malloc's arenas)");
     assert!(r1 <= r0 + 128 * 1024, "memory grows with the runs beyond the stream's budget: {r0} kB then {r1} kB");
     let (_, list) = server.json("GET", "/api/runs?limit=1", None);
     assert_eq!(list["total"].as_u64(), Some(RUNS as u64));
