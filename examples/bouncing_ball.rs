@@ -5,9 +5,9 @@
 //!
 //! cargo run --release --example bouncing_ball [-- OUT.rrd]
 
-use synseek::nalgebra::Vector2;
 use synseek::math::hybrid::test_models::TextbookBall;
 use synseek::math::hybrid::{HybridArc, HybridSystem, SolverOptions, State, Termination, simulate};
+use synseek::nalgebra::Vector2;
 
 struct Ball {
     gravity: f64,

@@ -13,14 +13,14 @@
 
 use std::f64::consts::PI;
 
-use synseek::nalgebra::{RealField, SVector, Vector2};
-use synseek::math::controller::Law;
-use synseek::example::{CirclePlant, Example};
-use synseek::math::manifold::UnitSphere;
-use synseek::io::record::{RecordOptions, write_recording};
 use synseek::example::scene::{Scene, SceneDim, SceneItem};
-use synseek::simulation::{RunSettings, run};
+use synseek::example::{CirclePlant, Example};
+use synseek::io::record::{RecordOptions, write_recording};
+use synseek::math::controller::Law;
+use synseek::math::manifold::UnitSphere;
 use synseek::math::synergy::{PotentialFamily, verify};
+use synseek::nalgebra::{RealField, SVector, Vector2};
+use synseek::simulation::{RunSettings, run};
 
 /// {V_1, V_2}: W tilted by ±k along p*⊥.
 #[derive(Clone, Copy)]
@@ -35,7 +35,12 @@ impl Tilted {
     /// The family with Δ* found from 90 starts around the circle.
     fn new(target: Vector2<f64>, k: f64) -> (Self, verify::SynergyGap<2>) {
         let mut f = Tilted { target, k, gap: 0.0 };
-        let starts: Vec<Vector2<f64>> = (0..90).map(|i| { let a = 0.01 + 2.0 * PI * i as f64 / 90.0; Vector2::new(a.cos(), a.sin()) }).collect();
+        let starts: Vec<Vector2<f64>> = (0..90)
+            .map(|i| {
+                let a = 0.01 + 2.0 * PI * i as f64 / 90.0;
+                Vector2::new(a.cos(), a.sin())
+            })
+            .collect();
         let gap = verify::synergy_gap_on(&f, &UnitSphere, &target, &starts);
         f.gap = gap.delta_star;
         (f, gap)
@@ -57,7 +62,6 @@ impl PotentialFamily<2> for Tilted {
         (0.0, self.gap)
     }
 }
-
 
 struct TiltedCircle {
     family: Tilted,
@@ -85,7 +89,12 @@ impl Example<2> for TiltedCircle {
         [p[0] as f32, p[1] as f32, 0.0]
     }
     fn scene(&self) -> Scene {
-        let circle = (0..=256).map(|k| { let a = 2.0 * PI * k as f64 / 256.0; [a.cos() as f32, a.sin() as f32, 0.0] }).collect();
+        let circle = (0..=256)
+            .map(|k| {
+                let a = 2.0 * PI * k as f64 / 256.0;
+                [a.cos() as f32, a.sin() as f32, 0.0]
+            })
+            .collect();
         let (t, b) = (self.display(&self.target()), self.display(&self.bad_point()));
         Scene {
             dim: SceneDim::Two,

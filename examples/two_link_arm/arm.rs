@@ -22,15 +22,15 @@ use std::f64::consts::PI;
 
 use serde::Deserialize;
 use synseek::error::InputError;
+use synseek::example::scene::{Projection, Scene, SceneDim, SceneItem};
 use synseek::example::{Example, Initial, StudyExample, TrackingMetric};
 use synseek::math::manifold::{Product, UnitSphere};
-use synseek::nalgebra::{SVector, Vector2, Vector4};
 use synseek::math::plant::Plant;
-use synseek::simulation::scenario::{Built, Checker, Registration, Registry, ScenarioConfig, system_params};
-use synseek::example::scene::{Projection, Scene, SceneDim, SceneItem};
 use synseek::math::synergy::{CircleFamily, ProductFamily};
 use synseek::math::uncertainty::Rng;
 use synseek::math::uncertainty::displacement::{Displacement, TorusRotations};
+use synseek::nalgebra::{SVector, Vector2, Vector4};
+use synseek::simulation::scenario::{Built, Checker, Registration, Registry, ScenarioConfig, system_params};
 
 /// Link lengths (m).
 const L1: f64 = 1.0;
@@ -119,14 +119,27 @@ impl Example<4> for Arm {
         [e[0], e[1], 0.0]
     }
     fn scene(&self) -> Scene {
-        let ring = |r: f64| (0..=128).map(|k| { let a = 2.0 * PI * k as f64 / 128.0; [(r * a.cos()) as f32, (r * a.sin()) as f32, 0.0] }).collect();
+        let ring = |r: f64| {
+            (0..=128)
+                .map(|k| {
+                    let a = 2.0 * PI * k as f64 / 128.0;
+                    [(r * a.cos()) as f32, (r * a.sin()) as f32, 0.0]
+                })
+                .collect()
+        };
         let arm = |a1: f64, a2: f64| links(pose(a1, a2).as_slice()).iter().map(|p| [p[0], p[1], 0.0]).collect();
         let (x0, y0, s) = (CHART_ORIGIN[0] as f32, CHART_ORIGIN[1] as f32, CHART_SIDE as f32);
         let mut items = vec![
             SceneItem::Curve { name: "reach".into(), points: ring(L1 + L2), color: [140, 140, 140, 255], width: 0.01, dashed: true },
             SceneItem::Curve { name: "target_pose".into(), points: arm(0.0, 0.0), color: [255, 200, 0, 255], width: 0.02, dashed: false },
             SceneItem::Curve { name: "bad_pose".into(), points: arm(PI, PI), color: [60, 60, 60, 255], width: 0.02, dashed: true },
-            SceneItem::Curve { name: "chart".into(), points: vec![[x0, y0, 0.0], [x0 + s, y0, 0.0], [x0 + s, y0 + s, 0.0], [x0, y0 + s, 0.0], [x0, y0, 0.0]], color: [140, 140, 140, 255], width: 0.01, dashed: false },
+            SceneItem::Curve {
+                name: "chart".into(),
+                points: vec![[x0, y0, 0.0], [x0 + s, y0, 0.0], [x0 + s, y0 + s, 0.0], [x0, y0 + s, 0.0], [x0, y0, 0.0]],
+                color: [140, 140, 140, 255],
+                width: 0.01,
+                dashed: false,
+            },
             SceneItem::Marker { name: "chart_target".into(), position: chart((0.0, 0.0)), color: [255, 200, 0, 255], radius: 0.06, label: "a* = (0, 0)".into() },
         ];
         for (name, a, label) in [("chart_bad_pi_0", (PI, 0.0), "(π, 0)"), ("chart_bad_0_pi", (0.0, PI), "(0, π)"), ("chart_bad_pi_pi", (PI, PI), "(π, π) start")] {

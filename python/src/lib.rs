@@ -16,14 +16,19 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use synseek::error::{InputError, one_line};
-use synseek::simulation::scenario::{Registry, Selection};
-use synseek::simulation::interrupt::Interrupted;
 use synseek::app::sweep::monte_carlo::Shard;
+use synseek::error::{InputError, one_line};
+use synseek::simulation::interrupt::Interrupted;
+use synseek::simulation::scenario::{Registry, Selection};
 
 use stream::ArrowStream;
 
-pyo3::create_exception!(_synseek, ScenarioError, PyValueError, "Bad input: a scenario, a field, a value out of its range. The message names the file, the field and what is allowed, as the command line's does.");
+pyo3::create_exception!(
+    _synseek,
+    ScenarioError,
+    PyValueError,
+    "Bad input: a scenario, a field, a value out of its range. The message names the file, the field and what is allowed, as the command line's does."
+);
 
 /// A failure as Python sees it: bad input is a `ScenarioError` (a `ValueError`), an interrupted
 /// study a `KeyboardInterrupt`, anything else a `RuntimeError`; the message is the command line's
@@ -70,7 +75,17 @@ fn scenarios_json() -> PyResult<String> {
 #[pyfunction]
 #[pyo3(signature = (scenario = None, *, config = None, config_text = None, set = Vec::new(), seed = None, t_end = None, controllers = None, record = None))]
 #[allow(clippy::too_many_arguments)]
-fn run(py: Python<'_>, scenario: Option<String>, config: Option<String>, config_text: Option<String>, set: Vec<String>, seed: Option<u64>, t_end: Option<f64>, controllers: Option<Vec<String>>, record: Option<PathBuf>) -> PyResult<(String, Vec<(String, ArrowStream)>)> {
+fn run(
+    py: Python<'_>,
+    scenario: Option<String>,
+    config: Option<String>,
+    config_text: Option<String>,
+    set: Vec<String>,
+    seed: Option<u64>,
+    t_end: Option<f64>,
+    controllers: Option<Vec<String>>,
+    record: Option<PathBuf>,
+) -> PyResult<(String, Vec<(String, ArrowStream)>)> {
     let selection = selection(scenario, config, config_text, set, seed, t_end, controllers);
     detached::run(py, None, move |stop| run_arcs(&stopping(&selection, stop), record.as_deref()))?.map_err(py_err)
 }
@@ -80,7 +95,10 @@ fn run_arcs(selection: &Selection, record: Option<&std::path::Path>) -> anyhow::
     let done = synseek::app::run::run_in_memory(selection, record)?;
     let p = &done.prepared;
     let traces: Vec<_> = done.traces.iter().collect();
-    let arcs = synseek::io::export::arcs_of_runs(p.name(), p.config.seed, &synseek::io::record::RecordOptions::stream_of(&p).recording_id(p.name()), &traces).into_iter().map(|a| (a.controller.clone(), ArrowStream::new(synseek::io::export::arrow::arc_batch(a)))).collect();
+    let arcs = synseek::io::export::arcs_of_runs(p.name(), p.config.seed, &synseek::io::record::RecordOptions::stream_of(&p).recording_id(p.name()), &traces)
+        .into_iter()
+        .map(|a| (a.controller.clone(), ArrowStream::new(synseek::io::export::arrow::arc_batch(a))))
+        .collect();
     Ok((json(&done.summary), arcs))
 }
 
@@ -107,7 +125,19 @@ fn library_run_seconds(py: Python<'_>, scenario: String, repeats: usize) -> PyRe
 #[pyfunction]
 #[pyo3(signature = (scenario, runs, *, config = None, config_text = None, set = Vec::new(), seed = None, t_end = None, controllers = None, threads = None, progress = None))]
 #[allow(clippy::too_many_arguments)]
-fn monte_carlo(py: Python<'_>, scenario: Option<String>, runs: usize, config: Option<String>, config_text: Option<String>, set: Vec<String>, seed: Option<u64>, t_end: Option<f64>, controllers: Option<Vec<String>>, threads: Option<usize>, progress: Option<Bound<'_, PyAny>>) -> PyResult<(String, ArrowStream)> {
+fn monte_carlo(
+    py: Python<'_>,
+    scenario: Option<String>,
+    runs: usize,
+    config: Option<String>,
+    config_text: Option<String>,
+    set: Vec<String>,
+    seed: Option<u64>,
+    t_end: Option<f64>,
+    controllers: Option<Vec<String>>,
+    threads: Option<usize>,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<(String, ArrowStream)> {
     let selection = selection(scenario, config, config_text, set, seed, t_end, controllers);
     let done = AtomicUsize::new(0);
     let counter = &done;
@@ -127,7 +157,17 @@ fn monte_carlo(py: Python<'_>, scenario: Option<String>, runs: usize, config: Op
 #[pyfunction]
 #[pyo3(signature = (scenario, factors, *, config = None, config_text = None, set = Vec::new(), seed = None, t_end = None, progress = None))]
 #[allow(clippy::too_many_arguments)]
-fn sweep_eps(py: Python<'_>, scenario: Option<String>, factors: Vec<f64>, config: Option<String>, config_text: Option<String>, set: Vec<String>, seed: Option<u64>, t_end: Option<f64>, progress: Option<Bound<'_, PyAny>>) -> PyResult<(String, ArrowStream)> {
+fn sweep_eps(
+    py: Python<'_>,
+    scenario: Option<String>,
+    factors: Vec<f64>,
+    config: Option<String>,
+    config_text: Option<String>,
+    set: Vec<String>,
+    seed: Option<u64>,
+    t_end: Option<f64>,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<(String, ArrowStream)> {
     let selection = selection(scenario, config, config_text, set, seed, t_end, None);
     let done = AtomicUsize::new(0);
     let counter = &done;
@@ -150,7 +190,21 @@ fn sweep_eps(py: Python<'_>, scenario: Option<String>, factors: Vec<f64>, config
 #[pyfunction]
 #[pyo3(signature = (scenario, *, levels, deltas, runs, kind = "uniform".to_string(), hold = None, config = None, config_text = None, set = Vec::new(), seed = None, t_end = None, progress = None))]
 #[allow(clippy::too_many_arguments)]
-fn sweep_noise(py: Python<'_>, scenario: Option<String>, levels: Vec<f64>, deltas: Vec<f64>, runs: usize, kind: String, hold: Option<f64>, config: Option<String>, config_text: Option<String>, set: Vec<String>, seed: Option<u64>, t_end: Option<f64>, progress: Option<Bound<'_, PyAny>>) -> PyResult<(String, ArrowStream, ArrowStream)> {
+fn sweep_noise(
+    py: Python<'_>,
+    scenario: Option<String>,
+    levels: Vec<f64>,
+    deltas: Vec<f64>,
+    runs: usize,
+    kind: String,
+    hold: Option<f64>,
+    config: Option<String>,
+    config_text: Option<String>,
+    set: Vec<String>,
+    seed: Option<u64>,
+    t_end: Option<f64>,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<(String, ArrowStream, ArrowStream)> {
     let selection = selection(scenario, config, config_text, set, seed, t_end, None);
     let done = AtomicUsize::new(0);
     let counter = &done;

@@ -20,12 +20,12 @@ use std::time::Instant;
 
 use anyhow::Result;
 
-use crate::math::controller::Law;
 use crate::app::run::RunRequest;
-use crate::simulation::scenario::{self, Prepared, Selection};
+use crate::app::sweep::monte_carlo::{Shard, monte_carlo_in};
+use crate::math::controller::Law;
 use crate::simulation::lanes::LaneChoice;
 use crate::simulation::reference::{Overhead, fastest};
-use crate::app::sweep::monte_carlo::{Shard, monte_carlo_in};
+use crate::simulation::scenario::{self, Prepared, Selection};
 
 /// The eps-sweep's factors in the benchmark: `sweep eps`'s default, 1 to 1/8.
 const EPS_FACTORS: [f64; 4] = [1.0, 0.5, 0.25, 0.125];
@@ -74,7 +74,9 @@ fn stop_if_asked() -> Result<()> {
 fn growth(repeats: usize, dir: &std::path::Path) -> Result<String> {
     let repeats = repeats.min(3);
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
-    let mut md = String::from("\nHow cost grows (the fastest of each; ratio = measured / (the first row's time × the work's factor)):\n\n| what | work | factor | seconds | ratio to proportional |\n|---|---|---|---|---|\n");
+    let mut md = String::from(
+        "\nHow cost grows (the fastest of each; ratio = measured / (the first row's time × the work's factor)):\n\n| what | work | factor | seconds | ratio to proportional |\n|---|---|---|---|---|\n",
+    );
     let mut rows = |what: &str, work: &str, factor: f64, secs: f64, base: &mut Option<f64>| {
         let b = *base.get_or_insert(secs / factor);
         md += &format!("| {what} | {work} | {factor} | {secs:.3} | {:.2} |\n", secs / (b * factor));
@@ -117,7 +119,10 @@ fn growth(repeats: usize, dir: &std::path::Path) -> Result<String> {
 /// Runs the benchmarks; returns the Markdown the README's "Performance" section shows.
 pub fn bench(repeats: usize) -> Result<String> {
     let mut md = String::new();
-    let machine = std::fs::read_to_string("/proc/cpuinfo").ok().and_then(|c| c.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())).unwrap_or_else(|| "unknown CPU".into());
+    let machine = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|c| c.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
+        .unwrap_or_else(|| "unknown CPU".into());
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     md += &format!("Measured by `synseek bench --readme README.md` (release build, {cores} cores, {machine}); each figure is the fastest of {repeats} runs.\n\n");
 
@@ -155,7 +160,12 @@ pub fn bench(repeats: usize) -> Result<String> {
     }
     let median = |xs: &[f64]| crate::app::sweep::stats::quantile(xs, 0.5).unwrap_or(f64::NAN);
     let (with, without) = (median(&with), median(&without));
-    md += &format!("\nRecording overhead: `run all` in-process with recordings {:.1} ms, with `--no-record` {:.1} ms (medians of five): ratio {:.2} (goal <= 1.25).\n", with * 1e3, without * 1e3, with / without);
+    md += &format!(
+        "\nRecording overhead: `run all` in-process with recordings {:.1} ms, with `--no-record` {:.1} ms (medians of five): ratio {:.2} (goal <= 1.25).\n",
+        with * 1e3,
+        without * 1e3,
+        with / without
+    );
     md += &recording_costs(repeats, &dir)?;
 
     let (child_secs, peak_kb) = child(&["run", "all", "--out", &dir.to_string_lossy()])?;
@@ -199,13 +209,7 @@ fn lanes(repeats: usize) -> Result<String> {
         let (together, again) = study(auto);
         again?;
         let note = if has_lanes { "" } else { " (no lane model: alone)" };
-        md += &format!(
-            "| {name} | {} | {steps} | {:.2e} | {:.2e} | {:.2}{note} |\n",
-            laws.join(", ").replace('"', ""),
-            steps as f64 / alone,
-            steps as f64 / together,
-            alone / together
-        );
+        md += &format!("| {name} | {} | {steps} | {:.2e} | {:.2e} | {:.2}{note} |\n", laws.join(", ").replace('"', ""), steps as f64 / alone, steps as f64 / together, alone / together);
     }
     // The eps-sweep over seeds: a factor's ES runs of the seeds in one ensemble.
     const SEEDS: u64 = 16;
@@ -223,7 +227,8 @@ fn lanes(repeats: usize) -> Result<String> {
         alone / together
     );
     // The noise sweep: a cell's runs (one δ and level) in one ensemble.
-    let request = crate::app::sweep::noise::NoiseRequest { levels: vec![0.0, 0.02, 0.05, 0.1], deltas: vec![0.25, 0.05, 0.001], runs: 16, kind: crate::math::uncertainty::noise::NoiseKind::Uniform, hold: None };
+    let request =
+        crate::app::sweep::noise::NoiseRequest { levels: vec![0.0, 0.02, 0.05, 0.1], deltas: vec![0.25, 0.05, 0.001], runs: 16, kind: crate::math::uncertainty::noise::NoiseKind::Uniform, hold: None };
     let noise = |lanes: LaneChoice| one.install(|| fastest(repeats.min(2), || crate::app::sweep::noise::noise_sweep_in(&circle, &request, lanes, &|| ())));
     let (alone, a) = noise(LaneChoice::scalar());
     let (together, b) = noise(auto);

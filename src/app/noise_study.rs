@@ -1,11 +1,11 @@
 //! `sweep noise` as a library call: run the noise sweep, write its JSON, CSV, SVG figure and
 //! recording (each written whole, through a temporary file), and return its table.
 
+use crate::app::study::{StudyOutput, stopped_early, study_family};
 use crate::app::sweep::noise::{self, NoiseRequest, noise_sweep_in};
 use crate::io::files::{OutputSet, create_dir};
 use crate::io::record::{RecordOptions, write_recording_to};
 use crate::simulation::scenario::{self, Selection};
-use crate::app::study::{StudyOutput, stopped_early, study_family};
 
 /// `sweep noise`: the q-logic's hysteresis under measurement noise.
 #[derive(Debug, Clone)]
@@ -44,7 +44,12 @@ pub fn sweep_noise(request: &NoiseStudyRequest) -> anyhow::Result<String> {
     set.write_with(&format!("{stem}.svg"), |tmp| crate::app::report::noise_figure::render(tmp, &result))?;
     if request.output.record {
         let name = format!("{}-noise-sweep", result.scenario);
-        let options = RecordOptions { application_id: format!("synseek {} noise-sweep", result.scenario), seed: result.seed, name: Some(format!("{} noise-sweep seed {}", result.scenario, result.seed)), ..RecordOptions::default() };
+        let options = RecordOptions {
+            application_id: format!("synseek {} noise-sweep", result.scenario),
+            seed: result.seed,
+            name: Some(format!("{} noise-sweep seed {}", result.scenario, result.seed)),
+            ..RecordOptions::default()
+        };
         set.write_with(&format!("{stem}.rrd"), |tmp| write_recording_to(tmp, &name, &prepared.scene(), &traces, &options))?;
     }
     set.commit()?;

@@ -8,12 +8,12 @@ use std::path::PathBuf;
 use anyhow::Context;
 use rayon::prelude::*;
 
-use crate::math::controller::Law;
 use crate::error::InputError;
 use crate::io::files::{OutputSet, create_dir};
 use crate::io::record::{write_recording, write_recording_to};
-use crate::simulation::scenario::{self, Prepared, Selection};
+use crate::math::controller::Law;
 use crate::simulation::RunOutput;
+use crate::simulation::scenario::{self, Prepared, Selection};
 use crate::simulation::summary::{ScenarioSummary, summarize, table};
 
 /// What `run` is asked to do.
@@ -88,7 +88,13 @@ fn distinct_names(prepared: &[Prepared]) -> Result<(), InputError> {
                 "scenarios",
                 format!(
                     "scenario {} ({}) and scenario {} ({}) are both named `{}`, so both would write {}.rrd and {}.summary.json; run them separately or give one another name (--set name=...)",
-                    i + 1, first.origin, k + 1, p.origin, p.name(), p.name(), p.name()
+                    i + 1,
+                    first.origin,
+                    k + 1,
+                    p.origin,
+                    p.name(),
+                    p.name(),
+                    p.name()
                 ),
             ));
         }
@@ -98,8 +104,7 @@ fn distinct_names(prepared: &[Prepared]) -> Result<(), InputError> {
 
 /// Runs every controller of every scenario (in parallel) and returns the outputs in order.
 pub fn simulate_all(prepared: &[Prepared]) -> Vec<Vec<RunOutput>> {
-    let jobs: Vec<(usize, Law)> =
-        prepared.iter().enumerate().flat_map(|(i, p)| p.config.controllers.iter().map(move |l| (i, *l))).collect();
+    let jobs: Vec<(usize, Law)> = prepared.iter().enumerate().flat_map(|(i, p)| p.config.controllers.iter().map(move |l| (i, *l))).collect();
     let mut outputs: Vec<(usize, RunOutput)> = jobs.par_iter().map(|&(i, law)| (i, prepared[i].run(law))).collect();
     let mut grouped: Vec<Vec<RunOutput>> = prepared.iter().map(|_| Vec::new()).collect();
     for (i, out) in outputs.drain(..) {
@@ -134,8 +139,7 @@ pub fn run(request: &RunRequest) -> anyhow::Result<(String, Outcome)> {
     }
     create_dir(&args.out)?;
     let sink = connect.map(|url| crate::io::live::Sink::Viewer(url.to_string()));
-    let lives: Vec<Option<crate::io::record::LiveRecording>> =
-        prepared.iter().map(|p| sink.as_ref().map(|s| crate::io::live::open(s, p)).transpose()).collect::<anyhow::Result<_>>()?;
+    let lives: Vec<Option<crate::io::record::LiveRecording>> = prepared.iter().map(|p| sink.as_ref().map(|s| crate::io::live::open(s, p)).transpose()).collect::<anyhow::Result<_>>()?;
     let streamed = std::sync::Mutex::new(Ok(()));
     let done: Vec<anyhow::Result<(ScenarioSummary, Option<Vec<crate::simulation::trace::Trace>>)>> = prepared
         .par_iter()
@@ -223,8 +227,7 @@ pub fn write_files(out: &std::path::Path, p: &Prepared, summary: &ScenarioSummar
     }
     if files.recording {
         let name = format!("{}.rrd", p.name());
-        set.write_with(&name, |tmp| write_recording_to(tmp, p.name(), &p.scene(), traces, &options))
-            .with_context(|| format!("cannot write the recording {}", out.join(&name).display()))?;
+        set.write_with(&name, |tmp| write_recording_to(tmp, p.name(), &p.scene(), traces, &options)).with_context(|| format!("cannot write the recording {}", out.join(&name).display()))?;
     }
     set.write_json(&format!("{}.summary.json", p.name()), summary)?;
     set.commit().map(|_| ())

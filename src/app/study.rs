@@ -3,13 +3,13 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::error::InputError;
-use crate::io::files::{OutputSet, create_dir};
 use super::study_recordings::{write_eps_recording, write_mc_recording};
-use crate::simulation::lanes::LaneChoice;
-use crate::simulation::scenario::{self, Selection};
 use crate::app::sweep::eps;
 use crate::app::sweep::monte_carlo::{self, MonteCarlo, Shard};
+use crate::error::InputError;
+use crate::io::files::{OutputSet, create_dir};
+use crate::simulation::lanes::LaneChoice;
+use crate::simulation::scenario::{self, Selection};
 
 /// Where a study writes: its folder, and whether it writes a recording beside its JSON and CSV.
 #[derive(Debug, Clone, PartialEq)]
@@ -115,13 +115,28 @@ pub fn sweep_monte_carlo(request: &MonteCarloRequest) -> anyhow::Result<String> 
 /// `threads` workers (`None`: every core) in `lanes`; `progress` is called after each initial state. Returns
 /// the study and the prepared scenario (for its scene), or [`Interrupted`](crate::simulation::interrupt::Interrupted)
 /// if a signal cut it short.
-pub fn monte_carlo_study(selection: &Selection, runs: usize, threads: Option<usize>, lanes: LaneChoice, shard: Shard, progress: &(dyn Fn() + Sync)) -> anyhow::Result<(MonteCarlo, scenario::Prepared)> {
+pub fn monte_carlo_study(
+    selection: &Selection,
+    runs: usize,
+    threads: Option<usize>,
+    lanes: LaneChoice,
+    shard: Shard,
+    progress: &(dyn Fn() + Sync),
+) -> anyhow::Result<(MonteCarlo, scenario::Prepared)> {
     monte_carlo_study_into(selection, runs, threads, lanes, shard, None, progress)
 }
 
 /// [`monte_carlo_study`], with the folder `out` its files will go to checked (created, writable)
 /// after the input and before any run.
-fn monte_carlo_study_into(selection: &Selection, runs: usize, threads: Option<usize>, lanes: LaneChoice, shard: Shard, out: Option<&Path>, progress: &(dyn Fn() + Sync)) -> anyhow::Result<(MonteCarlo, scenario::Prepared)> {
+fn monte_carlo_study_into(
+    selection: &Selection,
+    runs: usize,
+    threads: Option<usize>,
+    lanes: LaneChoice,
+    shard: Shard,
+    out: Option<&Path>,
+    progress: &(dyn Fn() + Sync),
+) -> anyhow::Result<(MonteCarlo, scenario::Prepared)> {
     let loaded = selection.load_one("sweep monte-carlo")?;
     let source = if selection.controllers.is_some() { loaded } else { monte_carlo::with_ablation(&loaded) };
     let prepared = scenario::prepare(source.clone())?;

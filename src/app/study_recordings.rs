@@ -7,10 +7,10 @@ use anyhow::Result;
 use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial2DView, Spatial3DView, TimePanel, TimeSeriesView, Vertical};
 
-use crate::io::record::{RecordingIds, save_to};
-use crate::example::scene::{Scene, SceneDim};
 use crate::app::sweep::eps::{EpsSweep, ErrorCurve};
 use crate::app::sweep::monte_carlo::MonteCarlo;
+use crate::example::scene::{Scene, SceneDim};
+use crate::io::record::{RecordingIds, save_to};
 
 fn panels(b: Blueprint) -> Blueprint {
     b.with_time_panel(TimePanel::new().with_timeline("t").with_state(PanelState::Collapsed))
@@ -37,10 +37,7 @@ pub fn write_eps_recording(path: &Path, sweep: &EpsSweep, curves: &[ErrorCurve])
     save_to(path, &study_ids(&sweep.scenario, "eps-sweep", sweep.seed), bp, |rec| {
         for (k, c) in curves.iter().enumerate() {
             let e = format!("/error/f={}", c.factor);
-            rec.log_static(
-                e.as_str(),
-                &rerun::SeriesLines::new().with_colors([shade(k, curves.len())]).with_names([format!("eps = {} eps_paper", c.factor)]),
-            )?;
+            rec.log_static(e.as_str(), &rerun::SeriesLines::new().with_colors([shade(k, curves.len())]).with_names([format!("eps = {} eps_paper", c.factor)]))?;
             let times = rerun::TimeColumn::new_duration_secs("t", c.t.iter().copied());
             rec.send_columns(e.as_str(), [times], rerun::Scalars::new(c.error.iter().copied()).columns_of_unit_batches()?)?;
         }

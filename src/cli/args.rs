@@ -3,15 +3,15 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand};
-use crate::error::InputError;
+use crate::app::noise_study::NoiseStudyRequest;
 use crate::app::run::RunRequest;
-use crate::simulation::scenario::{Registry, Selection};
 use crate::app::serve::ServeRequest;
 use crate::app::study::{EpsRequest, MonteCarloRequest, StudyOutput};
-use crate::app::sweep::noise::NoiseRequest;
-use crate::app::noise_study::NoiseStudyRequest;
 use crate::app::sweep::monte_carlo::Shard;
+use crate::app::sweep::noise::NoiseRequest;
+use crate::error::InputError;
+use crate::simulation::scenario::{Registry, Selection};
+use clap::{Args, Parser, Subcommand};
 
 /// Where `run --connect` streams unless given a URL (the Rerun viewer's default).
 const DEFAULT_URL: &str = crate::io::live::DEFAULT_URL;
@@ -353,7 +353,15 @@ pub fn eps_request(registry: &Registry, scenario: &ScenarioArgs, output: &Output
 
 /// The Monte Carlo study's request (`--shard K/N` parsed; without it, inside a Slurm job array,
 /// the task's own shard).
-pub fn monte_carlo_request(registry: &Registry, scenario: &ScenarioArgs, output: &OutputArgs, runs: usize, threads: Option<usize>, lanes: Option<usize>, shard: Option<&str>) -> Result<MonteCarloRequest, InputError> {
+pub fn monte_carlo_request(
+    registry: &Registry,
+    scenario: &ScenarioArgs,
+    output: &OutputArgs,
+    runs: usize,
+    threads: Option<usize>,
+    lanes: Option<usize>,
+    shard: Option<&str>,
+) -> Result<MonteCarloRequest, InputError> {
     let shard = match shard {
         Some(text) => Shard::parse(text)?,
         None => crate::app::sweep::shards::shard_from_slurm(|k| std::env::var(k).ok())?.unwrap_or(Shard::WHOLE),
@@ -364,7 +372,17 @@ pub fn monte_carlo_request(registry: &Registry, scenario: &ScenarioArgs, output:
 
 /// The noise sweep's request (`--kind` parsed).
 #[allow(clippy::too_many_arguments)]
-pub fn noise_request(registry: &Registry, scenario: &ScenarioArgs, output: &OutputArgs, levels: &[f64], deltas: &[f64], runs: usize, kind: &str, hold: Option<f64>, lanes: Option<usize>) -> Result<NoiseStudyRequest, InputError> {
+pub fn noise_request(
+    registry: &Registry,
+    scenario: &ScenarioArgs,
+    output: &OutputArgs,
+    levels: &[f64],
+    deltas: &[f64],
+    runs: usize,
+    kind: &str,
+    hold: Option<f64>,
+    lanes: Option<usize>,
+) -> Result<NoiseStudyRequest, InputError> {
     let kind = crate::app::noise_study::parse_kind(kind)?;
     let lanes = crate::simulation::lanes::LaneChoice::from_option(lanes)?;
     let sweep = NoiseRequest { levels: levels.to_vec(), deltas: deltas.to_vec(), runs, kind, hold };

@@ -21,13 +21,11 @@ use std::ffi::OsString;
 use std::io::Write as _;
 use std::process::ExitCode;
 
-
-
-use args::{Cli, Command, SweepCommand};
+use crate::app::run::Outcome;
 use crate::error::InputError;
 use crate::simulation::interrupt::{self, Interrupted};
-use crate::app::run::Outcome;
 use crate::simulation::scenario::Registry;
+use args::{Cli, Command, SweepCommand};
 
 /// The program's `main`: the command line of the process, for the systems of `registry`. Installs
 /// the one-line panic message, the Rerun SDK's logger and the signal handler (once per process).
@@ -36,12 +34,7 @@ pub fn main(registry: Registry) -> ExitCode {
     let named = program.clone();
     // One line for a panic, wherever it happens (rayon passes worker panics on to `dispatch`).
     std::panic::set_hook(Box::new(move |info| {
-        let what = info
-            .payload()
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| info.payload().downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "unknown cause".into());
+        let what = info.payload().downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| info.payload().downcast_ref::<String>().cloned()).unwrap_or_else(|| "unknown cause".into());
         let at = info.location().map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
         say_err(&format!("{named}: internal error: {what}{at} (this is a bug; please report it with the command that caused it)"));
     }));
@@ -122,7 +115,6 @@ where
         Err(_) => 1, // the hook has said what happened
     }
 }
-
 
 /// Whether `e` is a write to standard output whose reader has gone (EPIPE).
 fn closed_pipe(e: &anyhow::Error) -> bool {

@@ -4,15 +4,15 @@
 use nalgebra::{SVector, Vector2};
 
 use super::{Example, Initial, StudyExample, TrackingMetric, point3};
-use crate::math::manifold::{UnitSphere, sampler};
-use crate::math::plant::Plant;
 use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
-use crate::math::uncertainty::Rng;
-use crate::math::synergy::CircleFamily;
 use crate::math::lanes::Real;
-use crate::math::perturbation::ambient_lanes;
-use crate::math::plant::{MAX_INPUTS, drive_sum};
 use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
+use crate::math::manifold::{UnitSphere, sampler};
+use crate::math::perturbation::ambient_lanes;
+use crate::math::plant::Plant;
+use crate::math::plant::{MAX_INPUTS, drive_sum};
+use crate::math::synergy::CircleFamily;
+use crate::math::uncertainty::Rng;
 
 /// The plant on S1: one input, b_1(p) = S p.
 #[derive(Debug, Clone, Copy)]

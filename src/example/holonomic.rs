@@ -7,17 +7,17 @@
 use nalgebra::{SVector, Vector2};
 
 use super::{Example, Initial, StudyExample, TrackingMetric, Vehicle, vehicle};
-use crate::math::lanes::Real;
-use crate::math::plant::{MAX_INPUTS, drive_sum};
-use crate::math::obstacle::diffeomorphism::jacobian_lanes;
-use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
+use crate::example::scene::{Projection, Scene, SceneDim};
 use crate::math::controller::EsInput;
+use crate::math::lanes::Real;
+use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
 use crate::math::manifold::Cylinder;
 use crate::math::obstacle::Diffeomorphism;
+use crate::math::obstacle::diffeomorphism::jacobian_lanes;
 use crate::math::plant::Plant;
-use crate::example::scene::{Projection, Scene, SceneDim};
-use crate::math::uncertainty::Rng;
+use crate::math::plant::{MAX_INPUTS, drive_sum};
 use crate::math::synergy::CylinderFamily;
+use crate::math::uncertainty::Rng;
 
 /// The single integrator in the chart: two inputs, b_i(p) = Dφ(φ^-1(p)) e_i.
 #[derive(Debug, Clone, Copy)]

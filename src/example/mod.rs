@@ -21,13 +21,12 @@ pub use so3::{AttitudePlant, RigidBody};
 pub use sphere::{Sphere2, SpherePlant};
 pub use vehicle::Vehicle;
 
-
 use nalgebra::SVector;
 
+use crate::example::scene::{Projection, Scene};
 use crate::math::controller::EsInput;
 use crate::math::perturbation::Perturbation;
 use crate::math::plant::Plant;
-use crate::example::scene::{Projection, Scene};
 use crate::math::rng::Rng;
 use crate::math::synergy::PotentialFamily;
 use crate::math::uncertainty::displacement::Displacement;
@@ -139,7 +138,6 @@ pub trait StudyExample<const N: usize>: Example<N> {
 
     /// How the eps-sweep measures the distance between the ES run and the averaged run.
     fn tracking_metric(&self) -> TrackingMetric;
-
 }
 
 /// A drawn initial state, as scenario values.

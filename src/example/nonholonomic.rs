@@ -11,17 +11,17 @@
 use nalgebra::{SVector, Vector2, Vector3};
 
 use super::{Example, Initial, StudyExample, TrackingMetric, Vehicle, vehicle};
-use crate::math::lanes::Real;
-use crate::math::obstacle::diffeomorphism::{jacobian_lanes, push_forward_lanes};
-use crate::math::plant::{MAX_INPUTS, drive_sum};
-use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
+use crate::example::scene::{Projection, Scene, SceneDim};
 use crate::math::controller::EsInput;
+use crate::math::lanes::Real;
+use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
 use crate::math::manifold::{Cylinder, sampler};
 use crate::math::obstacle::Diffeomorphism;
+use crate::math::obstacle::diffeomorphism::{jacobian_lanes, push_forward_lanes};
 use crate::math::plant::Plant;
-use crate::example::scene::{Projection, Scene, SceneDim};
-use crate::math::uncertainty::Rng;
+use crate::math::plant::{MAX_INPUTS, drive_sum};
 use crate::math::synergy::CylinderFamily;
+use crate::math::uncertainty::Rng;
 
 /// The unicycle in the chart: input 1 drives along the heading, input 2 turns it.
 #[derive(Debug, Clone, Copy)]

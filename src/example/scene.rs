@@ -110,7 +110,13 @@ pub struct PaperView {
 /// else the non-hybrid law.
 pub fn paper_pair(controllers: &[&str]) -> Vec<(String, Rgba)> {
     let has = |c: &str| controllers.contains(&c);
-    let baseline = if has("synergistic") { Some("synergistic") } else if has("nonhybrid") { Some("nonhybrid") } else { None };
+    let baseline = if has("synergistic") {
+        Some("synergistic")
+    } else if has("nonhybrid") {
+        Some("nonhybrid")
+    } else {
+        None
+    };
     has("hybrid").then(|| ("hybrid".to_string(), PAPER_RED)).into_iter().chain(baseline.map(|b| (b.to_string(), PAPER_BLUE))).collect()
 }
 
@@ -195,9 +201,9 @@ pub fn controller_color(controller: &str) -> Rgba {
     match controller {
         "hybrid" => PAPER_RED,
         "nonhybrid" => PAPER_BLUE,
-        "averaged" => [133, 153, 0, 255],     // green: the ideal reference
+        "averaged" => [133, 153, 0, 255],      // green: the ideal reference
         "synergistic" => [108, 113, 196, 255], // violet: the model-based baseline
-        "fixed-mode" => [211, 54, 130, 255],  // magenta: the ablation of the q-logic
+        "fixed-mode" => [211, 54, 130, 255],   // magenta: the ablation of the q-logic
         _ => [147, 161, 161, 255],
     }
 }

@@ -5,15 +5,15 @@
 use nalgebra::{Matrix3, SVector, Vector3};
 
 use super::{Example, Initial, StudyExample, TrackingMetric};
+use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
 use crate::math::lanes::Real;
-use crate::math::manifold::{SO3, sampler};
+use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
 use crate::math::manifold::rotation::{unvec, vec};
+use crate::math::manifold::{SO3, sampler};
 use crate::math::perturbation::ambient_lanes;
 use crate::math::plant::{MAX_INPUTS, Plant, drive_sum};
-use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
-use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
-use crate::math::uncertainty::Rng;
 use crate::math::synergy::RotationFamily;
+use crate::math::uncertainty::Rng;
 
 /// The attitude kinematics: three body-axis inputs.
 #[derive(Debug, Clone, Copy)]

@@ -4,15 +4,15 @@
 use nalgebra::{SVector, Vector3};
 
 use super::{Example, Initial, StudyExample, TrackingMetric, point3};
-use crate::math::manifold::{UnitSphere, sampler};
-use crate::math::plant::Plant;
 use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
-use crate::math::uncertainty::Rng;
-use crate::math::synergy::SphereFamily;
 use crate::math::lanes::Real;
-use crate::math::perturbation::ambient_lanes;
-use crate::math::plant::{MAX_INPUTS, drive_sum};
 use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
+use crate::math::manifold::{UnitSphere, sampler};
+use crate::math::perturbation::ambient_lanes;
+use crate::math::plant::Plant;
+use crate::math::plant::{MAX_INPUTS, drive_sum};
+use crate::math::synergy::SphereFamily;
+use crate::math::uncertainty::Rng;
 
 /// The plant on S2: three inputs, b_i(p) = e_i - <p, e_i> p (the projected coordinate axes).
 #[derive(Debug, Clone, Copy)]

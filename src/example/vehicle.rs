@@ -5,12 +5,12 @@
 
 use nalgebra::{Vector2, Vector3};
 
+use crate::example::scene::SceneItem;
+use crate::math::lanes::model::MAX_CONSTANTS;
 use crate::math::lanes::{Real, build};
 use crate::math::obstacle::diffeomorphism::{jacobian_lanes, phi_inv_lanes, push_forward_lanes};
 use crate::math::obstacle::{Diffeomorphism, Obstacle};
 use crate::math::perturbation::{Perturbation, ambient_lanes};
-use crate::math::lanes::model::MAX_CONSTANTS;
-use crate::example::scene::SceneItem;
 use crate::math::synergy::{CircleFamily, CylinderFamily};
 use crate::math::uncertainty::Rng;
 
@@ -119,11 +119,7 @@ impl Vehicle {
         let mut items: Vec<SceneItem> = outlines
             .iter()
             .enumerate()
-            .map(|(k, o)| SceneItem::Polygon {
-                name: if many { format!("obstacle/part_{}", k + 1) } else { "obstacle".into() },
-                points: o.iter().map(flat).collect(),
-                color: [120, 120, 120, 90],
-            })
+            .map(|(k, o)| SceneItem::Polygon { name: if many { format!("obstacle/part_{}", k + 1) } else { "obstacle".into() }, points: o.iter().map(flat).collect(), color: [120, 120, 120, 90] })
             .collect();
         let (c, d0) = (self.obstacle.center, self.obstacle.radius);
         let ball = (0..=DISK_VERTICES)

@@ -15,8 +15,8 @@ use rayon::prelude::*;
 
 use crate::error::InputError;
 use crate::io::record::{LiveRecording, live_builder};
-use crate::simulation::scenario::Prepared;
 use crate::simulation::RunOutput;
+use crate::simulation::scenario::Prepared;
 
 /// Where a viewer listens unless told otherwise (the Rerun viewer's default).
 pub const DEFAULT_URL: &str = "rerun+http://127.0.0.1:9876/proxy";
@@ -48,18 +48,14 @@ pub fn proxy_address(url: &str) -> Result<SocketAddr, InputError> {
         return Err(bad(format!("`{url}` is not a proxy URL (it must end in /proxy)")));
     };
     let host = format!("{}:{}", proxy.origin.format_host(), proxy.origin.port);
-    host.to_socket_addrs()
-        .map_err(|e| bad(format!("cannot resolve {host}: {e}")))?
-        .next()
-        .ok_or_else(|| bad(format!("{host} resolves to no address")))
+    host.to_socket_addrs().map_err(|e| bad(format!("cannot resolve {host}: {e}")))?.next().ok_or_else(|| bad(format!("{host} resolves to no address")))
 }
 
 /// Checks that something listens at `url`, so that a missing viewer is reported before any run
 /// rather than after the last (the SDK would buffer and retry silently).
 pub fn check_viewer(url: &str) -> Result<()> {
     let addr = proxy_address(url)?;
-    TcpStream::connect_timeout(&addr, Duration::from_secs(3))
-        .with_context(|| format!("no Rerun viewer listens at {url} ({addr}); start one (`rerun`) or drop --connect"))?;
+    TcpStream::connect_timeout(&addr, Duration::from_secs(3)).with_context(|| format!("no Rerun viewer listens at {url} ({addr}); start one (`rerun`) or drop --connect"))?;
     Ok(())
 }
 

@@ -166,9 +166,7 @@ mod tests {
 
     #[test]
     fn cells_without_values_are_left_out_and_levels_lie_inside_the_range() {
-        let grid = Grid::sample((-1.0, 1.0), (-1.0, 1.0), 21, |xs, ys| {
-            ys.iter().flat_map(|y| xs.iter().map(move |x| if x * x + y * y < 0.25 { f64::NAN } else { *x })).collect()
-        });
+        let grid = Grid::sample((-1.0, 1.0), (-1.0, 1.0), 21, |xs, ys| ys.iter().flat_map(|y| xs.iter().map(move |x| if x * x + y * y < 0.25 { f64::NAN } else { *x })).collect());
         for [a, b] in grid.level_set(0.0) {
             for p in [a, b] {
                 assert!(p.0.abs() < 1e-12 && p.1.abs() >= 0.5 - 0.1, "{p:?} is on x = 0 outside the hole");

@@ -5,13 +5,13 @@
 use nalgebra::Vector2;
 
 use super::{RunSettings, defaults};
-use crate::simulation::checks::Checker;
-use crate::math::controller::{MinimumSeeking, Oscillator, oscillators_used};
 use crate::error::InputError;
 use crate::example::Example;
+use crate::math::controller::{MinimumSeeking, Oscillator, oscillators_used};
 use crate::math::hybrid::SolverOptions;
 use crate::math::plant::Plant;
 use crate::math::uncertainty::{AutomatonParams, check_bounds, generate};
+use crate::simulation::checks::Checker;
 
 /// The parameters of a run, with the defaults of [`super::defaults`] (a scenario file's): the law (11) with γ = 1, κ = 4, ε = 1/sqrt(4π) (the
 /// circle's), periods T_i = 1, 2, ... (one per oscillator the example's inputs use), δ = 1/4;

@@ -49,11 +49,7 @@ impl Checker<'_> {
     /// v in the open interval (lo, hi).
     pub fn open(&self, field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, InputError> {
         self.finite(field, v)?;
-        if v > lo && v < hi {
-            Ok(v)
-        } else {
-            refuse(self.origin, field, format!("must be in the open interval ({lo}, {hi}), got {}", num(v)))
-        }
+        if v > lo && v < hi { Ok(v) } else { refuse(self.origin, field, format!("must be in the open interval ({lo}, {hi}), got {}", num(v))) }
     }
 
     /// A vector of exactly `n` finite entries.
@@ -83,7 +79,12 @@ impl Checker<'_> {
             return refuse(
                 self.origin,
                 "chi_1",
-                format!("chi_1 × t_end = {} × {} = {}: the generated schedule would switch up to that many times; at most {MAX_SWITCHES:e} are allowed (lower chi_1 or t_end)", num(chi_1), num(t_end), num(switches)),
+                format!(
+                    "chi_1 × t_end = {} × {} = {}: the generated schedule would switch up to that many times; at most {MAX_SWITCHES:e} are allowed (lower chi_1 or t_end)",
+                    num(chi_1),
+                    num(t_end),
+                    num(switches)
+                ),
             );
         }
         Ok(())
@@ -91,11 +92,7 @@ impl Checker<'_> {
 
     /// A distance from the manifold at most 1e-6.
     pub fn on_manifold(&self, field: &str, off: f64, manifold: &str) -> Result<(), InputError> {
-        if off <= 1e-6 {
-            Ok(())
-        } else {
-            refuse(self.origin, field, format!("must lie on {manifold} (within 1e-6); it is {off:.3e} away"))
-        }
+        if off <= 1e-6 { Ok(()) } else { refuse(self.origin, field, format!("must lie on {manifold} (within 1e-6); it is {off:.3e} away")) }
     }
 }
 
@@ -115,7 +112,6 @@ pub fn check_steps(origin: &str, field: &str, step: f64, t_end: f64, what: &str)
     }
     Ok(())
 }
-
 
 /// The Zeno guard's jump count: in 2..=[`MAX_ZENO_JUMPS`] (the solver keeps that many jump times).
 pub fn zeno_jumps(origin: &str, field: &str, jumps: usize) -> Result<(), InputError> {

@@ -12,8 +12,8 @@ use std::cell::{Cell, RefCell};
 
 use nalgebra::{SVector, Vector2};
 
-use crate::math::controller::{Drives, Law, MinimumSeeking, StageEtas, averaged_inputs, synergistic_inputs};
 use crate::example::Example;
+use crate::math::controller::{Drives, Law, MinimumSeeking, StageEtas, averaged_inputs, synergistic_inputs};
 use crate::math::hybrid::{HybridSystem, State};
 use crate::math::lanes::Real;
 use crate::math::manifold::Manifold;
@@ -86,7 +86,11 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
         if inputs > MAX_INPUTS || es.oscillators.len() > MAX_INPUTS || es.inputs.len() != inputs {
             return Err(crate::error::InputError::new(
                 "example",
-                format!("the plant has {inputs} input(s), the law {} input rule(s) and {} oscillator(s); the law (11) drives every input of the plant, at most {MAX_INPUTS}, with at most as many oscillators", es.inputs.len(), es.oscillators.len()),
+                format!(
+                    "the plant has {inputs} input(s), the law {} input rule(s) and {} oscillator(s); the law (11) drives every input of the plant, at most {MAX_INPUTS}, with at most as many oscillators",
+                    es.inputs.len(),
+                    es.oscillators.len()
+                ),
             ));
         }
         Ok(ClosedLoop {

@@ -5,16 +5,16 @@
 use std::any::Any;
 use std::fmt::Debug;
 
-use super::reference::{Overhead, overhead};
 use super::lanes::{LaneChoice, RunMany};
-use crate::math::lanes::model::LaneModel;
+use super::reference::{Overhead, overhead};
 use super::{RunOutput, RunSettings, run_watched};
-use crate::math::controller::{EsInput, Law};
 use crate::error::InputError;
-use crate::example::{Initial, StudyExample, TrackingMetric};
 use crate::example::scene::{Projection, Scene};
-use crate::simulation::trace::Trace;
+use crate::example::{Initial, StudyExample, TrackingMetric};
+use crate::math::controller::{EsInput, Law};
+use crate::math::lanes::model::LaneModel;
 use crate::math::uncertainty::Rng;
+use crate::simulation::trace::Trace;
 
 /// A built example, whatever its dimension.
 pub trait Runnable: Send + Sync + Debug {

@@ -53,10 +53,7 @@ pub fn install() -> Result<(), ctrlc::Error> {
             let _ = writeln!(std::io::stderr(), "synseek: interrupted again; stopped at once");
             std::process::exit(EXIT_CODE.into());
         }
-        let _ = writeln!(
-            std::io::stderr(),
-            "synseek: interrupted; stopping the runs and finishing what is being written (interrupt again to stop at once)"
-        );
+        let _ = writeln!(std::io::stderr(), "synseek: interrupted; stopping the runs and finishing what is being written (interrupt again to stop at once)");
     })
 }
 

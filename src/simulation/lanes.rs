@@ -36,8 +36,8 @@ use crate::example::StudyExample;
 use crate::math::controller::{CHAIN, Drive, Law, phase};
 use crate::math::hybrid::{FlowStep, HybridSystem, Next, Observer, SolverOptions, Stages, State, Stepper, grid_after, rk4};
 use crate::math::lanes::isa::{self, Isa, Kernel};
-use crate::math::lanes::{Lanes, Mask, Real, floor_nonneg};
 use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS, within};
+use crate::math::lanes::{Lanes, Mask, Real, floor_nonneg};
 use crate::math::manifold::exp_as_lanes;
 use crate::math::plant::{MAX_INPUTS, Plant};
 use crate::math::uncertainty::displacement::{LANE_MAP, UNMOVED};
@@ -120,7 +120,6 @@ pub fn run_ensemble<const N: usize, E: LaneModel<N> + StudyExample<N>>(law: Law,
             8 => Lockstep::<N, E, 8>::run(law, jobs, &lane_jobs, lanes.isa),
             16 => Lockstep::<N, E, 16>::run(law, jobs, &lane_jobs, lanes.isa),
 
-
             w => panic!("no ensemble of {w} lanes (one of {:?})", LaneChoice::WIDTHS),
         };
         for (i, o) in lane_jobs.into_iter().zip(outputs) {
@@ -135,10 +134,14 @@ pub fn run_ensemble<const N: usize, E: LaneModel<N> + StudyExample<N>>(law: Law,
 /// only if the first has it (and then where the example displaces in lanes).
 fn takes<const N: usize, E: LaneModel<N> + StudyExample<N>>(law: Law, first: (&E, &RunSettings), job: (&E, &RunSettings)) -> bool {
     let shape = |s: &RunSettings| {
-        s.es.drives().as_slice().iter().map(|d| match *d {
-            Drive::Dither { oscillator, quadrature, .. } => (oscillator, quadrature, false),
-            Drive::Constant(_) => (0, false, true),
-        }).collect::<Vec<_>>()
+        s.es.drives()
+            .as_slice()
+            .iter()
+            .map(|d| match *d {
+                Drive::Dither { oscillator, quadrature, .. } => (oscillator, quadrature, false),
+                Drive::Constant(_) => (0, false, true),
+            })
+            .collect::<Vec<_>>()
     };
     let noise = match &job.1.noise {
         None => true,
@@ -497,7 +500,22 @@ impl<const N: usize, E: LaneModel<N> + StudyExample<N>, const W: usize> Lockstep
             eta: [[[zero; 2]; MAX_INPUTS]; 3],
             v0: zero,
             v0_known: Mask::splat(false),
-            fast: Fast { grid: Lanes::splat(1.0), t_end: zero, switch: zero, scheduled: zero, sample: zero, next_sample: zero, period: Lanes::splat(1.0), clear_z: [zero; 2], clear_r: zero, bound: zero, chained: zero, rot_h: [zero; 2], rot: [[[zero; 2]; MAX_INPUTS]; 4], busy: Mask::splat(false) },
+            fast: Fast {
+                grid: Lanes::splat(1.0),
+                t_end: zero,
+                switch: zero,
+                scheduled: zero,
+                sample: zero,
+                next_sample: zero,
+                period: Lanes::splat(1.0),
+                clear_z: [zero; 2],
+                clear_r: zero,
+                bound: zero,
+                chained: zero,
+                rot_h: [zero; 2],
+                rot: [[[zero; 2]; MAX_INPUTS]; 4],
+                busy: Mask::splat(false),
+            },
             x_next: [zero; N],
             logic: zero,
             v_next: zero,

@@ -24,13 +24,13 @@ pub use erased::{Runnable, Typed};
 
 use std::time::Instant;
 
-use crate::simulation::closed_loop::{ClosedLoop, Mode};
-use crate::math::controller::{Law, MinimumSeeking};
 use crate::example::Example;
+use crate::math::controller::{Law, MinimumSeeking};
 use crate::math::hybrid::{HybridTime, Observer, SolverOptions, State, Termination, simulate};
 use crate::math::plant::Plant;
-use crate::simulation::trace::{Event, EventKind, Trace};
 use crate::math::uncertainty::Schedule;
+use crate::simulation::closed_loop::{ClosedLoop, Mode};
+use crate::simulation::trace::{Event, EventKind, Trace};
 
 /// The validated parameters a run needs besides the example.
 #[derive(Debug, Clone)]
@@ -87,12 +87,7 @@ pub fn run<const N: usize, E: Example<N>>(example: &E, law: Law, settings: &RunS
 /// Runs `law` on `example`, calling `watch` with the trace so far at most every [`WATCH_PERIOD`]
 /// (after a sample, so the trace's columns have equal lengths): a live viewer is fed this way
 /// while the run proceeds. The complete trace is the returned one.
-pub(crate) fn run_watched<const N: usize, E: Example<N>>(
-    example: &E,
-    law: Law,
-    settings: &RunSettings,
-    watch: Option<&mut dyn FnMut(&Trace)>,
-) -> RunOutput {
+pub(crate) fn run_watched<const N: usize, E: Example<N>>(example: &E, law: Law, settings: &RunSettings, watch: Option<&mut dyn FnMut(&Trace)>) -> RunOutput {
     let system = closed_loop(example, law, settings);
     let solver = solver_options(law, settings);
     let mut sampler = Sampler::new(&system, example, law, settings, watch);

@@ -5,10 +5,10 @@
 use std::time::Instant;
 
 use super::RunSettings;
-use crate::simulation::closed_loop::{ClosedLoop, Mode};
-use crate::math::controller::Law;
 use crate::example::Example;
+use crate::math::controller::Law;
 use crate::math::hybrid::{HybridSystem, NoObserver, State, rk4_step, simulate};
+use crate::simulation::closed_loop::{ClosedLoop, Mode};
 
 /// The solver's and the plain loop's fastest times (seconds) and their step counts.
 #[derive(Debug, Clone, Copy, PartialEq)]

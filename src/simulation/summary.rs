@@ -57,11 +57,7 @@ pub struct ScenarioSummary {
 pub fn summarize(trace: &Trace, t_end: f64, tolerance: f64, wall_seconds: f64) -> RunSummary {
     let tail_start = 0.9 * t_end;
     let tail: Vec<f64> = trace.t.iter().zip(&trace.distance).filter(|(t, _)| **t >= tail_start).map(|(_, d)| *d).collect();
-    let final_distance = if tail.is_empty() || !trace.termination.is_normal() {
-        trace.distance.last().copied().unwrap_or(f64::NAN)
-    } else {
-        tail.iter().sum::<f64>() / tail.len() as f64
-    };
+    let final_distance = if tail.is_empty() || !trace.termination.is_normal() { trace.distance.last().copied().unwrap_or(f64::NAN) } else { tail.iter().sum::<f64>() / tail.len() as f64 };
     let time_to_target = match trace.distance.iter().rposition(|d| !(*d <= tolerance)) {
         None => trace.t.first().copied(),
         Some(k) if k + 1 < trace.len() => Some(trace.t[k + 1]),
@@ -90,7 +86,20 @@ pub fn table(s: &ScenarioSummary) -> String {
     use crate::simulation::checks::num;
     let mut out = format!(
         "{} (seed {}, t_end {} s, tolerance {})\n{:<12} {:>9} {:>9} {:>8} {:>7} {:>8} {:>9} {:>9} {:>8}  {}\n",
-        s.scenario, s.seed, num(s.t_end), num(s.tolerance), "controller", "final d", "t_target", "success", "q jumps", "switches", "max |d|", "steps", "wall s", "termination"
+        s.scenario,
+        s.seed,
+        num(s.t_end),
+        num(s.tolerance),
+        "controller",
+        "final d",
+        "t_target",
+        "success",
+        "q jumps",
+        "switches",
+        "max |d|",
+        "steps",
+        "wall s",
+        "termination"
     );
     for r in &s.runs {
         let ttt = r.time_to_target.map_or("never".to_string(), |t| format!("{t:.2}"));
@@ -98,7 +107,16 @@ pub fn table(s: &ScenarioSummary) -> String {
         let fd = if r.final_distance.is_finite() { format!("{:.4}", r.final_distance) } else { "-".to_string() };
         out += &format!(
             "{:<12} {:>9} {:>9} {:>8} {:>7} {:>8} {:>9.3} {:>9} {:>8.3}  {}\n",
-            r.controller, fd, ttt, if r.success { "yes" } else { "no" }, r.q_jumps, r.theta_switches, r.max_perturbation, r.steps, r.wall_seconds, r.termination_detail
+            r.controller,
+            fd,
+            ttt,
+            if r.success { "yes" } else { "no" },
+            r.q_jumps,
+            r.theta_switches,
+            r.max_perturbation,
+            r.steps,
+            r.wall_seconds,
+            r.termination_detail
         );
     }
     out

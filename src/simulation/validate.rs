@@ -8,13 +8,13 @@
 //! entries in {-1, 0, 1}, one per direction); `uncertainty::check_bounds` checks the bounds.
 
 use super::RunSettings;
-use crate::simulation::checks::{self, Checker, check_steps, num};
-use crate::math::controller::{EsInput, Law};
 use crate::error::{InputError, refuse};
 use crate::example::Example;
+use crate::math::controller::{EsInput, Law};
 use crate::math::manifold::Manifold;
 use crate::math::plant::Plant;
 use crate::math::synergy::PotentialFamily;
+use crate::simulation::checks::{self, Checker, check_steps, num};
 
 /// The context every message names.
 pub const ORIGIN: &str = "run settings";
@@ -37,7 +37,12 @@ pub fn validate<const N: usize, E: Example<N>>(example: &E, law: Law, settings: 
         return refuse(
             ORIGIN,
             "example",
-            format!("the plant has {} input(s) and the law {} oscillator(s); the law (11) drives at most {} inputs with at most as many oscillators", plant.inputs(), es.oscillators.len(), crate::math::plant::MAX_INPUTS),
+            format!(
+                "the plant has {} input(s) and the law {} oscillator(s); the law (11) drives at most {} inputs with at most as many oscillators",
+                plant.inputs(),
+                es.oscillators.len(),
+                crate::math::plant::MAX_INPUTS
+            ),
         );
     }
     if es.inputs.len() != plant.inputs() {

@@ -9,10 +9,10 @@ mod two_link_arm;
 
 use std::path::Path;
 
-use synseek::math::controller::Law;
 use synseek::example::Example;
-use synseek::simulation::scenario::{Prepared, Registry};
+use synseek::math::controller::Law;
 use synseek::simulation::Typed;
+use synseek::simulation::scenario::{Prepared, Registry};
 use synseek::simulation::trace::{EventKind, Trace};
 use two_link_arm::Arm;
 

@@ -83,10 +83,7 @@ fn run_all_writes_one_recording_and_one_summary_per_scenario() {
 #[test]
 fn a_user_schedule_and_the_no_record_flag_are_honoured() {
     let dir = tempfile::tempdir().unwrap();
-    let o = synseek(
-        &["run", "circle", "--no-record", "--t-end", "6", "--controllers", "hybrid", "--set", "schedule=[[0, 1], [1.5, 0], [3, -1], [4.5, 1]]", "--out", "o"],
-        dir.path(),
-    );
+    let o = synseek(&["run", "circle", "--no-record", "--t-end", "6", "--controllers", "hybrid", "--set", "schedule=[[0, 1], [1.5, 0], [3, -1], [4.5, 1]]", "--out", "o"], dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(!dir.path().join("o/circle.rrd").exists());
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.path().join("o/circle.summary.json")).unwrap()).unwrap();

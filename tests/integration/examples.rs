@@ -3,14 +3,14 @@
 //! the non-hybrid law stays trapped; and invariants of the simulation itself.
 
 use nalgebra::SVector;
-use synseek::simulation::closed_loop::{ClosedLoop, Mode};
-use synseek::math::controller::Law;
 use synseek::example::Example;
+use synseek::example::{Circle, RigidBody, Sphere2};
+use synseek::math::controller::Law;
 use synseek::math::hybrid::{HybridTime, Observer, State, simulate};
 use synseek::math::manifold::Manifold;
 use synseek::math::plant::Plant;
-use synseek::example::{Circle, RigidBody, Sphere2};
 use synseek::simulation::Typed;
+use synseek::simulation::closed_loop::{ClosedLoop, Mode};
 use synseek::simulation::summary::{RunSummary, summarize};
 
 use crate::prepared;

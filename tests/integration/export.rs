@@ -6,7 +6,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use synseek::io::export::{self, Format, ArcTable};
+use synseek::io::export::{self, ArcTable, Format};
 use synseek::io::record::write_recording;
 use synseek::simulation::trace::EventKind;
 
@@ -43,7 +43,15 @@ fn a_recording_exports_the_rows_of_its_runs_exactly() {
             assert_eq!(serde_json::to_string(&a.sidecar()).unwrap(), serde_json::to_string(&b.sidecar()).unwrap());
         }
         let states = direct[0].columns.iter().filter(|c| c.name.starts_with('x')).count();
-        assert_eq!(states, match name { "circle" => 2, "holonomic" => 3, _ => 9 }, "{name}: the whole state");
+        assert_eq!(
+            states,
+            match name {
+                "circle" => 2,
+                "holonomic" => 3,
+                _ => 9,
+            },
+            "{name}: the whole state"
+        );
         assert_eq!(direct[0].columns.iter().any(|c| c.name == "clearance"), name == "holonomic");
     }
 }

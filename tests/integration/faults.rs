@@ -168,7 +168,10 @@ fn the_zeno_guard_stops_a_chattering_run_with_its_cause_recorded() {
 fn schedules_at_the_limits_of_15a_and_15b() {
     let dir = tempfile::tempdir().unwrap();
     let run = |schedule: &str, t_0: &str| {
-        synseek(&["run", "circle", "--t-end", "5", "--no-record", "--set", &format!("schedule={schedule}"), "--set", "chi_1=1", "--set", "chi_2=0.5", "--set", &format!("t_0={t_0}"), "--out", "o"], dir.path())
+        synseek(
+            &["run", "circle", "--t-end", "5", "--no-record", "--set", &format!("schedule={schedule}"), "--set", "chi_1=1", "--set", "chi_2=0.5", "--set", &format!("t_0={t_0}"), "--out", "o"],
+            dir.path(),
+        )
     };
     // (15a): switches at 1, 2, 3, 4 with chi_1 = 1.
     let o = run("[[0, 1], [1, -1], [2, 1], [3, -1], [4, 1]]", "1");
@@ -245,10 +248,7 @@ fn a_second_interrupt_stops_at_once_and_leaves_no_temporary_file() {
 fn an_output_folder_that_cannot_be_created_is_an_error_and_nothing_is_written() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("plain"), b"x").unwrap();
-    for args in [
-        &["run", "circle", "--t-end", "1", "--out", "plain/o"][..],
-        &["sweep", "eps", "circle", "--t-end", "1", "--factors", "1,0.5", "--out", "plain/o"],
-    ] {
+    for args in [&["run", "circle", "--t-end", "1", "--out", "plain/o"][..], &["sweep", "eps", "circle", "--t-end", "1", "--factors", "1,0.5", "--out", "plain/o"]] {
         let o = synseek(args, dir.path());
         assert_eq!(o.status.code(), Some(1), "{args:?}: {}", stderr(&o));
         assert!(stderr(&o).contains("cannot create the output folder plain/o"), "{}", stderr(&o));

@@ -22,11 +22,7 @@ fn without_wall_time(mut v: Value) -> Value {
 fn summaries() -> serde_json::Map<String, Value> {
     let mut out = serde_json::Map::new();
     for seed in 1..=3u64 {
-        let selection = synseek::simulation::scenario::Selection {
-            names: ["circle", "sphere", "so3", "holonomic", "nonholonomic"].map(String::from).to_vec(),
-            seed: Some(seed),
-            ..Default::default()
-        };
+        let selection = synseek::simulation::scenario::Selection { names: ["circle", "sphere", "so3", "holonomic", "nonholonomic"].map(String::from).to_vec(), seed: Some(seed), ..Default::default() };
         let prepared = synseek::app::run::prepare_all(&selection).unwrap();
         let outputs = synseek::app::run::simulate_all(&prepared);
         for (p, outs) in prepared.iter().zip(&outputs) {

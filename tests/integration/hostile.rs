@@ -147,8 +147,13 @@ fn out_of_range_input_is_refused_at_once_naming_the_range() {
     }
     let o = Command::new(BIN)
         .args(["sweep", "monte-carlo", "circle", "--runs", "4", "--no-record", "--out", "o"])
-        .env("SLURM_ARRAY_TASK_ID", "1").env("SLURM_ARRAY_TASK_COUNT", "2").env("SLURM_ARRAY_TASK_MIN", "1").env("SLURM_ARRAY_TASK_STEP", "0")
-        .current_dir(dir.path()).output().unwrap();
+        .env("SLURM_ARRAY_TASK_ID", "1")
+        .env("SLURM_ARRAY_TASK_COUNT", "2")
+        .env("SLURM_ARRAY_TASK_MIN", "1")
+        .env("SLURM_ARRAY_TASK_STEP", "0")
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("SLURM_ARRAY_TASK_STEP"), "{}", stderr(&o));
 }

@@ -2,10 +2,10 @@
 //! any width or alone, give the same traces bit for bit (samples, jumps, events, steps,
 //! termination), and a whole Monte Carlo study the same rows for any lane width and thread count.
 
-use synseek::simulation::lanes::LaneChoice;
-use synseek::simulation::{RunSettings, Runnable};
-use synseek::simulation::scenario::{self, Prepared};
 use synseek::app::sweep::monte_carlo::{self, Shard};
+use synseek::simulation::lanes::LaneChoice;
+use synseek::simulation::scenario::{self, Prepared};
+use synseek::simulation::{RunSettings, Runnable};
 
 /// `n` Monte Carlo variants of `name` (drawn starts, q(0) and θ seeds, as the study draws them).
 fn variants(name: &str, n: usize, overrides: &[&str]) -> Vec<Prepared> {
@@ -159,8 +159,8 @@ fn runs_with_noise_in_lanes_are_the_scalar_runs() {
 /// The noise sweep (a cell's runs in one ensemble) is the same in lanes and alone.
 #[test]
 fn the_noise_sweep_in_lanes_is_its_runs_alone() {
-    use synseek::math::uncertainty::noise::NoiseKind;
     use synseek::app::sweep::noise::{NoiseRequest, noise_sweep_in};
+    use synseek::math::uncertainty::noise::NoiseKind;
     for (name, kind) in [("circle", NoiseKind::Adversarial), ("sphere", NoiseKind::Uniform), ("so3", NoiseKind::Uniform)] {
         let source = scenario::load(Some(name), None, &["t_end=6".to_string()]).unwrap();
         let request = NoiseRequest { levels: vec![0.0, 0.1], deltas: vec![0.25, 0.01], runs: 6, kind, hold: None };

@@ -128,9 +128,7 @@ fn run_connect_streams_every_row_of_every_run_while_it_proceeds() {
 
     let expected = expected_rows(&sets, &[Law::Hybrid, Law::Averaged]);
     let mut received = Received::default();
-    drain(&rx, &mut received, |r| {
-        expected.iter().all(|(e, n)| r.rows.get(e) == Some(n)) && r.entities.contains("/averaged/termination") && r.entities.contains("/hybrid/termination")
-    });
+    drain(&rx, &mut received, |r| expected.iter().all(|(e, n)| r.rows.get(e) == Some(n)) && r.entities.contains("/averaged/termination") && r.entities.contains("/hybrid/termination"));
     assert_eq!(received.recordings.len(), 1, "{:?}", received.recordings);
     let first = received.recordings.first().unwrap().clone();
     let file_id = synseek::io::record::RecordOptions::of(&crate::prepared("circle", &[sets[0], sets[1], "controllers=[\"hybrid\", \"averaged\"]"])).recording_id("circle");

@@ -5,14 +5,14 @@
 use std::collections::BTreeMap;
 use std::process::Command;
 
-use synseek::simulation::closed_loop::{ClosedLoop, Mode};
-use synseek::math::controller::Law;
 use synseek::example::Example;
-use synseek::math::hybrid::{HybridTime, Observer, State, simulate};
 use synseek::example::{Circle, Nonholonomic, Sphere2};
-use synseek::simulation::scenario::Prepared;
-use synseek::simulation::Typed;
+use synseek::math::controller::Law;
+use synseek::math::hybrid::{HybridTime, Observer, State, simulate};
 use synseek::math::uncertainty::noise::{Held, HeldNoise};
+use synseek::simulation::Typed;
+use synseek::simulation::closed_loop::{ClosedLoop, Mode};
+use synseek::simulation::scenario::Prepared;
 
 use crate::prepared;
 

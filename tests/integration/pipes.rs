@@ -55,7 +55,10 @@ fn list_json_names_every_scenario_as_list_does() {
 #[test]
 fn progress_bars_stay_off_a_pipe() {
     let dir = tempfile::tempdir().unwrap();
-    for args in [&["sweep", "eps", "circle", "--factors", "1,0.5", "--t-end", "6", "--no-record", "--out", "o"][..], &["sweep", "monte-carlo", "circle", "--runs", "3", "--t-end", "4", "--no-record", "--out", "o"][..]] {
+    for args in [
+        &["sweep", "eps", "circle", "--factors", "1,0.5", "--t-end", "6", "--no-record", "--out", "o"][..],
+        &["sweep", "monte-carlo", "circle", "--runs", "3", "--t-end", "4", "--no-record", "--out", "o"][..],
+    ] {
         let o = Command::new(BIN).args(args).env_remove("RUST_LOG").current_dir(dir.path()).output().unwrap();
         assert_eq!(o.status.code(), Some(0), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
         assert!(o.stderr.is_empty(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));

@@ -10,27 +10,84 @@ use synseek::simulation::scenario::{self, Prepared};
 /// Every key a scenario file has, dotted for tables, plus the obstacle's, in the `[system]` table and
 /// at the top level where older files wrote them.
 const KEYS: &[&str] = &[
-    "name", "description", "example", "controllers", "gamma", "kappa", "epsilon", "delta", "periods", "eta0", "chi_1",
-    "chi_2", "t_0", "theta0", "schedule", "t_end", "seed", "tolerance", "q0", "p0", "target", "target_perp", "weights",
-    "obstacle", "vehicle_radius", "psi0", "perturbation", "perturbation.amplitude", "perturbation.radius",
-    "perturbation.toward", "solver", "solver.steps_per_period", "solver.smooth_step", "solver.samples_per_second",
-    "solver.j_max", "solver.zeno_jumps", "solver.zeno_window", "solver.priority", "obstacle.shape", "obstacle.center",
-    "obstacle.radius", "obstacle.half_extents", "obstacle.rotation", "obstacle.points", "obstacle.parts", "system",
-    "system.p0", "system.target", "system.target_perp", "system.weights", "system.obstacle", "system.obstacle.radius",
-    "system.vehicle_radius", "system.psi0",
+    "name",
+    "description",
+    "example",
+    "controllers",
+    "gamma",
+    "kappa",
+    "epsilon",
+    "delta",
+    "periods",
+    "eta0",
+    "chi_1",
+    "chi_2",
+    "t_0",
+    "theta0",
+    "schedule",
+    "t_end",
+    "seed",
+    "tolerance",
+    "q0",
+    "p0",
+    "target",
+    "target_perp",
+    "weights",
+    "obstacle",
+    "vehicle_radius",
+    "psi0",
+    "perturbation",
+    "perturbation.amplitude",
+    "perturbation.radius",
+    "perturbation.toward",
+    "solver",
+    "solver.steps_per_period",
+    "solver.smooth_step",
+    "solver.samples_per_second",
+    "solver.j_max",
+    "solver.zeno_jumps",
+    "solver.zeno_window",
+    "solver.priority",
+    "obstacle.shape",
+    "obstacle.center",
+    "obstacle.radius",
+    "obstacle.half_extents",
+    "obstacle.rotation",
+    "obstacle.points",
+    "obstacle.parts",
+    "system",
+    "system.p0",
+    "system.target",
+    "system.target_perp",
+    "system.weights",
+    "system.obstacle",
+    "system.obstacle.radius",
+    "system.vehicle_radius",
+    "system.psi0",
 ];
 
 /// The fields that take one positive number.
 const NUMERIC: &[&str] = &[
-    "gamma", "kappa", "epsilon", "delta", "chi_1", "chi_2", "t_0", "tolerance", "vehicle_radius", "perturbation.amplitude",
-    "perturbation.radius", "solver.steps_per_period", "solver.smooth_step", "solver.samples_per_second", "solver.zeno_window",
+    "gamma",
+    "kappa",
+    "epsilon",
+    "delta",
+    "chi_1",
+    "chi_2",
+    "t_0",
+    "tolerance",
+    "vehicle_radius",
+    "perturbation.amplitude",
+    "perturbation.radius",
+    "solver.steps_per_period",
+    "solver.smooth_step",
+    "solver.samples_per_second",
+    "solver.zeno_window",
 ];
 
 /// Words that mean something to some field, so that random values are sometimes nearly right.
-const WORDS: &[&str] = &[
-    "flow", "jump", "hybrid", "nonhybrid", "averaged", "synergistic", "disk", "box", "convex_polygon", "compound",
-    "circle", "sphere", "so3", "holonomic", "nonholonomic", "", "nan", "x y", "é",
-];
+const WORDS: &[&str] =
+    &["flow", "jump", "hybrid", "nonhybrid", "averaged", "synergistic", "disk", "box", "convex_polygon", "compound", "circle", "sphere", "so3", "holonomic", "nonholonomic", "", "nan", "x y", "é"];
 
 /// Floats of every kind: arbitrary bit patterns (NaN, infinities, subnormals), moderate values, and
 /// the edges of the checks.
@@ -126,10 +183,7 @@ fn builtin() -> impl Strategy<Value = &'static str> {
 fn run_if_cheap(p: &Prepared) {
     let c = &p.config;
     let s = &p.settings;
-    let cheap = c.t_end <= 1.0
-        && c.t_end / s.solver.step <= 2e4
-        && c.t_end / s.smooth_step <= 2e4
-        && c.t_end * c.solver.samples_per_second <= 2e4;
+    let cheap = c.t_end <= 1.0 && c.t_end / s.solver.step <= 2e4 && c.t_end / s.smooth_step <= 2e4 && c.t_end * c.solver.samples_per_second <= 2e4;
     if cheap {
         for &law in &c.controllers {
             let out = p.run(law);
@@ -243,13 +297,7 @@ proptest! {
 /// Errors in a file name the field, even when the deserialiser alone would not say which.
 #[test]
 fn type_errors_name_the_field() {
-    for (set, field) in [
-        ("gamma=\"x\"", "gamma"),
-        ("solver.j_max=-1", "solver.j_max"),
-        ("perturbation.radius=[1]", "perturbation.radius"),
-        ("seed=1.5", "seed"),
-        ("theta0=[300]", "theta0"),
-    ] {
+    for (set, field) in [("gamma=\"x\"", "gamma"), ("solver.j_max=-1", "solver.j_max"), ("perturbation.radius=[1]", "perturbation.radius"), ("seed=1.5", "seed"), ("theta0=[300]", "theta0")] {
         let e = scenario::load(Some("circle"), None, &[set.to_string()]).unwrap_err();
         assert!(e.context.ends_with(field), "--set {set}: {e}");
     }

@@ -4,8 +4,8 @@
 
 use std::collections::BTreeSet;
 
-use synseek::simulation::scenario::{self, Registry};
 use synseek::math::uncertainty::Rng;
+use synseek::simulation::scenario::{self, Registry};
 
 #[test]
 fn every_registered_example_has_a_claim_a_scenario_a_sampler_and_a_figure() {
@@ -16,11 +16,7 @@ fn every_registered_example_has_a_claim_a_scenario_a_sampler_and_a_figure() {
     let dir = tempfile::tempdir().unwrap();
     for r in examples {
         assert!(r.claim.len() > 20 && r.claim.contains("Sec."), "{}: the claim names the paper's section: {:?}", r.name, r.claim);
-        let builtin: Vec<_> = scenario::builtin_names()
-            .into_iter()
-            .map(|n| scenario::load(Some(n), None, &[]).unwrap())
-            .filter(|s| s.config.example == r.name)
-            .collect();
+        let builtin: Vec<_> = scenario::builtin_names().into_iter().map(|n| scenario::load(Some(n), None, &[]).unwrap()).filter(|s| s.config.example == r.name).collect();
         assert!(!builtin.is_empty(), "{}: no built-in scenario uses it", r.name);
         let source = &builtin[0];
         let p = scenario::prepare(source.clone()).unwrap();
@@ -33,8 +29,7 @@ fn every_registered_example_has_a_claim_a_scenario_a_sampler_and_a_figure() {
             if let Some(psi0) = &init.psi0 {
                 c.set_system_vector("psi0", psi0);
             }
-            scenario::prepare(scenario::Source { config: c, ..source.clone() })
-                .unwrap_or_else(|e| panic!("{}: draw {k} ({:?}) is refused: {e}", r.name, init.p0));
+            scenario::prepare(scenario::Source { config: c, ..source.clone() }).unwrap_or_else(|e| panic!("{}: draw {k} ({:?}) is refused: {e}", r.name, init.p0));
         }
         // The figure renders from a short run.
         let mut short = source.clone();
@@ -138,14 +133,14 @@ fn the_counts_of_periods_and_theta_come_from_the_example() {
 
 mod five_inputs {
     //! A user's plant with more inputs than the law's arrays hold is refused before any run.
+    use synseek::example::scene::{Projection, Scene, SceneDim};
     use synseek::example::{Example, Initial, StudyExample, TrackingMetric};
     use synseek::math::manifold::UnitSphere;
-    use synseek::nalgebra::{SVector, Vector2};
     use synseek::math::plant::Plant;
-    use synseek::simulation::scenario::{Built, Checker, Registration, Registry, ScenarioConfig};
-    use synseek::example::scene::{Projection, Scene, SceneDim};
     use synseek::math::synergy::CircleFamily;
     use synseek::math::uncertainty::Rng;
+    use synseek::nalgebra::{SVector, Vector2};
+    use synseek::simulation::scenario::{Built, Checker, Registration, Registry, ScenarioConfig};
 
     /// S1 driven five times over: b_i(p) = S p for i = 1..5.
     struct Five;

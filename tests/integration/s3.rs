@@ -9,17 +9,17 @@
 use std::sync::Arc;
 
 use serde::Deserialize;
-use synseek::math::controller::Law;
 use synseek::error::InputError;
-use synseek::example::{Example, Initial, StudyExample, TrackingMetric};
-use synseek::math::manifold::{Manifold, UnitSphere};
-use synseek::nalgebra::{RealField, SVector, Vector4};
-use synseek::math::plant::Plant;
-use synseek::simulation::scenario::{Built, Checker, Registration, Registry, ScenarioConfig, system_params};
 use synseek::example::scene::{Projection, Scene, SceneDim};
+use synseek::example::{Example, Initial, StudyExample, TrackingMetric};
+use synseek::math::controller::Law;
+use synseek::math::manifold::{Manifold, UnitSphere};
+use synseek::math::plant::Plant;
 use synseek::math::synergy::PotentialFamily;
 use synseek::math::uncertainty::Rng;
 use synseek::math::uncertainty::displacement::Displacement;
+use synseek::nalgebra::{RealField, SVector, Vector4};
+use synseek::simulation::scenario::{Built, Checker, Registration, Registry, ScenarioConfig, system_params};
 
 /// The left multiplication by the unit quaternion i, j or k (k = 0, 1, 2) and the right one by i
 /// (k = 3), of p = (w, x, y, z): each a skew matrix, so b_k(p) is tangent to S3 at p.
@@ -268,7 +268,10 @@ fn noise_moves_the_rotor_through_its_own_displacement_within_the_budget() {
         let q = d.displaced(&p, &w);
         assert!((q.norm() - 1.0).abs() < 1e-12 && d.between(&p, &q) <= 0.05 + 1e-12);
     }
-    let sweep = synseek::cli::run(registry(), ["s3", "sweep", "noise", "s3", "--levels", "0,0.05", "--deltas", "0.25", "--runs", "2", "--t-end", "4", "--out", tempfile::tempdir().unwrap().path().to_str().unwrap()]);
+    let sweep = synseek::cli::run(
+        registry(),
+        ["s3", "sweep", "noise", "s3", "--levels", "0,0.05", "--deltas", "0.25", "--runs", "2", "--t-end", "4", "--out", tempfile::tempdir().unwrap().path().to_str().unwrap()],
+    );
     assert_eq!(sweep, 0, "sweep noise runs on S3");
 }
 

@@ -256,7 +256,13 @@ fn bad_input_is_a_400_with_the_cli_s_message_and_nothing_runs() {
     assert_eq!(code, 400, "malformed JSON");
     let (_, list) = server.json("GET", "/api/runs", None);
     assert_eq!(list["runs"], json!([]), "nothing ran");
-    assert!(out.path().read_dir().unwrap().all(|e| { let n = e.unwrap().file_name(); n == "cli" || n == ".synseek-serve.lock" }), "no run folder was made");
+    assert!(
+        out.path().read_dir().unwrap().all(|e| {
+            let n = e.unwrap().file_name();
+            n == "cli" || n == ".synseek-serve.lock"
+        }),
+        "no run folder was made"
+    );
     drop(server);
 }
 

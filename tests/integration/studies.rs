@@ -4,8 +4,8 @@
 use std::path::Path;
 use std::process::Command;
 
-use synseek::simulation::scenario;
 use synseek::app::sweep::eps::eps_sweep;
+use synseek::simulation::scenario;
 
 fn synseek(args: &[&str], cwd: &Path) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_synseek")).args(args).current_dir(cwd).output().expect("runs")
@@ -64,10 +64,7 @@ fn monte_carlo_is_identical_for_one_and_two_threads_and_shards_merge_to_the_whol
 
     run(&["--shard", "1/2"], "parts");
     run(&["--shard", "2/2"], "parts");
-    let o = synseek(
-        &["sweep", "merge", "parts/circle.monte-carlo.shard-1-of-2.json", "parts/circle.monte-carlo.shard-2-of-2.json", "--out", "merged"],
-        dir.path(),
-    );
+    let o = synseek(&["sweep", "merge", "parts/circle.monte-carlo.shard-1-of-2.json", "parts/circle.monte-carlo.shard-2-of-2.json", "--out", "merged"], dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(read("merged/circle.monte-carlo.json"), whole, "merged shards equal the unsharded study");
     // A shard merged twice is refused.
@@ -83,10 +80,7 @@ fn runs_are_deterministic_across_thread_counts_and_repeats() {
     let prepared = synseek::app::run::prepare_all(&selection).unwrap();
     let traces = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| synseek::app::run::simulate_all(&prepared))
-            .into_iter()
-            .map(|runs| runs.into_iter().map(|o| o.trace).collect::<Vec<_>>())
-            .collect::<Vec<_>>()
+        pool.install(|| synseek::app::run::simulate_all(&prepared)).into_iter().map(|runs| runs.into_iter().map(|o| o.trace).collect::<Vec<_>>()).collect::<Vec<_>>()
     };
     let one = traces(1);
     assert_eq!(one, traces(2), "1 vs 2 threads");

@@ -8,7 +8,6 @@ const BIN: &str = env!("CARGO_BIN_EXE_synseek");
 
 use crate::free_port;
 
-
 /// An HTTP/1.0 GET of `path` on loopback `port`: the status line's code and the body.
 fn get(port: u16, path: &str) -> (u16, Vec<u8>) {
     let (code, _, body) = crate::server::http(port, "GET", path, &[], b"");

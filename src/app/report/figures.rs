@@ -47,13 +47,7 @@ pub fn render(path: &Path, title: &str, kind: Projection, scene: &Scene, traces:
     let (top, bottom) = root.split_vertically(420);
     let (x0, x1, y0, y1) = window(kind, scene, traces);
     for (area, tr) in top.split_evenly((1, n)).iter().zip(traces) {
-        let mut chart = ChartBuilder::on(area)
-            .caption(&tr.controller, ("sans-serif", 18))
-            .margin(12)
-            .x_label_area_size(24)
-            .y_label_area_size(34)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(err)?;
+        let mut chart = ChartBuilder::on(area).caption(&tr.controller, ("sans-serif", 18)).margin(12).x_label_area_size(24).y_label_area_size(34).build_cartesian_2d(x0..x1, y0..y1).map_err(err)?;
         chart.configure_mesh().disable_mesh().label_style(("sans-serif", 11)).draw().map_err(err)?;
         draw_scene(&mut chart, kind, scene).map_err(err)?;
         let color = rgb(controller_color(&tr.controller));
@@ -73,7 +67,9 @@ pub fn render(path: &Path, title: &str, kind: Projection, scene: &Scene, traces:
             .theta
             .iter()
             .enumerate()
-            .map(|(i, col)| (format!("θ{}", i + 1), [RGBColor(211, 54, 130), RGBColor(42, 161, 152), RGBColor(203, 75, 22)][i % 3], first.t.iter().copied().zip(col.iter().map(|v| v + 0.04 * i as f64)).collect()))
+            .map(|(i, col)| {
+                (format!("θ{}", i + 1), [RGBColor(211, 54, 130), RGBColor(42, 161, 152), RGBColor(203, 75, 22)][i % 3], first.t.iter().copied().zip(col.iter().map(|v| v + 0.04 * i as f64)).collect())
+            })
             .collect();
         time_panel(&panels[0], "θ (every run; θ_i drawn 0.04 (i - 1) higher to stay apart)", t_end, (-1.3, 2.0), series, SeriesLabelPosition::UpperRight).map_err(err)?;
     }
@@ -96,7 +92,12 @@ pub(super) type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
 /// q over time, each run offset by 0.04 so that runs in the same mode stay apart (the caption
 /// says so), with a cyan marker at every q-jump (the recording's jump markers).
 fn q_panel(area: &Area, t_end: f64, traces: &[Trace]) -> Result<(), DrawingAreaErrorKind<<SVGBackend<'static> as DrawingBackend>::ErrorType>> {
-    let mut chart = ChartBuilder::on(area).caption("q (run k drawn 0.04 k higher to stay apart; cyan: q-jumps)", ("sans-serif", 16)).margin(10).x_label_area_size(24).y_label_area_size(34).build_cartesian_2d(0.0..t_end, 0.5..3.0)?;
+    let mut chart = ChartBuilder::on(area)
+        .caption("q (run k drawn 0.04 k higher to stay apart; cyan: q-jumps)", ("sans-serif", 16))
+        .margin(10)
+        .x_label_area_size(24)
+        .y_label_area_size(34)
+        .build_cartesian_2d(0.0..t_end, 0.5..3.0)?;
     chart.configure_mesh().x_desc("t (s)").label_style(("sans-serif", 11)).draw()?;
     let cyan = RGBColor(0, 190, 220);
     for (k, t) in traces.iter().enumerate() {
@@ -112,7 +113,14 @@ fn q_panel(area: &Area, t_end: f64, traces: &[Trace]) -> Result<(), DrawingAreaE
 }
 
 /// A signal against time; `legend` says where its legend goes (where the data leave room).
-fn time_panel(area: &Area, name: &str, t_end: f64, (lo, hi): (f64, f64), series: Vec<(String, RGBColor, Vec<(f64, f64)>)>, legend: SeriesLabelPosition) -> Result<(), DrawingAreaErrorKind<<SVGBackend<'static> as DrawingBackend>::ErrorType>> {
+fn time_panel(
+    area: &Area,
+    name: &str,
+    t_end: f64,
+    (lo, hi): (f64, f64),
+    series: Vec<(String, RGBColor, Vec<(f64, f64)>)>,
+    legend: SeriesLabelPosition,
+) -> Result<(), DrawingAreaErrorKind<<SVGBackend<'static> as DrawingBackend>::ErrorType>> {
     let mut chart = ChartBuilder::on(area).caption(name, ("sans-serif", 16)).margin(10).x_label_area_size(24).y_label_area_size(34).build_cartesian_2d(0.0..t_end, lo..hi)?;
     chart.configure_mesh().x_desc("t (s)").label_style(("sans-serif", 11)).draw()?;
     for (label, color, pts) in series {
@@ -122,13 +130,19 @@ fn time_panel(area: &Area, name: &str, t_end: f64, (lo, hi): (f64, f64), series:
     Ok(())
 }
 
-pub(super) fn draw_scene<DB: DrawingBackend>(chart: &mut ChartContext<DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>, kind: Projection, scene: &Scene) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+pub(super) fn draw_scene<DB: DrawingBackend>(
+    chart: &mut ChartContext<DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>,
+    kind: Projection,
+    scene: &Scene,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let grey = RGBColor(150, 150, 150);
     if kind == Projection::SphereSide {
-        let circle = |r: f64| (0..=200).map(move |k| {
-            let a = 2.0 * std::f64::consts::PI * k as f64 / 200.0;
-            (r * a.cos(), r * a.sin())
-        });
+        let circle = |r: f64| {
+            (0..=200).map(move |k| {
+                let a = 2.0 * std::f64::consts::PI * k as f64 / 200.0;
+                (r * a.cos(), r * a.sin())
+            })
+        };
         chart.draw_series(LineSeries::new(circle(1.0), grey.stroke_width(1)))?;
         chart.draw_series(LineSeries::new(vec![(-1.0, 0.0), (1.0, 0.0)], grey.mix(0.5).stroke_width(1)))?;
         chart.draw_series(std::iter::once(Circle::new((0.0, 1.0), 6, RGBColor(230, 170, 0).filled())))?;

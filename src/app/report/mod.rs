@@ -13,11 +13,11 @@ use std::path::Path;
 use anyhow::Context;
 use rayon::prelude::*;
 
-use crate::io::files::{OutputSet, write_atomically};
+use crate::app::sweep::eps::{EpsSweep, eps_sweep_with};
 use crate::error::InputError;
+use crate::io::files::{OutputSet, write_atomically};
 use crate::simulation::scenario::{self, Registry};
 use crate::simulation::summary::{RunSummary, summarize};
-use crate::app::sweep::eps::{EpsSweep, eps_sweep_with};
 
 /// The ε factors of the report's sweeps.
 pub const FACTORS: [f64; 3] = [1.0, 0.5, 0.25];
@@ -93,10 +93,7 @@ pub fn report_with(registry: &Registry, out: &Path, seeds: &[u64], readme: Optio
         progress(None);
         out
     };
-    let outputs: Vec<(usize, u64, Vec<crate::simulation::RunOutput>)> = jobs
-        .par_iter()
-        .map(|(i, seed, p)| (*i, *seed, p.config.controllers.par_iter().map(|&l| run(p, l)).collect()))
-        .collect();
+    let outputs: Vec<(usize, u64, Vec<crate::simulation::RunOutput>)> = jobs.par_iter().map(|(i, seed, p)| (*i, *seed, p.config.controllers.par_iter().map(|&l| run(p, l)).collect())).collect();
     let sweeps: Vec<EpsSweep> = sources.par_iter().map(|s| eps_sweep_with(s, &FACTORS, &|| progress(None)).map(|r| r.0)).collect::<Result<_, _>>()?;
 
     if crate::simulation::interrupt::requested() {
@@ -130,11 +127,7 @@ pub fn report_with(registry: &Registry, out: &Path, seeds: &[u64], readme: Optio
     writeln!(md, "## Summary\n\n{table}")?;
     for (s, sweep) in sources.iter().zip(&sweeps) {
         let c = &s.config;
-        let claim = if c.name.ends_with("-escape") {
-            ESCAPE_CLAIM
-        } else {
-            registry.find(&c.example).map(|r| r.claim).unwrap_or("(the example is not registered)")
-        };
+        let claim = if c.name.ends_with("-escape") { ESCAPE_CLAIM } else { registry.find(&c.example).map(|r| r.claim).unwrap_or("(the example is not registered)") };
         writeln!(md, "## {}\n\n**Claim.** {}\n", c.name, claim)?;
         writeln!(md, "Per-seed verdicts (`{program} run {} --seed S`; tolerance {}, horizon {} s):\n", c.name, c.tolerance, c.t_end)?;
         writeln!(md, "| controller | seed | final distance | time to target | success | q jumps | theta switches | min clearance |\n|---|---|---|---|---|---|---|---|")?;
@@ -145,8 +138,14 @@ pub fn report_with(registry: &Registry, out: &Path, seeds: &[u64], readme: Optio
                 writeln!(md, "| {} | {seed} | {:.4} | {ttt} | {} | {} | {} | {clear} |", r.controller, run.final_distance, if run.success { "yes" } else { "no" }, run.q_jumps, run.theta_switches)?;
             }
         }
-        writeln!(md, "\nThe eps-sweep (`{program} sweep eps {} --factors 1,0.5,0.25`, seed {}): {}; slope of log e against log eps = {:.3}.\n", c.name, sweep.seed,
-            sweep.rows.iter().map(|r| format!("e({}) = {:.4} over {:.1} s", r.factor, r.error, r.interval)).collect::<Vec<_>>().join(", "), sweep.slope)?;
+        writeln!(
+            md,
+            "\nThe eps-sweep (`{program} sweep eps {} --factors 1,0.5,0.25`, seed {}): {}; slope of log e against log eps = {:.3}.\n",
+            c.name,
+            sweep.seed,
+            sweep.rows.iter().map(|r| format!("e({}) = {:.4} over {:.1} s", r.factor, r.error, r.interval)).collect::<Vec<_>>().join(", "),
+            sweep.slope
+        )?;
         writeln!(md, "Every controller side by side:\n\n![{}](figures/{}.svg)\n", c.name, c.name)?;
         if let Some((_, _, p)) = jobs.iter().find(|(_, seed, p)| p.name() == c.name && *seed == seeds[0]) {
             let (number, _, caption) = paper_figure::layout(p);
@@ -165,7 +164,9 @@ pub fn report_with(registry: &Registry, out: &Path, seeds: &[u64], readme: Optio
 
 /// The summary table: a row per example and controller.
 fn results_table(rows: &[Row], sweeps: &[EpsSweep], seeds: &str) -> String {
-    let mut t = String::from("| example | controller | success (seeds ".to_string() + seeds + ") | mean final distance | worst final distance | min clearance | eps-sweep slope |\n|---|---|---|---|---|---|---|\n");
+    let mut t = String::from(
+        "| example | controller | success (seeds ".to_string() + seeds + ") | mean final distance | worst final distance | min clearance | eps-sweep slope |\n|---|---|---|---|---|---|---|\n",
+    );
     for r in rows {
         let n = r.runs.len();
         let ok = r.runs.iter().filter(|x| x.success).count();
@@ -183,11 +184,7 @@ fn results_table(rows: &[Row], sweeps: &[EpsSweep], seeds: &str) -> String {
             (format!("{:.4}{left_out}", finished.iter().sum::<f64>() / finished.len() as f64), format!("{:.4}", finished.iter().copied().fold(f64::MIN, f64::max)))
         };
         let clear = r.runs.iter().filter_map(|x| x.min_clearance).reduce(f64::min).map_or("-".into(), |v| format!("{v:.3}"));
-        let slope = if r.controller == "hybrid" {
-            sweeps.iter().find(|s| s.scenario == r.scenario).map_or("-".into(), |s| format!("{:.2}", s.slope))
-        } else {
-            "-".into()
-        };
+        let slope = if r.controller == "hybrid" { sweeps.iter().find(|s| s.scenario == r.scenario).map_or("-".into(), |s| format!("{:.2}", s.slope)) } else { "-".into() };
         t += &format!("| {} | {} | {ok}/{n} | {mean} | {worst} | {clear} | {slope} |\n", r.scenario, r.controller);
     }
     t += "\nMean and worst final distances are over the runs that reached their horizon; a run that ended abnormally has no final distance, is left out of both (the cell says how many) and counts as a failure.\n";
@@ -264,7 +261,8 @@ mod tests {
     #[test]
     fn an_abnormal_run_is_left_out_of_the_means_and_counted() {
         let abnormal = Termination::NonFinite { t: 1.0 };
-        let rows = [Row { scenario: "holonomic".into(), controller: "synergistic".into(), runs: vec![run(2.0, Termination::TimeReached), run(f64::NAN, abnormal), run(4.0, Termination::TimeReached)] }];
+        let rows =
+            [Row { scenario: "holonomic".into(), controller: "synergistic".into(), runs: vec![run(2.0, Termination::TimeReached), run(f64::NAN, abnormal), run(4.0, Termination::TimeReached)] }];
         let table = results_table(&rows, &[], "1..3");
         let line = table.lines().find(|l| l.starts_with("| holonomic")).unwrap();
         assert!(!line.contains("NaN"), "{line}");

@@ -35,16 +35,27 @@ pub use crate::example::scene::PaperLayout as Layout;
 pub fn layout(p: &Prepared) -> (Option<u8>, Layout, &'static str) {
     let kind = p.paper_layout();
     let (number, caption) = match p.config.example.as_str() {
-        "circle" => (Some(1), "Global stabilization of p* on S1 under an unknown switching control direction: both trajectories on the cylinder S1 × [0, T] (hybrid law red, non-hybrid law blue, the target's line dashed), and θ1 against time beside it."),
-        "holonomic" => (Some(2), "Target seeking around an obstacle with unknown control gains: both paths in the plane over the level sets of V_q (dashed), arrows in the direction of travel; θ1 against time beside it (θ2 = 1 is constant)."),
+        "circle" => (
+            Some(1),
+            "Global stabilization of p* on S1 under an unknown switching control direction: both trajectories on the cylinder S1 × [0, T] (hybrid law red, non-hybrid law blue, the target's line dashed), and θ1 against time beside it.",
+        ),
+        "holonomic" => (
+            Some(2),
+            "Target seeking around an obstacle with unknown control gains: both paths in the plane over the level sets of V_q (dashed), arrows in the direction of travel; θ1 against time beside it (θ2 = 1 is constant).",
+        ),
         "sphere" => (Some(3), "Global stabilization of p* = (0, 0, 1) on S2 under persistently switching unknown directions: both trajectories on the sphere, and θ1, θ2, θ3 against time beside it."),
         "so3" => (Some(4), "The rigid body on SO(3): one sphere per column of R with both trajectories of that column, the initial and target columns as arrows; θ1, θ2, θ3 against time below."),
-        "nonholonomic" => (Some(5), "The nonholonomic vehicle around the obstacle: both paths over the level sets of V_q, arrows along the heading; θ1 and the pull's magnitude |d| against time beside it."),
-        _ => (None, match kind {
-            Layout::Columns => "The columns of R on three spheres; θ against time below.",
-            Layout::Sphere => "Both trajectories on the sphere; θ against time beside it.",
-            _ => "Both paths in the plane (over the level sets of V_q where the example has them); θ against time beside it.",
-        }),
+        "nonholonomic" => {
+            (Some(5), "The nonholonomic vehicle around the obstacle: both paths over the level sets of V_q, arrows along the heading; θ1 and the pull's magnitude |d| against time beside it.")
+        }
+        _ => (
+            None,
+            match kind {
+                Layout::Columns => "The columns of R on three spheres; θ against time below.",
+                Layout::Sphere => "Both trajectories on the sphere; θ against time beside it.",
+                _ => "Both paths in the plane (over the level sets of V_q where the example has them); θ against time beside it.",
+            },
+        ),
     };
     (number, kind, caption)
 }
@@ -136,7 +147,10 @@ fn cylinder(area: &Area, runs: &[(&Trace, RGBColor)], p: &Prepared, t_end: f64) 
     }
     let target = p.example.display(&p.example.target_state());
     let (tx, ty) = (target[0] as f64, target[1] as f64);
-    chart.draw_series(DashedLineSeries::new(vec![(tx, 0.0, ty), (tx, t_end, ty)], 8, 6, BLACK.stroke_width(2)))?.label("target p*").legend(|(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], BLACK.stroke_width(2)));
+    chart
+        .draw_series(DashedLineSeries::new(vec![(tx, 0.0, ty), (tx, t_end, ty)], 8, 6, BLACK.stroke_width(2)))?
+        .label("target p*")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], BLACK.stroke_width(2)));
     for (t, c) in runs {
         let pts: Vec<(f64, f64, f64)> = t.t.iter().zip(&t.position).map(|(s, q)| (q[0] as f64, *s, q[1] as f64)).filter(|p| p.0.is_finite() && p.2.is_finite()).collect();
         let c = *c;
@@ -229,7 +243,10 @@ fn theta_upwards(area: &Area, run: &Trace, t_end: f64, shown: usize) -> Result<(
     for (i, col) in run.theta.iter().enumerate().take(shown) {
         let c = THETA[i % THETA.len()];
         let dx = 0.06 * i as f64;
-        chart.draw_series(LineSeries::new(col.iter().zip(&run.t).map(|(v, t)| (v + dx, *t)), c.stroke_width(2)))?.label(format!("θ{}", i + 1)).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], c.stroke_width(2)));
+        chart
+            .draw_series(LineSeries::new(col.iter().zip(&run.t).map(|(v, t)| (v + dx, *t)), c.stroke_width(2)))?
+            .label(format!("θ{}", i + 1))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], c.stroke_width(2)));
     }
     chart.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 11)).draw()?;
     Ok(())
@@ -248,12 +265,20 @@ fn magnitude_upwards(area: &Area, runs: &[(&Trace, RGBColor)], t_end: f64) -> Re
 
 /// Fig. 4's θ1, θ2, θ3 against time (time to the right, below the spheres).
 fn theta_against_time(area: &Area, run: &Trace, t_end: f64) -> Result<(), Err> {
-    let mut chart = ChartBuilder::on(area).caption("θ against time (θ_i drawn 0.06 (i - 1) higher)", ("sans-serif", 14)).margin(10).x_label_area_size(26).y_label_area_size(36).build_cartesian_2d(0.0..t_end, -1.4..1.8)?;
+    let mut chart = ChartBuilder::on(area)
+        .caption("θ against time (θ_i drawn 0.06 (i - 1) higher)", ("sans-serif", 14))
+        .margin(10)
+        .x_label_area_size(26)
+        .y_label_area_size(36)
+        .build_cartesian_2d(0.0..t_end, -1.4..1.8)?;
     chart.configure_mesh().x_desc("t (s)").y_desc("θ").light_line_style(TRANSPARENT).label_style(("sans-serif", 11)).draw()?;
     for (i, col) in run.theta.iter().enumerate() {
         let c = THETA[i % THETA.len()];
         let dy = 0.06 * i as f64;
-        chart.draw_series(LineSeries::new(run.t.iter().zip(col).map(|(t, v)| (*t, v + dy)), c.stroke_width(2)))?.label(format!("θ{}", i + 1)).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], c.stroke_width(2)));
+        chart
+            .draw_series(LineSeries::new(run.t.iter().zip(col).map(|(t, v)| (*t, v + dy)), c.stroke_width(2)))?
+            .label(format!("θ{}", i + 1))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], c.stroke_width(2)));
     }
     chart.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE.mix(0.8)).border_style(BLACK).label_font(("sans-serif", 11)).draw()?;
     Ok(())

@@ -63,7 +63,8 @@ pub fn serve(args: &ServeRequest) -> Result<Outcome> {
     {
         return Err(InputError::new("--web-port", format!("must be in 1..=65535 and differ from --port {} (a browser has to know the port)", args.port)).into());
     }
-    let ip: IpAddr = args.bind.parse().map_err(|e| InputError::new("--bind", format!("`{}` is not an IP address ({e}); e.g. 127.0.0.1 (this machine only) or 0.0.0.0 (every interface)", args.bind)))?;
+    let ip: IpAddr =
+        args.bind.parse().map_err(|e| InputError::new("--bind", format!("`{}` is not an IP address ({e}); e.g. 127.0.0.1 (this machine only) or 0.0.0.0 (every interface)", args.bind)))?;
     if let Some(t) = &args.token {
         auth::check_token(t)?;
     }
@@ -154,11 +155,7 @@ pub fn serve(args: &ServeRequest) -> Result<Outcome> {
     drop(runs);
     drop(stream);
     if cut + queued > 0 {
-        return Err(Interrupted(format!(
-            "{cut} running run(s) stopped and {queued} queued run(s) cancelled; what they computed is written under {}",
-            args.out.display()
-        ))
-        .into());
+        return Err(Interrupted(format!("{cut} running run(s) stopped and {queued} queued run(s) cancelled; what they computed is written under {}", args.out.display())).into());
     }
     Ok(outcome)
 }

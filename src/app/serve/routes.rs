@@ -190,8 +190,7 @@ pub fn handle(api: &Api, rq: &Request) -> Reply {
         && !public
         && !auth::allows(token, &api.cookie, &auth::Presented { authorization: rq.authorization, query: rq.query, cookie: rq.cookie })
     {
-        return Reply::error(401, "this server needs its token: open the URL it printed (with ?token=...), or send `Authorization: Bearer TOKEN`")
-            .with("WWW-Authenticate", "Bearer");
+        return Reply::error(401, "this server needs its token: open the URL it printed (with ?token=...), or send `Authorization: Bearer TOKEN`").with("WWW-Authenticate", "Bearer");
     }
     let segments: Vec<&str> = rq.path.trim_start_matches('/').split('/').collect();
     match segments.as_slice() {
@@ -310,7 +309,9 @@ type Pick = fn(&re_web_viewer_server::WebViewerData) -> &[u8];
 
 fn viewer(api: &Api, file: &str) -> Reply {
     let (content_type, pick): (&'static str, Pick) = match file {
-        "" | "index.html" => return Reply { status: 200, content_type: "text/html", headers: Vec::new(), body: Body::Bytes(api.viewer_index.clone()) }.with("rerun-final-length", api.viewer_index.len().to_string()),
+        "" | "index.html" => {
+            return Reply { status: 200, content_type: "text/html", headers: Vec::new(), body: Body::Bytes(api.viewer_index.clone()) }.with("rerun-final-length", api.viewer_index.len().to_string());
+        }
         // The viewer asks for the examples it lists on its welcome screen (by default from
         // rerun.io; the served page points it here): none.
         "examples_manifest.json" => return static_file("application/json", b"[]"),
@@ -333,17 +334,20 @@ fn viewer_file(api: &Api, content_type: &'static str, pick: Pick) -> Reply {
 fn server_info(api: &Api) -> Reply {
     let limits = api.runs.limits();
     let (queued, running) = api.runs.load();
-    Reply::json(200, &json!({
-        "version": env!("CARGO_PKG_VERSION"),
-        "grpc_url": api.grpc_url,
-        "viewer": api.viewer_path(),
-        "jobs": limits.jobs,
-        "queue": limits.queue,
-        "keep": limits.keep,
-        "body_limit": limits.body,
-        "queued": queued,
-        "running": running,
-    }))
+    Reply::json(
+        200,
+        &json!({
+            "version": env!("CARGO_PKG_VERSION"),
+            "grpc_url": api.grpc_url,
+            "viewer": api.viewer_path(),
+            "jobs": limits.jobs,
+            "queue": limits.queue,
+            "keep": limits.keep,
+            "body_limit": limits.body,
+            "queued": queued,
+            "running": running,
+        }),
+    )
 }
 
 fn submit_run(api: &Api, rq: &Request) -> Reply {

@@ -19,8 +19,8 @@ use crate::io::export::Format;
 use crate::io::files::{create_dir, write_json};
 use crate::io::live::{DELIVERY_TIMEOUT, Sink, open_as, run_scenario_reporting};
 use crate::math::hybrid::Termination;
-use crate::simulation::interrupt::Stop;
 use crate::simulation::checks::num;
+use crate::simulation::interrupt::Stop;
 use crate::simulation::scenario::Prepared;
 
 /// How much the server takes on.
@@ -81,7 +81,13 @@ impl Limits {
         if !(samples <= self.samples as f64) {
             return Err(crate::error::InputError::new(
                 "solver.samples_per_second",
-                format!("t_end × samples_per_second × controllers = {} × {} × {laws} = {} samples; this server takes runs of at most {} samples (--max-samples): a shorter t_end, fewer samples per second or fewer controllers", num(c.t_end), num(c.solver.samples_per_second), num(samples), self.samples),
+                format!(
+                    "t_end × samples_per_second × controllers = {} × {} × {laws} = {} samples; this server takes runs of at most {} samples (--max-samples): a shorter t_end, fewer samples per second or fewer controllers",
+                    num(c.t_end),
+                    num(c.solver.samples_per_second),
+                    num(samples),
+                    self.samples
+                ),
             ));
         }
         let s = &p.settings;
@@ -89,7 +95,12 @@ impl Limits {
         if !(steps <= self.steps as f64) {
             return Err(crate::error::InputError::new(
                 "t_end",
-                format!("{} s takes {} solver steps over the {laws} controller(s); this server takes runs of at most {} steps (--max-steps): a shorter t_end or fewer controllers", num(c.t_end), num(steps.round()), self.steps),
+                format!(
+                    "{} s takes {} solver steps over the {laws} controller(s); this server takes runs of at most {} steps (--max-steps): a shorter t_end or fewer controllers",
+                    num(c.t_end),
+                    num(steps.round()),
+                    self.steps
+                ),
             ));
         }
         Ok(())
@@ -183,10 +194,17 @@ impl RunInfo {
     /// distance once it has them.
     pub fn line(&self) -> String {
         let status = self.status.name();
-        let verdicts: Vec<String> = self.summary.as_ref().and_then(|s| s["runs"].as_array().cloned()).unwrap_or_default().iter().map(|r| {
-            let mark = if r["success"].as_bool() == Some(true) { "reached" } else { "missed" };
-            format!("{} {mark} (final distance {})", r["controller"].as_str().unwrap_or("?"), r["final_distance"].as_f64().map_or("-".into(), |d| format!("{d:.4}")))
-        }).collect();
+        let verdicts: Vec<String> = self
+            .summary
+            .as_ref()
+            .and_then(|s| s["runs"].as_array().cloned())
+            .unwrap_or_default()
+            .iter()
+            .map(|r| {
+                let mark = if r["success"].as_bool() == Some(true) { "reached" } else { "missed" };
+                format!("{} {mark} (final distance {})", r["controller"].as_str().unwrap_or("?"), r["final_distance"].as_f64().map_or("-".into(), |d| format!("{d:.4}")))
+            })
+            .collect();
         let why = self.error.as_ref().map(|e| format!(": {e}")).unwrap_or_default();
         format!("run {} {}: {status}{}{why}", self.id, self.scenario, if verdicts.is_empty() { String::new() } else { format!(", {}", verdicts.join(", ")) })
     }
@@ -195,10 +213,7 @@ impl RunInfo {
 impl Urls {
     fn of(id: &str, controllers: &[String]) -> Self {
         let base = format!("/api/runs/{id}");
-        let arcs = controllers
-            .iter()
-            .map(|c| (c.clone(), FORMATS.iter().map(|f| (f.extension().to_string(), format!("{base}/arcs/{c}.{}", f.extension()))).collect()))
-            .collect();
+        let arcs = controllers.iter().map(|c| (c.clone(), FORMATS.iter().map(|f| (f.extension().to_string(), format!("{base}/arcs/{c}.{}", f.extension()))).collect())).collect();
         Urls { this: base.clone(), recording: format!("{base}/recording.rrd"), summary: format!("{base}/summary.json"), arcs }
     }
 }
@@ -817,7 +832,10 @@ fn unfinished(dir: &Path, n: u64) -> RunInfo {
         finished: Some(now()),
         summary: None,
         outcome: None,
-        error: Some("the server stopped (it was killed) before this run ended; it was not resumed, its temporary files were removed, and the files it had finished are left in its folder but not served".into()),
+        error: Some(
+            "the server stopped (it was killed) before this run ended; it was not resumed, its temporary files were removed, and the files it had finished are left in its folder but not served"
+                .into(),
+        ),
         urls: Urls::of(&id, &[]),
     }
 }

@@ -21,7 +21,9 @@ use std::time::Duration;
 use anyhow::Context as _;
 use re_protos::log_msg::v1alpha1::LogMsg as LogMsgProto;
 use re_protos::sdk_comms::v1alpha1::message_proxy_service_server::{MessageProxyService, MessageProxyServiceServer};
-use re_protos::sdk_comms::v1alpha1::{ReadMessagesRequest, ReadMessagesResponse, ReadTablesRequest, ReadTablesResponse, WriteMessagesRequest, WriteMessagesResponse, WriteTableRequest, WriteTableResponse};
+use re_protos::sdk_comms::v1alpha1::{
+    ReadMessagesRequest, ReadMessagesResponse, ReadTablesRequest, ReadTablesResponse, WriteMessagesRequest, WriteMessagesResponse, WriteTableRequest, WriteTableResponse,
+};
 use rerun::external::re_log_encoding::ToTransport as _;
 use tokio_stream::StreamExt as _;
 
@@ -159,7 +161,11 @@ impl rerun::sink::LogSink for RunSink {
         // Sent and kept under one lock: a viewer that connects meanwhile gets it once, from the
         // history or from the live feed.
         if let Some(run) = history.runs.iter_mut().find(|r| r.id == self.id) {
-            if timeless { run.timeless.push(proto.clone()) } else { run.messages.push(proto.clone()) }
+            if timeless {
+                run.timeless.push(proto.clone())
+            } else {
+                run.messages.push(proto.clone())
+            }
             run.bytes += bytes;
             history.bytes += bytes;
         }

@@ -58,17 +58,7 @@ pub fn selection(registry: &Registry, spec: &RunSpec) -> Result<Selection, Input
         return Err(InputError::new("seed", format!("must be an integer in 0..=2^63 - 1 (a TOML integer), got {seed}")));
     }
     let sets = spec.set.iter().map(|(k, v)| assignment(k, v)).collect::<Result<Vec<_>, _>>()?;
-    Ok(Selection {
-        registry: registry.clone(),
-        names,
-        config: None,
-        config_text,
-        sets,
-        seed: spec.seed,
-        t_end: spec.t_end,
-        controllers: spec.controllers.clone(),
-        stop: None,
-    })
+    Ok(Selection { registry: registry.clone(), names, config: None, config_text, sets, seed: spec.seed, t_end: spec.t_end, controllers: spec.controllers.clone(), stop: None })
 }
 
 /// `key=value` in `--set`'s syntax, the value written as TOML.
@@ -100,10 +90,7 @@ fn toml_literal(value: &serde_json::Value) -> Result<String, String> {
         J::String(s) => toml::Value::String(s.clone()).to_string(),
         J::Array(items) => format!("[{}]", items.iter().map(toml_literal).collect::<Result<Vec<_>, _>>()?.join(", ")),
         J::Object(map) => {
-            let fields = map
-                .iter()
-                .map(|(k, v)| Ok(format!("{} = {}", toml::Value::String(k.clone()), toml_literal(v)?)))
-                .collect::<Result<Vec<_>, String>>()?;
+            let fields = map.iter().map(|(k, v)| Ok(format!("{} = {}", toml::Value::String(k.clone()), toml_literal(v)?))).collect::<Result<Vec<_>, String>>()?;
             format!("{{ {} }}", fields.join(", "))
         }
     })
@@ -115,14 +102,13 @@ mod tests {
 
     #[test]
     fn json_values_become_the_toml_that_set_takes() {
-        let spec = parse(br#"{"scenario": "circle", "set": {"epsilon": 0.1, "delta": 1, "perturbation.amplitude": 0.0, "name": "a \"b\"", "theta0": [1, -1], "noise": {"kind": "uniform", "logic": 0.01}}}"#).unwrap();
+        let spec =
+            parse(br#"{"scenario": "circle", "set": {"epsilon": 0.1, "delta": 1, "perturbation.amplitude": 0.0, "name": "a \"b\"", "theta0": [1, -1], "noise": {"kind": "uniform", "logic": 0.01}}}"#)
+                .unwrap();
         let s = selection(&Registry::builtin(), &spec).unwrap();
         let mut sets = s.sets.clone();
         sets.sort();
-        assert_eq!(
-            sets,
-            ["delta=1", "epsilon=0.1", "name='a \"b\"'", "noise={ \"kind\" = \"uniform\", \"logic\" = 0.01 }", "perturbation.amplitude=0.0", "theta0=[1, -1]"]
-        );
+        assert_eq!(sets, ["delta=1", "epsilon=0.1", "name='a \"b\"'", "noise={ \"kind\" = \"uniform\", \"logic\" = 0.01 }", "perturbation.amplitude=0.0", "theta0=[1, -1]"]);
         // Every one of them is read back by the scenario loader as the value that was sent.
         let loaded = Registry::builtin().load(Some("circle"), None, &s.sets).unwrap().config;
         assert_eq!((loaded.epsilon, loaded.delta, loaded.name.as_str(), loaded.perturbation.amplitude), (0.1, 1.0, "a \"b\"", 0.0));

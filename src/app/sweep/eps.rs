@@ -10,9 +10,9 @@ use serde::Serialize;
 
 use super::stats::slope;
 use super::variant;
-use crate::math::controller::Law;
 use crate::error::InputError;
 use crate::example::TrackingMetric;
+use crate::math::controller::Law;
 use crate::simulation::lanes::LaneChoice;
 use crate::simulation::scenario::{Prepared, Source};
 use crate::simulation::trace::{EventKind, Trace};
@@ -106,11 +106,13 @@ pub fn eps_sweeps(source: &Source, factors: &[f64], seeds: &[u64], lanes: LaneCh
             .map(|f| {
                 group
                     .iter()
-                    .map(|&seed| variant(source, |c| {
-                        c.epsilon = f * eps0;
-                        c.seed = seed;
-                        c.controllers = vec![Law::Hybrid, Law::Averaged];
-                    }))
+                    .map(|&seed| {
+                        variant(source, |c| {
+                            c.epsilon = f * eps0;
+                            c.seed = seed;
+                            c.controllers = vec![Law::Hybrid, Law::Averaged];
+                        })
+                    })
                     .collect::<Result<Vec<_>, _>>()
             })
             .collect::<Result<_, _>>()?;
@@ -192,22 +194,13 @@ enum Task {
 fn row(p: &Prepared, factor: f64, es: &RunOutput, avg: &RunOutput, planar: bool) -> (EpsRow, ErrorCurve) {
     let interval = common_q_interval(&es.trace, &avg.trace, p.config.t_end);
     let (t, error) = tracking_error(&es.trace, &avg.trace, interval, planar);
-    let row = EpsRow {
-        factor,
-        epsilon: p.config.epsilon,
-        error: error.iter().copied().fold(0.0, f64::max),
-        interval,
-        hybrid_steps: es.trace.steps,
-        wall_seconds: es.wall_seconds + avg.wall_seconds,
-    };
+    let row = EpsRow { factor, epsilon: p.config.epsilon, error: error.iter().copied().fold(0.0, f64::max), interval, hybrid_steps: es.trace.steps, wall_seconds: es.wall_seconds + avg.wall_seconds };
     (row, ErrorCurve { factor, t, error })
 }
 
 /// The time until which both runs have made the same q-jumps (the horizon if they never differ).
 pub fn common_q_interval(a: &Trace, b: &Trace, t_end: f64) -> f64 {
-    let jumps = |t: &Trace| -> Vec<(f64, usize)> {
-        t.events.iter().filter_map(|e| if let EventKind::QJump { to, .. } = e.kind { Some((e.t, to)) } else { None }).collect()
-    };
+    let jumps = |t: &Trace| -> Vec<(f64, usize)> { t.events.iter().filter_map(|e| if let EventKind::QJump { to, .. } = e.kind { Some((e.t, to)) } else { None }).collect() };
     let (ja, jb) = (jumps(a), jumps(b));
     let same = ja.iter().zip(&jb).take_while(|(x, y)| x.1 == y.1).count();
     let first_diff = |j: &[(f64, usize)]| j.get(same).map_or(t_end, |e| e.0);

@@ -17,14 +17,14 @@ use serde::{Deserialize, Serialize};
 
 use super::stats::{quantile, wilson};
 use super::variant;
-use crate::math::controller::Law;
 use crate::error::InputError;
 use crate::example::Initial;
+use crate::math::controller::Law;
+use crate::math::uncertainty::Rng;
 use crate::simulation::lanes::LaneChoice;
 use crate::simulation::scenario::{Prepared, Source};
-use crate::simulation::{RunSettings, Runnable};
 use crate::simulation::summary::summarize;
-use crate::math::uncertainty::Rng;
+use crate::simulation::{RunSettings, Runnable};
 
 /// One (initial state, controller) run.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -182,7 +182,10 @@ impl Shard {
     /// nothing (and print a rate of 0 runs as if it had), and its merge would be all but empty.
     pub fn check(&self, runs: usize) -> Result<(), InputError> {
         if self.count > runs {
-            return Err(InputError::new("--shard", format!("{}/{} splits a study of {runs} initial state(s) into {} parts, so some parts would run nothing; split into at most {runs} parts", self.index, self.count, self.count)));
+            return Err(InputError::new(
+                "--shard",
+                format!("{}/{} splits a study of {runs} initial state(s) into {} parts, so some parts would run nothing; split into at most {runs} parts", self.index, self.count, self.count),
+            ));
         }
         Ok(())
     }
@@ -388,7 +391,10 @@ pub fn merge(parts: &[MonteCarlo]) -> Result<MonteCarlo, InputError> {
     for p in parts {
         let cs: Vec<String> = p.controllers.iter().map(|c| c.controller.clone()).collect();
         if p.scenario != first.scenario || p.seed != first.seed || p.initial_states != first.initial_states || cs != controllers {
-            return Err(InputError::new("sweep merge", format!("the parts are of different studies ({} seed {} N {} vs {} seed {} N {})", p.scenario, p.seed, p.initial_states, first.scenario, first.seed, first.initial_states)));
+            return Err(InputError::new(
+                "sweep merge",
+                format!("the parts are of different studies ({} seed {} N {} vs {} seed {} N {})", p.scenario, p.seed, p.initial_states, first.scenario, first.seed, first.initial_states),
+            ));
         }
         for r in &p.runs {
             if !seen.insert((r.index, r.controller.clone())) {
@@ -417,10 +423,18 @@ pub fn write_csv(mc: &MonteCarlo, w: &mut dyn std::io::Write) -> std::io::Result
         writeln!(
             w,
             "{},{},{},\"{}\",{},{},{:.6},{},{},{},{},{}",
-            r.index, r.seed, r.q0, p0.join(" "), r.controller, r.success, r.final_distance,
+            r.index,
+            r.seed,
+            r.q0,
+            p0.join(" "),
+            r.controller,
+            r.success,
+            r.final_distance,
             r.time_to_target.map_or(String::new(), |t| format!("{t:.4}")),
             r.min_clearance.map_or(String::new(), |c| format!("{c:.6}")),
-            r.termination, r.steps, r.q_jumps
+            r.termination,
+            r.steps,
+            r.q_jumps
         )?;
     }
     Ok(())
@@ -456,9 +470,16 @@ pub fn table(mc: &MonteCarlo) -> String {
         let f = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.2}"));
         out += &format!(
             "{:<12} {:>8.1}% {:>17} {:>9} {:>9} {:>12} {:>9} {:>9.1} {:>7.1}%  {:?}\n",
-            c.controller, 100.0 * c.success_rate, format!("[{:.3}, {:.3}]", c.wilson_95.0, c.wilson_95.1),
-            f(c.median_time_to_target), f(c.p90_time_to_target), c.worst_min_clearance.map_or("-".into(), |v| format!("{v:.4}")),
-            c.q_jumps_median, c.q_jumps_p90, 100.0 * c.share_jumped, c.abnormal
+            c.controller,
+            100.0 * c.success_rate,
+            format!("[{:.3}, {:.3}]", c.wilson_95.0, c.wilson_95.1),
+            f(c.median_time_to_target),
+            f(c.p90_time_to_target),
+            c.worst_min_clearance.map_or("-".into(), |v| format!("{v:.4}")),
+            c.q_jumps_median,
+            c.q_jumps_p90,
+            100.0 * c.share_jumped,
+            c.abnormal
         );
     }
     out

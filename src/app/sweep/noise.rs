@@ -24,14 +24,14 @@ use serde::{Deserialize, Serialize};
 use super::monte_carlo::run_seed;
 use super::stats::{quantile, wilson};
 use super::variant;
-use crate::math::controller::Law;
 use crate::error::InputError;
+use crate::math::controller::Law;
+use crate::math::uncertainty::noise::{NoiseConfig, NoiseKind};
 use crate::simulation::lanes::LaneChoice;
 use crate::simulation::scenario::{Prepared, Source};
-use crate::simulation::{RunSettings, Runnable};
 use crate::simulation::summary::summarize;
 use crate::simulation::trace::{EventKind, Trace};
-use crate::math::uncertainty::noise::{NoiseConfig, NoiseKind};
+use crate::simulation::{RunSettings, Runnable};
 
 /// One run of the sweep.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
@@ -150,7 +150,12 @@ pub fn check_request(req: &NoiseRequest) -> Result<(), InputError> {
     if total > MAX_SWEEP_RUNS {
         return Err(InputError::new(
             "--runs",
-            format!("{} levels × {} deltas × {} runs is {total} runs; a sweep holds at most {MAX_SWEEP_RUNS} (a row each in memory and in its JSON): fewer runs per cell, or several sweeps", req.levels.len(), req.deltas.len(), req.runs),
+            format!(
+                "{} levels × {} deltas × {} runs is {total} runs; a sweep holds at most {MAX_SWEEP_RUNS} (a row each in memory and in its JSON): fewer runs per cell, or several sweeps",
+                req.levels.len(),
+                req.deltas.len(),
+                req.runs
+            ),
         ));
     }
     if let Some(h) = req.hold
@@ -300,7 +305,18 @@ pub fn csv(s: &NoiseSweep) -> String {
         let abnormal: Vec<String> = c.abnormal.iter().map(|(k, v)| format!("{k}: {v}")).collect();
         out += &format!(
             "{},{},{},{},{:.4},{:.4},{:.4},{},{},{:.4},{:.4},\"{}\"\n",
-            c.delta, c.level, c.runs, c.successes, c.success_rate, c.wilson_95.0, c.wilson_95.1, c.jumps_median, c.jumps_p90, c.jumps_per_second_median, c.jumps_per_second_p90, abnormal.join("; ")
+            c.delta,
+            c.level,
+            c.runs,
+            c.successes,
+            c.success_rate,
+            c.wilson_95.0,
+            c.wilson_95.1,
+            c.jumps_median,
+            c.jumps_p90,
+            c.jumps_per_second_median,
+            c.jumps_per_second_p90,
+            abnormal.join("; ")
         );
     }
     out
@@ -345,13 +361,31 @@ pub fn runs_batch(s: &NoiseSweep) -> crate::io::export::arrow::RecordBatch {
 pub fn table(s: &NoiseSweep) -> String {
     let mut out = format!(
         "noise sweep {} ({} noise held {} s, {} runs per cell of the {} law, seeds from {}, t_end {} s; L of mu estimated {:.2})\n\n| delta | noise level | delta / L | success | 95% Wilson | q-jumps median | q-jumps p90 | jumps/s median | jumps/s p90 | abnormal |\n|---|---|---|---|---|---|---|---|---|---|\n",
-        s.scenario, s.kind, s.hold, s.cells.first().map_or(0, |c| c.runs), s.controller, s.seed, s.t_end, s.lipschitz_estimate
+        s.scenario,
+        s.kind,
+        s.hold,
+        s.cells.first().map_or(0, |c| c.runs),
+        s.controller,
+        s.seed,
+        s.t_end,
+        s.lipschitz_estimate
     );
     for c in &s.cells {
         let abnormal = if c.abnormal.is_empty() { "-".to_string() } else { c.abnormal.iter().map(|(k, v)| format!("{k}: {v}")).collect::<Vec<_>>().join(", ") };
         out += &format!(
             "| {} | {} | {:.4} | {}/{} | [{:.2}, {:.2}] | {} | {:.1} | {:.3} | {:.3} | {} |\n",
-            c.delta, c.level, c.delta / s.lipschitz_estimate, c.successes, c.runs, c.wilson_95.0, c.wilson_95.1, c.jumps_median, c.jumps_p90, c.jumps_per_second_median, c.jumps_per_second_p90, abnormal
+            c.delta,
+            c.level,
+            c.delta / s.lipschitz_estimate,
+            c.successes,
+            c.runs,
+            c.wilson_95.0,
+            c.wilson_95.1,
+            c.jumps_median,
+            c.jumps_p90,
+            c.jumps_per_second_median,
+            c.jumps_per_second_p90,
+            abnormal
         );
     }
     out
@@ -375,7 +409,17 @@ pub fn report_section(out: &std::path::Path) -> String {
             let deltas: Vec<String> = s.deltas.iter().map(|v| v.to_string()).collect();
             md += &format!(
                 "`synseek sweep noise {} --kind {} --levels {} --deltas {} --runs {} --out docs/noise/{}`\n\n{}\n![{} {}](noise/{}/{}.noise-sweep.svg)\n\n",
-                s.scenario, s.kind, levels.join(","), deltas.join(","), s.cells.first().map_or(0, |c| c.runs), s.kind, table(&s), s.scenario, s.kind, s.kind, s.scenario
+                s.scenario,
+                s.kind,
+                levels.join(","),
+                deltas.join(","),
+                s.cells.first().map_or(0, |c| c.runs),
+                s.kind,
+                table(&s),
+                s.scenario,
+                s.kind,
+                s.kind,
+                s.scenario
             );
         }
     }

@@ -29,10 +29,7 @@ pub fn shard_from_slurm(var: impl Fn(&str) -> Option<String>) -> Result<Option<S
     let offset = id.checked_sub(min).ok_or_else(|| InputError::new("SLURM_ARRAY_TASK_ID", format!("{id} is below SLURM_ARRAY_TASK_MIN {min}")))?;
     let index = offset / step + 1;
     if offset % step != 0 || count == 0 || index > count {
-        return Err(InputError::new(
-            "SLURM_ARRAY_TASK_ID",
-            format!("{id} is not one of the {count} tasks {min}, {}, ... of a regular job array (e.g. --array=1-16); give --shard K/N", min + step),
-        ));
+        return Err(InputError::new("SLURM_ARRAY_TASK_ID", format!("{id} is not one of the {count} tasks {min}, {}, ... of a regular job array (e.g. --array=1-16); give --shard K/N", min + step)));
     }
     Ok(Some(Shard { index, count }))
 }

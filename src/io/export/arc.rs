@@ -52,10 +52,7 @@ impl ArcTable {
     /// The arc of a run of `scenario` with `seed` (in the recording `recording_id`), straight from
     /// its trace.
     pub fn from_trace(scenario: &str, seed: u64, recording_id: &str, trace: &Trace) -> ArcTable {
-        let columns = of_trace(trace)
-            .into_iter()
-            .map(|s| Column { values: s.signal.values(trace).iter().copied().map(stored).collect(), name: s.column, unit: s.unit, meaning: s.meaning })
-            .collect();
+        let columns = of_trace(trace).into_iter().map(|s| Column { values: s.signal.values(trace).iter().copied().map(stored).collect(), name: s.column, unit: s.unit, meaning: s.meaning }).collect();
         ArcTable {
             scenario: scenario.to_string(),
             seed,

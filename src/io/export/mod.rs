@@ -147,7 +147,14 @@ pub fn export_recordings(files: &[PathBuf], format: Format, out: Option<&Path>, 
                 let name = format!("{}.{}.arc.{}", arc.scenario, arc.controller, format.extension());
                 return Err(InputError::new(
                     "FILES",
-                    format!("{} and {} both hold run {} of scenario {}, so both would write {}; export them into separate folders (--out), one command each", first.display(), f.display(), arc.controller, arc.scenario, key.join(name).display()),
+                    format!(
+                        "{} and {} both hold run {} of scenario {}, so both would write {}; export them into separate folders (--out), one command each",
+                        first.display(),
+                        f.display(),
+                        arc.controller,
+                        arc.scenario,
+                        key.join(name).display()
+                    ),
                 )
                 .into());
             }
@@ -175,7 +182,10 @@ fn export_family(dir: &Path, arcs: &[ArcTable], format: Format) -> impl Fn(&str)
     for (scenario, id) in &ids {
         for law in crate::math::controller::Law::ALL {
             let stem = format!("{scenario}.{}.arc", law.name());
-            let same_run = std::fs::read(dir.join(format!("{stem}.json"))).ok().and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok()).is_some_and(|v| v["recording_id"].as_str() == Some(id.as_str()));
+            let same_run = std::fs::read(dir.join(format!("{stem}.json")))
+                .ok()
+                .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+                .is_some_and(|v| v["recording_id"].as_str() == Some(id.as_str()));
             if !same_run {
                 stale_other.extend([Format::Csv, Format::Parquet].iter().filter(|f| **f != format).map(|f| format!("{stem}.{}", f.extension())));
             }

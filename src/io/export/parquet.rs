@@ -4,8 +4,8 @@
 
 use anyhow::Result;
 use parquet::arrow::ArrowWriter;
-use parquet::file::properties::WriterProperties;
 use parquet::file::metadata::KeyValue;
+use parquet::file::properties::WriterProperties;
 
 use super::arc::ArcTable;
 

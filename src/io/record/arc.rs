@@ -35,12 +35,7 @@ pub fn write_arc<const N: usize, D: Copy + PartialEq>(path: &Path, name: &str, a
 pub fn log_arc<const N: usize, D: Copy + PartialEq>(rec: &RecordingStream, name: &str, arc: &HybridArc<N, D>, labels: &[&str]) -> Result<()> {
     check_labels::<N>(name, labels)?;
     let rows = arc.rows();
-    let times = || {
-        [
-            TimeColumn::new_duration_secs("t", rows.iter().map(|r| r.time.t)),
-            TimeColumn::new_sequence("j", rows.iter().map(|r| r.time.j as i64)),
-        ]
-    };
+    let times = || [TimeColumn::new_duration_secs("t", rows.iter().map(|r| r.time.t)), TimeColumn::new_sequence("j", rows.iter().map(|r| r.time.j as i64))];
     for (i, label) in labels.iter().enumerate() {
         let path = format!("/{name}/{label}");
         rec.log_static(path.as_str(), &SeriesLines::new().with_names([*label]).with_widths([2.0]))?;
@@ -77,11 +72,7 @@ pub fn log_arc<const N: usize, D: Copy + PartialEq>(rec: &RecordingStream, name:
 
 /// The layout of an arc's recording: the components over time beside the phase portrait.
 pub fn arc_layout(name: &str, labels: &[&str]) -> Blueprint {
-    let series: Vec<rerun::blueprint::ContainerLike> = labels
-        .iter()
-        .chain(std::iter::once(&"j"))
-        .map(|l| TimeSeriesView::new(*l).with_contents([format!("/{name}/{l}")]).into())
-        .collect();
+    let series: Vec<rerun::blueprint::ContainerLike> = labels.iter().chain(std::iter::once(&"j")).map(|l| TimeSeriesView::new(*l).with_contents([format!("/{name}/{l}")]).into()).collect();
     let mut top: Vec<rerun::blueprint::ContainerLike> = vec![Vertical::new(series).into()];
     if labels.len() >= 2 {
         top.push(Spatial2DView::new(format!("{} against {}", labels[1], labels[0])).with_origin(format!("/{name}/phase")).into());

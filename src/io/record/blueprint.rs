@@ -4,10 +4,7 @@
 //! every whole path and the final state rather than the first instant.
 
 use rerun::blueprint::components::{PanelState, PlayState};
-use rerun::blueprint::{
-    Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial2DView,
-    Spatial3DView, Tabs, TimePanel, TimeSeriesView, Vertical,
-};
+use rerun::blueprint::{Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial2DView, Spatial3DView, Tabs, TimePanel, TimeSeriesView, Vertical};
 
 use super::run::entity;
 use super::series::{CLEARANCE, DISTANCE, Q, THETA, THETA_SWITCH, V};
@@ -23,16 +20,7 @@ pub const PAPER_TAB: &str = "as in the paper";
 /// or `Blueprint::send`): the runs side by side, and with `paper` a second tab laid out as the
 /// paper's figure. The side-by-side tab comes first, so it is the one shown when the recording opens.
 pub fn layout(scene: &Scene, traces: &[Trace], paper: Option<&PaperView>) -> Blueprint {
-    let mut runs: Vec<ContainerLike> = traces
-        .iter()
-        .map(|tr| {
-            spatial(
-                scene.dim,
-                &tr.controller,
-                vec!["/world/**".to_string(), format!("/{}/**", tr.controller)],
-            )
-        })
-        .collect();
+    let mut runs: Vec<ContainerLike> = traces.iter().map(|tr| spatial(scene.dim, &tr.controller, vec!["/world/**".to_string(), format!("/{}/**", tr.controller)])).collect();
     if runs.is_empty() {
         runs.push(spatial(scene.dim, "scene", vec!["/world/**".to_string()]));
     }
@@ -41,11 +29,7 @@ pub fn layout(scene: &Scene, traces: &[Trace], paper: Option<&PaperView>) -> Blu
     if let Some(first) = traces.first() {
         let c = &first.controller;
         let contents = [entity(c, THETA), entity(c, THETA_SWITCH)];
-        series.push(
-            TimeSeriesView::new("θ (same schedule for every run)")
-                .with_contents(contents)
-                .into(),
-        );
+        series.push(TimeSeriesView::new("θ (same schedule for every run)").with_contents(contents).into());
     }
     series.push(compare("q", Q, traces));
     series.push(compare("V", V, traces));
@@ -54,19 +38,13 @@ pub fn layout(scene: &Scene, traces: &[Trace], paper: Option<&PaperView>) -> Blu
         series.push(compare("clearance", CLEARANCE, traces));
     }
 
-    let side_by_side = Vertical::new([Horizontal::new(runs).into(), Horizontal::new(series).into()])
-        .with_row_shares([3.0, 2.0]);
+    let side_by_side = Vertical::new([Horizontal::new(runs).into(), Horizontal::new(series).into()]).with_row_shares([3.0, 2.0]);
     let root: ContainerLike = match paper {
         Some(paper) => Tabs::new([side_by_side.with_name(SIDE_BY_SIDE_TAB).into(), paper_tab(paper, traces).into()]).into(),
         None => side_by_side.into(),
     };
     Blueprint::new(root)
-        .with_time_panel(
-            TimePanel::new()
-                .with_timeline("t")
-                .with_play_state(PlayState::Following)
-                .with_state(PanelState::Collapsed),
-        )
+        .with_time_panel(TimePanel::new().with_timeline("t").with_play_state(PlayState::Following).with_state(PanelState::Collapsed))
         .with_blueprint_panel(BlueprintPanel::new().with_state(PanelState::Collapsed))
         .with_selection_panel(SelectionPanel::new().with_state(PanelState::Collapsed))
 }
@@ -147,15 +125,11 @@ fn paper_tab(paper: &PaperView, traces: &[Trace]) -> Vertical {
         PaperLayout::Cylinder => vec![Spatial3DView::new("S1 × [0, T], time upwards").with_origin("/paper/cylinder").with_contents(["/paper/cylinder/**"]).into()],
         PaperLayout::Plane => vec![Spatial2DView::new("the plane over the level sets of V_q").with_origin("/").with_contents(runs(&["/world/**", "/paper/level_sets"])).into()],
         PaperLayout::Sphere => vec![Spatial3DView::new(format!("{}, both runs", paper.space)).with_origin("/").with_contents(runs(&["/world/**"])).into()],
-        PaperLayout::Columns => (1..=3)
-            .map(|k| Spatial3DView::new(format!("column {k} of R")).with_origin(format!("/paper/column_{k}")).with_contents([format!("/paper/column_{k}/**")]).into())
-            .collect(),
+        PaperLayout::Columns => {
+            (1..=3).map(|k| Spatial3DView::new(format!("column {k} of R")).with_origin(format!("/paper/column_{k}")).with_contents([format!("/paper/column_{k}/**")]).into()).collect()
+        }
     };
-    let theta: Vec<ContainerLike> = traces
-        .first()
-        .map(|first| TimeSeriesView::new("θ").with_contents([entity(&first.controller, THETA)]).into())
-        .into_iter()
-        .collect();
+    let theta: Vec<ContainerLike> = traces.first().map(|first| TimeSeriesView::new("θ").with_contents([entity(&first.controller, THETA)]).into()).into_iter().collect();
     let body: Vec<ContainerLike> = if paper.layout == PaperLayout::Columns {
         vec![Horizontal::new(space).into(), Horizontal::new(theta).into()]
     } else {
@@ -168,23 +142,14 @@ fn paper_tab(paper: &PaperView, traces: &[Trace]) -> Vertical {
 /// runs never hide each other and rigid bodies may all sit at the origin.
 fn spatial(dim: SceneDim, title: &str, contents: Vec<String>) -> ContainerLike {
     match dim {
-        SceneDim::Two => Spatial2DView::new(title)
-            .with_origin("/")
-            .with_contents(contents)
-            .into(),
-        SceneDim::Three => Spatial3DView::new(title)
-            .with_origin("/")
-            .with_contents(contents)
-            .into(),
+        SceneDim::Two => Spatial2DView::new(title).with_origin("/").with_contents(contents).into(),
+        SceneDim::Three => Spatial3DView::new(title).with_origin("/").with_contents(contents).into(),
     }
 }
 
 /// One series of every run in one plot, each in its controller's colour.
 fn compare(title: &str, leaf: &str, traces: &[Trace]) -> ContainerLike {
-    let contents: Vec<String> = traces
-        .iter()
-        .map(|tr| entity(&tr.controller, leaf))
-        .collect();
+    let contents: Vec<String> = traces.iter().map(|tr| entity(&tr.controller, leaf)).collect();
     TimeSeriesView::new(title).with_contents(contents).into()
 }
 
@@ -198,23 +163,11 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = written_circle(dir.path());
         let bp = inspect(&path).unwrap().blueprint.unwrap();
-        let views = bp
-            .entities
-            .iter()
-            .filter(|e| e.starts_with("/view/") && e.matches('/').count() == 2);
+        let views = bp.entities.iter().filter(|e| e.starts_with("/view/") && e.matches('/').count() == 2);
         // 2 spatial views + theta, q, V, distance (no clearance in this scenario).
         assert_eq!(views.count(), 6, "{:?}", bp.entities);
-        for panel in [
-            "/time_panel",
-            "/blueprint_panel",
-            "/selection_panel",
-            "/viewport",
-        ] {
-            assert!(
-                bp.entities.iter().any(|e| e == panel),
-                "{panel}: {:?}",
-                bp.entities
-            );
+        for panel in ["/time_panel", "/blueprint_panel", "/selection_panel", "/viewport"] {
+            assert!(bp.entities.iter().any(|e| e == panel), "{panel}: {:?}", bp.entities);
         }
     }
 }

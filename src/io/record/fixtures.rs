@@ -15,27 +15,9 @@ pub(super) fn circle_scene() -> Scene {
     Scene {
         dim: SceneDim::Two,
         items: vec![
-            SceneItem::Curve {
-                name: "circle".into(),
-                points: circle,
-                color: [160, 160, 160, 255],
-                width: 0.01,
-                dashed: false,
-            },
-            SceneItem::Marker {
-                name: "target".into(),
-                position: [0.0, 1.0, 0.0],
-                color: [40, 170, 40, 255],
-                radius: 0.04,
-                label: "p*".into(),
-            },
-            SceneItem::Marker {
-                name: "bad".into(),
-                position: [0.0, -1.0, 0.0],
-                color: [60, 60, 60, 255],
-                radius: 0.04,
-                label: "p#".into(),
-            },
+            SceneItem::Curve { name: "circle".into(), points: circle, color: [160, 160, 160, 255], width: 0.01, dashed: false },
+            SceneItem::Marker { name: "target".into(), position: [0.0, 1.0, 0.0], color: [40, 170, 40, 255], radius: 0.04, label: "p*".into() },
+            SceneItem::Marker { name: "bad".into(), position: [0.0, -1.0, 0.0], color: [60, 60, 60, 255], radius: 0.04, label: "p#".into() },
         ],
         rigid_body: false,
     }
@@ -65,42 +47,19 @@ pub(super) fn arc_trace(controller: &str, n: usize, a0: f32, a1: f32) -> Trace {
         tr.theta[1].push(1.0);
         tr.u[0].push(a.cos() as f64);
         tr.u[1].push(a.sin() as f64);
-        tr.distance
-            .push(((a.cos()).powi(2) + (a.sin() - 1.0).powi(2)).sqrt() as f64);
+        tr.distance.push(((a.cos()).powi(2) + (a.sin() - 1.0).powi(2)).sqrt() as f64);
         tr.perturbation.push(0.0);
     }
-    let at = |t: f32| {
-        [
-            (a0 + t / 10.0 * (a1 - a0)).cos(),
-            (a0 + t / 10.0 * (a1 - a0)).sin(),
-            0.0,
-        ]
-    };
+    let at = |t: f32| [(a0 + t / 10.0 * (a1 - a0)).cos(), (a0 + t / 10.0 * (a1 - a0)).sin(), 0.0];
     tr.events = vec![
-        Event {
-            t: 3.0,
-            j: 1,
-            position: at(3.0),
-            kind: EventKind::QJump { from: 1, to: 2 },
-        },
-        Event {
-            t: 6.0,
-            j: 2,
-            position: at(6.0),
-            kind: EventKind::ThetaSwitch {
-                from: vec![1, 1],
-                to: vec![-1, 1],
-            },
-        },
+        Event { t: 3.0, j: 1, position: at(3.0), kind: EventKind::QJump { from: 1, to: 2 } },
+        Event { t: 6.0, j: 2, position: at(6.0), kind: EventKind::ThetaSwitch { from: vec![1, 1], to: vec![-1, 1] } },
     ];
     tr
 }
 
 pub(super) fn two_runs() -> Vec<Trace> {
-    vec![
-        arc_trace("hybrid", 100, -1.2, 1.5707964),
-        arc_trace("nonhybrid", 100, -1.5, -1.6),
-    ]
+    vec![arc_trace("hybrid", 100, -1.2, 1.5707964), arc_trace("nonhybrid", 100, -1.5, -1.6)]
 }
 
 /// The synthetic circle scenario written to `dir/circle.rrd`, with the default options.

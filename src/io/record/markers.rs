@@ -51,34 +51,15 @@ pub(super) fn log_events(rec: &RecordingStream, trace: &Trace, tint: Rgba) -> Re
         EventKind::Collision => rerun::TextLogLevel::WARN,
         _ => rerun::TextLogLevel::INFO,
     };
-    let log = TextLog::update_fields()
-        .with_many_text(text)
-        .with_many_level(trace.events.iter().map(level))
-        .with_many_color(trace.events.iter().map(|_| color(tint)));
-    rec.send_columns(
-        entity(c, "events"),
-        time_columns(&t, &j),
-        log.columns_of_unit_batches()?,
-    )?;
+    let log = TextLog::update_fields().with_many_text(text).with_many_level(trace.events.iter().map(level)).with_many_color(trace.events.iter().map(|_| color(tint)));
+    rec.send_columns(entity(c, "events"), time_columns(&t, &j), log.columns_of_unit_batches()?)?;
 
-    let switches: Vec<usize> = (0..trace.events.len())
-        .filter(|&k| matches!(trace.events[k].kind, EventKind::ThetaSwitch { .. }))
-        .collect();
+    let switches: Vec<usize> = (0..trace.events.len()).filter(|&k| matches!(trace.events[k].kind, EventKind::ThetaSwitch { .. })).collect();
     if !switches.is_empty() {
         let t: Vec<f64> = switches.iter().map(|&k| t[k]).collect();
         let j: Vec<i64> = switches.iter().map(|&k| j[k]).collect();
-        let style = SeriesPoints::new()
-            .with_colors([color(tint)])
-            .with_names([format!("{c} θ switch")])
-            .with_markers([MarkerShape::Diamond])
-            .with_marker_sizes([5.0]);
-        send_series(
-            rec,
-            &entity(c, THETA_SWITCH),
-            &time_columns(&t, &j),
-            &[&vec![0.0; t.len()]],
-            &style,
-        )?;
+        let style = SeriesPoints::new().with_colors([color(tint)]).with_names([format!("{c} θ switch")]).with_markers([MarkerShape::Diamond]).with_marker_sizes([5.0]);
+        send_series(rec, &entity(c, THETA_SWITCH), &time_columns(&t, &j), &[&vec![0.0; t.len()]], &style)?;
     }
     Ok(())
 }
@@ -86,40 +67,14 @@ pub(super) fn log_events(rec: &RecordingStream, trace: &Trace, tint: Rgba) -> Re
 /// q-jumps and collisions as static points in the scene (all of the trace so far).
 pub(super) fn log_markers(rec: &RecordingStream, dim: SceneDim, trace: &Trace) -> Result<()> {
     let c = trace.controller.as_str();
-    let jumps: Vec<[f32; 3]> = trace
-        .events
-        .iter()
-        .filter(|e| matches!(e.kind, EventKind::QJump { .. }))
-        .map(|e| e.position)
-        .collect();
+    let jumps: Vec<[f32; 3]> = trace.events.iter().filter(|e| matches!(e.kind, EventKind::QJump { .. })).map(|e| e.position).collect();
     if !jumps.is_empty() {
-        log_points(
-            rec,
-            &entity(c, "jumps"),
-            dim,
-            &jumps,
-            Radius::new_ui_points(4.0),
-            color(JUMP_COLOR),
-            None,
-        )?;
+        log_points(rec, &entity(c, "jumps"), dim, &jumps, Radius::new_ui_points(4.0), color(JUMP_COLOR), None)?;
     }
 
-    let collisions: Vec<[f32; 3]> = trace
-        .events
-        .iter()
-        .filter(|e| matches!(e.kind, EventKind::Collision))
-        .map(|e| e.position)
-        .collect();
+    let collisions: Vec<[f32; 3]> = trace.events.iter().filter(|e| matches!(e.kind, EventKind::Collision)).map(|e| e.position).collect();
     if !collisions.is_empty() {
-        log_points(
-            rec,
-            &entity(c, "collisions"),
-            dim,
-            &collisions,
-            Radius::new_ui_points(7.0),
-            color(COLLISION_COLOR),
-            None,
-        )?;
+        log_points(rec, &entity(c, "collisions"), dim, &collisions, Radius::new_ui_points(7.0), color(COLLISION_COLOR), None)?;
     }
     Ok(())
 }

@@ -22,6 +22,7 @@ mod series;
 mod web;
 pub(crate) mod world;
 
+pub use crate::simulation::signals::STATE;
 pub use arc::{arc_layout, log_arc, write_arc};
 pub use blueprint::{Layout, PAPER_TAB, layout, run_layout, send_layout};
 pub use complete::{check_complete, decode};
@@ -29,7 +30,6 @@ pub use live::{DeliveryState, LiveRecording, LiveRun, live_builder, live_recordi
 pub use pipe::Pipe;
 pub use readback::{BlueprintInfo, EntityInfo, RecordingInfo, inspect, inspect_reader};
 pub use recording::{RecordOptions, log_to_stream, scenario_and_seed, write_recording, write_recording_to};
-pub use crate::simulation::signals::STATE;
 pub use save::{RecordingIds, save_atomically, save_to};
 #[cfg(feature = "cli")]
 pub use web::{DEFAULT_WEB_PORT, exposure_warning, shown, viewer_path};

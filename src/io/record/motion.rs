@@ -23,56 +23,31 @@ pub(super) fn finite(p: &[f32; 3]) -> bool {
 pub(super) fn log_path(rec: &RecordingStream, dim: SceneDim, trace: &Trace, tint: Rgba, points: Option<usize>) -> Result<()> {
     let every = points.map_or(1, |p| trace.position.len().div_ceil(p.max(1)).max(1));
     let n = trace.position.len();
-    let finite: Vec<[f32; 3]> =
-        trace.position.iter().enumerate().filter(|(k, _)| k % every == 0 || k + 1 == n).map(|(_, p)| *p).filter(finite).collect();
+    let finite: Vec<[f32; 3]> = trace.position.iter().enumerate().filter(|(k, _)| k % every == 0 || k + 1 == n).map(|(_, p)| *p).filter(finite).collect();
     let radius = Radius::new_ui_points(1.25);
-    log_strips(
-        rec,
-        &entity(&trace.controller, "path"),
-        dim,
-        &[finite],
-        radius,
-        color(tint),
-        ORDER_PATH,
-    )
+    log_strips(rec, &entity(&trace.controller, "path"), dim, &[finite], radius, color(tint), ORDER_PATH)
 }
 
 /// The state at the time cursor: positions over time, radius and colour static.
 pub(super) fn log_point(rec: &RecordingStream, dim: SceneDim, trace: &Trace, tint: Rgba) -> Result<()> {
     let path = entity(&trace.controller, "point");
-    let keep: Vec<usize> = (0..trace.len())
-        .filter(|&k| finite(&trace.position[k]))
-        .collect();
+    let keep: Vec<usize> = (0..trace.len()).filter(|&k| finite(&trace.position[k])).collect();
     let t: Vec<f64> = keep.iter().map(|&k| trace.t[k]).collect();
     let j: Vec<i64> = keep.iter().map(|&k| trace.j[k]).collect();
     let times = time_columns(&t, &j);
     let radius = [Radius::new_ui_points(6.0)];
     match dim {
         SceneDim::Two => {
-            let style = Points2D::update_fields()
-                .with_radii(radius)
-                .with_colors([color(tint)])
-                .with_draw_order(ORDER_POINT);
+            let style = Points2D::update_fields().with_radii(radius).with_colors([color(tint)]).with_draw_order(ORDER_POINT);
             rec.log_static(path.as_str(), &style)?;
-            let positions = keep
-                .iter()
-                .map(|&k| [trace.position[k][0], trace.position[k][1]]);
-            let columns = Points2D::update_fields()
-                .with_positions(positions)
-                .columns_of_unit_batches()?;
+            let positions = keep.iter().map(|&k| [trace.position[k][0], trace.position[k][1]]);
+            let columns = Points2D::update_fields().with_positions(positions).columns_of_unit_batches()?;
             rec.send_columns(path.as_str(), times, columns)?;
         }
         SceneDim::Three => {
-            rec.log_static(
-                path.as_str(),
-                &Points3D::update_fields()
-                    .with_radii(radius)
-                    .with_colors([color(tint)]),
-            )?;
+            rec.log_static(path.as_str(), &Points3D::update_fields().with_radii(radius).with_colors([color(tint)]))?;
             let positions = keep.iter().map(|&k| trace.position[k]);
-            let columns = Points3D::update_fields()
-                .with_positions(positions)
-                .columns_of_unit_batches()?;
+            let columns = Points3D::update_fields().with_positions(positions).columns_of_unit_batches()?;
             rec.send_columns(path.as_str(), times, columns)?;
         }
     }
@@ -80,17 +55,9 @@ pub(super) fn log_point(rec: &RecordingStream, dim: SceneDim, trace: &Trace, tin
 }
 
 /// The heading at the time cursor: an arrow of fixed length from the vehicle's position.
-pub(super) fn log_heading(
-    rec: &RecordingStream,
-    dim: SceneDim,
-    trace: &Trace,
-    heading: &[[f32; 3]],
-    tint: Rgba,
-) -> Result<()> {
+pub(super) fn log_heading(rec: &RecordingStream, dim: SceneDim, trace: &Trace, heading: &[[f32; 3]], tint: Rgba) -> Result<()> {
     let path = entity(&trace.controller, "heading");
-    let keep: Vec<usize> = (0..trace.len())
-        .filter(|&k| finite(&trace.position[k]) && finite(&heading[k]))
-        .collect();
+    let keep: Vec<usize> = (0..trace.len()).filter(|&k| finite(&trace.position[k]) && finite(&heading[k])).collect();
     let t: Vec<f64> = keep.iter().map(|&k| trace.t[k]).collect();
     let j: Vec<i64> = keep.iter().map(|&k| trace.j[k]).collect();
     let times = time_columns(&t, &j);
@@ -102,10 +69,7 @@ pub(super) fn log_heading(
     let radius = [Radius::new_ui_points(1.5)];
     match dim {
         SceneDim::Two => {
-            let style = Arrows2D::update_fields()
-                .with_radii(radius)
-                .with_colors([color(tint)])
-                .with_draw_order(ORDER_POINT);
+            let style = Arrows2D::update_fields().with_radii(radius).with_colors([color(tint)]).with_draw_order(ORDER_POINT);
             rec.log_static(path.as_str(), &style)?;
             let columns = Arrows2D::update_fields()
                 .with_vectors(keep.iter().map(|&k| [arrow(k)[0], arrow(k)[1]]))
@@ -114,14 +78,9 @@ pub(super) fn log_heading(
             rec.send_columns(path.as_str(), times, columns)?;
         }
         SceneDim::Three => {
-            let style = Arrows3D::update_fields()
-                .with_radii(radius)
-                .with_colors([color(tint)]);
+            let style = Arrows3D::update_fields().with_radii(radius).with_colors([color(tint)]);
             rec.log_static(path.as_str(), &style)?;
-            let columns = Arrows3D::update_fields()
-                .with_vectors(keep.iter().map(|&k| arrow(k)))
-                .with_origins(keep.iter().map(|&k| trace.position[k]))
-                .columns_of_unit_batches()?;
+            let columns = Arrows3D::update_fields().with_vectors(keep.iter().map(|&k| arrow(k))).with_origins(keep.iter().map(|&k| trace.position[k])).columns_of_unit_batches()?;
             rec.send_columns(path.as_str(), times, columns)?;
         }
     }
@@ -130,28 +89,13 @@ pub(super) fn log_heading(
 
 /// The rigid body at the origin of its run's own view: a flat box and its body axes (x red, y green,
 /// z blue), rotated by the attitude over time.
-pub(super) fn log_body(
-    rec: &RecordingStream,
-    c: &str,
-    times: &[TimeColumn; 2],
-    attitude: &[[[f32; 3]; 3]],
-    tint: Rgba,
-) -> Result<()> {
+pub(super) fn log_body(rec: &RecordingStream, c: &str, times: &[TimeColumn; 2], attitude: &[[[f32; 3]; 3]], tint: Rgba) -> Result<()> {
     let body = entity(c, "body");
-    let transform = Transform3D::update_fields()
-        .with_many_mat3x3(attitude.iter().map(columns))
-        .columns_of_unit_batches()?;
+    let transform = Transform3D::update_fields().with_many_mat3x3(attitude.iter().map(columns)).columns_of_unit_batches()?;
     rec.send_columns(body.as_str(), times.clone(), transform)?;
-    let shell = Boxes3D::from_half_sizes([(0.5, 0.35, 0.15)])
-        .with_colors([color([tint[0], tint[1], tint[2], 110])])
-        .with_fill_mode(FillMode::TransparentFillMajorWireframe);
+    let shell = Boxes3D::from_half_sizes([(0.5, 0.35, 0.15)]).with_colors([color([tint[0], tint[1], tint[2], 110])]).with_fill_mode(FillMode::TransparentFillMajorWireframe);
     rec.log_static(format!("{body}/box"), &shell)?;
-    let axes = Arrows3D::from_vectors([[0.8, 0.0, 0.0], [0.0, 0.6, 0.0], [0.0, 0.0, 0.4]])
-        .with_colors([
-            Color::from_rgb(230, 40, 40),
-            Color::from_rgb(40, 200, 40),
-            Color::from_rgb(40, 90, 240),
-        ]);
+    let axes = Arrows3D::from_vectors([[0.8, 0.0, 0.0], [0.0, 0.6, 0.0], [0.0, 0.0, 0.4]]).with_colors([Color::from_rgb(230, 40, 40), Color::from_rgb(40, 200, 40), Color::from_rgb(40, 90, 240)]);
     rec.log_static(format!("{body}/axes"), &axes)?;
     Ok(())
 }

@@ -72,8 +72,7 @@ pub fn inspect(path: &Path) -> Result<RecordingInfo> {
     if path == Path::new("-") {
         return inspect_reader(&mut std::io::stdin().lock(), "standard input");
     }
-    let mut file =
-        std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+    let mut file = std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
     inspect_reader(&mut file, &path.display().to_string())
 }
 
@@ -84,40 +83,18 @@ pub fn inspect_reader(reader: &mut dyn std::io::Read, name: &str) -> Result<Reco
     // The caller names the file in its message (`inspect` says it once).
     let stores = super::decode(reader, &ChunkStoreConfig::DEFAULT, false)?;
     let mut recordings = stores.iter().filter(|(id, _)| id.is_recording());
-    let (id, store) = recordings
-        .next()
-        .with_context(|| format!("{} holds no recording", path.display()))?;
-    let blueprint = stores
-        .iter()
-        .find(|(id, _)| id.is_blueprint())
-        .map(|(_, bp)| {
-            let entities: Vec<String> = bp
-                .all_entities_sorted()
-                .iter()
-                .map(|e| e.to_string())
-                .collect();
-            BlueprintInfo {
-                entity_count: entities.len(),
-                entities,
-                names: blueprint_names(bp),
-            }
-        });
-    let range = |name: &'static str| {
-        store
-            .time_range(&TimelineName::from(name))
-            .map(|r| (r.min.as_i64(), r.max.as_i64()))
-    };
+    let (id, store) = recordings.next().with_context(|| format!("{} holds no recording", path.display()))?;
+    let blueprint = stores.iter().find(|(id, _)| id.is_blueprint()).map(|(_, bp)| {
+        let entities: Vec<String> = bp.all_entities_sorted().iter().map(|e| e.to_string()).collect();
+        BlueprintInfo { entity_count: entities.len(), entities, names: blueprint_names(bp) }
+    });
+    let range = |name: &'static str| store.time_range(&TimelineName::from(name)).map(|r| (r.min.as_i64(), r.max.as_i64()));
     Ok(RecordingInfo {
         application_id: id.application_id().to_string(),
         recording_id: id.recording_id().to_string(),
         recordings: 1 + recordings.count(),
         entities: entities(store),
-        timelines: store
-            .schema()
-            .timelines()
-            .keys()
-            .map(|t| t.to_string())
-            .collect(),
+        timelines: store.schema().timelines().keys().map(|t| t.to_string()).collect(),
         t_range: range("t").map(|(a, b)| (a as f64 * 1e-9, b as f64 * 1e-9)),
         j_range: range("j"),
         blueprint,
@@ -148,22 +125,10 @@ fn entities(store: &ChunkStore) -> Vec<EntityInfo> {
     for chunk in store.iter_physical_chunks() {
         let path = chunk.entity_path().to_string();
         let (archetypes, info) = by_path.entry(path.clone()).or_insert_with(|| {
-            let info = EntityInfo {
-                path,
-                archetypes: Vec::new(),
-                rows_on_t: 0,
-                temporal_rows: 0,
-                static_rows: 0,
-                components: None,
-            };
+            let info = EntityInfo { path, archetypes: Vec::new(), rows_on_t: 0, temporal_rows: 0, static_rows: 0, components: None };
             (BTreeSet::new(), info)
         });
-        archetypes.extend(
-            chunk
-                .component_descriptors()
-                .filter_map(|d| d.archetype)
-                .map(|a| a.short_name().to_string()),
-        );
+        archetypes.extend(chunk.component_descriptors().filter_map(|d| d.archetype).map(|a| a.short_name().to_string()));
         let rows = chunk.num_rows() as u64;
         if let Some(width) = chunk.iter_slices::<f64>(scalars).map(|v| v.len()).max() {
             info.components = Some(info.components.map_or(width, |w| w.max(width)));
@@ -188,17 +153,9 @@ fn entities(store: &ChunkStore) -> Vec<EntityInfo> {
 
 impl fmt::Display for RecordingInfo {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(
-            f,
-            "application {}, recording {}",
-            self.application_id, self.recording_id
-        )?;
+        writeln!(f, "application {}, recording {}", self.application_id, self.recording_id)?;
         if self.recordings > 1 {
-            writeln!(
-                f,
-                "({} recordings in the file; this is the first)",
-                self.recordings
-            )?;
+            writeln!(f, "({} recordings in the file; this is the first)", self.recordings)?;
         }
         write!(f, "timelines: {}", self.timelines.join(", "))?;
         if let Some((a, b)) = self.t_range {
@@ -212,12 +169,7 @@ impl fmt::Display for RecordingInfo {
             Some(bp) => writeln!(f, "blueprint: {} entities", bp.entity_count)?,
             None => writeln!(f, "blueprint: none (the viewer will choose a layout)")?,
         }
-        let width = self
-            .entities
-            .iter()
-            .map(|e| e.path.len())
-            .max()
-            .unwrap_or(0);
+        let width = self.entities.iter().map(|e| e.path.len()).max().unwrap_or(0);
         writeln!(f, "{} entities:", self.entities.len())?;
         for e in &self.entities {
             let rows = match (e.static_rows, e.temporal_rows) {
@@ -243,10 +195,7 @@ mod tests {
     #[test]
     fn files_that_are_not_recordings_are_errors() {
         let dir = tempfile::tempdir().unwrap();
-        for (name, bytes) in [
-            ("text.rrd", b"not a recording at all\n".as_slice()),
-            ("empty.rrd", b""),
-        ] {
+        for (name, bytes) in [("text.rrd", b"not a recording at all\n".as_slice()), ("empty.rrd", b"")] {
             let path = dir.path().join(name);
             std::fs::write(&path, bytes).unwrap();
             assert!(inspect(&path).is_err(), "{name}");
@@ -272,17 +221,10 @@ mod tests {
         let (t0, t1) = info.t_range.unwrap();
         assert!(t0.abs() < 1e-9 && (t1 - 10.0).abs() < 1e-9, "{t0} {t1}");
         assert_eq!(info.j_range, Some((0, 2)));
-        assert_eq!(
-            info.entity("/hybrid/V").unwrap().archetypes,
-            ["Scalars", "SeriesLines"]
-        );
+        assert_eq!(info.entity("/hybrid/V").unwrap().archetypes, ["Scalars", "SeriesLines"]);
         let text = info.to_string();
         assert!(text.contains("recording circle-seed-0"), "{text}");
-        assert!(
-            text.lines()
-                .any(|l| l.contains("/hybrid/V") && l.contains("100 rows on t")),
-            "{text}"
-        );
+        assert!(text.lines().any(|l| l.contains("/hybrid/V") && l.contains("100 rows on t")), "{text}");
         assert!(text.contains("blueprint: "), "{text}");
     }
 }

@@ -103,26 +103,16 @@ pub fn write_recording_to(path: &Path, scenario: &str, scene: &Scene, traces: &[
 /// Logs the scene and every run to `rec`, whatever its sink (file, pipe, memory), so that saving
 /// and streaming share one description of the recording; with `paper`, also what the tab "as in
 /// the paper" draws. The blueprint is not sent here.
-pub fn log_to_stream(
-    rec: &RecordingStream,
-    scenario: &str,
-    scene: &Scene,
-    traces: &[Trace],
-    paper: Option<&crate::example::scene::PaperView>,
-) -> Result<()> {
+pub fn log_to_stream(rec: &RecordingStream, scenario: &str, scene: &Scene, traces: &[Trace], paper: Option<&crate::example::scene::PaperView>) -> Result<()> {
     for (k, trace) in traces.iter().enumerate() {
         check(trace).with_context(|| format!("scenario {scenario}: trace {k} is inconsistent"))?;
         if traces[..k].iter().any(|o| o.controller == trace.controller) {
-            bail!(
-                "scenario {scenario}: two traces of controller {:?}",
-                trace.controller
-            );
+            bail!("scenario {scenario}: two traces of controller {:?}", trace.controller);
         }
     }
     log_world(rec, scene, traces.iter().flat_map(|tr| &tr.position))?;
     for trace in traces {
-        log_trace(rec, scene, trace)
-            .with_context(|| format!("scenario {scenario}: logging {}", trace.controller))?;
+        log_trace(rec, scene, trace).with_context(|| format!("scenario {scenario}: logging {}", trace.controller))?;
     }
     paper.map_or(Ok(()), |paper| super::paper::log_paper(rec, paper, traces))
 }
@@ -167,40 +157,18 @@ mod tests {
     fn recording_holds_every_run_and_no_temporary_file() {
         let dir = tempfile::tempdir().unwrap();
         let path = written_circle(dir.path());
-        let names: Vec<_> = std::fs::read_dir(dir.path())
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
+        let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
         assert_eq!(names, ["circle.rrd"], "only the recording is left");
 
         let info = super::super::inspect(&path).unwrap();
         assert_eq!(info.recording_id, "circle-seed-0");
         assert_eq!(info.application_id, "synseek");
         for t in ["t", "j"] {
-            assert!(
-                info.timelines.iter().any(|n| n == t),
-                "timeline {t}: {:?}",
-                info.timelines
-            );
+            assert!(info.timelines.iter().any(|n| n == t), "timeline {t}: {:?}", info.timelines);
         }
         for c in ["hybrid", "nonhybrid"] {
-            for leaf in [
-                "path",
-                "point",
-                "jumps",
-                "events",
-                "V",
-                "q",
-                "mu",
-                "distance",
-                "perturbation",
-                "theta",
-                "u",
-                "theta_switch",
-            ] {
-                let e = info
-                    .entity(&entity(c, leaf))
-                    .unwrap_or_else(|| panic!("{c}/{leaf} missing"));
+            for leaf in ["path", "point", "jumps", "events", "V", "q", "mu", "distance", "perturbation", "theta", "u", "theta_switch"] {
+                let e = info.entity(&entity(c, leaf)).unwrap_or_else(|| panic!("{c}/{leaf} missing"));
                 let rows = match leaf {
                     "path" | "jumps" => 0,
                     "events" => 2,
@@ -228,15 +196,7 @@ mod tests {
 
     #[test]
     fn rigid_body_and_sphere_are_recorded_in_3d() {
-        let scene = Scene {
-            dim: SceneDim::Three,
-            items: vec![SceneItem::Sphere {
-                name: "sphere".into(),
-                radius: 1.0,
-                color: [120, 120, 200, 40],
-            }],
-            rigid_body: true,
-        };
+        let scene = Scene { dim: SceneDim::Three, items: vec![SceneItem::Sphere { name: "sphere".into(), radius: 1.0, color: [120, 120, 200, 40] }], rigid_body: true };
         let mut tr = arc_trace("hybrid", 50, 0.0, 1.0);
         tr.attitude = Some(
             (0..50)
@@ -249,26 +209,14 @@ mod tests {
         tr.clearance = Some(vec![1.0; 50]);
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("sphere.rrd");
-        let options = RecordOptions {
-            seed: 7,
-            ..RecordOptions::default()
-        };
+        let options = RecordOptions { seed: 7, ..RecordOptions::default() };
         write_recording(&path, "sphere", &scene, &[tr], &options).unwrap();
         let info = super::super::inspect(&path).unwrap();
         assert_eq!(info.recording_id, "sphere-seed-7");
-        for (e, rows) in [
-            ("/hybrid/body", 50),
-            ("/hybrid/clearance", 50),
-            ("/hybrid/point", 50),
-        ] {
+        for (e, rows) in [("/hybrid/body", 50), ("/hybrid/clearance", 50), ("/hybrid/point", 50)] {
             assert_eq!(info.entity(e).unwrap().rows_on_t, rows, "{e}");
         }
-        for e in [
-            "/hybrid/body/box",
-            "/hybrid/body/axes",
-            "/world/sphere",
-            "/hybrid/path",
-        ] {
+        for e in ["/hybrid/body/box", "/hybrid/body/axes", "/world/sphere", "/hybrid/path"] {
             assert!(info.entity(e).unwrap().static_rows > 0, "{e}");
         }
     }
@@ -279,14 +227,8 @@ mod tests {
         tr.q.pop();
         let (rec, _storage) = rerun::RecordingStreamBuilder::new("synseek").memory().unwrap();
         let err = log_to_stream(&rec, "circle", &circle_scene(), &[tr], None).unwrap_err();
-        assert!(
-            format!("{err:#}").contains("column q has 9 values for 10 samples"),
-            "{err:#}"
-        );
-        let twice = [
-            arc_trace("hybrid", 10, 0.0, 1.0),
-            arc_trace("hybrid", 10, 0.0, 1.0),
-        ];
+        assert!(format!("{err:#}").contains("column q has 9 values for 10 samples"), "{err:#}");
+        let twice = [arc_trace("hybrid", 10, 0.0, 1.0), arc_trace("hybrid", 10, 0.0, 1.0)];
         assert!(log_to_stream(&rec, "circle", &circle_scene(), &twice, None).is_err());
     }
 
@@ -298,14 +240,7 @@ mod tests {
         let empty = Trace::new("nonhybrid", 1, 1);
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("broken.rrd");
-        write_recording(
-            &path,
-            "broken",
-            &circle_scene(),
-            &[broken, empty],
-            &RecordOptions::default(),
-        )
-        .unwrap();
+        write_recording(&path, "broken", &circle_scene(), &[broken, empty], &RecordOptions::default()).unwrap();
         let info = super::super::inspect(&path).unwrap();
         assert_eq!(info.entity("/hybrid/point").unwrap().rows_on_t, 19);
         assert_eq!(info.entity("/hybrid/V").unwrap().rows_on_t, 20);
@@ -319,16 +254,7 @@ mod tests {
         let mut tr = arc_trace("hybrid", 10, 0.0, 1.0);
         tr.v.clear();
         let path = dir.path().join("bad.rrd");
-        assert!(
-            write_recording(
-                &path,
-                "circle",
-                &circle_scene(),
-                &[tr],
-                &RecordOptions::default()
-            )
-            .is_err()
-        );
+        assert!(write_recording(&path, "circle", &circle_scene(), &[tr], &RecordOptions::default()).is_err());
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
     }
 }

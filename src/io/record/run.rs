@@ -19,11 +19,11 @@
 use anyhow::Result;
 use rerun::RecordingStream;
 
-use super::markers::{log_events, log_markers};
 pub(super) use super::markers::log_termination;
+use super::markers::{log_events, log_markers};
 use super::motion::{log_body, log_heading, log_path, log_point};
-use super::series::{log_series, time_columns};
 pub(super) use super::series::entity;
+use super::series::{log_series, time_columns};
 use super::world::flip_y;
 use crate::example::scene::{Rgba, Scene, SceneDim, controller_color};
 use crate::simulation::trace::Trace;
@@ -47,13 +47,7 @@ pub(super) fn log_trace(rec: &RecordingStream, scene: &Scene, trace: &Trace) -> 
 /// Logs what `trace` gained since `from` (its samples and events after those), and the static
 /// parts of the trace so far; the whole path is thinned to `path_points` points if given (a
 /// live view redraws it at every piece). Returns what is now logged.
-pub(super) fn log_trace_since(
-    rec: &RecordingStream,
-    scene: &Scene,
-    trace: &Trace,
-    from: Logged,
-    path_points: Option<usize>,
-) -> Result<Logged> {
+pub(super) fn log_trace_since(rec: &RecordingStream, scene: &Scene, trace: &Trace, from: Logged, path_points: Option<usize>) -> Result<Logged> {
     let c = trace.controller.as_str();
     let tint = controller_color(c);
     if scene.dim == SceneDim::Two && from == Logged::default() {

@@ -6,7 +6,6 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use rerun::{RecordingStream, RecordingStreamBuilder};
 
-
 /// Saves a recording built by `log` to `path`, atomically: it is written under a temporary name
 /// in the same folder and renamed only once complete (with its footer), so a reader never sees a
 /// partial recording; on error, a panic or a second interrupt the temporary file is removed. (A
@@ -135,4 +134,3 @@ impl rerun::sink::LogSink for CheckedFile {
         }
     }
 }
-

@@ -22,14 +22,7 @@ pub(super) use crate::simulation::signals::{CLEARANCE, DISTANCE, Q, THETA, V};
 pub(super) const THETA_SWITCH: &str = "theta_switch";
 
 /// Colours of the components theta_i and u_i, by index.
-pub(super) const INDEXED: [Rgba; 6] = [
-    [211, 54, 130, 255],
-    [42, 161, 152, 255],
-    [181, 137, 0, 255],
-    [108, 113, 196, 255],
-    [203, 75, 22, 255],
-    [88, 110, 117, 255],
-];
+pub(super) const INDEXED: [Rgba; 6] = [[211, 54, 130, 255], [42, 161, 152, 255], [181, 137, 0, 255], [108, 113, 196, 255], [203, 75, 22, 255], [88, 110, 117, 255]];
 
 /// The entity path of `leaf` of a controller's run.
 pub(super) fn entity(controller: &str, leaf: &str) -> String {
@@ -92,22 +85,13 @@ pub(super) fn log_series(rec: &RecordingStream, trace: &Trace, tint: Rgba) -> Re
 
 /// The two timelines of the hybrid time domain: `t` (a duration) and `j` (a sequence).
 pub(super) fn time_columns(t: &[f64], j: &[i64]) -> [TimeColumn; 2] {
-    [
-        TimeColumn::new_duration_secs("t", t.iter().copied()),
-        TimeColumn::new_sequence("j", j.iter().copied()),
-    ]
+    [TimeColumn::new_duration_secs("t", t.iter().copied()), TimeColumn::new_sequence("j", j.iter().copied())]
 }
 
 /// A series of one or more components (`columns`, of equal length: one row per sample, the
 /// components side by side) with its static style, sent as one batch of rows; non-finite values
 /// become NaN, which breaks the line instead of wrecking the plot's range.
-pub(super) fn send_series(
-    rec: &RecordingStream,
-    path: &str,
-    times: &[TimeColumn; 2],
-    columns: &[&[f64]],
-    style: &dyn rerun::AsComponents,
-) -> Result<()> {
+pub(super) fn send_series(rec: &RecordingStream, path: &str, times: &[TimeColumn; 2], columns: &[&[f64]], style: &dyn rerun::AsComponents) -> Result<()> {
     rec.log_static(path, style)?;
     let width = columns.len();
     let rows = columns.first().map_or(0, |c| c.len());

@@ -18,8 +18,8 @@ mod oscillator;
 
 pub use gradient::{averaged_inputs, synergistic_inputs};
 pub use minimum_seeking::{Drive, Drives, EsInput, MinimumSeeking, oscillators_used, phase};
-pub use oscillator::{Oscillator, StageEtas};
 pub(crate) use oscillator::CHAIN;
+pub use oscillator::{Oscillator, StageEtas};
 
 use serde::{Deserialize, Serialize};
 

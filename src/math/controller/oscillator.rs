@@ -81,15 +81,7 @@ impl StageEtas {
         let mut all = [Oscillator { period: 1.0, omega: 0.0, eta0: Vector2::x() }; MAX_INPUTS];
         all[..oscillators.len()].copy_from_slice(oscillators);
         let none = StepRotations { h: f64::NAN, half: [(1.0, 0.0); MAX_INPUTS], full: [(1.0, 0.0); MAX_INPUTS] };
-        StageEtas {
-            oscillators: all,
-            count: oscillators.len(),
-            times: [f64::NAN; 3],
-            etas: [[Vector2::zeros(); MAX_INPUTS]; 3],
-            h: f64::NAN,
-            chained: 0,
-            rotations: [none; 2],
-        }
+        StageEtas { oscillators: all, count: oscillators.len(), times: [f64::NAN; 3], etas: [[Vector2::zeros(); MAX_INPUTS]; 3], h: f64::NAN, chained: 0, rotations: [none; 2] }
     }
 
     /// η_k(t) of every oscillator by the closed form.
@@ -227,13 +219,10 @@ mod tests {
     /// that from growing with the horizon.
     #[test]
     fn stage_values_stay_on_the_exact_solution_over_long_horizons_and_at_switches() {
-        for (o, h) in [
-            (Oscillator::new(2.0 * std::f64::consts::PI, 1.0, Vector2::new(0.6, 0.8)), 1e-4),
-            (Oscillator::new(1.0, 0.05, Vector2::new(0.6, 0.8)), 0.0025 / 85.0),
-        ] {
+        for (o, h) in [(Oscillator::new(2.0 * std::f64::consts::PI, 1.0, Vector2::new(0.6, 0.8)), 1e-4), (Oscillator::new(1.0, 0.05, Vector2::new(0.6, 0.8)), 0.0025 / 85.0)] {
             let (worst, t_max) = worst_drift(o, h, 1_000_000, 997, 250_007);
             let bound = o.omega * t_max * f64::EPSILON / 2.0 + 1e-13;
-                        assert!(worst < bound, "drift {worst:e} exceeds {bound:e}");
+            assert!(worst < bound, "drift {worst:e} exceeds {bound:e}");
             assert!(worst > 0.0, "the rotation is not the closed form bit for bit");
         }
     }

@@ -13,8 +13,8 @@ pub mod test_models;
 
 pub use arc::{ArcRow, HybridArc};
 pub use observer::{NoObserver, Observer};
-pub use solver::{FlowStep, Next, Priority, Solution, SolverOptions, Stages, Stepper, rk4, rk4_step, simulate};
 pub(crate) use solver::grid_after;
+pub use solver::{FlowStep, Next, Priority, Solution, SolverOptions, Stages, Stepper, rk4, rk4_step, simulate};
 pub use termination::Termination;
 
 use nalgebra::SVector;

@@ -47,16 +47,7 @@ pub struct SolverOptions {
 
 impl Default for SolverOptions {
     fn default() -> Self {
-        SolverOptions {
-            step: 1e-3,
-            t_end: 1.0,
-            j_max: u64::MAX,
-            priority: Priority::Jump,
-            zeno_jumps: 100,
-            zeno_window: 1e-6,
-            event_tolerance: 1e-11,
-            divergence_bound: 1e12,
-        }
+        SolverOptions { step: 1e-3, t_end: 1.0, j_max: u64::MAX, priority: Priority::Jump, zeno_jumps: 100, zeno_window: 1e-6, event_tolerance: 1e-11, divergence_bound: 1e12 }
     }
 }
 
@@ -75,13 +66,7 @@ pub struct Solution<const N: usize, Dsc> {
 
 /// One classical RK4 step of length `h` from `(t, x)` with discrete state `d`, then retracted: [`rk4`]
 /// with F at the stage times t, t + h/2, t + h/2, t + h.
-pub fn rk4_step<const N: usize, H: HybridSystem<N>>(
-    sys: &H,
-    t: f64,
-    x: &SVector<f64, N>,
-    d: &H::Discrete,
-    h: f64,
-) -> SVector<f64, N> {
+pub fn rk4_step<const N: usize, H: HybridSystem<N>>(sys: &H, t: f64, x: &SVector<f64, N>, d: &H::Discrete, h: f64) -> SVector<f64, N> {
     let mut flow = Flow { sys, times: [t, t + 0.5 * h, t + 0.5 * h, t + h], d };
     let sum = rk4(&x.data.0[0], h, &mut flow);
     sys.retract(&SVector::from(sum))
@@ -193,12 +178,7 @@ pub fn rk4<R: Real, const N: usize, S: Stages<R, N>>(x: &[R; N], h: R, stages: &
 /// let first = arc.jumps().next().unwrap();
 /// assert!((first.0.time.t - (2.0f64 / 9.81).sqrt()).abs() < 1e-10);
 /// ```
-pub fn simulate<const N: usize, H, O>(
-    sys: &H,
-    s0: State<N, H::Discrete>,
-    opts: &SolverOptions,
-    observer: &mut O,
-) -> Solution<N, H::Discrete>
+pub fn simulate<const N: usize, H, O>(sys: &H, s0: State<N, H::Discrete>, opts: &SolverOptions, observer: &mut O) -> Solution<N, H::Discrete>
 where
     H: HybridSystem<N>,
     O: Observer<N, H::Discrete>,
@@ -486,13 +466,7 @@ fn place_jump<const N: usize, H: HybridSystem<N>>(
 /// from `s` enters D, given that it is outside D at 0 and inside at h, as the bracket (σ_a, σ_b):
 /// the state at σ_a is outside D, the state at σ_b inside, and σ_b - σ_a <= tol (or the bracket
 /// could not shrink further).
-fn locate_crossing<const N: usize, H: HybridSystem<N>>(
-    sys: &H,
-    t: f64,
-    s: &State<N, H::Discrete>,
-    h: f64,
-    tol: f64,
-) -> (f64, f64) {
+fn locate_crossing<const N: usize, H: HybridSystem<N>>(sys: &H, t: f64, s: &State<N, H::Discrete>, h: f64, tol: f64) -> (f64, f64) {
     let guard = |sigma: f64| {
         let x = rk4_step(sys, t, &s.x, &s.d, sigma);
         sys.jump_guard(t + sigma, &State { x, d: s.d })
@@ -505,11 +479,7 @@ fn locate_crossing<const N: usize, H: HybridSystem<N>>(
         if b - a <= tol {
             break;
         }
-        let mut c = if ga.is_finite() && gb.is_finite() && gb != ga {
-            b - gb * (b - a) / (gb - ga)
-        } else {
-            0.5 * (a + b)
-        };
+        let mut c = if ga.is_finite() && gb.is_finite() && gb != ga { b - gb * (b - a) / (gb - ga) } else { 0.5 * (a + b) };
         if !(c > a && c < b) {
             c = 0.5 * (a + b);
         }
@@ -558,9 +528,9 @@ mod tests {
     use nalgebra::{Vector1, Vector2};
 
     use super::*;
+    use crate::math::hybrid::HybridArc;
     use crate::math::hybrid::NoObserver;
     use crate::math::hybrid::test_models::{BouncingBall, DecayTimer, Harmonic, Switched, TextbookBall};
-    use crate::math::hybrid::HybridArc;
 
     /// Records jump times.
     #[derive(Default)]
@@ -613,8 +583,7 @@ mod tests {
             assert!(obs.1.contains(ts), "a step ends exactly at {ts}");
         }
         // x' = 1, 2, 3, 4 on the four intervals: an exact piecewise-linear answer.
-        let exact = times[0] + 2.0 * (times[1] - times[0]) + 3.0 * (times[2] - times[1])
-            + 4.0 * (1.0 - times[2]);
+        let exact = times[0] + 2.0 * (times[1] - times[0]) + 3.0 * (times[2] - times[1]) + 4.0 * (1.0 - times[2]);
         assert!((sol.state.x[0] - exact).abs() < 1e-12);
     }
 

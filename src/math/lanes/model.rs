@@ -53,4 +53,3 @@ pub fn within<R: Real>(z: &[R; 2], centre: &[R; 2], radius: R) -> R::Mask {
     let d = [z[0] - centre[0], z[1] - centre[1]];
     dot(&d, &d).sqrt().lt(radius)
 }
-

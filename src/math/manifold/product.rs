@@ -44,18 +44,13 @@ pub(crate) const fn check_dims<const N1: usize, const N2: usize, const N: usize>
 }
 
 /// The blocks (p1, p2) of p ∈ R^N.
-pub fn split<T: nalgebra::Scalar + Copy, const N1: usize, const N2: usize, const N: usize>(
-    p: &SVector<T, N>,
-) -> (SVector<T, N1>, SVector<T, N2>) {
+pub fn split<T: nalgebra::Scalar + Copy, const N1: usize, const N2: usize, const N: usize>(p: &SVector<T, N>) -> (SVector<T, N1>, SVector<T, N2>) {
     const { check_dims::<N1, N2, N>() };
     (p.fixed_rows::<N1>(0).into_owned(), p.fixed_rows::<N2>(N1).into_owned())
 }
 
 /// p = (p1, p2) ∈ R^N.
-pub fn join<const N1: usize, const N2: usize, const N: usize>(
-    p1: &SVector<f64, N1>,
-    p2: &SVector<f64, N2>,
-) -> SVector<f64, N> {
+pub fn join<const N1: usize, const N2: usize, const N: usize>(p1: &SVector<f64, N1>, p2: &SVector<f64, N2>) -> SVector<f64, N> {
     const { check_dims::<N1, N2, N>() };
     let mut p = SVector::<f64, N>::zeros();
     p.fixed_rows_mut::<N1>(0).copy_from(p1);

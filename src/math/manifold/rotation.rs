@@ -64,7 +64,7 @@ impl SO3 {
         }
         let det = dot(&column(p, 0), &cross(&column(p, 1), &column(p, 2)));
         // A NaN point stays on Newton's side (and NaN): the SVD need not end on one.
-        let far = R::select(R::splat(NEWTON_REACH).lt(worst), one, zero) + R::select(det.lt(zero) , one, zero) + R::select(det.eq(zero), one, zero);
+        let far = R::select(R::splat(NEWTON_REACH).lt(worst), one, zero) + R::select(det.lt(zero), one, zero) + R::select(det.eq(zero), one, zero);
         let far = zero.lt(far);
         let mut x = *p;
         for _ in 0..NEWTON_ITERATIONS {

@@ -53,7 +53,12 @@ mod tests {
     #[test]
     fn circle_angles_are_uniform() {
         let mut rng = Rng::new(5);
-        let a: Vec<f64> = (0..20_000).map(|_| { let p = sphere(&mut rng, 2); p[1].atan2(p[0]) }).collect();
+        let a: Vec<f64> = (0..20_000)
+            .map(|_| {
+                let p = sphere(&mut rng, 2);
+                p[1].atan2(p[0])
+            })
+            .collect();
         let pi = std::f64::consts::PI;
         let stat = chi_square(&a, -pi, pi, 20, |x0, x1| (x1 - x0) / (2.0 * pi));
         assert!(stat < CHI2_19_999, "χ² = {stat}");

@@ -91,10 +91,7 @@ mod tests {
     fn l_shape() -> Obstacle {
         Obstacle::new(
             ShapeConfig::Compound {
-                parts: vec![
-                    ShapeConfig::Box { center: [0.0, 0.0], half_extents: [1.0, 0.25], rotation: 0.0 },
-                    ShapeConfig::Box { center: [-0.75, 1.0], half_extents: [0.25, 0.75], rotation: 0.0 },
-                ],
+                parts: vec![ShapeConfig::Box { center: [0.0, 0.0], half_extents: [1.0, 0.25], rotation: 0.0 }, ShapeConfig::Box { center: [-0.75, 1.0], half_extents: [0.25, 0.75], rotation: 0.0 }],
             },
             0.05,
         )
@@ -149,7 +146,17 @@ mod tests {
     #[test]
     fn the_clearance_is_one_lipschitz() {
         let boxed = Obstacle::new(ShapeConfig::Box { center: [2.0, -1.0], half_extents: [1.5, 0.3], rotation: 0.7 }, 0.05);
-        let hexagon = Obstacle::new(ShapeConfig::ConvexPolygon { points: (0..6).map(|k| { let a = k as f64; [a.cos(), a.sin()] }).collect() }, 0.1);
+        let hexagon = Obstacle::new(
+            ShapeConfig::ConvexPolygon {
+                points: (0..6)
+                    .map(|k| {
+                        let a = k as f64;
+                        [a.cos(), a.sin()]
+                    })
+                    .collect(),
+            },
+            0.1,
+        );
         let mut rng = crate::math::rng::Rng::new(3);
         for o in [disk(), l_shape(), boxed, hexagon] {
             let mut worst = f64::NEG_INFINITY;

@@ -100,8 +100,7 @@ impl ShapeConfig {
                 for (k, p) in points.iter().enumerate() {
                     finite(&format!("{}[{k}]", f("points")), p)?;
                 }
-                let Some(hull) = ConvexPolygon::from_convex_hull(&points.iter().map(|p| to_parry(&Vector2::from(*p))).collect::<Vec<_>>())
-                else {
+                let Some(hull) = ConvexPolygon::from_convex_hull(&points.iter().map(|p| to_parry(&Vector2::from(*p))).collect::<Vec<_>>()) else {
                     return refuse(f("points"), "the points span no area (all on one line)");
                 };
                 let size = points.iter().map(|p| p[0].abs().max(p[1].abs())).fold(1.0, f64::max);
@@ -138,16 +137,12 @@ impl ShapeConfig {
     pub fn to_parry(&self) -> (Pose, SharedShape) {
         match self {
             ShapeConfig::Disk { center, radius } => (pose(&Vector2::from(*center), 0.0), SharedShape::ball(*radius)),
-            ShapeConfig::Box { center, half_extents, rotation } => {
-                (pose(&Vector2::from(*center), *rotation), SharedShape::cuboid(half_extents[0], half_extents[1]))
-            }
+            ShapeConfig::Box { center, half_extents, rotation } => (pose(&Vector2::from(*center), *rotation), SharedShape::cuboid(half_extents[0], half_extents[1])),
             ShapeConfig::ConvexPolygon { points } => {
                 let pts: Vec<_> = points.iter().map(|p| to_parry(&Vector2::from(*p))).collect();
                 (Pose::IDENTITY, SharedShape::convex_hull(&pts).expect("validated: the points span an area"))
             }
-            ShapeConfig::Compound { parts } => {
-                (Pose::IDENTITY, SharedShape::compound(parts.iter().map(ShapeConfig::to_parry).collect()))
-            }
+            ShapeConfig::Compound { parts } => (Pose::IDENTITY, SharedShape::compound(parts.iter().map(ShapeConfig::to_parry).collect())),
         }
     }
 
@@ -158,18 +153,19 @@ impl ShapeConfig {
             ShapeConfig::Disk { center, radius } => {
                 let c = Vector2::from(*center);
                 let n = disk_vertices.max(3);
-                vec![(0..n).map(|k| {
-                    let a = std::f64::consts::TAU * k as f64 / n as f64;
-                    c + Vector2::new(a.cos(), a.sin()) * *radius
-                }).collect()]
+                vec![
+                    (0..n)
+                        .map(|k| {
+                            let a = std::f64::consts::TAU * k as f64 / n as f64;
+                            c + Vector2::new(a.cos(), a.sin()) * *radius
+                        })
+                        .collect(),
+                ]
             }
             ShapeConfig::Box { center, half_extents, rotation } => {
                 let m = pose(&Vector2::from(*center), *rotation);
                 let [hx, hy] = *half_extents;
-                vec![[(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]
-                    .iter()
-                    .map(|&(x, y)| from_parry(m.transform_point(to_parry(&Vector2::new(x, y)))))
-                    .collect()]
+                vec![[(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)].iter().map(|&(x, y)| from_parry(m.transform_point(to_parry(&Vector2::new(x, y))))).collect()]
             }
             ShapeConfig::ConvexPolygon { .. } => {
                 let (_, shape) = self.to_parry();

@@ -42,7 +42,6 @@ impl CircleFamily {
     }
 }
 
-
 impl PotentialFamily<2> for CircleFamily {
     fn v_q<T: RealField + Copy>(&self, p: &SVector<T, 2>, q: usize) -> T {
         self.w(&self.phi_q(p, q))

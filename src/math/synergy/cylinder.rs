@@ -99,8 +99,8 @@ mod tests {
 
     use super::*;
     use crate::math::manifold::{Cylinder, Manifold};
-    use crate::math::synergy::verify::{gradient_error, synergy_gap};
     use crate::math::synergy::grad_v_q;
+    use crate::math::synergy::verify::{gradient_error, synergy_gap};
 
     /// The paper's vehicles: z* = (0, 2) around the unit disk at 0, so ρ* = 0 and ϑ* = (0, 1).
     fn family() -> CylinderFamily {

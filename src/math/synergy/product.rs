@@ -146,9 +146,7 @@ mod tests {
         let product = ProductFamily::<_, _, 2, 2>::new(f1, f2);
         let target = torus_point(0.0, 2.0);
         let n = 16;
-        let starts: Vec<Vector4<f64>> = (0..n * n)
-            .map(|k| torus_point(0.05 + 2.0 * PI * (k / n) as f64 / n as f64, 0.05 + 2.0 * PI * (k % n) as f64 / n as f64))
-            .collect();
+        let starts: Vec<Vector4<f64>> = (0..n * n).map(|k| torus_point(0.05 + 2.0 * PI * (k / n) as f64 / n as f64, 0.05 + 2.0 * PI * (k % n) as f64 / n as f64)).collect();
         let g = synergy_gap_on(&product, &TORUS, &target, &starts);
         let expected = g1.delta_star.min(g2.delta_star);
         eprintln!("Δ1* = {}, Δ2* = {}, product Δ* = {} from {} critical points", g1.delta_star, g2.delta_star, g.delta_star, g.points.len());

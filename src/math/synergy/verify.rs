@@ -66,12 +66,7 @@ pub fn tangent_basis<const N: usize, M: Manifold<N>>(m: &M, p: &SVector<f64, N>)
 
 /// Largest difference between the gradient of V_q (automatic differentiation) and a central
 /// difference of V_q along each of `directions`, at `p`: a check of a family's formula.
-pub fn gradient_error<const N: usize, F: PotentialFamily<N>>(
-    f: &F,
-    p: &SVector<f64, N>,
-    q: usize,
-    directions: &[SVector<f64, N>],
-) -> f64 {
+pub fn gradient_error<const N: usize, F: PotentialFamily<N>>(f: &F, p: &SVector<f64, N>, q: usize, directions: &[SVector<f64, N>]) -> f64 {
     let g = grad_v_q(f, p, q);
     let h = 1e-6;
     directions
@@ -93,9 +88,7 @@ pub fn newton_critical<const N: usize, F: PotentialFamily<N>>(
     basis: &dyn Fn(&SVector<f64, N>) -> Vec<SVector<f64, N>>,
     retract: &dyn Fn(&SVector<f64, N>) -> SVector<f64, N>,
 ) -> Option<SVector<f64, N>> {
-    let along = |p: &SVector<f64, N>, e: &[SVector<f64, N>], c: &DVector<f64>| {
-        retract(&(p + e.iter().zip(c.iter()).fold(SVector::zeros(), |a, (ek, ck)| a + ek * *ck)))
-    };
+    let along = |p: &SVector<f64, N>, e: &[SVector<f64, N>], c: &DVector<f64>| retract(&(p + e.iter().zip(c.iter()).fold(SVector::zeros(), |a, (ek, ck)| a + ek * *ck)));
     let mut p = *p0;
     for _ in 0..60 {
         let e = basis(&p);
@@ -166,11 +159,6 @@ pub fn synergy_gap<const N: usize, F: PotentialFamily<N>>(
 /// assert!(gap.points.len() >= 2);
 /// assert!(gap.allows(0.25), "the paper's δ = 1/4 is below Δ* = {}", gap.delta_star);
 /// ```
-pub fn synergy_gap_on<const N: usize, F: PotentialFamily<N>, M: Manifold<N>>(
-    f: &F,
-    m: &M,
-    target: &SVector<f64, N>,
-    starts: &[SVector<f64, N>],
-) -> SynergyGap<N> {
+pub fn synergy_gap_on<const N: usize, F: PotentialFamily<N>, M: Manifold<N>>(f: &F, m: &M, target: &SVector<f64, N>, starts: &[SVector<f64, N>]) -> SynergyGap<N> {
     synergy_gap(f, target, starts, &|p| tangent_basis(m, p), &|p| m.retract(p))
 }

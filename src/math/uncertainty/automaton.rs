@@ -30,9 +30,7 @@ pub struct AutomatonParams {
 pub fn generate(params: &AutomatonParams, t_end: f64, seed: u64) -> Schedule {
     let mut rng = Rng::new(seed);
     let min_dwell = 1.0 / params.chi_1;
-    let candidates = |current: &[i8]| -> Vec<Vec<i8>> {
-        values(&params.theta0, &params.switching).into_iter().filter(|v| v != current).collect()
-    };
+    let candidates = |current: &[i8]| -> Vec<Vec<i8>> { values(&params.theta0, &params.switching).into_iter().filter(|v| v != current).collect() };
     let mut theta = params.theta0.clone();
     let mut monitor = params.t_0;
     let mut t = 0.0;
@@ -49,10 +47,7 @@ pub fn generate(params: &AutomatonParams, t_end: f64, seed: u64) -> Schedule {
             break;
         }
         let all = candidates(&theta);
-        let affordable: Vec<&Vec<i8>> = all
-            .iter()
-            .filter(|v| !Schedule::is_degenerate(v) || monitor / (1.0 - params.chi_2) >= min_dwell)
-            .collect();
+        let affordable: Vec<&Vec<i8>> = all.iter().filter(|v| !Schedule::is_degenerate(v) || monitor / (1.0 - params.chi_2) >= min_dwell).collect();
         let pool: Vec<&Vec<i8>> = if affordable.is_empty() { all.iter().collect() } else { affordable };
         theta = pool[rng.below(pool.len())].clone();
         schedule.times.push(t);
@@ -65,19 +60,11 @@ pub fn generate(params: &AutomatonParams, t_end: f64, seed: u64) -> Schedule {
 /// A dwell of at least 1/χ1; with a zero entry, no longer than the monitor can pay for.
 fn dwell_for(rng: &mut Rng, min: f64, theta: &[i8], monitor: f64, p: &AutomatonParams) -> f64 {
     let dwell = min * (1.0 + rng.uniform());
-    if Schedule::is_degenerate(theta) {
-        dwell.min((monitor / (1.0 - p.chi_2)).max(min))
-    } else {
-        dwell
-    }
+    if Schedule::is_degenerate(theta) { dwell.min((monitor / (1.0 - p.chi_2)).max(min)) } else { dwell }
 }
 
 fn advance_monitor(monitor: f64, theta: &[i8], dwell: f64, p: &AutomatonParams) -> f64 {
-    if Schedule::is_degenerate(theta) {
-        (monitor - (1.0 - p.chi_2) * dwell).max(0.0)
-    } else {
-        (monitor + p.chi_2 * dwell).min(p.t_0)
-    }
+    if Schedule::is_degenerate(theta) { (monitor - (1.0 - p.chi_2) * dwell).max(0.0) } else { (monitor + p.chi_2 * dwell).min(p.t_0) }
 }
 
 /// Every θ ∈ {-1, 0, 1}^r that agrees with `theta0` on the directions that do not switch.
@@ -105,13 +92,7 @@ mod tests {
     use crate::math::uncertainty::check_bounds;
 
     fn params(r: usize) -> AutomatonParams {
-        AutomatonParams {
-            chi_1: 1.0,
-            chi_2: 0.5,
-            t_0: 1.0,
-            theta0: vec![1; r],
-            switching: vec![true; r],
-        }
+        AutomatonParams { chi_1: 1.0, chi_2: 0.5, t_0: 1.0, theta0: vec![1; r], switching: vec![true; r] }
     }
 
     #[test]
@@ -120,8 +101,7 @@ mod tests {
             let p = params(r);
             for seed in 1..=100 {
                 let s = generate(&p, 60.0, seed);
-                check_bounds(&s, p.chi_1, p.chi_2, p.t_0, 60.0)
-                    .unwrap_or_else(|e| panic!("seed {seed}, r = {r}: {e}"));
+                check_bounds(&s, p.chi_1, p.chi_2, p.t_0, 60.0).unwrap_or_else(|e| panic!("seed {seed}, r = {r}: {e}"));
                 assert!(s.times.len() >= 20, "a 60 s schedule switches often: {}", s.times.len());
             }
         }

@@ -51,13 +51,7 @@ pub enum BoundViolation {
 }
 
 /// Checks (15a) and (15b) on [0, t_end]; the worst window is named in the error.
-pub fn check_bounds(
-    s: &Schedule,
-    chi_1: f64,
-    chi_2: f64,
-    t_0: f64,
-    t_end: f64,
-) -> Result<(), BoundViolation> {
+pub fn check_bounds(s: &Schedule, chi_1: f64, chi_2: f64, t_0: f64, t_end: f64) -> Result<(), BoundViolation> {
     check_dwell(s, chi_1)?;
     check_activation(s, chi_2, t_0, t_end)
 }
@@ -84,13 +78,7 @@ fn check_dwell(s: &Schedule, chi_1: f64) -> Result<(), BoundViolation> {
     }
     match worst {
         None => Ok(()),
-        Some((_, a, b)) => Err(BoundViolation::DwellTime {
-            t1: s.times[a],
-            t2: s.times[b],
-            switches: b - a + 1,
-            chi_1,
-            allowed: chi_1 * (s.times[b] - s.times[a]) + 1.0,
-        }),
+        Some((_, a, b)) => Err(BoundViolation::DwellTime { t1: s.times[a], t2: s.times[b], switches: b - a + 1, chi_1, allowed: chi_1 * (s.times[b] - s.times[a]) + 1.0 }),
     }
 }
 
@@ -122,14 +110,7 @@ fn check_activation(s: &Schedule, chi_2: f64, t_0: f64, t_end: f64) -> Result<()
         return Ok(());
     }
     let span = breaks[b] - breaks[a];
-    Err(BoundViolation::ActivationTime {
-        t1: breaks[a],
-        t2: breaks[b],
-        zero_time: zero[b] - zero[a],
-        chi_2,
-        t_0,
-        allowed: chi_2 * span + t_0,
-    })
+    Err(BoundViolation::ActivationTime { t1: breaks[a], t2: breaks[b], zero_time: zero[b] - zero[a], chi_2, t_0, allowed: chi_2 * span + t_0 })
 }
 
 #[cfg(test)]
@@ -150,7 +131,12 @@ mod tests {
         for _ in 0..200 {
             let n = 2 + rng.below(30);
             let mut t = 0.0;
-            let times: Vec<f64> = (0..n).map(|_| { t += 0.05 + rng.uniform(); t }).collect();
+            let times: Vec<f64> = (0..n)
+                .map(|_| {
+                    t += 0.05 + rng.uniform();
+                    t
+                })
+                .collect();
             let s = Schedule { values: vec![vec![1]; n + 1], times: times.clone() };
             let chi_1 = 0.5 + 2.0 * rng.uniform();
             let mut worst = 0.0f64;

@@ -422,4 +422,3 @@ pub fn body_lanes<R: Real>(m: &[R; LANE_MAP], p: &[R; 9]) -> [R; 9] {
     });
     keep_unmoved(m, p, moved)
 }
-

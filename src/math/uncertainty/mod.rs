@@ -10,9 +10,9 @@ mod bounds;
 pub mod displacement;
 pub mod noise;
 
+pub use crate::math::rng::Rng;
 pub use automaton::{AutomatonParams, generate};
 pub use bounds::{BoundViolation, check_bounds};
-pub use crate::math::rng::Rng;
 
 /// A piecewise-constant θ(t): `values[0]` on `[0, times[0])`, `values[k]` on `[times[k-1], times[k])`.
 /// Each switch is a jump of the closed loop (θ⁺ ∈ E \ {θ}).
@@ -52,10 +52,6 @@ impl Schedule {
 
     /// The schedule as user rows `[t, θ_1, ..., θ_r]`, the first at t = 0.
     pub fn rows(&self) -> Vec<Vec<f64>> {
-        std::iter::once(0.0)
-            .chain(self.times.iter().copied())
-            .zip(&self.values)
-            .map(|(t, v)| std::iter::once(t).chain(v.iter().map(|&x| x as f64)).collect())
-            .collect()
+        std::iter::once(0.0).chain(self.times.iter().copied()).zip(&self.values).map(|(t, v)| std::iter::once(t).chain(v.iter().map(|&x| x as f64)).collect()).collect()
     }
 }

@@ -212,14 +212,14 @@ impl HeldNoise {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::obstacle::Diffeomorphism;
-    use crate::math::uncertainty::displacement::{BodyRotation, CircleRotation, PlaneShift, SphereRotation, TorusRotations, body_lanes, sphere_lanes};
     use crate::math::manifold::rotation::hat;
-    use nalgebra::{Vector2, Vector3};
-    use crate::math::manifold::{Manifold, SO3, UnitSphere};
-    use crate::math::synergy::{CircleFamily, PotentialFamily, SphereFamily, mu};
-    use crate::math::manifold::sampler;
     use crate::math::manifold::rotation::{unvec, vec};
+    use crate::math::manifold::sampler;
+    use crate::math::manifold::{Manifold, SO3, UnitSphere};
+    use crate::math::obstacle::Diffeomorphism;
+    use crate::math::synergy::{CircleFamily, PotentialFamily, SphereFamily, mu};
+    use crate::math::uncertainty::displacement::{BodyRotation, CircleRotation, PlaneShift, SphereRotation, TorusRotations, body_lanes, sphere_lanes};
+    use nalgebra::{Vector2, Vector3};
 
     fn settings(kind: NoiseKind, b: f64) -> NoiseSettings {
         NoiseSettings { kind, logic: b, measurement: b / 2.0, hold: 0.02, seed: 7 }

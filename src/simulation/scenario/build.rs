@@ -7,12 +7,12 @@ use nalgebra::Vector2;
 
 use super::Built;
 use super::validate::num;
-use crate::simulation::checks::check_steps;
 use super::{Checker, Dimensions, ScenarioConfig, Source, validate_common};
-use crate::math::controller::{Law, MinimumSeeking, Oscillator};
 use crate::error::{InputError, refuse};
-use crate::math::hybrid::{Priority, SolverOptions};
 use crate::example::scene::{PaperLayout, PaperView, Scene, square_window};
+use crate::math::controller::{Law, MinimumSeeking, Oscillator};
+use crate::math::hybrid::{Priority, SolverOptions};
+use crate::simulation::checks::check_steps;
 use crate::simulation::{RunOutput, RunSettings, Runnable};
 
 /// The longest scenario name: its outputs' names must stay within the 255 bytes of a file name.
@@ -102,9 +102,7 @@ impl Prepared {
     /// polylines: 12 levels up to the 60% quantile of V there (none if the example has no planar
     /// states, see `Example::from_display`).
     pub fn level_sets(&self, x: (f64, f64), y: (f64, f64), n: usize) -> Vec<Vec<(f64, f64)>> {
-        let grid = crate::math::level_sets::Grid::sample(x, y, n, |xs, ys| {
-            self.example.potential_grid(self.config.q0, xs, ys).unwrap_or_else(|| vec![f64::NAN; xs.len() * ys.len()])
-        });
+        let grid = crate::math::level_sets::Grid::sample(x, y, n, |xs, ys| self.example.potential_grid(self.config.q0, xs, ys).unwrap_or_else(|| vec![f64::NAN; xs.len() * ys.len()]));
         grid.levels(12, 0.6).into_iter().flat_map(|level| crate::math::level_sets::polylines(&grid.level_set(level))).collect()
     }
 
@@ -117,14 +115,21 @@ impl Prepared {
     }
 }
 
-
 /// Checks a parsed scenario and builds it: the example's own checks (its registered builder),
 /// then the checks every example shares.
 pub fn prepare(mut source: Source) -> Result<Prepared, InputError> {
     let c = &source.config;
     let ck = Checker { origin: &source.origin };
     if c.name.len() > MAX_NAME {
-        return refuse(&source.origin, "name", format!("has {} characters; at most {MAX_NAME} are allowed, because the outputs' file names add up to {} more (e.g. `.NAME.monte-carlo.shard-K-of-N.json.synseek-tmp.HOST-NS.PID.K`) and file systems allow 255", c.name.len(), 255 - MAX_NAME));
+        return refuse(
+            &source.origin,
+            "name",
+            format!(
+                "has {} characters; at most {MAX_NAME} are allowed, because the outputs' file names add up to {} more (e.g. `.NAME.monte-carlo.shard-K-of-N.json.synseek-tmp.HOST-NS.PID.K`) and file systems allow 255",
+                c.name.len(),
+                255 - MAX_NAME
+            ),
+        );
     }
     if c.name.is_empty() || !c.name.chars().all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_') {
         return refuse(&source.origin, "name", format!("must be a non-empty file name of ASCII letters and digits, '-' and '_' (no accents, spaces or other characters), got {:?}", c.name));
@@ -142,19 +147,20 @@ pub fn prepare(mut source: Source) -> Result<Prepared, InputError> {
     let c = &source.config;
     let schedule = validate_common(c, &source.origin, &shape)?;
     let eta0 = c.eta0.clone().unwrap_or_else(|| vec![[1.0, 0.0]; c.periods.len()]);
-    let oscillators: Vec<Oscillator> = c
-        .periods
-        .iter()
-        .zip(&eta0)
-        .map(|(t, e)| Oscillator::new(*t, c.epsilon, Vector2::new(e[0], e[1]).normalize()))
-        .collect();
+    let oscillators: Vec<Oscillator> = c.periods.iter().zip(&eta0).map(|(t, e)| Oscillator::new(*t, c.epsilon, Vector2::new(e[0], e[1]).normalize())).collect();
     for (i, o) in oscillators.iter().enumerate() {
         let period = o.true_period();
         if !(period.is_finite() && period > 0.0) {
             return refuse(
                 &source.origin,
                 "epsilon",
-                format!("the true period periods[{i}] × epsilon² = {} × {}² of oscillator {} is {}; it must be a finite number > 0 (epsilon is too small or too large)", num(c.periods[i]), num(c.epsilon), i + 1, num(period)),
+                format!(
+                    "the true period periods[{i}] × epsilon² = {} × {}² of oscillator {} is {}; it must be a finite number > 0 (epsilon is too small or too large)",
+                    num(c.periods[i]),
+                    num(c.epsilon),
+                    i + 1,
+                    num(period)
+                ),
             );
         }
     }

@@ -7,16 +7,16 @@ mod config;
 mod overrides;
 mod registration;
 pub mod registry;
-mod selection;
 pub mod robustness;
+mod selection;
 mod validate;
 
 pub use build::{Prepared, prepare};
 pub use config::{PerturbationConfig, ScenarioConfig, SolverConfig};
+pub use overrides::apply_overrides;
 pub use registration::system_params;
 pub use registry::{Built, Registration, Registry};
 pub use selection::Selection;
-pub use overrides::apply_overrides;
 pub use validate::{Checker, Dimensions, validate_common};
 
 use std::path::Path;
@@ -44,8 +44,7 @@ pub fn builtin_names() -> Vec<&'static str> {
 
 /// The TOML table of a scenario file.
 pub fn file_table(path: &Path) -> Result<toml::Table, InputError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| InputError::new(path.display().to_string(), format!("cannot read the scenario file: {e}")))?;
+    let text = std::fs::read_to_string(path).map_err(|e| InputError::new(path.display().to_string(), format!("cannot read the scenario file: {e}")))?;
     text_table(&text, &path.display().to_string())
 }
 
@@ -58,8 +57,7 @@ pub fn text_table(text: &str, origin: &str) -> Result<toml::Table, InputError> {
 
 fn parse_table(text: &str, origin: &str) -> Result<toml::Table, InputError> {
     overrides::check_text_depth(text).map_err(|why| InputError::new(origin, why))?;
-    text.parse::<toml::Table>()
-        .map_err(|e| InputError::new(origin, format!("not a valid TOML document: {}", e.message())))
+    text.parse::<toml::Table>().map_err(|e| InputError::new(origin, format!("not a valid TOML document: {}", e.message())))
 }
 
 /// The example's own keys that scenario files once wrote at the top level and now write in the
@@ -154,14 +152,17 @@ fn refused_field_at<T: serde::de::DeserializeOwned>(table: &toml::Table, message
     {
         return Some(field);
     }
-    table.keys().find(|k| {
-        let mut without = table.clone();
-        without.remove(*k);
-        match toml::Value::Table(without).try_into::<T>() {
-            Ok(_) => true,
-            Err(e) => e.message() == format!("missing field `{k}`"),
-        }
-    }).cloned()
+    table
+        .keys()
+        .find(|k| {
+            let mut without = table.clone();
+            without.remove(*k);
+            match toml::Value::Table(without).try_into::<T>() {
+                Ok(_) => true,
+                Err(e) => e.message() == format!("missing field `{k}`"),
+            }
+        })
+        .cloned()
 }
 
 /// The dotted key of the line of `doc` (a TOML document as `toml` writes it) holding `offset`.
@@ -179,7 +180,6 @@ fn field_at(doc: &str, offset: usize) -> Option<String> {
         None => key,
     })
 }
-
 
 /// A scenario changed from code with typed setters, then checked and built with
 /// [`Source::prepare`]:

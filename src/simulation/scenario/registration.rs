@@ -6,13 +6,13 @@ use std::sync::Arc;
 
 use serde::de::DeserializeOwned;
 
-use super::{Checker, ScenarioConfig, Dimensions};
+use super::{Checker, Dimensions, ScenarioConfig};
 use crate::error::InputError;
 use crate::example::StudyExample;
 use crate::math::lanes::model::LaneModel;
 use crate::math::plant::{MAX_INPUTS, Plant};
-use crate::simulation::{Runnable, Typed};
 use crate::math::synergy::PotentialFamily;
+use crate::simulation::{Runnable, Typed};
 
 /// The builder of a registration: checks the example's own table (`[system]`) of a scenario and
 /// builds the example.
@@ -84,10 +84,7 @@ impl Built {
         let example = &typed.example;
         let inputs = example.plant().inputs();
         if inputs > MAX_INPUTS {
-            return Err(InputError::new(
-                "example",
-                format!("its plant on {manifold} has {inputs} inputs; synseek's law (11) drives at most {MAX_INPUTS} (MAX_INPUTS)"),
-            ));
+            return Err(InputError::new("example", format!("its plant on {manifold} has {inputs} inputs; synseek's law (11) drives at most {MAX_INPUTS} (MAX_INPUTS)")));
         }
         let displacement = example.displacement();
         if let Some(d) = &displacement {
@@ -101,15 +98,7 @@ impl Built {
         let oscillators = crate::math::controller::oscillators_used(&example.es_inputs());
         let directions = example.plant().directions();
         let family = example.family();
-        let shape = Dimensions {
-            directions,
-            switching: vec![true; directions],
-            oscillators,
-            delta_range: family.delta_range(),
-            modes: family.modes(),
-            manifold,
-            displaces: displacement.is_some(),
-        };
+        let shape = Dimensions { directions, switching: vec![true; directions], oscillators, delta_range: family.delta_range(), modes: family.modes(), manifold, displaces: displacement.is_some() };
         Ok(Built { example: Arc::new(typed), shape })
     }
 

@@ -6,8 +6,8 @@
 use std::path::Path;
 use std::sync::{Arc, LazyLock};
 
-use super::{Prepared, Source, builders, migrate_moved_keys, overridden, parse_table};
 pub use super::registration::{Built, Registration};
+use super::{Prepared, Source, builders, migrate_moved_keys, overridden, parse_table};
 use crate::error::InputError;
 
 /// The registered examples and scenarios; cheap to clone (shared).
@@ -23,12 +23,8 @@ struct Inner {
     program: String,
 }
 
-static BUILTIN: LazyLock<Registry> = LazyLock::new(|| {
-    builders::paper()
-        .into_iter()
-        .try_fold(Registry::empty(), Registry::with)
-        .unwrap_or_else(|e| panic!("the paper's registrations are refused by their own checks: {e}"))
-});
+static BUILTIN: LazyLock<Registry> =
+    LazyLock::new(|| builders::paper().into_iter().try_fold(Registry::empty(), Registry::with).unwrap_or_else(|e| panic!("the paper's registrations are refused by their own checks: {e}")));
 
 impl Registry {
     /// No examples, no scenarios: a program that registers only its own systems starts here.
@@ -106,10 +102,7 @@ impl Registry {
     /// The TOML table of built-in scenario `name` (with old keys moved where they belong now).
     pub fn scenario_table(&self, name: &str) -> Result<toml::Table, InputError> {
         let Some((_, text, _)) = self.0.scenarios.iter().find(|(n, _, _)| *n == name) else {
-            return Err(InputError::new(
-                "scenario",
-                format!("unknown scenario `{name}`; the built-in ones are: {}", self.scenario_names().join(", ")),
-            ));
+            return Err(InputError::new("scenario", format!("unknown scenario `{name}`; the built-in ones are: {}", self.scenario_names().join(", "))));
         };
         let origin = format!("built-in scenario {name}");
         let mut table = parse_table(text, &origin)?;

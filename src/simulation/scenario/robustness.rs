@@ -42,7 +42,11 @@ pub fn noise(ck: &Checker, c: &ScenarioConfig, steps: &[(&str, f64)]) -> Result<
     for (what, step) in steps {
         let ratio = hold / step;
         if !(ratio.is_finite() && ratio >= 1.0 - 1e-9 && (ratio - ratio.round()).abs() <= 1e-6 * ratio.max(1.0)) {
-            return refuse(ck.origin, "noise.hold", format!("must be a positive multiple of the solver step {} s ({what}), so that the noise changes on step boundaries; got {} s ({} steps)", num(*step), num(hold), num(ratio)));
+            return refuse(
+                ck.origin,
+                "noise.hold",
+                format!("must be a positive multiple of the solver step {} s ({what}), so that the noise changes on step boundaries; got {} s ({} steps)", num(*step), num(hold), num(ratio)),
+            );
         }
     }
     if c.t_end / hold > crate::simulation::checks::MAX_SAMPLES {

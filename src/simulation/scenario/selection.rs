@@ -5,8 +5,8 @@
 use std::path::PathBuf;
 
 use super::{Registry, Source};
-use crate::math::controller::Law;
 use crate::error::InputError;
+use crate::math::controller::Law;
 
 /// The scenarios of a request and their overrides.
 #[derive(Debug, Clone, Default, PartialEq)]

@@ -2,10 +2,10 @@
 //! and the allowed range.
 
 use super::ScenarioConfig;
-use crate::simulation::checks;
-pub use crate::simulation::checks::{Checker, num};
 use crate::error::{InputError, refuse};
 use crate::math::uncertainty::{AutomatonParams, Schedule, check_bounds, generate};
+use crate::simulation::checks;
+pub use crate::simulation::checks::{Checker, num};
 
 /// What an example needs the common checks to know.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,7 +30,11 @@ pub struct Dimensions {
 /// Checks the fields every example shares and returns the θ schedule (generated or given).
 pub fn validate_common(c: &ScenarioConfig, origin: &str, shape: &Dimensions) -> Result<Schedule, InputError> {
     if c.noise.is_some() && !shape.displaces {
-        return refuse(origin, "noise", format!("example `{}` on {} gives no displacement for measurement noise (Example::displacement), so it takes no [noise] and no `sweep noise`", c.example, shape.manifold));
+        return refuse(
+            origin,
+            "noise",
+            format!("example `{}` on {} gives no displacement for measurement noise (Example::displacement), so it takes no [noise] and no `sweep noise`", c.example, shape.manifold),
+        );
     }
     let ck = Checker { origin };
     ck.positive("gamma", c.gamma)?;
@@ -100,8 +104,7 @@ pub fn validate_common(c: &ScenarioConfig, origin: &str, shape: &Dimensions) -> 
             generate(&params, c.t_end, c.seed)
         }
     };
-    check_bounds(&schedule, c.chi_1, c.chi_2, c.t_0, c.t_end)
-        .map_err(|e| InputError::new(format!("{origin}: schedule"), e.to_string()))?;
+    check_bounds(&schedule, c.chi_1, c.chi_2, c.t_0, c.t_end).map_err(|e| InputError::new(format!("{origin}: schedule"), e.to_string()))?;
     Ok(schedule)
 }
 

@@ -6,8 +6,8 @@ use serde::Deserialize;
 use super::rotation;
 use crate::error::{InputError, refuse};
 use crate::example::RigidBody;
-use crate::simulation::scenario::{Built, Checker, Registration, ScenarioConfig, system_params};
 use crate::math::synergy::RotationFamily;
+use crate::simulation::scenario::{Built, Checker, Registration, ScenarioConfig, system_params};
 
 /// The rigid body's `[system]`: R(0) and R* row by row, and w~ of the family.
 #[derive(Debug, Deserialize)]
@@ -20,13 +20,9 @@ struct Params {
 
 /// The rigid body's registration, with its two scenario files.
 pub fn registration() -> Registration {
-    Registration::new(
-        "so3",
-        "Sec. 4.4, Fig. 4: from R# = diag(-1, 1, -1) the hybrid law reaches R* = I; the non-hybrid ES law is trapped near R#.",
-        build,
-    )
-    .scenario("so3", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/so3.toml")))
-    .scenario("so3-escape", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/so3-escape.toml")))
+    Registration::new("so3", "Sec. 4.4, Fig. 4: from R# = diag(-1, 1, -1) the hybrid law reaches R* = I; the non-hybrid ES law is trapped near R#.", build)
+        .scenario("so3", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/so3.toml")))
+        .scenario("so3-escape", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/so3-escape.toml")))
 }
 
 fn build(c: &ScenarioConfig, ck: &Checker) -> Result<Built, InputError> {

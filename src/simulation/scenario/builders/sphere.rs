@@ -5,8 +5,8 @@ use serde::Deserialize;
 use super::unit;
 use crate::error::{InputError, refuse};
 use crate::example::Sphere2;
-use crate::simulation::scenario::{Built, Checker, Registration, ScenarioConfig, system_params};
 use crate::math::synergy::SphereFamily;
+use crate::simulation::scenario::{Built, Checker, Registration, ScenarioConfig, system_params};
 
 /// The sphere's `[system]`: p(0), p* and p*_⊥, unit vectors of R³.
 #[derive(Debug, Deserialize)]
@@ -19,13 +19,9 @@ struct Params {
 
 /// The sphere's registration, with its two scenario files.
 pub fn registration() -> Registration {
-    Registration::new(
-        "sphere",
-        "Sec. 4.3, Fig. 3: from p# = (0, 0, -1) the hybrid law reaches p* = (0, 0, 1); the non-hybrid ES law is trapped near p#.",
-        build,
-    )
-    .scenario("sphere", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/sphere.toml")))
-    .scenario("sphere-escape", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/sphere-escape.toml")))
+    Registration::new("sphere", "Sec. 4.3, Fig. 3: from p# = (0, 0, -1) the hybrid law reaches p* = (0, 0, 1); the non-hybrid ES law is trapped near p#.", build)
+        .scenario("sphere", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/sphere.toml")))
+        .scenario("sphere-escape", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/sphere-escape.toml")))
 }
 
 fn build(c: &ScenarioConfig, ck: &Checker) -> Result<Built, InputError> {
