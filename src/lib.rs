@@ -71,8 +71,8 @@
 //! # std::fs::remove_file(&path).unwrap();
 //! ```
 //!
-//! A system on a manifold with unknown control directions implements [`plant::Plant`],
-//! [`synergy::PotentialFamily`] and [`example::Example`], and runs with [`simulation::run`]; the
+//! A system on a manifold with unknown control directions implements [`math::plant::Plant`],
+//! [`math::synergy::PotentialFamily`] and [`example::Example`], and runs with [`simulation::run`]; the
 //! crate's `examples/` folder holds complete programs.
 #![warn(missing_docs)]
 

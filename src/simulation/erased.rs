@@ -18,7 +18,8 @@ use crate::simulation::trace::Trace;
 
 /// A built example, whatever its dimension.
 pub trait Runnable: Send + Sync + Debug {
-    /// Runs `law` (see [`run_watched`]).
+    /// Runs `law`, calling `watch` with the trace so far (as `simulation::run` runs, after the
+    /// checks a prepared scenario has passed).
     fn run_watched(&self, law: Law, settings: &RunSettings, watch: Option<&mut dyn FnMut(&Trace)>) -> RunOutput;
     /// Runs `law` from every job (each an example of this one's type with its settings), in SIMD
     /// lanes where the example has a lane model and `lanes` is wider than one, else one after

@@ -314,7 +314,7 @@ fn id_of(n: u64) -> String {
 }
 
 /// The number of a run's id (`r000012` is 12): `r` and six digits, or more without a leading
-/// zero (as [`id_of`] writes them, so that each number has one id).
+/// zero (as `id_of` writes them, so that each number has one id).
 pub fn number_of(id: &str) -> Option<u64> {
     let digits = id.strip_prefix('r')?;
     let shaped = digits.bytes().all(|b| b.is_ascii_digit()) && (digits.len() == 6 || (digits.len() > 6 && digits.len() <= 19 && !digits.starts_with('0')));

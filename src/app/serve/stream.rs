@@ -10,7 +10,7 @@
 //!   recording, with its layout); beyond the memory budget the oldest finished runs leave it
 //!   whole, so a late viewer sees complete runs, never a run's tail without its beginning.
 //!
-//! The runs feed it through [`Stream::sink`], a Rerun log sink per run, without a socket.
+//! The runs feed it through `Stream::sink`, a Rerun log sink per run, without a socket.
 
 use std::collections::VecDeque;
 use std::net::SocketAddr;

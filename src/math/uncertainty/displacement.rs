@@ -331,7 +331,7 @@ impl Displacement for BodyRotation {
         let q = body_lanes(&m, &p[..9].try_into().expect("vec(R) has nine entries"));
         p[..9].copy_from_slice(&q);
     }
-    /// [1, E] with E = exp(`[w]x`) column by column, by Rodrigues: E = I + sin a [k]x + (1 - cos a) [k]x².
+    /// \[1, E\] with E = exp(`[w]x`) column by column, by Rodrigues: E = I + sin a `[k]x` + (1 - cos a) `[k]x²`.
     fn lane_map(&self, w: &[f64; 3]) -> Option<[f64; LANE_MAP]> {
         let v = Vector3::new(w[0], w[1], w[2]);
         let a = v.norm();
