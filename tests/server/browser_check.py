@@ -31,6 +31,7 @@ installs it there).
 import csv
 import json
 import os
+import urllib.parse
 import sys
 import time
 
@@ -138,8 +139,12 @@ def main():
             laws = page.eval_on_selector_all("input[name=controllers]", "es => es.map(e => [e.value, e.checked])")
             t.check([v for v, _ in laws] == circle["laws"] and [v for v, c in laws if c] == circle["controllers"],
                     "a checkbox per law, the default controllers checked", str(laws))
-            t.check(page.get_attribute("#viewer", "src") == info["viewer"], "the viewer iframe shows /api/server's viewer",
-                    f"{page.get_attribute('#viewer', 'src')} vs {info['viewer']}")
+            # The page embeds the viewer from the host's other loopback name (localhost for
+            # 127.0.0.1): another origin, so that its work never blocks the page's scripts.
+            src = page.get_attribute("#viewer", "src") or ""
+            page_host = urllib.parse.urlsplit(page.url).hostname
+            t.check(src.endswith(info["viewer"]) and urllib.parse.urlsplit(src).hostname not in (None, page_host),
+                    "the viewer iframe shows /api/server's viewer, from another origin", f"{src} vs {info['viewer']} on {page_host}")
 
             # 2. a value out of range: the 400's message in the alert
             delta = next(q for q in circle["parameters"] if q["key"] == "delta")
@@ -281,10 +286,9 @@ def check_token(binary, shots, t):
             t.check(page.locator("#scenario option").count() > 0, "with a token the page loads the scenarios on its cookie")
             t.check("token" not in page.evaluate("location.href"), "the page drops the token from the address bar",
                     page.evaluate("location.href"))
-            page.wait_for_function("() => { const f = document.getElementById('viewer');"
-                                   " try { return f.contentDocument && f.contentDocument.querySelector('canvas'); }"
-                                   " catch (e) { return false; } }", timeout=30000)
-            t.check(True, "with a token the viewer iframe loads on the cookie (its canvas is there)")
+            # The iframe is of another origin (see above): Playwright reaches into it.
+            page.frame_locator("#viewer").locator("canvas").first.wait_for(timeout=30000)
+            t.check(True, "with a token the viewer iframe loads (its canvas is there; the viewer's files are public)")
             page.fill("input[name=t_end]", "2")
             page.click("#run")
             page.wait_for_function("() => document.getElementById('message').textContent.startsWith('queued ')",

@@ -42,10 +42,11 @@ url=$(sed -n 's/^web viewer: open \(http[^ ]*\) in a browser$/\1/p' "$log")
 [[ -n "$url" ]] || { cat "$log"; echo "serve printed no web viewer URL"; exit 1; }
 echo "== $url"
 expected="rerun%2Bhttp%3A%2F%2F127.0.0.1%3A$grpc%2Fproxy"
-[[ "$url" == "http://127.0.0.1:$web/viewer/?url=$expected" ]] || { echo "unexpected URL $url"; exit 1; }
+# The viewer's examples list is the server's own (an empty one), not the internet's.
+[[ "$url" == "http://127.0.0.1:$web/viewer/?url=$expected&manifest_url=%2Fviewer%2Fexamples_manifest.json" ]] || { echo "unexpected URL $url"; exit 1; }
 
 status=0
-"$venv/bin/python" "$here/viewer_check.py" "$url" "$shot" circle-seed-1-live- "$t_end" \
+"$venv/bin/python" "$here/viewer_check.py" "$url" "$shot" circle-seed-1- "$t_end" \
   "hybrid V,nonhybrid V,averaged V,hybrid distance,averaged distance" 20 || status=$?
 echo "== screenshot: $shot"
 

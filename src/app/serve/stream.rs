@@ -150,8 +150,12 @@ struct RunSink {
 
 impl rerun::sink::LogSink for RunSink {
     fn send(&self, msg: rerun::log::LogMsg) {
+        // As Rerun's own proxy keeps them: store infos, the layout (the blueprint store's chunks,
+        // which are on the blueprint's own timeline, not static) and its activation, then static
+        // data, go before the samples, in the order sent. (The layout's chunks behind the samples
+        // left a late web viewer with an empty layout activated before its views arrived.)
         let timeless = match &msg {
-            rerun::log::LogMsg::ArrowMsg(_, arrow) => rerun::log::Chunk::from_arrow_msg(arrow).is_ok_and(|c| c.is_static()),
+            rerun::log::LogMsg::ArrowMsg(store, arrow) => store.kind() == rerun::StoreKind::Blueprint || rerun::log::Chunk::from_arrow_msg(arrow).is_ok_and(|c| c.is_static()),
             _ => true,
         };
         let Ok(proto) = msg.to_transport(rerun::external::re_log_encoding::rrd::Compression::LZ4) else { return };
