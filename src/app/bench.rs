@@ -195,7 +195,7 @@ fn lanes(repeats: usize) -> Result<String> {
     let mut md = format!(
         "\nEnsembles in SIMD lanes: each example's Monte Carlo study of {STATES} states (its oscillatory laws), one thread, each run alone (the scalar solver) and {} runs at a time in lanes ({}, chosen at run time); steps per second per core:\n\n| scenario | laws | steps | alone steps/s | lanes steps/s | lanes / alone |\n|---|---|---|---|---|---|\n",
         auto.width,
-        auto.isa.name()
+        crate::math::lanes::isa::effective(auto.width, auto.isa).name()
     );
     for name in ["circle", "sphere", "so3", "holonomic", "nonholonomic"] {
         stop_if_asked()?;

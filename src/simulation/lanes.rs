@@ -583,7 +583,7 @@ impl<const N: usize, E: LaneModel<N> + StudyExample<N>, const W: usize> Lockstep
             if !busy {
                 break;
             }
-            isa::run(isa, &mut Steps::<N, W, E> { batch: &mut batch, example: std::marker::PhantomData });
+            isa::run::<W, _>(isa, &mut Steps::<N, W, E> { batch: &mut batch, example: std::marker::PhantomData });
             for (l, lane) in lanes.iter_mut().enumerate() {
                 ended[l] = None;
                 if !batch.waits[l] {

@@ -96,19 +96,23 @@ fn the_vehicle_escapes_in_lanes_are_the_scalar_runs() {
     }
 }
 
-/// Widths 2 to 16, on every instruction set the CPU has, give the scalar runs (the escape
-/// scenario adds fixed-mode, and the first variants start inside the pull's ball).
+/// Widths 2 to 16, on every instruction set each is compiled for and the CPU has, give the
+/// scalar runs (the escape scenario adds fixed-mode, and the first variants start inside the
+/// pull's ball).
 #[test]
 fn every_lane_width_and_instruction_set_gives_the_scalar_runs() {
-    use synseek::math::lanes::isa::Isa;
+    use synseek::math::lanes::isa::{self, Isa};
     let prepared = variants("circle-escape", 40, &[]);
     let have = Isa::detect();
-    let isas: Vec<Isa> = [Isa::Baseline, Isa::Avx2, Isa::Avx512].into_iter().filter(|i| i.register_doubles() <= have.register_doubles()).collect();
-    for isa in isas {
-        for width in [2, 4, 8, 16] {
-            assert!(assert_lanes_match_alone(&prepared, LaneChoice { isa, width }) > 0);
+    let mut tried = 0;
+    for width in [2, 4, 8, 16] {
+        for &set in isa::compiled_for(width).iter().filter(|i| i.register_doubles() <= have.register_doubles()) {
+            assert_eq!(isa::effective(width, set), set, "{width} lanes on {set:?}");
+            assert!(assert_lanes_match_alone(&prepared, LaneChoice { isa: set, width }) > 0);
+            tried += 1;
         }
     }
+    assert!(tried >= 4, "every width ran at least on the baseline");
 }
 
 /// Runs with measurement noise beside runs without it (the lanes take noise only if the

@@ -1,6 +1,7 @@
 //! Which SIMD instructions the lanes' arithmetic is compiled for, chosen when the program runs:
-//! the binary is built for any x86-64 (SSE2), and the lane kernels are compiled a second and a
-//! third time for AVX2 and AVX-512F, taken only where the CPU reports them. The arithmetic is
+//! the binary is built for any x86-64 (SSE2), and the lane kernels of the two default widths are
+//! compiled a second time, 16 lanes for AVX-512F and 8 for AVX2, taken only where the CPU reports
+//! them (see [`compiled_for`]). The arithmetic is
 //! the same IEEE operations in each, so the choice changes the speed, never a bit of a result.
 
 /// An instruction set the lane kernels are compiled for.
@@ -74,24 +75,41 @@ unsafe fn on_avx2<K: Kernel>(k: &mut K) {
     k.compute()
 }
 
-/// Runs `k` compiled for `isa`, which must be at most [`Isa::detect`]'s (a wider one is run on
-/// the baseline instead).
+/// The instruction sets a kernel of `width` lanes is compiled for: the set whose default ensemble
+/// that width is (two registers' worth, [`Isa::default_lanes`]: 16 lanes for AVX-512F, 8 for AVX2),
+/// and the baseline, which every CPU runs; other widths on the baseline only. Each copy is the
+/// whole kernel inlined (every example's formulas, RK4's stages, the guards), so compiling every
+/// width for every set made twelve copies of each example's kernel where six are used.
+pub fn compiled_for(width: usize) -> &'static [Isa] {
+    match width {
+        16 => &[Isa::Avx512, Isa::Baseline],
+        8 => &[Isa::Avx2, Isa::Baseline],
+        _ => &[Isa::Baseline],
+    }
+}
+
+/// The instruction set that `width` lanes asked for on `isa` run on: the widest of
+/// [`compiled_for`]`(width)` that is at most `isa` and that the CPU has.
+pub fn effective(width: usize, isa: Isa) -> Isa {
+    let have = Isa::detect();
+    compiled_for(width).iter().copied().find(|&set| set.register_doubles() <= isa.register_doubles() && set.register_doubles() <= have.register_doubles()).unwrap_or(Isa::Baseline)
+}
+
+/// Runs `k`, a kernel of `W` lanes, compiled for `isa` if `W` is compiled for it (see
+/// [`compiled_for`]) and the CPU has it, else for the next narrower set that is: the arithmetic is
+/// the same, so the set changes the speed, never a result.
 #[inline]
-pub fn run<K: Kernel>(isa: Isa, k: &mut K) {
+pub fn run<const W: usize, K: Kernel>(isa: Isa, k: &mut K) {
     #[cfg(target_arch = "x86_64")]
     {
-        let have = Isa::detect();
-        let allowed = |want: Isa| match (want, have) {
-            (Isa::Avx512, Isa::Avx512) | (Isa::Avx2, Isa::Avx512 | Isa::Avx2) => true,
-            _ => false,
-        };
-        if isa == Isa::Avx512 && allowed(Isa::Avx512) {
-            // SAFETY: the CPU reports AVX-512F.
-            return unsafe { on_avx512(k) };
-        }
-        if isa == Isa::Avx2 && allowed(Isa::Avx2) {
-            // SAFETY: the CPU reports AVX2.
-            return unsafe { on_avx2(k) };
+        // A match on the constant `W`, not on `compiled_for`: the arms another width does not
+        // take are not compiled for it.
+        match (W, effective(W, isa)) {
+            // SAFETY: `effective` chose AVX-512F only where the CPU reports it.
+            (16, Isa::Avx512) => return unsafe { on_avx512(k) },
+            // SAFETY: `effective` chose AVX2 only where the CPU reports it.
+            (8, Isa::Avx2) => return unsafe { on_avx2(k) },
+            _ => {}
         }
     }
     let _ = isa;
