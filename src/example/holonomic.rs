@@ -38,6 +38,11 @@ impl Plant<3> for HolonomicPlant {
     fn b(&self, p: &SVector<f64, 3>, i: usize) -> SVector<f64, 3> {
         SVector::from(Self::columns(self.chart.d0, &p.data.0[0])[i])
     }
+    /// Every b_i from one [`Self::columns`].
+    fn weighted(&self, p: &SVector<f64, 3>, w: &[f64; MAX_INPUTS]) -> SVector<f64, 3> {
+        let columns = Self::columns(self.chart.d0, &p.data.0[0]);
+        SVector::from(drive_sum(self.inputs(), w, |i| columns[i]))
+    }
 }
 
 impl HolonomicPlant {

@@ -69,6 +69,11 @@ impl Plant<5> for NonholonomicPlant {
     fn b(&self, p: &SVector<f64, 5>, i: usize) -> SVector<f64, 5> {
         SVector::from(Self::columns(self.chart.d0, &p.data.0[0])[i])
     }
+    /// Every b_i from one [`Self::columns`].
+    fn weighted(&self, p: &SVector<f64, 5>, w: &[f64; MAX_INPUTS]) -> SVector<f64, 5> {
+        let columns = Self::columns(self.chart.d0, &p.data.0[0]);
+        SVector::from(drive_sum(self.inputs(), w, |i| columns[i]))
+    }
     /// The averaged flow of the proof of Prop. 5, μ' = -(θ_1² γ / 2) Σ_{i=1,2} <b_i, ∇V_q> b_i with
     /// b_i = Dφ e_i. The heading is frozen (ψ' = 0): H_V of the proof has no heading (it is averaged
     /// out with the fast turning), and a frozen ψ keeps the state an exact copy of H_V's μ.

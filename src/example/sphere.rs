@@ -30,6 +30,11 @@ impl Plant<3> for SpherePlant {
     fn b(&self, p: &SVector<f64, 3>, i: usize) -> SVector<f64, 3> {
         SVector::from(Self::columns(&p.data.0[0])[i])
     }
+    /// Every b_i from one [`Self::columns`].
+    fn weighted(&self, p: &SVector<f64, 3>, w: &[f64; MAX_INPUTS]) -> SVector<f64, 3> {
+        let columns = Self::columns(&p.data.0[0]);
+        SVector::from(drive_sum(self.inputs(), w, |i| columns[i]))
+    }
 }
 
 impl SpherePlant {

@@ -29,6 +29,13 @@ pub trait Plant<const N: usize>: Sync {
     /// The control vector field b_i(p) ∈ T_pM.
     fn b(&self, p: &SVector<f64, N>, i: usize) -> SVector<f64, N>;
 
+    /// Σ_i b_i(p) w_i with w_i = θ_σ(i) u_i (eq. (16)), by [`drive_sum`]. A plant whose b_i share
+    /// their work (the columns of one Jacobian) overrides it to compute them once, with the same
+    /// sum.
+    fn weighted(&self, p: &SVector<f64, N>, w: &[f64; MAX_INPUTS]) -> SVector<f64, N> {
+        SVector::from(drive_sum(self.inputs(), w, |i| self.b(p, i).data.0[0]))
+    }
+
     /// The unknown gain that multiplies input i: θ_{σ(i)}, or 1 if none (`None`).
     fn direction_of(&self, i: usize) -> Option<usize> {
         Some(i)
@@ -45,13 +52,13 @@ pub trait Plant<const N: usize>: Sync {
     }
 }
 
-/// The sum Σ_i b_i(p) θ_{σ(i)} u_i for given inputs (eq. (16)), by [`drive_sum`].
+/// The sum Σ_i b_i(p) θ_{σ(i)} u_i for given inputs (eq. (16)), by [`Plant::weighted`].
 pub fn drive<const N: usize, P: Plant<N>>(plant: &P, p: &SVector<f64, N>, theta: &[i8], u: &[f64]) -> SVector<f64, N> {
     let mut w = [0.0; MAX_INPUTS];
     for (i, w) in w.iter_mut().enumerate().take(plant.inputs()) {
         *w = plant.direction_of(i).map_or(1.0, |k| theta[k] as f64) * u[i];
     }
-    SVector::from(drive_sum(plant.inputs(), &w, |i| plant.b(p, i).data.0[0]))
+    plant.weighted(p, &w)
 }
 
 /// Σ_i b_i w_i over the first `inputs` inputs, w_i = θ_σ(i) u_i, summed from zero input by input:
