@@ -153,6 +153,63 @@ fn monte_carlo(
     detached::run(py, watch, work)?.map_err(py_err)
 }
 
+/// The grid study of `sweep grid` (no files): its summary (JSON, with its rows) and its table (a
+/// row per cell and controller, as its CSV). `vary` is `KEY=VALUES` as `--vary` takes it; one of
+/// `seeds` and `runs`; `shard` is (K, N).
+#[pyfunction]
+#[pyo3(signature = (scenario, vary, *, seeds = None, runs = None, start = None, config = None, config_text = None, set = Vec::new(), seed = None, t_end = None, controllers = None, threads = None, shard = None, progress = None))]
+#[allow(clippy::too_many_arguments)]
+fn sweep_grid(
+    py: Python<'_>,
+    scenario: Option<String>,
+    vary: Vec<String>,
+    seeds: Option<Vec<u64>>,
+    runs: Option<usize>,
+    start: Option<String>,
+    config: Option<String>,
+    config_text: Option<String>,
+    set: Vec<String>,
+    seed: Option<u64>,
+    t_end: Option<f64>,
+    controllers: Option<Vec<String>>,
+    threads: Option<usize>,
+    shard: Option<(usize, usize)>,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<(String, ArrowStream)> {
+    use synseek::app::sweep::grid::{Axis, CellRuns};
+    let prepare = || -> Result<synseek::app::study::GridRequest, InputError> {
+        let mut selection = selection(scenario, config, config_text, set, seed, t_end, controllers);
+        if let Some(text) = &start {
+            selection.sets.push(synseek::app::sweep::starts::start_override(text)?);
+        }
+        let runs = match (seeds, runs) {
+            (Some(s), None) => CellRuns::Seeds(s),
+            (None, Some(n)) => CellRuns::MonteCarlo(n),
+            _ => return Err(InputError::new("seeds", "give either seeds or runs")),
+        };
+        let shard = match shard {
+            None => Shard::WHOLE,
+            Some((k, n)) => Shard::parse(&format!("{k}/{n}")).map_err(|e| InputError::new("shard", e.to_string()))?,
+        };
+        let axes = vary.iter().map(|v| Axis::parse(v)).collect::<Result<Vec<_>, _>>()?;
+        let output = synseek::app::study::StudyOutput { out: PathBuf::new(), record: false };
+        Ok(synseek::app::study::GridRequest { selection, axes, runs, threads, lanes: synseek::simulation::lanes::LaneChoice::auto(), shard, output })
+    };
+    let request = prepare().map_err(|e| py_err(e.into()))?;
+    let cells = synseek::app::sweep::grid::cells(&request.axes).map_err(|e| py_err(e.into()))?.len();
+    let done = AtomicUsize::new(0);
+    let counter = &done;
+    let watch = progress.as_ref().map(|callback| detached::Progress { callback, total: request.shard.len(cells) * request.runs.len(), done: counter });
+    let work = move |stop| {
+        let request = synseek::app::study::GridRequest { selection: stopping(&request.selection, stop), ..request };
+        let g = synseek::app::study::grid_study(&request, &|| {
+            counter.fetch_add(1, Ordering::Relaxed);
+        })?;
+        anyhow::Ok((json(&g), ArrowStream::new(synseek::app::sweep::grid::batch(&g))))
+    };
+    detached::run(py, watch, work)?.map_err(py_err)
+}
+
 /// The eps-sweep of `sweep eps` (no files): its summary (JSON) and one row per factor.
 #[pyfunction]
 #[pyo3(signature = (scenario, factors, *, config = None, config_text = None, set = Vec::new(), seed = None, t_end = None, progress = None))]
@@ -258,6 +315,7 @@ pub fn init_module(m: &Bound<'_, PyModule>, registry: Registry) -> PyResult<()> 
     m.add_function(wrap_pyfunction!(library_run_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(monte_carlo, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_eps, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_grid, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_noise, m)?)?;
     m.add_function(wrap_pyfunction!(_sigint, m)?)?;
     Ok(())

@@ -46,6 +46,7 @@ __all__ = [
     "run",
     "scenarios",
     "sweep_eps",
+    "sweep_grid",
     "sweep_noise",
     "use_extension",
 ]
@@ -394,6 +395,42 @@ def monte_carlo(
     return _study(
         "monte_carlo", progress, **_scenario(scenario, config), runs=_count("runs", runs) or 0, set=_sets(set), seed=_seed(seed),
         t_end=_t_end(t_end), controllers=_controllers(controllers), threads=_count("threads", threads),
+    )
+
+
+def _axis(key: str, values: Union[str, Sequence[Any]]) -> str:
+    """One ``--vary`` axis: a range ``"START:STOP:STEP"`` (or ``"V1,V2"``) as it is, a sequence
+    of values each written in TOML."""
+    if isinstance(values, str):
+        return f"{key}={values}"
+    return f"{key}=" + ",".join(_toml(v, key) for v in values)
+
+
+def sweep_grid(
+    scenario: Optional[str],
+    vary: Mapping[str, Union[str, Sequence[Any]]],
+    *,
+    seeds: Union[Sequence[int], range, None] = None,
+    runs: Optional[int] = None,
+    start: Optional[str] = None,
+    controllers: Union[str, Sequence[str], None] = None,
+    threads: Optional[int] = None,
+    shard: Optional[Tuple[int, int]] = None,
+    seed: Optional[int] = None,
+    t_end: Optional[float] = None,
+    set: Overrides = None,
+    config: Union[str, "os.PathLike[str]", None] = None,
+    progress: ProgressArg = None,
+) -> StudyResult:
+    """Where a method breaks as its parameters vary (``synseek sweep grid``): every cell of the
+    cartesian product of `vary` (a key and its values, or a range ``"0.2:0.4:0.1"``), in each the
+    runs of `seeds` or a Monte Carlo of `runs` starts (from `start`: ``"ball:bad:0.2"``, ...);
+    ``table`` has one row per (cell, controller) as the CSV, ``summary`` the study with its
+    fingerprint. ``shard=(k, n)`` runs the cells c with c mod n = k - 1."""
+    return _study(
+        "sweep_grid", progress, **_scenario(scenario, config), vary=[_axis(k, v) for k, v in vary.items()],
+        seeds=None if seeds is None else [_seed(s) or 0 for s in seeds], runs=_count("runs", runs), start=start, set=_sets(set), seed=_seed(seed),
+        t_end=_t_end(t_end), controllers=_controllers(controllers), threads=_count("threads", threads), shard=shard,
     )
 
 

@@ -2,7 +2,7 @@
 
 from typing import Any, Callable, Optional, final
 
-__all__ = ["ScenarioError", "__version__", "ArrowStream", "scenarios_json", "run", "library_run_seconds", "monte_carlo", "sweep_eps", "sweep_noise", "_sigint"]
+__all__ = ["ScenarioError", "__version__", "ArrowStream", "scenarios_json", "run", "library_run_seconds", "monte_carlo", "sweep_eps", "sweep_grid", "sweep_noise", "_sigint"]
 
 __version__: str
 
@@ -37,6 +37,23 @@ def monte_carlo(
     t_end: Optional[float] = None,
     controllers: Optional[list[str]] = None,
     threads: Optional[int] = None,
+    progress: Optional[Callable[[int, int], Any]] = None,
+) -> tuple[str, ArrowStream]: ...
+def sweep_grid(
+    scenario: Optional[str],
+    vary: list[str],
+    *,
+    seeds: Optional[list[int]] = None,
+    runs: Optional[int] = None,
+    start: Optional[str] = None,
+    config: Optional[str] = None,
+    config_text: Optional[str] = None,
+    set: list[str] = ...,
+    seed: Optional[int] = None,
+    t_end: Optional[float] = None,
+    controllers: Optional[list[str]] = None,
+    threads: Optional[int] = None,
+    shard: Optional[tuple[int, int]] = None,
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> tuple[str, ArrowStream]: ...
 def sweep_eps(

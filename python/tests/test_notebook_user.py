@@ -138,3 +138,29 @@ def test_multiprocessing_with_fork_works_after_a_call():
         child.kill()
     assert not alive, "the forked child hangs in its first call"
     assert queue.get(timeout=5) == "time reached"
+
+
+def test_a_grid_stopped_in_one_thread_leaves_another_threads_grid_whole():
+    results = {}
+
+    def whole():
+        results["grid"] = synseek.sweep_grid("circle", {"kappa": [4, 8]}, seeds=range(1, 9), t_end=2, controllers=["hybrid", "nonhybrid"], progress=False)
+
+    def stopped():
+        def refuse(done, total):
+            if done > 2:
+                raise RuntimeError("the user's callback gives up")
+
+        try:
+            synseek.sweep_grid("circle", {"kappa": [2, 4, 8, 16]}, runs=200, t_end=2, controllers=["hybrid"], progress=refuse)
+        except RuntimeError as e:
+            results["stopped"] = str(e)
+
+    threads = [threading.Thread(target=whole), threading.Thread(target=stopped)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert "gives up" in results["stopped"]
+    table = results["grid"].table
+    assert table.num_rows == 4 and table.column("runs").to_pylist() == [8] * 4

@@ -71,3 +71,39 @@ def test_eps_sweep_rows_equal_the_cli_json(cli, tmp_path):
         for name in ("factor", "epsilon", "error", "interval", "hybrid_steps"):
             assert g[name] == w[name], name
     assert study.summary["slope"] == want["slope"]
+
+
+def test_grid_rows_equal_the_cli_json_and_its_shards_put_together_are_the_whole(cli, tmp_path):
+    import json
+    from concurrent.futures import ThreadPoolExecutor
+
+    vary = ["--vary", "perturbation.amplitude=2,5", "--vary", "perturbation.radius=0.2:0.4:0.2"]
+    cli("sweep", "grid", "circle", *vary, "--seeds", "1..3", "--t-end", "8", "--controllers", "nonhybrid,hybrid", "--out", "grid", cwd=tmp_path)
+    with open(tmp_path / "grid" / "circle.grid.json") as f:
+        want = json.load(f)
+    axes = {"perturbation.amplitude": [2, 5], "perturbation.radius": "0.2:0.4:0.2"}
+    study = synseek.sweep_grid("circle", axes, seeds=range(1, 4), t_end=8, controllers=["nonhybrid", "hybrid"])
+    assert study.summary["rows"] == want["rows"]
+    got = study.table.to_pylist()
+    assert len(got) == 8
+    assert [(g["perturbation.amplitude"], g["perturbation.radius"], g["controller"]) for g in got[:2]] == [(2.0, 0.2, "nonhybrid"), (2.0, 0.2, "hybrid")]
+    for g, w in zip(got, want["rows"]):
+        assert g["success_rate"] == w["success_rate"] and g["wilson_low"] == w["wilson_95"][0]
+    # Shards on a pool of workers: their rows, put together in cell order, are the whole grid's.
+    with ThreadPoolExecutor(max_workers=3) as pool:
+        parts = list(pool.map(lambda k: synseek.sweep_grid("circle", axes, seeds=range(1, 4), t_end=8, controllers=["nonhybrid", "hybrid"], shard=(k, 3)), [1, 2, 3]))
+    rows = sorted((r for p in parts for r in p.summary["rows"]), key=lambda r: r["cell"])
+    assert rows == want["rows"]
+    assert all(p.summary["study"] == want["study"] for p in parts)
+
+
+def test_a_ball_of_starts_and_bad_axes_from_python():
+    study = synseek.monte_carlo("circle", 20, t_end=4, controllers=["nonhybrid"], set={"start": {"kind": "ball", "center": "bad", "radius": 0.2}})
+    assert study.table.num_rows == 20
+    grid = synseek.sweep_grid("circle", {"kappa": [4, 8]}, runs=8, start="ball:bad:0.2", t_end=4, controllers=["nonhybrid"])
+    assert grid.table.num_rows == 2
+    import pytest
+
+    for vary, words in [({"kappa": "1:4:0"}, "--vary kappa"), ({"perturbation.amplitud": [1]}, "perturbation.amplitud")]:
+        with pytest.raises(synseek.ScenarioError, match=words):
+            synseek.sweep_grid("circle", vary, seeds=[1])

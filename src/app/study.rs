@@ -4,8 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use super::study_recordings::{write_eps_recording, write_mc_recording};
-use crate::app::sweep::eps;
 use crate::app::sweep::monte_carlo::{self, MonteCarlo, Shard};
+use crate::app::sweep::{eps, grid};
 use crate::error::InputError;
 use crate::io::files::{OutputSet, create_dir};
 use crate::simulation::lanes::LaneChoice;
@@ -48,6 +48,83 @@ pub struct MonteCarloRequest {
     pub shard: Shard,
     /// Where the results go.
     pub output: StudyOutput,
+}
+
+/// `sweep grid`: every cell of the cartesian product of the varied keys, each cell's runs
+/// summarised per controller.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridRequest {
+    /// The one scenario and its overrides (the base of every cell).
+    pub selection: Selection,
+    /// The varied keys and their values.
+    pub axes: Vec<grid::Axis>,
+    /// What each cell runs: seeds or a Monte Carlo.
+    pub runs: grid::CellRuns,
+    /// Worker threads (`None`: every core); results do not depend on it.
+    pub threads: Option<usize>,
+    /// SIMD lanes per ensemble; results do not depend on it.
+    pub lanes: LaneChoice,
+    /// The part of the grid to run (its cells c with c mod N = K - 1).
+    pub shard: Shard,
+    /// Where the results go.
+    pub output: StudyOutput,
+}
+
+/// Runs a grid study (or one shard of it), writes its JSON, CSV, Parquet and (for a whole grid of
+/// one or two axes) one SVG figure per controller, and returns its table.
+pub fn sweep_grid(request: &GridRequest) -> anyhow::Result<String> {
+    let (g, secs) = grid_study_into(request, Some(&request.output.out))?;
+    let stem = match g.shard {
+        None => format!("{}.grid", g.scenario),
+        Some(s) => format!("{}.grid.shard-{}-of-{}", g.scenario, s.index, s.count),
+    };
+    write_grid(&request.output.out, &stem, &g)?;
+    Ok(format!("{}took {secs:.2} s\n", grid::table(&g)))
+}
+
+/// The grid study of `sweep grid` without its files (what the Python front calls), with its
+/// seconds; [`Interrupted`](crate::simulation::interrupt::Interrupted) if it was stopped.
+pub fn grid_study(request: &GridRequest, progress: &(dyn Fn() + Sync)) -> anyhow::Result<grid::Grid> {
+    let source = request.selection.load_one("sweep grid")?;
+    check_threads(request.threads)?;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(request.threads.unwrap_or(0)).build()?;
+    let g = pool.install(|| grid::grid(&request.selection, &request.axes, &request.runs, request.lanes, request.shard, progress))?;
+    stopped_early(&source)?;
+    Ok(g)
+}
+
+fn grid_study_into(request: &GridRequest, out: Option<&Path>) -> anyhow::Result<(grid::Grid, f64)> {
+    let cells = grid::cells(&request.axes)?.len();
+    request.shard.check(cells)?;
+    check_threads(request.threads)?;
+    if let Some(out) = out {
+        create_dir(out)?;
+    }
+    let bar = crate::app::progress::bar((request.shard.len(cells) * request.runs.len()) as u64);
+    let start = std::time::Instant::now();
+    let g = grid_study(request, &|| bar.inc(1));
+    bar.finish_and_clear();
+    Ok((g?, start.elapsed().as_secs_f64()))
+}
+
+/// The grid's files as one set: JSON, CSV, Parquet, and a figure per controller where it has one
+/// (one or two axes, a whole grid, with the feature `cli`).
+fn write_grid(out: &Path, stem: &str, g: &grid::Grid) -> anyhow::Result<()> {
+    let mut set = OutputSet::new(out, {
+        let stem = stem.to_string();
+        move |n: &str| n.strip_prefix(&stem).is_some_and(|rest| [".json", ".csv", ".parquet"].contains(&rest) || (rest.starts_with('.') && rest.ends_with(".svg")))
+    });
+    set.write_json(&format!("{stem}.json"), g)?;
+    set.write(&format!("{stem}.csv"), |w| grid::write_csv(g, w))?;
+    set.write_bytes(&format!("{stem}.parquet"), &crate::io::export::parquet::encode_batch(&grid::batch(g), Vec::new())?)?;
+    // The figures need the command line's plotters; the library alone writes the tables.
+    #[cfg(feature = "cli")]
+    if g.shard.is_none() && crate::app::report::grid_figure::drawable(g) {
+        for c in &g.controllers {
+            set.write_with(&format!("{stem}.{c}.svg"), |tmp| crate::app::report::grid_figure::render(tmp, g, c))?;
+        }
+    }
+    set.commit().map(|_| ())
 }
 
 /// Runs the eps-sweep for each of `seeds` (`sweep eps --seeds`), writes
@@ -152,8 +229,25 @@ fn monte_carlo_study_into(
     Ok((mc, prepared))
 }
 
-/// Merges Monte Carlo shards (their JSON files) into the study's result in `out`; returns its table.
+/// Merges Monte Carlo or grid shards (their JSON files) into the study's result in `out`; returns
+/// its table.
 pub fn sweep_merge(files: &[PathBuf], out: &Path) -> anyhow::Result<String> {
+    let read = |f: &PathBuf| -> Result<serde_json::Value, InputError> {
+        let text = std::fs::read_to_string(f).map_err(|e| InputError::new(f.display().to_string(), format!("cannot read: {e}")))?;
+        serde_json::from_str(&text).map_err(|e| InputError::new(f.display().to_string(), format!("not JSON: {e}")))
+    };
+    if let Some(first) = files.first()
+        && read(first)?.get("axes").is_some()
+    {
+        let parts: Vec<grid::Grid> = files
+            .iter()
+            .map(|f| serde_json::from_value(read(f)?).map_err(|e| InputError::new(f.display().to_string(), format!("not a grid study (as the first file is): {e}"))))
+            .collect::<Result<_, InputError>>()?;
+        let g = grid::merge(&parts)?;
+        create_dir(out)?;
+        write_grid(out, &format!("{}.grid", g.scenario), &g)?;
+        return Ok(grid::table(&g));
+    }
     let named: Vec<(String, MonteCarlo)> = files
         .iter()
         .map(|f| {

@@ -307,6 +307,45 @@ pub enum SweepCommand {
         /// inside a Slurm job array: the task's own part (SLURM_ARRAY_TASK_ID, _COUNT, _MIN).
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
+        /// Where the starts come from: uniform (default), ball:CENTER:RADIUS (CENTER target, bad,
+        /// or x,y,...; the ambient radius) or file:PATH (a CSV or Parquet of starts); the
+        /// scenario's `[start]` otherwise.
+        #[arg(long, value_name = "DISTRIBUTION")]
+        start: Option<String>,
+    },
+    /// Where a method breaks as its parameters vary: every cell of the cartesian product of the
+    /// --vary keys, in each the runs of --seeds or a Monte Carlo of --runs starts, summarised per
+    /// controller (success with its Wilson interval, final distances, q-jumps).
+    Grid {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        #[command(flatten)]
+        output: OutputArgs,
+        /// A varied key and its values: KEY=V1,V2,... or KEY=START:STOP:STEP (the keys of --set);
+        /// repeat for more keys.
+        #[arg(long = "vary", value_name = "KEY=VALUES", required = true)]
+        vary: Vec<String>,
+        /// In each cell, the scenario's start under the θ schedules of seeds A..B.
+        #[arg(long, value_name = "A..B", required_unless_present = "runs", conflicts_with = "runs")]
+        seeds: Option<String>,
+        /// In each cell, a Monte Carlo study of N starts (see --start).
+        #[arg(long)]
+        runs: Option<usize>,
+        /// The Monte Carlo cells' starts: uniform, ball:CENTER:RADIUS or file:PATH (see
+        /// `sweep monte-carlo --start`).
+        #[arg(long, value_name = "DISTRIBUTION", requires = "runs")]
+        start: Option<String>,
+        /// Worker threads (default: every core); results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Runs stepped together in SIMD lanes: 1 (each alone), 2, 4, 8 or 16; results do not
+        /// depend on it.
+        #[arg(long)]
+        lanes: Option<usize>,
+        /// Run only the K-th of N disjoint parts (cells c with c mod N = K - 1); default inside a
+        /// Slurm job array: the task's own part.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
     },
     /// The q-logic's hysteresis under measurement noise: success and q-jumps per (delta, noise level).
     Noise {
@@ -334,9 +373,9 @@ pub enum SweepCommand {
         #[arg(long)]
         lanes: Option<usize>,
     },
-    /// Merge Monte Carlo shards (their JSON files) into the study's result.
+    /// Merge Monte Carlo or grid shards (their JSON files) into the study's result.
     Merge {
-        /// The shards' `.monte-carlo*.json` files.
+        /// The shards' `.monte-carlo*.json` or `.grid*.json` files.
         #[arg(required = true)]
         files: Vec<PathBuf>,
         /// Output folder.
@@ -351,8 +390,25 @@ pub fn eps_request(registry: &Registry, scenario: &ScenarioArgs, output: &Output
     Ok(EpsRequest { selection: scenario.selection(registry), factors: factors.to_vec(), lanes, output: output.study() })
 }
 
-/// The Monte Carlo study's request (`--shard K/N` parsed; without it, inside a Slurm job array,
-/// the task's own shard).
+/// `--shard K/N` parsed; without it, inside a Slurm job array, the task's own shard.
+fn shard_of(shard: Option<&str>) -> Result<Shard, InputError> {
+    match shard {
+        Some(text) => Shard::parse(text),
+        None => Ok(crate::app::sweep::shards::shard_from_slurm(|k| std::env::var(k).ok())?.unwrap_or(Shard::WHOLE)),
+    }
+}
+
+/// The scenario's selection with `--start` as its `start` override.
+fn with_start(registry: &Registry, scenario: &ScenarioArgs, start: Option<&str>) -> Result<crate::simulation::scenario::Selection, InputError> {
+    let mut selection = scenario.selection(registry);
+    if let Some(text) = start {
+        selection.sets.push(crate::app::sweep::starts::start_override(text)?);
+    }
+    Ok(selection)
+}
+
+/// The Monte Carlo study's request (see [`shard_of`], [`with_start`]).
+#[allow(clippy::too_many_arguments)]
 pub fn monte_carlo_request(
     registry: &Registry,
     scenario: &ScenarioArgs,
@@ -361,13 +417,43 @@ pub fn monte_carlo_request(
     threads: Option<usize>,
     lanes: Option<usize>,
     shard: Option<&str>,
+    start: Option<&str>,
 ) -> Result<MonteCarloRequest, InputError> {
-    let shard = match shard {
-        Some(text) => Shard::parse(text)?,
-        None => crate::app::sweep::shards::shard_from_slurm(|k| std::env::var(k).ok())?.unwrap_or(Shard::WHOLE),
-    };
+    let shard = shard_of(shard)?;
     let lanes = crate::simulation::lanes::LaneChoice::from_option(lanes)?;
-    Ok(MonteCarloRequest { selection: scenario.selection(registry), runs, threads, lanes, shard, output: output.study() })
+    Ok(MonteCarloRequest { selection: with_start(registry, scenario, start)?, runs, threads, lanes, shard, output: output.study() })
+}
+
+/// The grid study's request: each `--vary` parsed, `--seeds` or `--runs`.
+#[allow(clippy::too_many_arguments)]
+pub fn grid_request(
+    registry: &Registry,
+    scenario: &ScenarioArgs,
+    output: &OutputArgs,
+    vary: &[String],
+    seeds: Option<&str>,
+    runs: Option<usize>,
+    start: Option<&str>,
+    threads: Option<usize>,
+    lanes: Option<usize>,
+    shard: Option<&str>,
+) -> Result<crate::app::study::GridRequest, InputError> {
+    use crate::app::sweep::grid::{Axis, CellRuns};
+    let axes = vary.iter().map(|v| Axis::parse(v)).collect::<Result<Vec<_>, _>>()?;
+    let runs = match (seeds, runs) {
+        (Some(s), None) => CellRuns::Seeds(crate::app::report::parse_seeds(s)?),
+        (None, Some(n)) => CellRuns::MonteCarlo(n),
+        _ => return Err(InputError::new("--seeds", "give either --seeds A..B or --runs N")),
+    };
+    Ok(crate::app::study::GridRequest {
+        selection: with_start(registry, scenario, start)?,
+        axes,
+        runs,
+        threads,
+        lanes: crate::simulation::lanes::LaneChoice::from_option(lanes)?,
+        shard: shard_of(shard)?,
+        output: output.study(),
+    })
 }
 
 /// The noise sweep's request (`--kind` parsed).

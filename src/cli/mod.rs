@@ -174,8 +174,11 @@ fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
                 SweepCommand::Eps { scenario, output, factors, seeds: Some(seeds), lanes } => {
                     crate::app::study::sweep_eps_seeds(&args::eps_request(registry, &scenario, &output, &factors, lanes)?, &crate::app::report::parse_seeds(&seeds)?)?
                 }
-                SweepCommand::MonteCarlo { scenario, output, runs, threads, lanes, shard } => {
-                    crate::app::study::sweep_monte_carlo(&args::monte_carlo_request(registry, &scenario, &output, runs, threads, lanes, shard.as_deref())?)?
+                SweepCommand::MonteCarlo { scenario, output, runs, threads, lanes, shard, start } => {
+                    crate::app::study::sweep_monte_carlo(&args::monte_carlo_request(registry, &scenario, &output, runs, threads, lanes, shard.as_deref(), start.as_deref())?)?
+                }
+                SweepCommand::Grid { scenario, output, vary, seeds, runs, start, threads, lanes, shard } => {
+                    crate::app::study::sweep_grid(&args::grid_request(registry, &scenario, &output, &vary, seeds.as_deref(), runs, start.as_deref(), threads, lanes, shard.as_deref())?)?
                 }
                 SweepCommand::Noise { scenario, output, levels, deltas, runs, kind, hold, lanes } => {
                     crate::app::noise_study::sweep_noise(&args::noise_request(registry, &scenario, &output, &levels, &deltas, runs, &kind, hold, lanes)?)?

@@ -139,6 +139,10 @@ impl StudyExample<3> for Holonomic {
     fn tracking_metric(&self) -> TrackingMetric {
         TrackingMetric::Display
     }
+    /// p0 is the position in the plane.
+    fn start_of(&self, p: &SVector<f64, 3>) -> Vec<f64> {
+        self.vehicle.position(p.as_slice()).as_slice().to_vec()
+    }
 }
 
 impl LaneModel<3> for Holonomic {

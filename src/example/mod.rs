@@ -126,7 +126,7 @@ pub trait Example<const N: usize>: Sync {
 
 /// What the studies (Monte Carlo, the eps-sweep), the report and its figures need to know about
 /// an example beyond running it. Every registered example implements it (the registration
-/// requires it), with no defaults. (Its ensembles in SIMD lanes come with its lane model,
+/// requires it), with no defaults but [`StudyExample::start_of`]. (Its ensembles in SIMD lanes come with its lane model,
 /// `math::lanes::model::LaneModel`, registered by `Built::with_lanes`.)
 pub trait StudyExample<const N: usize>: Example<N> {
     /// A uniformly drawn start for Monte Carlo studies (global practical stability is checked
@@ -138,6 +138,13 @@ pub trait StudyExample<const N: usize>: Example<N> {
 
     /// How the eps-sweep measures the distance between the ES run and the averaged run.
     fn tracking_metric(&self) -> TrackingMetric;
+
+    /// State `p` as the scenario file writes `p0` (a study's ball is centred at p* or p# in
+    /// these coordinates, where the starts are drawn): the state itself unless the file writes
+    /// it otherwise (the vehicles: their position in the plane).
+    fn start_of(&self, p: &SVector<f64, N>) -> Vec<f64> {
+        p.as_slice().to_vec()
+    }
 }
 
 /// A drawn initial state, as scenario values.

@@ -189,6 +189,10 @@ impl StudyExample<5> for Nonholonomic {
     fn tracking_metric(&self) -> TrackingMetric {
         TrackingMetric::Display
     }
+    /// p0 is the position in the plane.
+    fn start_of(&self, p: &SVector<f64, 5>) -> Vec<f64> {
+        self.vehicle.position(p.as_slice()).as_slice().to_vec()
+    }
 }
 
 /// μ of p = (μ, ψ) in lanes.

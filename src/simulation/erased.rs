@@ -56,6 +56,10 @@ pub trait Runnable: Send + Sync + Debug {
     fn mu_lipschitz(&self, trace: &Trace) -> f64;
     /// The target p* in the state's coordinates.
     fn target_state(&self) -> Vec<f64>;
+    /// The bad critical point p# in the state's coordinates.
+    fn bad_state(&self) -> Vec<f64>;
+    /// A state as the scenario file writes `p0` (see [`StudyExample::start_of`]).
+    fn start_of(&self, state: &[f64]) -> Vec<f64>;
     /// V_q at the states drawn at the grid's points (`xs` by `ys`, row k is `ys[k]`), for examples
     /// drawn in the plane (see [`Example::from_display`](crate::example::Example::from_display));
     /// `None` for the others. A point with no state (inside an obstacle) is NaN.
@@ -156,6 +160,12 @@ where
     }
     fn target_state(&self) -> Vec<f64> {
         self.example.target().as_slice().to_vec()
+    }
+    fn bad_state(&self) -> Vec<f64> {
+        self.example.bad_point().as_slice().to_vec()
+    }
+    fn start_of(&self, state: &[f64]) -> Vec<f64> {
+        self.example.start_of(&nalgebra::SVector::<f64, N>::from_column_slice(state))
     }
     fn potential_grid(&self, q: usize, xs: &[f64], ys: &[f64]) -> Option<Vec<f64>> {
         use crate::math::synergy::PotentialFamily as _;

@@ -7,6 +7,7 @@ mod examples;
 mod export;
 mod faults;
 mod golden;
+mod grid;
 mod hostile;
 mod lanes;
 mod live;

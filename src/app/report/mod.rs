@@ -4,6 +4,7 @@
 //! copy of the report's, replaced between two markers by `--readme`.
 
 pub mod figures;
+pub mod grid_figure;
 pub mod noise_figure;
 pub mod paper_figure;
 

@@ -7,6 +7,7 @@ pub mod eps_seeds;
 pub mod monte_carlo;
 pub mod noise;
 pub mod shards;
+pub mod starts;
 pub mod stats;
 
 use crate::error::InputError;

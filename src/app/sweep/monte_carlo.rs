@@ -1,6 +1,7 @@
 //! `synseek sweep monte-carlo`: global practical stability checked by sampling. N initial states
-//! are drawn uniformly (Haar measure on the manifold; a random q(0)), each with its own seeded θ
-//! schedule, and every controller of the scenario runs from each with the perturbation on.
+//! are drawn uniformly (Haar measure on the manifold; a random q(0)), or from the scenario's
+//! `[start]` distribution (a ball, a file: `sweep::starts`), each with its own seeded θ schedule,
+//! and every controller of the scenario runs from each with the perturbation on.
 //!
 //! Unless `--controllers` names the set, the command adds `fixed-mode` (the law (11) on V_{q0}
 //! without the q-logic) to the scenario's controllers ([`with_ablation`]): the ablation that tells what the switching adds. Each
@@ -15,6 +16,7 @@ use std::sync::Arc;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::starts::Starts;
 use super::stats::{quantile, wilson};
 use super::variant;
 use crate::error::InputError;
@@ -220,10 +222,9 @@ pub fn run_seed(seed: u64, i: usize) -> u64 {
 }
 
 /// A uniform initial state for the scenario's example (its own sampler, see
-/// `StudyExample::draw_initial`), then q(0) uniform on {1, ..., |Q|}.
+/// `StudyExample::draw_initial`), then q(0) uniform on {1, ..., |Q|} ([`Starts::Uniform`]).
 pub fn draw_initial(base: &Prepared, rng: &mut Rng) -> (Initial, usize) {
-    let init = base.example.draw_initial(rng);
-    (init, 1 + rng.below(base.example.modes()))
+    Starts::Uniform.draw(base, 0, rng).expect("a uniform draw always succeeds")
 }
 
 /// The scenario with `fixed-mode` among its controllers (the command's default set).
@@ -251,16 +252,22 @@ pub fn monte_carlo_in(source: &Source, runs: usize, shard: Shard, lanes: LaneCho
     // Every initial state is drawn first (a few numbers each) and every variant is checked before
     // any run, so that a bad scenario fails first; the prepared variants are not kept, because
     // each holds the whole scenario (about 4 KB) and 100,000 of them would hold 400 MB.
+    let starts = Starts::resolve(&base, source.config.start.as_ref())?;
+    if let Some(rows) = starts.len()
+        && runs > rows
+    {
+        return Err(InputError::new("--runs", format!("{runs} initial states, but the file of starts has {rows} rows")));
+    }
     let draws: Vec<(usize, u64, Initial, usize)> = (0..runs)
         .filter(|i| shard.contains(*i))
         // A signal stops the set-up too (the study then writes nothing, see `study`).
         .take_while(|_| !source.stop.requested())
         .map(|i| {
             let s = run_seed(seed, i);
-            let (init, q0) = draw_initial(&base, &mut Rng::new(s));
-            (i, s, init, q0)
+            let (init, q0) = starts.draw(&base, i, &mut Rng::new(s))?;
+            Ok((i, s, init, q0))
         })
-        .collect();
+        .collect::<Result<_, InputError>>()?;
     let prepare = |(_, s, init, q0): &(usize, u64, Initial, usize)| {
         variant(source, |c| {
             c.set_system_vector("p0", &init.p0);

@@ -8,7 +8,7 @@
 pub mod arc;
 pub mod arrow;
 mod csv;
-mod parquet;
+pub(crate) mod parquet;
 mod readback;
 
 use std::path::{Path, PathBuf};

@@ -11,12 +11,17 @@ use super::arc::ArcTable;
 
 pub fn encode(arc: &ArcTable) -> Result<Vec<u8>> {
     let batch = super::arrow::arc_batch(arc.clone());
-    let schema = batch.schema();
-    let sidecar = schema.metadata()[super::arrow::ARC_METADATA].clone();
-    let props = WriterProperties::builder().set_key_value_metadata(Some(vec![KeyValue::new(super::arrow::ARC_METADATA.to_string(), sidecar)])).build();
+    let sidecar = batch.schema().metadata()[super::arrow::ARC_METADATA].clone();
+    encode_batch(&batch, vec![KeyValue::new(super::arrow::ARC_METADATA.to_string(), sidecar)])
+}
+
+/// One batch as a Parquet file, with `metadata` in the file's key-value metadata (the batch's
+/// schema metadata is stored too, as the arrow writer does).
+pub fn encode_batch(batch: &super::arrow::RecordBatch, metadata: Vec<KeyValue>) -> Result<Vec<u8>> {
+    let props = WriterProperties::builder().set_key_value_metadata((!metadata.is_empty()).then_some(metadata)).build();
     let mut bytes = Vec::new();
-    let mut writer = ArrowWriter::try_new(&mut bytes, schema, Some(props))?;
-    writer.write(&batch)?;
+    let mut writer = ArrowWriter::try_new(&mut bytes, batch.schema(), Some(props))?;
+    writer.write(batch)?;
     writer.close()?;
     Ok(bytes)
 }

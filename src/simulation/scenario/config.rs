@@ -81,6 +81,10 @@ pub struct ScenarioConfig {
     /// Measurement noise (`uncertainty::noise`); absent: none.
     #[serde(default)]
     pub noise: Option<crate::math::uncertainty::noise::NoiseConfig>,
+    /// Where a study (`sweep monte-carlo`, `sweep grid --runs`) draws its initial states; absent:
+    /// uniformly on the manifold. A single run starts at `p0` whatever this says.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<StartConfig>,
     #[serde(default)]
     /// Numerical settings (defaults if absent).
     pub solver: SolverConfig,
@@ -98,6 +102,40 @@ pub struct PerturbationConfig {
     /// p#, the point it pulls towards (default: the example's bad critical point).
     #[serde(default)]
     pub toward: Option<Vec<f64>>,
+}
+
+/// The distribution of a study's initial states (`[start]`, or `--start`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum StartConfig {
+    /// Uniform on the manifold (the Haar measure; the example's own sampler), q(0) uniform.
+    Uniform,
+    /// Uniform in the ball of `radius` around `center`, q(0) uniform: the example's uniform
+    /// starts within that ambient distance of the centre (the distance the pull's radius uses:
+    /// the chord on spheres, Frobenius on SO(3), the plane for the vehicles).
+    Ball {
+        /// `"target"` (p*), `"bad"` (p#, the bad critical point), or a point as `p0` is written.
+        center: StartCenter,
+        /// The ball's radius, > 0.
+        radius: f64,
+    },
+    /// The starts of a CSV or Parquet file, one per row, in order: columns `p0` (the numbers
+    /// separated by spaces, or a list in Parquet) or `p0_1`, `p0_2`, ...; optional `q0` and `psi0`
+    /// (as `p0`). A Monte Carlo's CSV (or its table in Python, saved as Parquet) is such a file.
+    File {
+        /// The file, relative to the current directory.
+        path: String,
+    },
+}
+
+/// The centre of a [`StartConfig::Ball`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum StartCenter {
+    /// `"target"` or `"bad"`.
+    Named(String),
+    /// A point as `p0` is written.
+    Point(Vec<f64>),
 }
 
 /// Numerical settings.
@@ -166,6 +204,7 @@ impl Default for ScenarioConfig {
             system: toml::Table::new(),
             perturbation: PerturbationConfig::default(),
             noise: None,
+            start: None,
             solver: SolverConfig::default(),
         }
     }

@@ -4,7 +4,7 @@
 mod build;
 pub mod builders;
 mod config;
-mod overrides;
+pub(crate) mod overrides;
 mod registration;
 pub mod registry;
 pub mod robustness;
@@ -12,7 +12,7 @@ mod selection;
 mod validate;
 
 pub use build::{Prepared, prepare};
-pub use config::{PerturbationConfig, ScenarioConfig, SolverConfig};
+pub use config::{PerturbationConfig, ScenarioConfig, SolverConfig, StartCenter, StartConfig};
 pub use overrides::apply_overrides;
 pub use registration::system_params;
 pub use registry::{Built, Registration, Registry};

@@ -75,7 +75,9 @@ pub fn apply(table: &mut toml::Table, path: &[String], value: toml::Value) -> Re
         };
     }
     match (node.get_mut(last.as_str()), value) {
-        (Some(toml::Value::Table(old)), toml::Value::Table(new)) => merge(old, new),
+        // A start distribution is one variant table (`kind` decides its keys): a new one
+        // replaces the scenario's whole.
+        (Some(toml::Value::Table(old)), toml::Value::Table(new)) if path != ["start"] => merge(old, new),
         (_, value) => {
             node.insert(last.clone(), value);
         }
