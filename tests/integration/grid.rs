@@ -2,7 +2,6 @@
 //! do not depend on threads, lanes or shards, bad axes are refused before any run with the key
 //! named, and a ball's starts lie in the ball.
 
-use synseek::app::study::{GridRequest, StudyOutput};
 use synseek::app::sweep::grid::{self, Axis, CellRuns};
 use synseek::app::sweep::monte_carlo::{self, Shard};
 use synseek::simulation::lanes::LaneChoice;
@@ -86,7 +85,7 @@ fn a_grid_does_not_depend_on_threads_lanes_or_shards() {
 fn bad_axes_are_refused_before_any_run_with_the_key_named() {
     let refused = |axes: &[&str], runs: CellRuns| {
         let axes: Vec<Axis> = axes.iter().map(|a| axis(a)).collect();
-        grid::grid(&circle(&["perturbation.radius=0.3"]), &axes, &runs, LaneChoice::auto(), Shard::WHOLE).unwrap_err().to_string()
+        grid::grid(&circle(&["perturbation.radius=0.3"]), &axes, &runs, LaneChoice::auto(), Shard::WHOLE, &|| ()).unwrap_err().to_string()
     };
     let seeds = || CellRuns::Seeds(vec![1]);
     let e = refused(&["perturbation.amplitud=1,2"], seeds());
@@ -95,7 +94,7 @@ fn bad_axes_are_refused_before_any_run_with_the_key_named() {
     assert!(e.contains("--vary kappa=-1"), "{e}");
     let e = refused(&["perturbation.radius=0.2,0.3"], seeds());
     assert!(e.contains("also given by --set"), "{e}");
-    let e = refused(&["kappa=1:100:1", "epsilon=0.01:1:0.01"], seeds());
+    let e = refused(&["kappa=1:101:1", "epsilon=0.01:1:0.01"], seeds());
     assert!(e.contains("cells, more than"), "{e}");
     let e = refused(&["kappa=4"], CellRuns::MonteCarlo(0));
     assert!(e.contains("--runs"), "{e}");

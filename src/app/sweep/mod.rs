@@ -4,6 +4,7 @@
 
 pub mod eps;
 pub mod eps_seeds;
+pub mod grid;
 pub mod monte_carlo;
 pub mod noise;
 pub mod shards;
