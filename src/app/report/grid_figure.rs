@@ -34,7 +34,7 @@ pub fn render(path: &Path, g: &Grid, controller: &str) -> Result<()> {
         CellRuns::Seeds(s) => format!("{} seeds per cell", s.len()),
         CellRuns::MonteCarlo(n) => format!("{n} Monte Carlo starts per cell"),
     };
-    let title = format!("{}: success of {controller} ({per})", g.scenario);
+    let title = format!("{}: success of {controller}, % with its 95% Wilson interval ({per})", g.scenario);
     match g.axes.as_slice() {
         [x] => {
             let root = SVGBackend::new(path, (720, 440)).into_drawing_area();
