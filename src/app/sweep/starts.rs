@@ -234,11 +234,13 @@ fn read_parquet(path: &Path) -> anyhow::Result<Vec<(Initial, Option<usize>)>> {
         let psi0 = list("psi0")?;
         let q0: Option<Vec<usize>> = match batch.column_by_name("q0") {
             None => None,
-            Some(col) => {
-                let c = arrow::compute::cast(col, &arrow::datatypes::DataType::UInt64)?;
-                let c = c.as_primitive::<arrow::datatypes::UInt64Type>();
-                Some((0..c.len()).map(|k| c.value(k) as usize).collect())
-            }
+            // Unsigned as synseek writes it, or signed as pandas does (no general cast: its
+            // kernels for every pair of types are megabytes of the binary).
+            Some(col) => match (col.as_primitive_opt::<arrow::datatypes::UInt64Type>(), col.as_primitive_opt::<arrow::datatypes::Int64Type>()) {
+                (Some(c), _) => Some(c.values().iter().map(|&v| v as usize).collect()),
+                (None, Some(c)) => Some(c.values().iter().map(|&v| usize::try_from(v).map_err(|_| anyhow::anyhow!("q0 {v} is not a mode"))).collect::<anyhow::Result<_>>()?),
+                _ => return Err(anyhow::anyhow!("column q0 is not integers")),
+            },
         };
         for (k, p) in p0.into_iter().enumerate() {
             rows.push((Initial { p0: p, psi0: psi0.as_ref().map(|v| v[k].clone()) }, q0.as_ref().map(|v| v[k])));
@@ -348,5 +350,29 @@ mod tests {
         std::fs::write(&off, "index,p0\n0,\"1 0\"\n1,\"3 0\"\n").unwrap();
         let e = Starts::resolve(&base, Some(&StartConfig::File { path: off.display().to_string() })).unwrap_err().to_string();
         assert!(e.contains("row 2"), "{e}");
+    }
+
+    /// A Monte Carlo's own table, saved as Parquet (as a Python user saves it), gives back its
+    /// starts, and a study from it runs those starts in order.
+    #[test]
+    fn a_monte_carlos_table_as_parquet_is_a_file_of_its_starts() {
+        let source = scenario::load(Some("circle"), None, &["controllers=[\"hybrid\"]".into()]).unwrap();
+        let mc = crate::app::sweep::monte_carlo::monte_carlo(&source, 5, crate::app::sweep::monte_carlo::Shard::WHOLE, &|| ()).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("starts.parquet");
+        std::fs::write(&path, crate::io::export::parquet::encode_batch(&crate::app::sweep::monte_carlo::batch(&mc), Vec::new()).unwrap()).unwrap();
+        let rows = read_starts(&path, 2).unwrap();
+        assert_eq!(rows.len(), 5);
+        for (r, (init, q0)) in mc.runs.iter().zip(&rows) {
+            assert_eq!((&init.p0[..], *q0), (&r.p0[..], Some(r.q0)));
+        }
+        let set = format!("start={{kind = \"file\", path = \"{}\"}}", path.display());
+        let again = scenario::load(Some("circle"), None, &["controllers=[\"hybrid\"]".into(), set]).unwrap();
+        let replay = crate::app::sweep::monte_carlo::monte_carlo(&again, 5, crate::app::sweep::monte_carlo::Shard::WHOLE, &|| ()).unwrap();
+        for (a, b) in mc.runs.iter().zip(&replay.runs) {
+            assert_eq!((&a.p0, a.q0), (&b.p0, b.q0));
+        }
+        let e = crate::app::sweep::monte_carlo::monte_carlo(&again, 6, crate::app::sweep::monte_carlo::Shard::WHOLE, &|| ()).unwrap_err().to_string();
+        assert!(e.contains("--runs") && e.contains("5 rows"), "{e}");
     }
 }
