@@ -1,10 +1,18 @@
 """Shared fixtures: the command-line binary whose files the Python results are compared with."""
 
 import os
+import signal
 import subprocess
 from pathlib import Path
 
 import pytest
+
+# A test run started in the background (`cmd &` in a script, `nohup`) inherits SIGINT ignored, and
+# Python then installs no KeyboardInterrupt handler, so Ctrl-C (and the tests of it) would do
+# nothing. The Ctrl-C tests are of a user's terminal or notebook: give the process Python's own
+# handler before synseek is imported (it adds its own on top of that one only).
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 def _binary() -> Path:
