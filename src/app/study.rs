@@ -234,14 +234,14 @@ fn monte_carlo_study_into(
 pub fn sweep_merge(files: &[PathBuf], out: &Path) -> anyhow::Result<String> {
     let read = |f: &PathBuf| -> Result<serde_json::Value, InputError> {
         let text = std::fs::read_to_string(f).map_err(|e| InputError::new(f.display().to_string(), format!("cannot read: {e}")))?;
-        serde_json::from_str(&text).map_err(|e| InputError::new(f.display().to_string(), format!("not JSON: {e}")))
+        serde_json::from_str(&text).map_err(|e| InputError::new(f.display().to_string(), format!("not a Monte Carlo or grid result (not JSON): {e}")))
     };
-    if let Some(first) = files.first()
-        && read(first)?.get("axes").is_some()
-    {
+    let values: Vec<serde_json::Value> = files.iter().map(read).collect::<Result<_, _>>()?;
+    if values.first().is_some_and(|v| v.get("axes").is_some()) {
         let parts: Vec<grid::Grid> = files
             .iter()
-            .map(|f| serde_json::from_value(read(f)?).map_err(|e| InputError::new(f.display().to_string(), format!("not a grid study (as the first file is): {e}"))))
+            .zip(values)
+            .map(|(f, v)| serde_json::from_value(v).map_err(|e| InputError::new(f.display().to_string(), format!("not a grid study (as the first file is): {e}"))))
             .collect::<Result<_, InputError>>()?;
         let g = grid::merge(&parts)?;
         create_dir(out)?;
@@ -250,9 +250,9 @@ pub fn sweep_merge(files: &[PathBuf], out: &Path) -> anyhow::Result<String> {
     }
     let named: Vec<(String, MonteCarlo)> = files
         .iter()
-        .map(|f| {
-            let text = std::fs::read_to_string(f).map_err(|e| InputError::new(f.display().to_string(), format!("cannot read: {e}")))?;
-            let mc = serde_json::from_str(&text).map_err(|e| InputError::new(f.display().to_string(), format!("not a Monte Carlo result: {e}")))?;
+        .zip(values)
+        .map(|(f, v)| {
+            let mc = serde_json::from_value(v).map_err(|e| InputError::new(f.display().to_string(), format!("not a Monte Carlo result: {e}")))?;
             Ok((f.display().to_string(), mc))
         })
         .collect::<Result<_, InputError>>()?;

@@ -305,21 +305,8 @@ pub fn seed_runs(source: &Source, seeds: &[u64], lanes: LaneChoice, names: &Name
                 let outputs = prepared[0].example.run_many(law, &jobs, lanes);
                 for ((&(k, s), p), o) in part.iter().zip(&prepared).zip(outputs) {
                     let r = summarize(&o.trace, p.config.t_end, p.config.tolerance, o.wall_seconds);
-                    rows.push(McRun {
-                        index: k,
-                        seed: s,
-                        q0: p.config.q0,
-                        p0: Arc::from(p.example.start_of(&p.example.initial_state())),
-                        controller: names.get(&r.controller),
-                        success: r.success,
-                        final_distance: r.final_distance,
-                        time_to_target: r.time_to_target,
-                        min_clearance: r.min_clearance,
-                        termination: names.get(&r.termination),
-                        steps: r.steps,
-                        q_jumps: r.q_jumps,
-                        start: p.example.display(&p.example.initial_state()),
-                    });
+                    let x0 = p.example.initial_state();
+                    rows.push(McRun::of(k, s, p.config.q0, Arc::from(p.example.start_of(&x0)), p.example.display(&x0), &r, names));
                 }
             }
             part.iter().for_each(|_| progress());

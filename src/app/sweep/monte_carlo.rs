@@ -63,6 +63,29 @@ pub struct McRun {
     pub start: [f32; 3],
 }
 
+impl McRun {
+    /// The row of run `index` (its θ seed, q(0) and p(0), its `start` as displayed) from its
+    /// summary, the names held once in `names`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn of(index: usize, seed: u64, q0: usize, p0: Arc<[f64]>, start: [f32; 3], r: &crate::simulation::summary::RunSummary, names: &Names) -> McRun {
+        McRun {
+            index,
+            seed,
+            q0,
+            p0,
+            controller: names.get(&r.controller),
+            success: r.success,
+            final_distance: r.final_distance,
+            time_to_target: r.time_to_target,
+            min_clearance: r.min_clearance,
+            termination: names.get(&r.termination),
+            steps: r.steps,
+            q_jumps: r.q_jumps,
+            start,
+        }
+    }
+}
+
 /// The names that the rows of a study share, each held once: the controllers' and the
 /// terminations' (a few distinct reasons over any number of runs).
 #[derive(Default)]
@@ -315,21 +338,7 @@ pub fn monte_carlo_in(source: &Source, runs: usize, shard: Shard, lanes: LaneCho
                         .iter_mut()
                         .map(|summaries| {
                             let r = summaries.next().expect("one summary per state");
-                            McRun {
-                                index: *i,
-                                seed: *s,
-                                q0: *q0,
-                                p0: p0.clone(),
-                                controller: names.get(&r.controller),
-                                success: r.success,
-                                final_distance: r.final_distance,
-                                time_to_target: r.time_to_target,
-                                min_clearance: r.min_clearance,
-                                termination: names.get(&r.termination),
-                                steps: r.steps,
-                                q_jumps: r.q_jumps,
-                                start,
-                            }
+                            McRun::of(*i, *s, *q0, p0.clone(), start, &r, &names)
                         })
                         .collect();
                     progress();
