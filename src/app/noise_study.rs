@@ -24,6 +24,11 @@ pub use crate::app::sweep::noise::parse_kind;
 
 /// Runs a noise sweep, writes its outputs, and returns its table.
 pub fn sweep_noise(request: &NoiseStudyRequest) -> anyhow::Result<String> {
+    sweep_noise_with(request, &crate::app::progress::bar(0))
+}
+
+/// [`sweep_noise`], saying its progress to `tally` (its runs).
+pub fn sweep_noise_with(request: &NoiseStudyRequest, tally: &dyn crate::app::progress::Tally) -> anyhow::Result<String> {
     let source = request.selection.load_one("sweep noise")?;
     let prepared = scenario::prepare(source.clone())?;
     noise::check_request(&request.sweep)?;
@@ -32,9 +37,9 @@ pub fn sweep_noise(request: &NoiseStudyRequest) -> anyhow::Result<String> {
     create_dir(out)?;
     let start = std::time::Instant::now();
     let r = &request.sweep;
-    let bar = crate::app::progress::bar((r.deltas.len() * r.levels.len() * r.runs) as u64);
-    let (result, traces) = noise_sweep_in(&source, r, request.lanes, &|| bar.inc(1))?;
-    bar.finish_and_clear();
+    tally.begin((r.deltas.len() * r.levels.len() * r.runs) as u64);
+    let (result, traces) = noise_sweep_in(&source, r, request.lanes, &|| tally.tick())?;
+    tally.end();
     stopped_early(&source)?;
     let secs = start.elapsed().as_secs_f64();
     let stem = format!("{}.noise-sweep", result.scenario);

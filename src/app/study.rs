@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use super::study_recordings::{write_eps_recording, write_mc_recording};
+use crate::app::progress::Tally;
 use crate::app::sweep::monte_carlo::{self, MonteCarlo, Shard};
 use crate::app::sweep::{eps, grid};
 use crate::error::InputError;
@@ -73,7 +74,12 @@ pub struct GridRequest {
 /// Runs a grid study (or one shard of it), writes its JSON, CSV, Parquet and (for a whole grid of
 /// one or two axes) one SVG figure per controller, and returns its table.
 pub fn sweep_grid(request: &GridRequest) -> anyhow::Result<String> {
-    let (g, secs) = grid_study_into(request, Some(&request.output.out))?;
+    sweep_grid_with(request, &crate::app::progress::bar(0))
+}
+
+/// [`sweep_grid`], saying its progress to `tally` (cells' runs).
+pub fn sweep_grid_with(request: &GridRequest, tally: &dyn Tally) -> anyhow::Result<String> {
+    let (g, secs) = grid_study_into(request, Some(&request.output.out), tally)?;
     let stem = match g.shard {
         None => format!("{}.grid", g.scenario),
         Some(s) => format!("{}.grid.shard-{}-of-{}", g.scenario, s.index, s.count),
@@ -93,17 +99,17 @@ pub fn grid_study(request: &GridRequest, progress: &(dyn Fn() + Sync)) -> anyhow
     Ok(g)
 }
 
-fn grid_study_into(request: &GridRequest, out: Option<&Path>) -> anyhow::Result<(grid::Grid, f64)> {
+fn grid_study_into(request: &GridRequest, out: Option<&Path>, tally: &dyn Tally) -> anyhow::Result<(grid::Grid, f64)> {
     let cells = grid::cells(&request.axes)?.len();
     request.shard.check(cells)?;
     check_threads(request.threads)?;
     if let Some(out) = out {
         create_dir(out)?;
     }
-    let bar = crate::app::progress::bar((request.shard.len(cells) * request.runs.len()) as u64);
+    tally.begin((request.shard.len(cells) * request.runs.len()) as u64);
     let start = std::time::Instant::now();
-    let g = grid_study(request, &|| bar.inc(1));
-    bar.finish_and_clear();
+    let g = grid_study(request, &|| tally.tick());
+    tally.end();
     Ok((g?, start.elapsed().as_secs_f64()))
 }
 
@@ -130,14 +136,19 @@ fn write_grid(out: &Path, stem: &str, g: &grid::Grid) -> anyhow::Result<()> {
 /// Runs the eps-sweep for each of `seeds` (`sweep eps --seeds`), writes
 /// `<scenario>.eps-sweep-seeds.json`, and returns its table.
 pub fn sweep_eps_seeds(request: &EpsRequest, seeds: &[u64]) -> anyhow::Result<String> {
+    sweep_eps_seeds_with(request, seeds, &crate::app::progress::bar(0))
+}
+
+/// [`sweep_eps_seeds`], saying its progress to `tally` (its ES and averaged runs).
+pub fn sweep_eps_seeds_with(request: &EpsRequest, seeds: &[u64], tally: &dyn Tally) -> anyhow::Result<String> {
     let source = request.selection.load_one("sweep eps")?;
     scenario::prepare(source.clone())?;
     crate::app::sweep::eps::check_factors(&request.factors)?;
     create_dir(&request.output.out)?;
     let start = std::time::Instant::now();
-    let bar = crate::app::progress::bar(2 * (request.factors.len() * seeds.len()) as u64);
-    let result = crate::app::sweep::eps_seeds::eps_sweep_seeds_in(&source, &request.factors, seeds, request.lanes, &|| bar.inc(1))?;
-    bar.finish_and_clear();
+    tally.begin(2 * (request.factors.len() * seeds.len()) as u64);
+    let result = crate::app::sweep::eps_seeds::eps_sweep_seeds_in(&source, &request.factors, seeds, request.lanes, &|| tally.tick())?;
+    tally.end();
     stopped_early(&source)?;
     let secs = start.elapsed().as_secs_f64();
     let name = format!("{}.eps-sweep-seeds.json", result.scenario);
@@ -149,16 +160,21 @@ pub fn sweep_eps_seeds(request: &EpsRequest, seeds: &[u64]) -> anyhow::Result<St
 
 /// Runs an eps-sweep, writes its JSON and recording, and returns its table.
 pub fn sweep_eps(request: &EpsRequest) -> anyhow::Result<String> {
+    sweep_eps_with(request, &crate::app::progress::bar(0))
+}
+
+/// [`sweep_eps`], saying its progress to `tally` (its ES and averaged runs).
+pub fn sweep_eps_with(request: &EpsRequest, tally: &dyn Tally) -> anyhow::Result<String> {
     let source = request.selection.load_one("sweep eps")?;
     scenario::prepare(source.clone())?;
     crate::app::sweep::eps::check_factors(&request.factors)?;
     let out = &request.output.out;
     create_dir(out)?;
     let start = std::time::Instant::now();
-    let bar = crate::app::progress::bar(2 * request.factors.len() as u64);
+    tally.begin(2 * request.factors.len() as u64);
     // One seed: its factors' runs differ in length too much to share lanes (see `eps_sweeps`).
-    let (result, curves) = eps::eps_sweep_with(&source, &request.factors, &|| bar.inc(1))?;
-    bar.finish_and_clear();
+    let (result, curves) = eps::eps_sweep_with(&source, &request.factors, &|| tally.tick())?;
+    tally.end();
     stopped_early(&source)?;
     let secs = start.elapsed().as_secs_f64();
     let stem = format!("{}.eps-sweep", result.scenario);
@@ -174,12 +190,17 @@ pub fn sweep_eps(request: &EpsRequest) -> anyhow::Result<String> {
 /// Runs a Monte Carlo study (or one shard of it), writes its JSON, CSV and recording, and returns
 /// its table.
 pub fn sweep_monte_carlo(request: &MonteCarloRequest) -> anyhow::Result<String> {
+    sweep_monte_carlo_with(request, &crate::app::progress::bar(0))
+}
+
+/// [`sweep_monte_carlo`], saying its progress to `tally` (its initial states).
+pub fn sweep_monte_carlo_with(request: &MonteCarloRequest, tally: &dyn Tally) -> anyhow::Result<String> {
     let shard = request.shard;
     let out = &request.output.out;
-    let bar = crate::app::progress::bar(shard.len(request.runs) as u64);
+    tally.begin(shard.len(request.runs) as u64);
     let start = std::time::Instant::now();
-    let (mc, prepared) = monte_carlo_study_into(&request.selection, request.runs, request.threads, request.lanes, shard, Some(out), &|| bar.inc(1))?;
-    bar.finish_and_clear();
+    let (mc, prepared) = monte_carlo_study_into(&request.selection, request.runs, request.threads, request.lanes, shard, Some(out), &|| tally.tick())?;
+    tally.end();
     let secs = start.elapsed().as_secs_f64();
     let stem = if shard == Shard::WHOLE { format!("{}.monte-carlo", mc.scenario) } else { format!("{}.monte-carlo.shard-{}-of-{}", mc.scenario, shard.index, shard.count) };
     let record = request.output.record.then(|| prepared.scene());
@@ -229,39 +250,58 @@ fn monte_carlo_study_into(
     Ok((mc, prepared))
 }
 
-/// Merges Monte Carlo or grid shards (their JSON files) into the study's result in `out`; returns
-/// its table.
-pub fn sweep_merge(files: &[PathBuf], out: &Path) -> anyhow::Result<String> {
-    let read = |f: &PathBuf| -> Result<serde_json::Value, InputError> {
-        let text = std::fs::read_to_string(f).map_err(|e| InputError::new(f.display().to_string(), format!("cannot read: {e}")))?;
-        serde_json::from_str(&text).map_err(|e| InputError::new(f.display().to_string(), format!("not a Monte Carlo or grid result (not JSON): {e}")))
-    };
-    let values: Vec<serde_json::Value> = files.iter().map(read).collect::<Result<_, _>>()?;
-    if values.first().is_some_and(|v| v.get("axes").is_some()) {
-        let parts: Vec<grid::Grid> = files
-            .iter()
-            .zip(values)
-            .map(|(f, v)| serde_json::from_value(v).map_err(|e| InputError::new(f.display().to_string(), format!("not a grid study (as the first file is): {e}"))))
-            .collect::<Result<_, InputError>>()?;
-        let g = grid::merge(&parts)?;
-        create_dir(out)?;
-        write_grid(out, &format!("{}.grid", g.scenario), &g)?;
-        return Ok(grid::table(&g));
+/// A merged study: a grid or a Monte Carlo.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Merged {
+    /// Shards of a grid.
+    Grid(grid::Grid),
+    /// Shards of a Monte Carlo.
+    MonteCarlo(MonteCarlo),
+}
+
+/// Merges the shards of one grid or one Monte Carlo (each its JSON, named for errors by where it
+/// came from): every part must be of the same study, and together complete; the result is the
+/// single machine's, byte for byte.
+pub fn merge_parts(named: Vec<(String, serde_json::Value)>) -> Result<Merged, InputError> {
+    if named.first().is_some_and(|(_, v)| v.get("axes").is_some()) {
+        let parts: Vec<grid::Grid> =
+            named.into_iter().map(|(f, v)| serde_json::from_value(v).map_err(|e| InputError::new(f, format!("not a grid study (as the first part is): {e}")))).collect::<Result<_, InputError>>()?;
+        return Ok(Merged::Grid(grid::merge(&parts)?));
     }
-    let named: Vec<(String, MonteCarlo)> = files
-        .iter()
-        .zip(values)
+    let named: Vec<(String, MonteCarlo)> = named
+        .into_iter()
         .map(|(f, v)| {
-            let mc = serde_json::from_value(v).map_err(|e| InputError::new(f.display().to_string(), format!("not a Monte Carlo result: {e}")))?;
-            Ok((f.display().to_string(), mc))
+            let mc = serde_json::from_value(v).map_err(|e| InputError::new(f.clone(), format!("not a Monte Carlo result: {e}")))?;
+            Ok((f, mc))
         })
         .collect::<Result<_, InputError>>()?;
     crate::app::sweep::shards::check_complete(&named)?;
     let parts: Vec<MonteCarlo> = named.into_iter().map(|(_, mc)| mc).collect();
-    let mc = monte_carlo::merge(&parts)?;
-    create_dir(out)?;
-    write_outputs(out, &format!("{}.monte-carlo", mc.scenario), &mc, None)?;
-    Ok(monte_carlo::table(&mc))
+    Ok(Merged::MonteCarlo(monte_carlo::merge(&parts)?))
+}
+
+/// Merges Monte Carlo or grid shards (their JSON files) into the study's result in `out`; returns
+/// its table.
+pub fn sweep_merge(files: &[PathBuf], out: &Path) -> anyhow::Result<String> {
+    let read = |f: &PathBuf| -> Result<(String, serde_json::Value), InputError> {
+        let name = f.display().to_string();
+        let text = std::fs::read_to_string(f).map_err(|e| InputError::new(&name, format!("cannot read: {e}")))?;
+        let value = serde_json::from_str(&text).map_err(|e| InputError::new(&name, format!("not a Monte Carlo or grid result (not JSON): {e}")))?;
+        Ok((name, value))
+    };
+    let named: Vec<(String, serde_json::Value)> = files.iter().map(read).collect::<Result<_, _>>()?;
+    match merge_parts(named)? {
+        Merged::Grid(g) => {
+            create_dir(out)?;
+            write_grid(out, &format!("{}.grid", g.scenario), &g)?;
+            Ok(grid::table(&g))
+        }
+        Merged::MonteCarlo(mc) => {
+            create_dir(out)?;
+            write_outputs(out, &format!("{}.monte-carlo", mc.scenario), &mc, None)?;
+            Ok(monte_carlo::table(&mc))
+        }
+    }
 }
 
 /// The most worker threads a study takes: more than a few per core only costs memory (each

@@ -228,6 +228,10 @@ pub struct ServeCommand {
     /// Most solver steps one run may take, over its controllers; a run asking for more is refused.
     #[arg(long = "max-steps", default_value_t = crate::app::serve::runs::Limits::defaults().steps)]
     pub max_steps: u64,
+    /// Most solver steps one study may take, over all its runs (`POST /api/studies`); a study
+    /// asking for more is refused.
+    #[arg(long = "max-study-steps", default_value_t = crate::app::serve::runs::Limits::defaults().study_steps)]
+    pub max_study_steps: u64,
     /// Bytes of finished runs the gRPC stream keeps for viewers that connect later (the oldest
     /// runs leave it whole).
     #[arg(long = "stream-memory", default_value_t = crate::app::serve::runs::Limits::defaults().stream)]
@@ -261,6 +265,7 @@ impl ServeCommand {
                 samples: self.max_samples,
                 steps: self.max_steps,
                 stream: self.stream_memory,
+                study_steps: self.max_study_steps,
             },
         })
     }

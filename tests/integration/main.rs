@@ -22,6 +22,7 @@ mod registry;
 mod s3;
 mod server;
 mod server_guard;
+mod server_studies;
 mod settings;
 mod studies;
 mod vehicles;

@@ -401,7 +401,7 @@ fn the_openapi_description_names_every_route_and_status_the_server_answers() {
     assert_eq!(doc["info"]["version"], env!("CARGO_PKG_VERSION"), "the description's version is the program's");
     let paths = doc["paths"].as_object().unwrap();
     // The routes of `routes::handle` under /api, with the statuses each can answer.
-    let routes: [(&str, &str, &[&str]); 10] = [
+    let routes: [(&str, &str, &[&str]); 15] = [
         ("/api/server", "get", &["200"]),
         ("/api/scenarios", "get", &["200"]),
         ("/api/runs", "get", &["200"]),
@@ -412,6 +412,11 @@ fn the_openapi_description_names_every_route_and_status_the_server_answers() {
         ("/api/runs/{id}/summary.json", "get", &["200", "404", "409"]),
         ("/api/runs/{id}/arcs/{controller}.csv", "get", &["200", "404", "409"]),
         ("/api/runs/{id}/arcs/{controller}.parquet", "get", &["200", "404", "409"]),
+        ("/api/studies", "get", &["200"]),
+        ("/api/studies", "post", &["202", "400", "413", "415", "429"]),
+        ("/api/studies/{id}", "get", &["200", "404"]),
+        ("/api/studies/{id}", "delete", &["202", "404", "409"]),
+        ("/api/studies/{id}/files/{name}", "get", &["200", "404", "409"]),
     ];
     for (path, method, statuses) in routes {
         let op = &paths.get(path).unwrap_or_else(|| panic!("{path} is not described"))[method];
@@ -421,5 +426,5 @@ fn the_openapi_description_names_every_route_and_status_the_server_answers() {
         }
     }
     assert!(paths.contains_key("/api/openapi.json"));
-    assert_eq!(paths.len(), 9, "every described path is a route: {:?}", paths.keys().collect::<Vec<_>>());
+    assert_eq!(paths.len(), 12, "every described path is a route: {:?}", paths.keys().collect::<Vec<_>>());
 }

@@ -19,7 +19,9 @@ would do it:
      summary's q_jumps + theta_switches (at least one; with these settings, and with the default
      epsilon, circle's hybrid run jumps in theta only, q_jumps = 0, so the q part holds vacuously);
      the Cancel button of a running run
-     (t_end 200, epsilon 0.04) ends it `cancelled`, with links to its files;
+     (t_end 200, epsilon 0.04) ends it `cancelled`, with links to its files; a grid study from the
+     study form (2 x 2 cells of 2 seeds) gets done with links to its table and figures, and the
+     cancel button of a running Monte Carlo study ends it `cancelled`;
   6. SIGTERM stops the idle server with exit 0;
   7. a server with --token: the API refuses a call without it (401) and takes the bearer token; the
      page opened at the printed URL (?token=...) loads on the cookie that sets, drops the token from
@@ -250,6 +252,37 @@ def main():
             page.locator("#runs-panel").screenshot(path=os.path.join(shots, "runs-table-cancelled.png"))
             _, _, long_run = http_json("GET", f"{server.base}/api/runs/{long_id}")
             print(f"cancelled run {long_id}: t = {long_run['t']} of {long_run['t_end']} s")
+
+            # 5c. a grid study from the study form, to its end, with links to its table and
+            # figures; a Monte Carlo study cancelled from its row
+            page.click("#reset")
+            page.fill("input[name=t_end]", "10")
+            page.select_option("#study-kind", "grid")
+            page.fill("#study-vary", "perturbation.amplitude=2,4\nperturbation.radius=0.2,0.4")
+            page.fill("#study-seeds", "1..2")
+            page.click("#study")
+            page.wait_for_function("() => /^queued s\\d{6} \\(8 runs\\)$/.test(document.getElementById('study-message').textContent)", timeout=10000)
+            grid_id = page.inner_text("#study-message").split()[1]
+            page.wait_for_function(f"() => {{ const r = document.getElementById('study-{grid_id}');"
+                                   " return r && ['done', 'failed', 'cancelled'].includes(r.children[3].textContent); }", timeout=120000)
+            ended = page.inner_text(f"#study-{grid_id} td:nth-child(4)")
+            t.check(ended == "done", f"the grid study {grid_id} from the form gets done", ended)
+            links = page.eval_on_selector_all(f"#study-{grid_id} a", "as => as.map(a => a.textContent)")
+            t.check("grid.csv" in links and "grid.hybrid.svg" in links, "the study's row links its table and figures", str(links))
+            page.select_option("#study-kind", "monte-carlo")
+            page.fill("#study-runs", "5000")
+            page.click("#study")
+            page.wait_for_function(f"() => /^queued s\\d{{6}}/.test(document.getElementById('study-message').textContent)"
+                                   f" && !document.getElementById('study-message').textContent.startsWith('queued {grid_id}')", timeout=10000)
+            mc_id = page.inner_text("#study-message").split()[1]
+            page.wait_for_function(f"() => {{ const r = document.getElementById('study-{mc_id}'); return r && r.children[3].textContent === 'running'; }}", timeout=30000)
+            page.locator("#studies-panel").screenshot(path=os.path.join(shots, "studies-table-running.png"))
+            page.locator(f"#study-{mc_id} button").click()
+            page.wait_for_function(f"() => {{ const r = document.getElementById('study-{mc_id}');"
+                                   " return r && ['done', 'failed', 'cancelled'].includes(r.children[3].textContent); }", timeout=60000)
+            ended = page.inner_text(f"#study-{mc_id} td:nth-child(4)")
+            t.check(ended == "cancelled", f"the cancel button stops the running study {mc_id}", ended)
+            page.locator("#studies-panel").screenshot(path=os.path.join(shots, "studies-table.png"))
             t.check(not page_errors, "no script error on the page", "; ".join(page_errors[:3]))
             browser.close()
         with open(os.path.join(shots, "console.txt"), "w") as f:

@@ -30,7 +30,7 @@ grpc=$(port); web=$(port)
 while [[ "$web" == "$grpc" ]]; do web=$(port); done
 work=$(mktemp -d)
 log="$work/server.log"
-"$bin" serve --web --port "$grpc" --web-port "$web" --out "$work/out" --jobs 1 --queue 4 >"$log" 2>&1 &
+"$bin" serve --web --port "$grpc" --web-port "$web" --out "$work/out" --jobs 1 --queue 4 --max-study-steps 100000000 >"$log" 2>&1 &
 server=$!
 cleanup() { kill -TERM $server 2>/dev/null || true; wait $server 2>/dev/null || true; rm -rf "$work"; }
 trap cleanup EXIT

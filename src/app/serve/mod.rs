@@ -4,7 +4,8 @@
 //! With `web`, one HTTP port serves a control page, a JSON API that takes runs (`routes`, described
 //! by `assets/server/openapi.json`) and Rerun's web viewer, so that a browser is all a user needs.
 //!
-//! The parts: `runs` (the queue, the workers and the table of runs, on disk whole), `submit` (a
+//! The parts: `runs` (the queue, the workers and the table of runs, on disk whole), `studies`
+//! (the same for studies, each with a stop of its own), `submit` (a
 //! request body read into the `Selection` that `run` checks), `catalogue` (the scenarios and their
 //! parameters), `routes` (the answers), `http` (the socket) and `auth` (the token).
 
@@ -14,6 +15,7 @@ pub mod http;
 pub mod routes;
 pub mod runs;
 pub mod stream;
+pub mod studies;
 pub mod submit;
 
 use std::io::Write as _;
@@ -87,8 +89,10 @@ pub fn serve(args: &ServeRequest) -> Result<Outcome> {
     let runs = Runs::open(&args.out, args.limits)?;
     let stream = Arc::new(stream::Stream::start(addr, args.limits.stream as u64)?);
     let runs = runs.with_sink(Sink::Server(stream.clone()));
+    let studies = studies::Studies::open(&args.out, args.limits, args.selection.registry.clone())?;
     let http_addr = args.web.map(|port| SocketAddr::new(ip, port));
     let workers = runs.start_workers();
+    let study_workers = if args.web.is_some() { studies.start_workers() } else { Vec::new() };
     let shown = crate::io::record::shown(addr);
     let grpc_url = format!("rerun+http://{shown}/proxy");
     if let Some(warning) = crate::io::record::exposure_warning(ip, args.port) {
@@ -100,6 +104,7 @@ pub fn serve(args: &ServeRequest) -> Result<Outcome> {
             let viewer = Arc::new(re_web_viewer_server::WebViewerData::load(None).context("the web viewer's files")?);
             let api = routes::Api {
                 runs: runs.clone(),
+                studies: studies.clone(),
                 registry: args.selection.registry.clone(),
                 catalogue: catalogue::catalogue(&args.selection.registry)?,
                 grpc_url: grpc_url.clone(),
@@ -146,16 +151,23 @@ pub fn serve(args: &ServeRequest) -> Result<Outcome> {
     // have; the queued ones end cancelled; then the workers end.
     drop(http);
     let running = runs.running_ids();
+    let studying = studies.running_ids();
     let queued = runs.close();
-    for w in workers {
+    let studies_queued = studies.close();
+    for w in workers.into_iter().chain(study_workers) {
         let _ = w.join();
     }
+    let studies_cut = studying.iter().filter(|id| studies.get(id).is_ok_and(|i| i.status == runs::Status::Cancelled)).count();
     // A run that was only writing its files when the signal came ends done, not cut.
     let cut = running.iter().filter(|id| runs.get(id).is_ok_and(|i| i.status == runs::Status::Cancelled)).count();
     drop(runs);
     drop(stream);
-    if cut + queued > 0 {
-        return Err(Interrupted(format!("{cut} running run(s) stopped and {queued} queued run(s) cancelled; what they computed is written under {}", args.out.display())).into());
+    if cut + queued > 0 || studies_cut + studies_queued > 0 {
+        return Err(Interrupted(format!(
+            "{cut} running run(s) stopped and {queued} queued run(s) cancelled (what they computed is written under {}); {studies_cut} running and {studies_queued} queued studies cancelled",
+            args.out.display()
+        ))
+        .into());
     }
     Ok(outcome)
 }

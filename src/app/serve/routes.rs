@@ -9,6 +9,7 @@ use serde_json::{Value, json};
 
 use super::auth;
 use super::runs::{Artifact, Refusal, Runs};
+use super::studies::{self, Studies};
 use super::submit;
 use crate::error::InputError;
 use crate::io::export::Format;
@@ -93,6 +94,8 @@ impl Reply {
 pub struct Api {
     /// The runs.
     pub runs: Arc<Runs>,
+    /// The studies.
+    pub studies: Arc<Studies>,
     /// Where scenarios are looked up.
     pub registry: Registry,
     /// `GET /api/scenarios`, computed once.
@@ -226,7 +229,67 @@ pub fn handle(api: &Api, rq: &Request) -> Reply {
                 _ => Reply::error(404, format!("an arc is CONTROLLER.csv or CONTROLLER.parquet, not {name}")),
             }
         }),
+        ["api", "studies"] => match rq.method {
+            "GET" | "HEAD" => Reply::json(200, &json!({ "studies": api.studies.list() })),
+            "POST" => submit_study(api, rq),
+            _ => not_allowed(&["GET", "POST"]),
+        },
+        ["api", "studies", id] => match rq.method {
+            "GET" | "HEAD" => refused(api.studies.get(id).map(|info| Reply::json(200, &json!(info)))),
+            "DELETE" => refused(api.studies.cancel(id).map(|info| Reply::json(202, &json!(info)))),
+            _ => not_allowed(&["GET", "DELETE"]),
+        },
+        ["api", "studies", id, "files", name] => only(rq, &["GET"], || {
+            refused(api.studies.file(id, name).map(|path| {
+                let disposition = format!("attachment; filename=\"{id}-{name}\"");
+                Reply { status: 200, content_type: content_type_of(name), headers: vec![("Content-Disposition".into(), disposition)], body: Body::File(path) }
+            }))
+        }),
         _ => Reply::error(404, format!("no such page or API path: {}", rq.path)),
+    }
+}
+
+/// The `Content-Type` of a study's file, by its extension.
+fn content_type_of(name: &str) -> &'static str {
+    match name.rsplit_once('.').map(|(_, e)| e) {
+        Some("json") => "application/json",
+        Some("csv") => "text/csv",
+        Some("parquet") => "application/vnd.apache.parquet",
+        Some("svg") => "image/svg+xml",
+        _ => "application/octet-stream",
+    }
+}
+
+/// Whether the request's body is declared JSON (also what keeps another site's form from
+/// submitting with a visitor's cookie).
+fn json_body(rq: &Request) -> bool {
+    rq.content_type.is_some_and(|c| c.split(';').next().is_some_and(|m| m.trim().eq_ignore_ascii_case("application/json")))
+}
+
+fn submit_study(api: &Api, rq: &Request) -> Reply {
+    if !json_body(rq) {
+        return Reply::error(415, "send the study as JSON with Content-Type: application/json");
+    }
+    let spec = match studies::parse(rq.body) {
+        Ok(s) => s,
+        Err(e) => return bad_input(&e),
+    };
+    let asked: Value = serde_json::from_slice(rq.body).unwrap_or_default();
+    match api.studies.submit(&spec, asked) {
+        Ok(info) => Reply::json(202, &json!(info)).with("Location", info.this.clone()),
+        Err(e) => accepted_or_not(e),
+    }
+}
+
+/// The reply to a submission that was not accepted: a refusal, bad input, or a disk that would
+/// not take its request.
+fn accepted_or_not(e: anyhow::Error) -> Reply {
+    match e.downcast::<Refusal>() {
+        Ok(r) => refused(Err(r)),
+        Err(e) => match e.downcast::<InputError>() {
+            Ok(input) => bad_input(&input),
+            Err(e) => Reply::error(507, format!("it could not be accepted, and was not: {}", crate::error::one_line(&e))),
+        },
     }
 }
 
@@ -279,7 +342,7 @@ fn refused(result: Result<Reply, Refusal>) -> Reply {
     result.unwrap_or_else(|r| match r {
         Refusal::NotFound(why) => Reply::error(404, why),
         Refusal::Conflict(why) => Reply::error(409, why),
-        Refusal::Full(waiting, after) => Reply::error(429, format!("the queue is full ({waiting} runs wait); try again in {after} s")).with("Retry-After", after.to_string()),
+        Refusal::Full(waiting, after) => Reply::error(429, format!("the queue is full ({waiting} wait); try again in {after} s")).with("Retry-After", after.to_string()),
     })
 }
 
@@ -351,9 +414,7 @@ fn server_info(api: &Api) -> Reply {
 }
 
 fn submit_run(api: &Api, rq: &Request) -> Reply {
-    let json_body = rq.content_type.is_some_and(|c| c.split(';').next().is_some_and(|m| m.trim().eq_ignore_ascii_case("application/json")));
-    if !json_body {
-        // Also what keeps another site's form from submitting runs with a visitor's cookie.
+    if !json_body(rq) {
         return Reply::error(415, "send the run as JSON with Content-Type: application/json");
     }
     let prepared = submit::parse(rq.body).and_then(|spec| {
@@ -369,14 +430,7 @@ fn submit_run(api: &Api, rq: &Request) -> Reply {
     let asked = json!({"scenario": spec.scenario, "toml": spec.toml, "set": spec.set, "controllers": spec.controllers, "seed": spec.seed, "t_end": spec.t_end});
     match api.runs.submit(prepared, asked, false) {
         Ok(info) => Reply::json(202, &json!(info)).with("Location", info.urls.this.clone()),
-        Err(e) => match e.downcast::<Refusal>() {
-            Ok(r) => refused(Err(r)),
-            Err(e) => match e.downcast::<InputError>() {
-                Ok(input) => bad_input(&input),
-                // The disk (or the folder) would not take the run's request: nothing was taken.
-                Err(e) => Reply::error(507, format!("the run could not be accepted, and was not: {}", crate::error::one_line(&e))),
-            },
-        },
+        Err(e) => accepted_or_not(e),
     }
 }
 

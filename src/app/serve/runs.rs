@@ -41,14 +41,26 @@ pub struct Limits {
     pub steps: u64,
     /// Bytes of finished runs the stream keeps for viewers that connect later.
     pub stream: usize,
+    /// Solver steps a study may take, summed over its runs (`POST /api/studies`).
+    pub study_steps: u64,
 }
 
 impl Limits {
     /// The defaults: as many runs at once as cores, 64 waiting, 200 finished kept, 1 MiB bodies,
     /// 500,000 samples and 10^8 steps a run (the circle's run has 3750 and 64,000), 512 MiB of
-    /// stream.
+    /// stream, 10^10 steps a study (a Monte Carlo of the circle and its ablation from 10,000 starts
+    /// takes about 9 x 10^8).
     pub fn defaults() -> Self {
-        Limits { jobs: std::thread::available_parallelism().map_or(1, |n| n.get()), queue: 64, keep: 200, body: 1 << 20, samples: 500_000, steps: 100_000_000, stream: 512 << 20 }
+        Limits {
+            jobs: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            queue: 64,
+            keep: 200,
+            body: 1 << 20,
+            samples: 500_000,
+            steps: 100_000_000,
+            stream: 512 << 20,
+            study_steps: 10_000_000_000,
+        }
     }
 
     /// Refuses limits outside what a server can honour, naming the flag.
@@ -68,6 +80,9 @@ impl Limits {
         }
         if !(1..=crate::simulation::checks::MAX_STEPS as u64).contains(&self.steps) {
             return Err(InputError::new("--max-steps", format!("must be in 1..={}, got {}", crate::simulation::checks::MAX_STEPS as u64, self.steps)));
+        }
+        if !(1..=MAX_STUDY_STEPS).contains(&self.study_steps) {
+            return Err(InputError::new("--max-study-steps", format!("must be in 1..={MAX_STUDY_STEPS}, got {}", self.study_steps)));
         }
         Ok(())
     }
@@ -90,8 +105,7 @@ impl Limits {
                 ),
             ));
         }
-        let s = &p.settings;
-        let steps: f64 = c.controllers.iter().map(|l| c.t_end / if l.is_oscillatory() { s.solver.step } else { s.smooth_step }).sum();
+        let steps = run_steps(p);
         if !(steps <= self.steps as f64) {
             return Err(crate::error::InputError::new(
                 "t_end",
@@ -105,6 +119,16 @@ impl Limits {
         }
         Ok(())
     }
+}
+
+/// The most `--max-study-steps` takes: 10^13 steps, days of a server's cores.
+pub const MAX_STUDY_STEPS: u64 = 10_000_000_000_000;
+
+/// The solver steps one run of `p` takes, summed over its controllers (each oscillatory law at
+/// the solver's step, the smooth ones at their own): what its time grows with.
+pub fn run_steps(p: &Prepared) -> f64 {
+    let (c, s) = (&p.config, &p.settings);
+    c.controllers.iter().map(|l| c.t_end / if l.is_oscillatory() { s.solver.step } else { s.smooth_step }).sum()
 }
 
 /// A run's state.
@@ -773,7 +797,7 @@ fn cancel_queued(e: &mut Entry, why: &str) -> RunInfo {
 
 /// Simulating yields to answering: the workers and their pool run at nice 10, so that a poll of a
 /// run's state is answered at once even when every core simulates (measured by the load test).
-fn lower_priority() {
+pub(super) fn lower_priority() {
     #[cfg(target_os = "linux")]
     // SAFETY: setpriority only reads its arguments; on Linux, PRIO_PROCESS with 0 is the calling
     // thread (threads have nice values of their own). A failure leaves the priority as it was.
