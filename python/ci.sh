@@ -21,4 +21,5 @@ start=$(date +%s)
 echo "pip install ./python/examples/arm_extension took $(( $(date +%s) - start )) s"
 (cd tests && SYNSEEK_BIN="$bin" SYNSEEK_REQUIRE_ARM=1 "$venv/bin/python" -m pytest -q)
 "$venv/bin/python" examples/circle_comparison.py "$out/circle_comparison.png" --runs 100
+"$venv/bin/python" examples/sharded_study.py --workers 2 --seeds 3 --runs 200
 "$venv/bin/python" bench/bench.py "$bin"

@@ -120,15 +120,17 @@ fn library_run_seconds(py: Python<'_>, scenario: String, repeats: usize) -> PyRe
     .map_err(py_err)
 }
 
-/// The Monte Carlo study of `sweep monte-carlo` (no files): its summary (JSON, without the runs)
-/// and its per-run table.
+/// The Monte Carlo study of `sweep monte-carlo` (no files): its summary (JSON, without the runs),
+/// its per-run table, and for a shard (`shard` is (K, N)) the whole result as JSON, what [`merge`]
+/// takes.
 #[pyfunction]
-#[pyo3(signature = (scenario, runs, *, config = None, config_text = None, set = Vec::new(), seed = None, t_end = None, controllers = None, threads = None, progress = None))]
+#[pyo3(signature = (scenario, runs, *, start = None, config = None, config_text = None, set = Vec::new(), seed = None, t_end = None, controllers = None, threads = None, shard = None, progress = None))]
 #[allow(clippy::too_many_arguments)]
 fn monte_carlo(
     py: Python<'_>,
     scenario: Option<String>,
     runs: usize,
+    start: Option<String>,
     config: Option<String>,
     config_text: Option<String>,
     set: Vec<String>,
@@ -136,21 +138,64 @@ fn monte_carlo(
     t_end: Option<f64>,
     controllers: Option<Vec<String>>,
     threads: Option<usize>,
+    shard: Option<(usize, usize)>,
     progress: Option<Bound<'_, PyAny>>,
-) -> PyResult<(String, ArrowStream)> {
-    let selection = selection(scenario, config, config_text, set, seed, t_end, controllers);
+) -> PyResult<(String, ArrowStream, Option<String>)> {
+    let mut selection = selection(scenario, config, config_text, set, seed, t_end, controllers);
+    if let Some(text) = &start {
+        selection.sets.push(synseek::app::sweep::starts::start_override(text).map_err(|e| py_err(e.into()))?);
+    }
+    let shard = shard_of(shard).map_err(|e| py_err(e.into()))?;
     let done = AtomicUsize::new(0);
     let counter = &done;
-    let watch = progress.as_ref().map(|callback| detached::Progress { callback, total: runs, done: counter });
+    let watch = progress.as_ref().map(|callback| detached::Progress { callback, total: shard.len(runs), done: counter });
     let work = move |stop| {
-        let (mut mc, _) = synseek::app::study::monte_carlo_study(&stopping(&selection, stop), runs, threads, synseek::simulation::lanes::LaneChoice::auto(), Shard::WHOLE, &|| {
+        let (mut mc, _) = synseek::app::study::monte_carlo_study(&stopping(&selection, stop), runs, threads, synseek::simulation::lanes::LaneChoice::auto(), shard, &|| {
             counter.fetch_add(1, Ordering::Relaxed);
         })?;
         let table = ArrowStream::new(synseek::app::sweep::monte_carlo::batch(&mc));
+        let whole = (shard != Shard::WHOLE).then(|| json(&mc));
         mc.runs.clear();
-        anyhow::Ok((json(&mc), table))
+        anyhow::Ok((json(&mc), table, whole))
     };
     detached::run(py, watch, work)?.map_err(py_err)
+}
+
+/// `shard=(K, N)` as `--shard K/N` takes it.
+fn shard_of(shard: Option<(usize, usize)>) -> Result<Shard, InputError> {
+    match shard {
+        None => Ok(Shard::WHOLE),
+        Some((k, n)) => Shard::parse(&format!("{k}/{n}")).map_err(|e| InputError::new("shard", e.to_string())),
+    }
+}
+
+/// Merges the shards of one Monte Carlo or grid study (each its whole JSON, as the sharded calls
+/// return it): the single call's summary, table and whole JSON, byte for byte.
+#[pyfunction]
+fn merge(py: Python<'_>, parts: Vec<String>) -> PyResult<(String, ArrowStream, String)> {
+    py.detach(move || {
+        let named = parts
+            .iter()
+            .enumerate()
+            .map(|(k, text)| {
+                let field = format!("parts[{k}]");
+                serde_json::from_str(text).map(|v| (field.clone(), v)).map_err(|e| InputError::new(field, format!("not a study's JSON: {e}")))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        if named.is_empty() {
+            return Err(InputError::new("parts", "give the shards of one study, at least one").into());
+        }
+        anyhow::Ok(match synseek::app::study::merge_parts(named)? {
+            synseek::app::study::Merged::Grid(g) => (json(&g), ArrowStream::new(synseek::app::sweep::grid::batch(&g)), json(&g)),
+            synseek::app::study::Merged::MonteCarlo(mut mc) => {
+                let table = ArrowStream::new(synseek::app::sweep::monte_carlo::batch(&mc));
+                let whole = json(&mc);
+                mc.runs.clear();
+                (json(&mc), table, whole)
+            }
+        })
+    })
+    .map_err(py_err)
 }
 
 /// The grid study of `sweep grid` (no files): its summary (JSON, with its rows) and its table (a
@@ -187,10 +232,7 @@ fn sweep_grid(
             (None, Some(n)) => CellRuns::MonteCarlo(n),
             _ => return Err(InputError::new("seeds", "give either seeds or runs")),
         };
-        let shard = match shard {
-            None => Shard::WHOLE,
-            Some((k, n)) => Shard::parse(&format!("{k}/{n}")).map_err(|e| InputError::new("shard", e.to_string()))?,
-        };
+        let shard = shard_of(shard)?;
         let axes = vary.iter().map(|v| Axis::parse(v)).collect::<Result<Vec<_>, _>>()?;
         let output = synseek::app::study::StudyOutput { out: PathBuf::new(), record: false };
         Ok(synseek::app::study::GridRequest { selection, axes, runs, threads, lanes: synseek::simulation::lanes::LaneChoice::auto(), shard, output })
@@ -317,6 +359,7 @@ pub fn init_module(m: &Bound<'_, PyModule>, registry: Registry) -> PyResult<()> 
     m.add_function(wrap_pyfunction!(sweep_eps, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_grid, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_noise, m)?)?;
+    m.add_function(wrap_pyfunction!(merge, m)?)?;
     m.add_function(wrap_pyfunction!(_sigint, m)?)?;
     Ok(())
 }

@@ -42,6 +42,7 @@ __all__ = [
     "ScenarioError",
     "StudyResult",
     "__version__",
+    "merge",
     "monte_carlo",
     "run",
     "scenarios",
@@ -329,12 +330,14 @@ class RunResult:
 class StudyResult:
     """A study: ``summary`` (its JSON as a dict, without the per-run rows) and ``table`` (one row per
     run, or per cell for the noise sweep, as the command line's CSV, as a ``pyarrow.Table``);
-    ``runs`` is the noise sweep's per-run table (``None`` for the other studies)."""
+    ``runs`` is the noise sweep's per-run table (``None`` for the other studies). A shard of a
+    Monte Carlo or a grid also keeps its whole result, which :func:`merge` takes."""
 
-    def __init__(self, summary: Dict[str, Any], table: pa.Table, runs: Optional[pa.Table] = None) -> None:
+    def __init__(self, summary: Dict[str, Any], table: pa.Table, runs: Optional[pa.Table] = None, whole: Optional[str] = None) -> None:
         self.summary = summary
         self.table = table
         self.runs = runs
+        self._whole = whole
 
     def to_pandas(self) -> "pandas.DataFrame":
         """The table as a DataFrame."""
@@ -371,10 +374,17 @@ def _study(name: str, progress: ProgressArg, **kwargs: Any) -> StudyResult:
     """Study `name` of the extension with its progress shown as asked."""
     callback, close = _progress(progress, name.replace("_", "-"))
     try:
-        summary, *tables = _call(name, progress=callback, **kwargs)
+        out = _call(name, progress=callback, **kwargs)
     finally:
         close()
-    return StudyResult(json.loads(summary), _table(tables[0]), _table(tables[1]) if len(tables) > 1 else None)
+    summary, table = out[0], _table(out[1])
+    if name == "sweep_noise":
+        return StudyResult(json.loads(summary), table, _table(out[2]))
+    if name == "monte_carlo":
+        return StudyResult(json.loads(summary), table, whole=out[2])
+    if name == "sweep_grid":
+        return StudyResult(json.loads(summary), table, whole=summary)
+    return StudyResult(json.loads(summary), table)
 
 
 def monte_carlo(
@@ -383,19 +393,37 @@ def monte_carlo(
     *,
     controllers: Union[str, Sequence[str], None] = None,
     threads: Optional[int] = None,
+    start: Optional[str] = None,
+    shard: Optional[Tuple[int, int]] = None,
     seed: Optional[int] = None,
     t_end: Optional[float] = None,
     set: Overrides = None,
     config: Union[str, "os.PathLike[str]", None] = None,
     progress: ProgressArg = None,
 ) -> StudyResult:
-    """Success rates from `runs` uniformly drawn initial states (``synseek sweep monte-carlo``): the
+    """Success rates from `runs` initial states (``synseek sweep monte-carlo``), drawn from `start`
+    (``"uniform"``, ``"ball:bad:0.2"``, ``"file:starts.parquet"``; default the scenario's): the
     scenario's controllers and the ablation unless `controllers` is given; results do not depend on
-    `threads` (default: every core)."""
+    `threads` (default: every core). ``shard=(k, n)`` runs the starts i with i mod n = k - 1;
+    :func:`merge` of the n shards is the whole study, byte for byte."""
     return _study(
-        "monte_carlo", progress, **_scenario(scenario, config), runs=_count("runs", runs) or 0, set=_sets(set), seed=_seed(seed),
-        t_end=_t_end(t_end), controllers=_controllers(controllers), threads=_count("threads", threads),
+        "monte_carlo", progress, **_scenario(scenario, config), runs=_count("runs", runs) or 0, start=start, set=_sets(set), seed=_seed(seed),
+        t_end=_t_end(t_end), controllers=_controllers(controllers), threads=_count("threads", threads), shard=shard,
     )
+
+
+def merge(parts: Sequence[StudyResult]) -> StudyResult:
+    """The shards of one Monte Carlo or grid study (``shard=(k, n)`` for k = 1..n, run anywhere)
+    as the single call's result, byte for byte (``synseek sweep merge``): parts of different
+    studies, a part twice or a part missing are refused with :class:`ScenarioError`."""
+    wholes = []
+    for k, p in enumerate(parts):
+        whole = getattr(p, "_whole", None)
+        if whole is None:
+            raise ScenarioError(f"parts[{k}]: not a shard of a Monte Carlo or grid study (run it with shard=(k, n))")
+        wholes.append(whole)
+    summary, table, whole = _call("merge", wholes)
+    return StudyResult(json.loads(summary), _table(table), whole=whole)
 
 
 def _axis(key: str, values: Union[str, Sequence[Any]]) -> str:

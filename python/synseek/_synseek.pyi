@@ -2,7 +2,7 @@
 
 from typing import Any, Callable, Optional, final
 
-__all__ = ["ScenarioError", "__version__", "ArrowStream", "scenarios_json", "run", "library_run_seconds", "monte_carlo", "sweep_eps", "sweep_grid", "sweep_noise", "_sigint"]
+__all__ = ["ScenarioError", "__version__", "ArrowStream", "scenarios_json", "run", "library_run_seconds", "monte_carlo", "sweep_eps", "sweep_grid", "sweep_noise", "merge", "_sigint"]
 
 __version__: str
 
@@ -30,6 +30,7 @@ def monte_carlo(
     scenario: Optional[str],
     runs: int,
     *,
+    start: Optional[str] = None,
     config: Optional[str] = None,
     config_text: Optional[str] = None,
     set: list[str] = ...,
@@ -37,8 +38,10 @@ def monte_carlo(
     t_end: Optional[float] = None,
     controllers: Optional[list[str]] = None,
     threads: Optional[int] = None,
+    shard: Optional[tuple[int, int]] = None,
     progress: Optional[Callable[[int, int], Any]] = None,
-) -> tuple[str, ArrowStream]: ...
+) -> tuple[str, ArrowStream, Optional[str]]: ...
+def merge(parts: list[str]) -> tuple[str, ArrowStream, str]: ...
 def sweep_grid(
     scenario: Optional[str],
     vary: list[str],

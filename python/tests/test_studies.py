@@ -95,6 +95,35 @@ def test_grid_rows_equal_the_cli_json_and_its_shards_put_together_are_the_whole(
     rows = sorted((r for p in parts for r in p.summary["rows"]), key=lambda r: r["cell"])
     assert rows == want["rows"]
     assert all(p.summary["study"] == want["study"] for p in parts)
+    # merge gives the whole grid: the summary and the table, as the single call's.
+    merged = synseek.merge(parts)
+    assert merged.summary == study.summary and merged.table.equals(study.table)
+
+
+def test_monte_carlo_shards_merge_to_the_whole_study_byte_for_byte(cli, tmp_path):
+    import json
+    import pytest
+
+    kwargs = dict(t_end=6, seed=3, controllers=["hybrid", "nonhybrid"], start="ball:bad:0.3")
+    whole = synseek.monte_carlo("circle", 30, **kwargs)
+    parts = [synseek.monte_carlo("circle", 30, shard=(k, 4), **kwargs) for k in (3, 1, 4, 2)]
+    assert sum(p.table.num_rows for p in parts) == whole.table.num_rows == 60
+    merged = synseek.merge(parts)
+    assert merged.summary == whole.summary
+    assert merged.table.equals(whole.table)
+    # The command line's merge of the same shards writes the same study.
+    for k in (1, 2, 3, 4):
+        cli("sweep", "monte-carlo", "circle", "--runs", "30", "--t-end", "6", "--seed", "3", "--controllers", "hybrid,nonhybrid", "--start", "ball:bad:0.3",
+            "--shard", f"{k}/4", "--no-record", "--out", "mc", cwd=tmp_path)
+    cli("sweep", "merge", *[f"mc/circle.monte-carlo.shard-{k}-of-4.json" for k in (1, 2, 3, 4)], "--out", "merged", cwd=tmp_path)
+    with open(tmp_path / "merged" / "circle.monte-carlo.json") as f:
+        assert json.loads(merged._whole) == json.load(f)
+    # A part missing, twice, or of another study is refused.
+    for bad, words in [(parts[:3], "missing|complete"), (parts + parts[:1], "twice|again|duplicate"), (parts[:3] + [synseek.monte_carlo("circle", 30, shard=(2, 4), **{**kwargs, "t_end": 7})], "t_end")]:
+        with pytest.raises(synseek.ScenarioError, match=words):
+            synseek.merge(bad)
+    with pytest.raises(synseek.ScenarioError, match="not a shard"):
+        synseek.merge([whole])
 
 
 def test_a_ball_of_starts_and_bad_axes_from_python():
