@@ -270,7 +270,7 @@ def main():
             links = page.eval_on_selector_all(f"#study-{grid_id} a", "as => as.map(a => a.textContent)")
             t.check("grid.csv" in links and "grid.hybrid.svg" in links, "the study's row links its table and figures", str(links))
             page.select_option("#study-kind", "monte-carlo")
-            page.fill("#study-runs", "5000")
+            page.fill("#study-runs", "50000")  # long enough to be running when its cancel is clicked
             page.click("#study")
             page.wait_for_function(f"() => /^queued s\\d{{6}}/.test(document.getElementById('study-message').textContent)"
                                    f" && !document.getElementById('study-message').textContent.startsWith('queued {grid_id}')", timeout=10000)

@@ -4,7 +4,8 @@
 
 The page is Rerun's web viewer (served by `synseek serve --web`), which draws with WebGL; here
 WebGL runs on the CPU (SwiftShader), so the wait is real time, not virtual time. After the wait the
-script saves a screenshot and checks:
+script saves a screenshot (again every 5 s, for at most three more waits, until the labels below
+are on it: a busy machine's viewer draws its plots later) and checks:
   1. the viewer's canvas is not blank (its pixels take many colours, not one);
   2. the viewer reports the recording: its active recording id (a live stream's id starts with its
      file's), and a range of timeline `t` that
@@ -70,6 +71,12 @@ def png_colours(data: bytes) -> int:
     return len(colours)
 
 
+def ocr(png: str) -> str:
+    """The text tesseract reads in a screenshot, on one line."""
+    seen = subprocess.run(["tesseract", png, "-"], capture_output=True, text=True, check=True).stdout
+    return " ".join(seen.split())
+
+
 def main() -> int:
     url, shot, recording_id, t_end, labels = sys.argv[1:6]
     wait = float(sys.argv[6]) if len(sys.argv) > 6 else 20.0
@@ -92,8 +99,17 @@ def main() -> int:
                }, 2);"""
         )
         page.goto(url)
-        time.sleep(wait)  # real time: the viewer renders on the CPU
-        page.screenshot(path=shot)
+        # Real time: the viewer renders on the CPU. On a busy machine it draws its plots later
+        # (its "Latency" grows), so the screen is read again every 5 s until it names every label,
+        # for at most three more waits.
+        time.sleep(wait)
+        deadline = time.monotonic() + 3 * wait
+        while True:
+            page.screenshot(path=shot)
+            seen = ocr(shot)
+            if all(e in seen for e in labels) or time.monotonic() > deadline:
+                break
+            time.sleep(5)
         canvas = page.locator("#the_canvas_id")
         colours = png_colours(canvas.screenshot()) if canvas.count() else 0
         if colours < 16:
@@ -129,8 +145,6 @@ def main() -> int:
             failures.append(f"timeline t reaches {top} ns, not the horizon {t_end} s: rows are missing")
     with open(shot + ".console.txt", "w") as f:
         f.write("\n".join(console))
-    seen = subprocess.run(["tesseract", shot, "-"], capture_output=True, text=True, check=True).stdout
-    seen = " ".join(seen.split())
     print(f"on screen (OCR): {seen[:600]}")
     said = "\n".join(console) + "\n" + text + "\n" + seen
     for e in labels:
