@@ -375,7 +375,11 @@ fn threads_and_mappings_stay_flat_over_five_thousand_runs() {
                 assert!(start.elapsed() < Duration::from_secs(300));
                 std::thread::sleep(Duration::from_millis(100));
             }
-            std::thread::sleep(Duration::from_millis(500));
+            // Then past the 10 s for which tokio keeps an idle thread of its blocking pool (each
+            // request is routed on one, and how many are alive depends on the requests' timing,
+            // not on the runs): what is left is what the runs left. Measured after 0.5 s, the
+            // count differed by 3 between the two samples in one CI run of ten.
+            std::thread::sleep(Duration::from_secs(11));
             samples.push((threads(), maps(), rss()));
         }
     }
