@@ -86,6 +86,13 @@ impl Built {
         if inputs > MAX_INPUTS {
             return Err(InputError::new("example", format!("its plant on {manifold} has {inputs} inputs; synseek's law (11) drives at most {MAX_INPUTS} (MAX_INPUTS)")));
         }
+        // A start the example's chart cannot hold (a vehicle's p0 of 1e306 maps to infinity) is
+        // refused here, naming p0, before any map is evaluated on it.
+        for (what, state) in [("initial state (from p0)", example.initial()), ("target state", example.target())] {
+            if state.iter().any(|x| !x.is_finite()) {
+                return Err(InputError::new("example", format!("its {what} on {manifold} is {:?}, not finite: give a start p0 of finite coordinates within the example's range", state.as_slice())));
+            }
+        }
         let displacement = example.displacement();
         if let Some(d) = &displacement {
             // The contract of `Displacement`, on the example's own start and target: a user's
