@@ -186,7 +186,11 @@ fn merge(py: Python<'_>, parts: Vec<String>) -> PyResult<(String, ArrowStream, S
             return Err(InputError::new("parts", "give the shards of one study, at least one").into());
         }
         anyhow::Ok(match synseek::app::study::merge_parts(named)? {
-            synseek::app::study::Merged::Grid(g) => (json(&g), ArrowStream::new(synseek::app::sweep::grid::batch(&g)), json(&g)),
+            synseek::app::study::Merged::Grid(g) => {
+                // A grid's summary is its whole JSON (its rows are its cells, not its runs).
+                let whole = json(&g);
+                (whole.clone(), ArrowStream::new(synseek::app::sweep::grid::batch(&g)), whole)
+            }
             synseek::app::study::Merged::MonteCarlo(mut mc) => {
                 let table = ArrowStream::new(synseek::app::sweep::monte_carlo::batch(&mc));
                 let whole = json(&mc);

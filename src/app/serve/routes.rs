@@ -239,12 +239,7 @@ pub fn handle(api: &Api, rq: &Request) -> Reply {
             "DELETE" => refused(api.studies.cancel(id).map(|info| Reply::json(202, &json!(info)))),
             _ => not_allowed(&["GET", "DELETE"]),
         },
-        ["api", "studies", id, "files", name] => only(rq, &["GET"], || {
-            refused(api.studies.file(id, name).map(|path| {
-                let disposition = format!("attachment; filename=\"{id}-{name}\"");
-                Reply { status: 200, content_type: content_type_of(name), headers: vec![("Content-Disposition".into(), disposition)], body: Body::File(path) }
-            }))
-        }),
+        ["api", "studies", id, "files", name] => only(rq, &["GET"], || refused(api.studies.file(id, name).map(|path| attachment(id, path, content_type_of(name))))),
         _ => Reply::error(404, format!("no such page or API path: {}", rq.path)),
     }
 }
@@ -440,9 +435,12 @@ pub fn bad_input(e: &InputError) -> Reply {
 }
 
 fn file(api: &Api, id: &str, which: &Artifact, content_type: &'static str) -> Reply {
-    refused(api.runs.artifact(id, which).map(|path| {
-        let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
-        let disposition = format!("attachment; filename=\"{id}-{name}\"");
-        Reply { status: 200, content_type, headers: vec![("Content-Disposition".into(), disposition)], body: Body::File(path) }
-    }))
+    refused(api.runs.artifact(id, which).map(|path| attachment(id, path, content_type)))
+}
+
+/// A run's or a study's file, downloaded as `<id>-<name>`.
+fn attachment(id: &str, path: PathBuf, content_type: &'static str) -> Reply {
+    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let disposition = format!("attachment; filename=\"{id}-{name}\"");
+    Reply { status: 200, content_type, headers: vec![("Content-Disposition".into(), disposition)], body: Body::File(path) }
 }

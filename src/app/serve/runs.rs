@@ -328,7 +328,7 @@ pub struct Runs {
 pub const SERVE_LOCK: &str = ".synseek-serve.lock";
 
 /// Unix seconds now.
-fn now() -> f64 {
+pub(super) fn now() -> f64 {
     SystemTime::now().duration_since(UNIX_EPOCH).map_or(0.0, |d| d.as_secs_f64())
 }
 

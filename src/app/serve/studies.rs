@@ -11,11 +11,10 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
-use std::time::{SystemTime, UNIX_EPOCH};
 
 use serde::{Deserialize, Serialize};
 
-use super::runs::{Limits, Refusal, Status, run_steps};
+use super::runs::{Limits, Refusal, Status, now, run_steps};
 use super::submit::{self, RunSpec};
 use crate::app::noise_study::NoiseStudyRequest;
 use crate::app::progress::Tally;
@@ -357,6 +356,17 @@ struct Entry {
     counter: Arc<Counter>,
 }
 
+impl Entry {
+    /// Ends a queued study `cancelled` with `why`; returns its state.
+    fn cancel_queued(&mut self, why: &str) -> StudyInfo {
+        self.job = None;
+        self.info.status = Status::Cancelled;
+        self.info.finished = Some(now());
+        self.info.error = Some(why.to_string());
+        self.info.clone()
+    }
+}
+
 #[derive(Default)]
 struct Table {
     entries: BTreeMap<u64, Entry>,
@@ -376,10 +386,6 @@ pub struct Studies {
 
 /// Studies waiting at most; one more is refused (`429`).
 pub const QUEUE: usize = 16;
-
-fn now() -> f64 {
-    SystemTime::now().duration_since(UNIX_EPOCH).map_or(0.0, |d| d.as_secs_f64())
-}
 
 fn id_of(n: u64) -> String {
     format!("s{n:06}")
@@ -537,11 +543,7 @@ impl Studies {
         let e = table.entries.get_mut(&n).ok_or_else(|| Refusal::NotFound(format!("no study {id}")))?;
         match e.info.status {
             Status::Queued => {
-                e.job = None;
-                e.info.status = Status::Cancelled;
-                e.info.finished = Some(now());
-                e.info.error = Some("cancelled before it started".into());
-                let info = e.info.clone();
+                let info = e.cancel_queued("cancelled before it started");
                 table.queue.retain(|q| *q != n);
                 drop(table);
                 self.persist(&info);
@@ -593,11 +595,7 @@ impl Studies {
         let mut ended = Vec::new();
         for n in &queued {
             if let Some(e) = table.entries.get_mut(n) {
-                e.job = None;
-                e.info.status = Status::Cancelled;
-                e.info.finished = Some(now());
-                e.info.error = Some("cancelled before it started: the server stopped".into());
-                ended.push(e.info.clone());
+                ended.push(e.cancel_queued("cancelled before it started: the server stopped"));
             }
         }
         drop(table);
