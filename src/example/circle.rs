@@ -6,11 +6,11 @@ use nalgebra::{SVector, Vector2};
 use super::{Example, Initial, StudyExample, TrackingMetric, point3};
 use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
 use crate::math::lanes::Real;
-use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
+use crate::math::lanes::model::{LANE_INPUTS, LaneModel, MAX_CONSTANTS};
 use crate::math::manifold::{UnitSphere, sampler};
 use crate::math::perturbation::ambient_lanes;
 use crate::math::plant::Plant;
-use crate::math::plant::{MAX_INPUTS, drive_sum};
+use crate::math::plant::drive_sum;
 use crate::math::synergy::CircleFamily;
 use crate::math::uncertainty::Rng;
 
@@ -117,7 +117,7 @@ impl LaneModel<2> for Circle {
     }
     /// b_1(p) w_1 = S p w_1 (eq. (21)), summed as `plant::drive` sums it.
     #[inline(always)]
-    fn drive<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 2], w: &[R; MAX_INPUTS]) -> [R; 2] {
+    fn drive<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 2], w: &[R; LANE_INPUTS]) -> [R; 2] {
         let b = CirclePlant::columns(p);
         drive_sum(1, w, |i| b[i])
     }

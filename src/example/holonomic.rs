@@ -10,12 +10,12 @@ use super::{Example, Initial, StudyExample, TrackingMetric, Vehicle, vehicle};
 use crate::example::scene::{Projection, Scene, SceneDim};
 use crate::math::controller::EsInput;
 use crate::math::lanes::Real;
-use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
+use crate::math::lanes::model::{LANE_INPUTS, LaneModel, MAX_CONSTANTS};
 use crate::math::manifold::Cylinder;
 use crate::math::obstacle::Diffeomorphism;
 use crate::math::obstacle::diffeomorphism::jacobian_lanes;
 use crate::math::plant::Plant;
-use crate::math::plant::{MAX_INPUTS, drive_sum};
+use crate::math::plant::drive_sum;
 use crate::math::synergy::CylinderFamily;
 use crate::math::uncertainty::Rng;
 
@@ -39,7 +39,7 @@ impl Plant<3> for HolonomicPlant {
         SVector::from(Self::columns(self.chart.d0, &p.data.0[0])[i])
     }
     /// Every b_i from one [`Self::columns`].
-    fn weighted(&self, p: &SVector<f64, 3>, w: &[f64; MAX_INPUTS]) -> SVector<f64, 3> {
+    fn weighted(&self, p: &SVector<f64, 3>, w: &[f64]) -> SVector<f64, 3> {
         let columns = Self::columns(self.chart.d0, &p.data.0[0]);
         SVector::from(drive_sum(self.inputs(), w, |i| columns[i]))
     }
@@ -151,7 +151,7 @@ impl LaneModel<3> for Holonomic {
     }
     /// b_1 w_1 + b_2 w_2 with b_i the columns of Dφ, summed as `plant::drive` sums it.
     #[inline(always)]
-    fn drive<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 3], w: &[R; MAX_INPUTS]) -> [R; 3] {
+    fn drive<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 3], w: &[R; LANE_INPUTS]) -> [R; 3] {
         let b = HolonomicPlant::columns(vehicle::lanes::d0(k), p);
         drive_sum(2, w, |i| b[i])
     }

@@ -14,12 +14,12 @@ use super::{Example, Initial, StudyExample, TrackingMetric, Vehicle, vehicle};
 use crate::example::scene::{Projection, Scene, SceneDim};
 use crate::math::controller::EsInput;
 use crate::math::lanes::Real;
-use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
+use crate::math::lanes::model::{LANE_INPUTS, LaneModel, MAX_CONSTANTS};
 use crate::math::manifold::{Cylinder, sampler};
 use crate::math::obstacle::Diffeomorphism;
 use crate::math::obstacle::diffeomorphism::{jacobian_lanes, push_forward_lanes};
 use crate::math::plant::Plant;
-use crate::math::plant::{MAX_INPUTS, drive_sum};
+use crate::math::plant::drive_sum;
 use crate::math::synergy::CylinderFamily;
 use crate::math::uncertainty::Rng;
 
@@ -70,7 +70,7 @@ impl Plant<5> for NonholonomicPlant {
         SVector::from(Self::columns(self.chart.d0, &p.data.0[0])[i])
     }
     /// Every b_i from one [`Self::columns`].
-    fn weighted(&self, p: &SVector<f64, 5>, w: &[f64; MAX_INPUTS]) -> SVector<f64, 5> {
+    fn weighted(&self, p: &SVector<f64, 5>, w: &[f64]) -> SVector<f64, 5> {
         let columns = Self::columns(self.chart.d0, &p.data.0[0]);
         SVector::from(drive_sum(self.inputs(), w, |i| columns[i]))
     }
@@ -215,7 +215,7 @@ impl LaneModel<5> for Nonholonomic {
     /// b_1 w_1 + b_2 w_2, summed as `plant::drive` sums it (the zeros included, so that signed
     /// zeros agree).
     #[inline(always)]
-    fn drive<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 5], w: &[R; MAX_INPUTS]) -> [R; 5] {
+    fn drive<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; 5], w: &[R; LANE_INPUTS]) -> [R; 5] {
         let b = NonholonomicPlant::columns(vehicle::lanes::d0(k), p);
         drive_sum(2, w, |i| b[i])
     }

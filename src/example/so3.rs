@@ -7,11 +7,11 @@ use nalgebra::{Matrix3, SVector, Vector3};
 use super::{Example, Initial, StudyExample, TrackingMetric};
 use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
 use crate::math::lanes::Real;
-use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
+use crate::math::lanes::model::{LANE_INPUTS, LaneModel, MAX_CONSTANTS};
 use crate::math::manifold::rotation::{unvec, vec};
 use crate::math::manifold::{SO3, sampler};
 use crate::math::perturbation::ambient_lanes;
-use crate::math::plant::{MAX_INPUTS, Plant, drive_sum};
+use crate::math::plant::{Plant, drive_sum};
 use crate::math::synergy::RotationFamily;
 use crate::math::uncertainty::Rng;
 
@@ -136,7 +136,7 @@ impl LaneModel<9> for RigidBody {
     }
     /// Σ_i b_i(p) w_i, summed as `plant::drive` sums it.
     #[inline(always)]
-    fn drive<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 9], w: &[R; MAX_INPUTS]) -> [R; 9] {
+    fn drive<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 9], w: &[R; LANE_INPUTS]) -> [R; 9] {
         drive_sum(3, w, |i| AttitudePlant::b_lanes(p, i))
     }
     #[inline(always)]

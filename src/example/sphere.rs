@@ -6,11 +6,11 @@ use nalgebra::{SVector, Vector3};
 use super::{Example, Initial, StudyExample, TrackingMetric, point3};
 use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
 use crate::math::lanes::Real;
-use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS};
+use crate::math::lanes::model::{LANE_INPUTS, LaneModel, MAX_CONSTANTS};
 use crate::math::manifold::{UnitSphere, sampler};
 use crate::math::perturbation::ambient_lanes;
 use crate::math::plant::Plant;
-use crate::math::plant::{MAX_INPUTS, drive_sum};
+use crate::math::plant::drive_sum;
 use crate::math::synergy::SphereFamily;
 use crate::math::uncertainty::Rng;
 
@@ -31,7 +31,7 @@ impl Plant<3> for SpherePlant {
         SVector::from(Self::columns(&p.data.0[0])[i])
     }
     /// Every b_i from one [`Self::columns`].
-    fn weighted(&self, p: &SVector<f64, 3>, w: &[f64; MAX_INPUTS]) -> SVector<f64, 3> {
+    fn weighted(&self, p: &SVector<f64, 3>, w: &[f64]) -> SVector<f64, 3> {
         let columns = Self::columns(&p.data.0[0]);
         SVector::from(drive_sum(self.inputs(), w, |i| columns[i]))
     }
@@ -119,7 +119,7 @@ impl LaneModel<3> for Sphere2 {
     }
     /// Σ_i b_i(p) w_i, summed as `plant::drive` sums it.
     #[inline(always)]
-    fn drive<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 3], w: &[R; MAX_INPUTS]) -> [R; 3] {
+    fn drive<R: Real>(_k: &[R; MAX_CONSTANTS], p: &[R; 3], w: &[R; LANE_INPUTS]) -> [R; 3] {
         let b = SpherePlant::columns(p);
         drive_sum(3, w, |i| b[i])
     }

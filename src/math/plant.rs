@@ -7,8 +7,14 @@ use nalgebra::SVector;
 use crate::math::lanes::Real;
 use crate::math::manifold::Manifold;
 
-/// The most inputs a plant may have (the examples have at most 3).
-pub const MAX_INPUTS: usize = 4;
+/// How many per-input values [`PerInput`] holds without allocating: the paper's examples have at
+/// most three inputs, and a run evaluates its inputs at every integrator stage.
+pub const INLINE_INPUTS: usize = 4;
+
+/// One value per input (u_i, w_i = θ_σ(i) u_i) or per oscillator (η_k): any number, inline up to
+/// [`INLINE_INPUTS`] and on the heap beyond, so that a plant may have as many inputs as its
+/// manifold needs (SE(3)'s six) while the paper's examples allocate nothing per stage.
+pub type PerInput<T> = smallvec::SmallVec<[T; INLINE_INPUTS]>;
 
 /// A plant p' = Σ_i b_i(p) θ_{σ(i)} u_i on M.
 pub trait Plant<const N: usize>: Sync {
@@ -32,7 +38,7 @@ pub trait Plant<const N: usize>: Sync {
     /// Σ_i b_i(p) w_i with w_i = θ_σ(i) u_i (eq. (16)), by [`drive_sum`]. A plant whose b_i share
     /// their work (the columns of one Jacobian) overrides it to compute them once, with the same
     /// sum.
-    fn weighted(&self, p: &SVector<f64, N>, w: &[f64; MAX_INPUTS]) -> SVector<f64, N> {
+    fn weighted(&self, p: &SVector<f64, N>, w: &[f64]) -> SVector<f64, N> {
         SVector::from(drive_sum(self.inputs(), w, |i| self.b(p, i).data.0[0]))
     }
 
@@ -54,10 +60,7 @@ pub trait Plant<const N: usize>: Sync {
 
 /// The sum Σ_i b_i(p) θ_{σ(i)} u_i for given inputs (eq. (16)), by [`Plant::weighted`].
 pub fn drive<const N: usize, P: Plant<N>>(plant: &P, p: &SVector<f64, N>, theta: &[i8], u: &[f64]) -> SVector<f64, N> {
-    let mut w = [0.0; MAX_INPUTS];
-    for (i, w) in w.iter_mut().enumerate().take(plant.inputs()) {
-        *w = plant.direction_of(i).map_or(1.0, |k| theta[k] as f64) * u[i];
-    }
+    let w: PerInput<f64> = (0..plant.inputs()).map(|i| plant.direction_of(i).map_or(1.0, |k| theta[k] as f64) * u[i]).collect();
     plant.weighted(p, &w)
 }
 
@@ -65,7 +68,7 @@ pub fn drive<const N: usize, P: Plant<N>>(plant: &P, p: &SVector<f64, N>, theta:
 /// the one sum of the scalar path ([`drive`]) and the lanes' (`LaneModel::drive`), so that both
 /// give the same bits (signed zeros included).
 #[inline(always)]
-pub fn drive_sum<R: Real, const N: usize>(inputs: usize, w: &[R; MAX_INPUTS], b: impl Fn(usize) -> [R; N]) -> [R; N] {
+pub fn drive_sum<R: Real, const N: usize>(inputs: usize, w: &[R], b: impl Fn(usize) -> [R; N]) -> [R; N] {
     let mut acc = [R::splat(0.0); N];
     for (i, &wi) in w.iter().enumerate().take(inputs) {
         let bi = b(i);

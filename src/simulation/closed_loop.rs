@@ -13,11 +13,11 @@ use std::cell::{Cell, RefCell};
 use nalgebra::{SVector, Vector2};
 
 use crate::example::Example;
-use crate::math::controller::{Drives, Law, MinimumSeeking, StageEtas, averaged_inputs, synergistic_inputs};
+use crate::math::controller::{Drives, Law, MinimumSeeking, StageEtas, StepRotations, averaged_inputs, synergistic_inputs};
 use crate::math::hybrid::{HybridSystem, State};
 use crate::math::lanes::Real;
 use crate::math::manifold::Manifold;
-use crate::math::plant::{MAX_INPUTS, Plant, drive};
+use crate::math::plant::{PerInput, Plant, drive};
 use crate::math::synergy::{PotentialFamily, best_mode, grad_v_q, mu};
 use crate::math::uncertainty::Schedule;
 use crate::math::uncertainty::noise::HeldNoise;
@@ -70,27 +70,23 @@ pub struct Measurement {
     pub v: f64,
     /// μ(p, q) of eq. (19).
     pub mu: f64,
-    /// The inputs u_i (the plant's first `inputs()` entries; the rest 0): an array, not a Vec,
-    /// since every sample measures.
-    pub u: [f64; MAX_INPUTS],
+    /// The inputs u_i, one per input of the plant (inline for the paper's examples: every sample
+    /// measures).
+    pub u: PerInput<f64>,
     /// |d(p)|, the size of the adversarial pull at the state.
     pub perturbation: f64,
 }
 
 impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     /// The closed loop of `example` under `law`; refused (not a panic) where the law cannot drive
-    /// the plant: more than `MAX_INPUTS` inputs or oscillators, or not one input rule per input.
+    /// the plant: not one input rule per input.
     /// (`simulation::run` checks the whole of the settings first, see `simulation::validate`.)
     pub fn new(example: &'a E, law: Law, es: &'a MinimumSeeking, delta: f64, schedule: &'a Schedule, perturbation: Option<(f64, f64)>) -> Result<Self, crate::error::InputError> {
         let inputs = example.plant().inputs();
-        if inputs > MAX_INPUTS || es.oscillators.len() > MAX_INPUTS || es.inputs.len() != inputs {
+        if es.inputs.len() != inputs {
             return Err(crate::error::InputError::new(
                 "example",
-                format!(
-                    "the plant has {inputs} input(s), the law {} input rule(s) and {} oscillator(s); the law (11) drives every input of the plant, at most {MAX_INPUTS}, with at most as many oscillators",
-                    es.inputs.len(),
-                    es.oscillators.len()
-                ),
+                format!("the plant has {inputs} input(s) and the law {} input rule(s); the law (11) drives every input of the plant", es.inputs.len()),
             ));
         }
         Ok(ClosedLoop {
@@ -124,7 +120,7 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     }
 
     /// η_k(t) for every oscillator (prepared for the current step's stage times).
-    fn etas(&self, t: f64) -> [Vector2<f64>; MAX_INPUTS] {
+    fn etas(&self, t: f64) -> PerInput<Vector2<f64>> {
         self.etas.borrow().at(t)
     }
 
@@ -171,16 +167,16 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     }
 
     /// The inputs u_i the controller applies at (t, p, q).
-    /// (A fixed-size array, not a Vec: this runs at every integrator stage.)
-    pub fn inputs(&self, t: f64, p: &SVector<f64, N>, d: &Mode) -> [f64; MAX_INPUTS] {
+    /// (Inline, not a Vec, for the paper's examples: this runs at every integrator stage.)
+    pub fn inputs(&self, t: f64, p: &SVector<f64, N>, d: &Mode) -> PerInput<f64> {
         self.inputs_in(t, p, d, self.interval(t))
     }
 
     /// The inputs in noise interval k: the law measures at p̃_M.
-    fn inputs_in(&self, t: f64, x: &SVector<f64, N>, d: &Mode, k: u64) -> [f64; MAX_INPUTS] {
+    fn inputs_in(&self, t: f64, x: &SVector<f64, N>, d: &Mode, k: u64) -> PerInput<f64> {
         let pm = self.measured_point(k, x, d.q);
         let p = &pm;
-        let mut u = [0.0; MAX_INPUTS];
+        let mut u: PerInput<f64> = smallvec::smallvec![0.0; self.plant.inputs()];
         match self.law {
             Law::Hybrid | Law::Nonhybrid | Law::FixedMode => {
                 let phase = self.es.phase(self.potential(p, d.q));
@@ -213,18 +209,20 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     }
 
     /// η_k at stage `i` of the prepared step (what `etas` gives at its stage times).
-    pub(crate) fn stage_etas(&self, i: usize) -> [Vector2<f64>; MAX_INPUTS] {
-        self.etas.borrow().stage(i)
+    pub(crate) fn stage_etas(&self, i: usize) -> PerInput<Vector2<f64>> {
+        PerInput::from_slice(self.etas.borrow().stage(i))
     }
 
     /// The oscillators' chain (see `StageEtas::chain`).
-    pub(crate) fn etas_chain(&self) -> (u32, [(f64, [(f64, f64); MAX_INPUTS], [(f64, f64); MAX_INPUTS]); 2]) {
-        self.etas.borrow().chain()
+    pub(crate) fn etas_chain(&self) -> (u32, [StepRotations; 2]) {
+        let etas = self.etas.borrow();
+        let (chained, rotations) = etas.chain();
+        (chained, rotations.clone())
     }
 
     /// Takes over chained oscillator steps (see `StageEtas::take_chained`).
-    pub(crate) fn take_chained_etas(&self, extra: u32, t: f64, h: f64, etas: [[Vector2<f64>; MAX_INPUTS]; 3]) {
-        self.etas.borrow_mut().take_chained(extra, t, h, etas)
+    pub(crate) fn take_chained_etas(&self, extra: u32, t: f64, h: f64, eta: impl Fn(usize, usize) -> Vector2<f64>) {
+        self.etas.borrow_mut().take_chained(extra, t, h, eta)
     }
 
     /// The law's gains, worked out once.

@@ -36,10 +36,11 @@ use crate::example::StudyExample;
 use crate::math::controller::{CHAIN, Drive, Law, phase};
 use crate::math::hybrid::{FlowStep, HybridSystem, Next, Observer, SolverOptions, Stages, State, Stepper, grid_after, rk4};
 use crate::math::lanes::isa::{self, Isa, Kernel};
+use crate::math::lanes::model::LANE_INPUTS;
 use crate::math::lanes::model::{LaneModel, MAX_CONSTANTS, within};
 use crate::math::lanes::{Lanes, Mask, Real, floor_nonneg};
 use crate::math::manifold::exp_as_lanes;
-use crate::math::plant::{MAX_INPUTS, Plant};
+use crate::math::plant::Plant;
 use crate::math::uncertainty::displacement::{LANE_MAP, UNMOVED};
 use crate::math::uncertainty::noise::interval_position;
 
@@ -147,7 +148,12 @@ fn takes<const N: usize, E: LaneModel<N> + StudyExample<N>>(law: Law, first: (&E
         None => true,
         Some(_) => E::DISPLACES && job.0.displacement().is_some_and(|d| d.lane_map(&[0.0; 3]).is_some()),
     };
-    law.is_oscillatory() && noise && job.1.noise.is_some() == first.1.noise.is_some() && job.1.es.oscillators.len() <= MAX_INPUTS && shape(job.1) == shape(first.1)
+    law.is_oscillatory()
+        && noise
+        && job.1.noise.is_some() == first.1.noise.is_some()
+        && job.1.es.oscillators.len() <= LANE_INPUTS
+        && job.0.plant().inputs() <= LANE_INPUTS
+        && shape(job.1) == shape(first.1)
 }
 
 /// A run in a lane: its closed loop, sampler and solver.
@@ -170,8 +176,8 @@ struct Batch<const N: usize, const W: usize> {
     kappa: Lanes<W>,
     delta: Lanes<W>,
     /// The drive of each input: its gain (or constant value), its oscillator and quadrature.
-    gain: [Lanes<W>; MAX_INPUTS],
-    drives: [Drive; MAX_INPUTS],
+    gain: [Lanes<W>; LANE_INPUTS],
+    drives: [Drive; LANE_INPUTS],
     inputs: usize,
     oscillators: usize,
     /// The pull: amplitude (0 without), radius, towards.
@@ -186,9 +192,9 @@ struct Batch<const N: usize, const W: usize> {
     t_next: Lanes<W>,
     q: Lanes<W>,
     /// θ_σ(i) of each input.
-    theta: [Lanes<W>; MAX_INPUTS],
+    theta: [Lanes<W>; LANE_INPUTS],
     /// η_k at the three stage times t, t + h/2, t + h: [stage][oscillator][component].
-    eta: [[[Lanes<W>; 2]; MAX_INPUTS]; 3],
+    eta: [[[Lanes<W>; 2]; LANE_INPUTS]; 3],
     /// V at x where `v0_known`: where the lane's state is the last step's end (the guard
     /// measured it), the first stage takes it, as the scalar path takes its memo.
     v0: Lanes<W>,
@@ -247,7 +253,7 @@ struct Fast<const W: usize> {
     /// Steps chained by rotation since the oscillators' closed form, and the two rotations kept.
     chained: Lanes<W>,
     rot_h: [Lanes<W>; 2],
-    rot: [[[Lanes<W>; 2]; MAX_INPUTS]; 4],
+    rot: [[[Lanes<W>; 2]; LANE_INPUTS]; 4],
     /// The lanes with a run (an idle one never holds the others back).
     busy: Mask<W>,
 }
@@ -265,7 +271,7 @@ struct Sample<const N: usize, const W: usize> {
     h: Lanes<W>,
     t_next: Lanes<W>,
     x: [Lanes<W>; N],
-    eta: [[Lanes<W>; 2]; MAX_INPUTS],
+    eta: [[Lanes<W>; 2]; LANE_INPUTS],
 }
 
 /// The most steps one kernel call takes (a bound on the work between the solvers' looks; the
@@ -304,7 +310,7 @@ impl<const N: usize, const W: usize> Batch<N, W> {
     #[inline(always)]
     fn field<E: LaneModel<N>>(&self, stage: usize, x: &[Lanes<W>; N], v: Lanes<W>) -> [Lanes<W>; N] {
         let phase = phase(self.kappa, v);
-        let mut w = [Lanes::<W>::splat(0.0); MAX_INPUTS];
+        let mut w = [Lanes::<W>::splat(0.0); LANE_INPUTS];
         for i in 0..self.inputs {
             let u = self.drives[i].value_with(self.gain[i], phase, |o| self.eta[stage][o]);
             w[i] = self.theta[i] * u;
@@ -485,8 +491,8 @@ impl<const N: usize, E: LaneModel<N> + StudyExample<N>, const W: usize> Lockstep
             k: [zero; MAX_CONSTANTS],
             kappa: zero,
             delta: zero,
-            gain: [zero; MAX_INPUTS],
-            drives: [Drive::Constant(0.0); MAX_INPUTS],
+            gain: [zero; LANE_INPUTS],
+            drives: [Drive::Constant(0.0); LANE_INPUTS],
             inputs: first.plant.inputs(),
             pull: (zero, Lanes::splat(1.0), [zero; N]),
             pulls: systems.iter().any(|s| s.perturbation.is_some()),
@@ -496,8 +502,8 @@ impl<const N: usize, E: LaneModel<N> + StudyExample<N>, const W: usize> Lockstep
             h: zero,
             t_next: zero,
             q: Lanes::splat(1.0),
-            theta: [zero; MAX_INPUTS],
-            eta: [[[zero; 2]; MAX_INPUTS]; 3],
+            theta: [zero; LANE_INPUTS],
+            eta: [[[zero; 2]; LANE_INPUTS]; 3],
             v0: zero,
             v0_known: Mask::splat(false),
             fast: Fast {
@@ -513,7 +519,7 @@ impl<const N: usize, E: LaneModel<N> + StudyExample<N>, const W: usize> Lockstep
                 bound: zero,
                 chained: zero,
                 rot_h: [zero; 2],
-                rot: [[[zero; 2]; MAX_INPUTS]; 4],
+                rot: [[[zero; 2]; LANE_INPUTS]; 4],
                 busy: Mask::splat(false),
             },
             x_next: [zero; N],
@@ -524,7 +530,7 @@ impl<const N: usize, E: LaneModel<N> + StudyExample<N>, const W: usize> Lockstep
             interval: zero,
             held: [[zero; LANE_MAP]; 2],
             sampled: zero,
-            samples: [Sample { t: zero, h: zero, t_next: zero, x: [zero; N], eta: [[zero; 2]; MAX_INPUTS] }; SAMPLES],
+            samples: [Sample { t: zero, h: zero, t_next: zero, x: [zero; N], eta: [[zero; 2]; LANE_INPUTS] }; SAMPLES],
             steps: 0,
             taken: zero,
             waits: [true; W],
@@ -598,8 +604,7 @@ impl<const N: usize, E: LaneModel<N> + StudyExample<N>, const W: usize> Lockstep
                         step = FlowStep { t: batch.t.0[l], h: batch.h.0[l], t_next: batch.t_next.0[l] };
                         let x = SVector::<f64, N>::from_fn(|n, _| batch.x[n].0[l]);
                         run.stepper.take_plain_steps(extra, x, step);
-                        let etas = std::array::from_fn(|stage| std::array::from_fn(|o| nalgebra::Vector2::new(batch.eta[stage][o][0].0[l], batch.eta[stage][o][1].0[l])));
-                        run.system.take_chained_etas(extra as u32, step.t, step.h, etas);
+                        run.system.take_chained_etas(extra as u32, step.t, step.h, |stage, o| nalgebra::Vector2::new(batch.eta[stage][o][0].0[l], batch.eta[stage][o][1].0[l]));
                     }
                     let x = SVector::<f64, N>::from_fn(|n, _| batch.x_next[n].0[l]);
                     ended[l] = Some((x, run.stepper.state().d.q));
@@ -624,8 +629,7 @@ impl<const N: usize, E: LaneModel<N> + StudyExample<N>, const W: usize> Lockstep
     fn replay_samples(batch: &mut Batch<N, W>, l: usize, run: &mut Run<'_, N, E>) {
         let (time, d) = (run.stepper.time(), run.stepper.state().d);
         for sample in &batch.samples[..batch.sampled.0[l] as usize] {
-            let end: [nalgebra::Vector2<f64>; MAX_INPUTS] = std::array::from_fn(|o| nalgebra::Vector2::new(sample.eta[o][0].0[l], sample.eta[o][1].0[l]));
-            run.system.take_chained_etas(0, sample.t.0[l], sample.h.0[l], [end; 3]);
+            run.system.take_chained_etas(0, sample.t.0[l], sample.h.0[l], |_, o| nalgebra::Vector2::new(sample.eta[o][0].0[l], sample.eta[o][1].0[l]));
             let x = SVector::<f64, N>::from_fn(|n, _| sample.x[n].0[l]);
             run.sampler.flow_step(crate::math::hybrid::HybridTime { t: sample.t_next.0[l], j: time.j }, &State { x, d });
         }
@@ -693,13 +697,13 @@ impl<const N: usize, E: LaneModel<N> + StudyExample<N>, const W: usize> Lockstep
         }
         let (chained, rotations) = run.system.etas_chain();
         f.chained.0[l] = chained as f64;
-        for (e, (h, half, full)) in rotations.iter().enumerate() {
-            f.rot_h[e].0[l] = *h;
-            for o in 0..MAX_INPUTS {
-                f.rot[e][o][0].0[l] = half[o].0;
-                f.rot[e][o][1].0[l] = half[o].1;
-                f.rot[2 + e][o][0].0[l] = full[o].0;
-                f.rot[2 + e][o][1].0[l] = full[o].1;
+        for (e, r) in rotations.iter().enumerate() {
+            f.rot_h[e].0[l] = r.h;
+            for (o, (half, full)) in r.half.iter().zip(&r.full).enumerate() {
+                f.rot[e][o][0].0[l] = half.0;
+                f.rot[e][o][1].0[l] = half.1;
+                f.rot[2 + e][o][0].0[l] = full.0;
+                f.rot[2 + e][o][1].0[l] = full.1;
             }
         }
         let theta = run.system.schedule.theta(s.d.k);

@@ -33,18 +33,6 @@ pub fn validate<const N: usize, E: Example<N>>(example: &E, law: Law, settings: 
         return refuse(ORIGIN, "q0", format!("must be a logic mode in 1..={}, got {}", family.modes(), settings.q0));
     }
     let plant = example.plant();
-    if plant.inputs() > crate::math::plant::MAX_INPUTS || es.oscillators.len() > crate::math::plant::MAX_INPUTS {
-        return refuse(
-            ORIGIN,
-            "example",
-            format!(
-                "the plant has {} input(s) and the law {} oscillator(s); the law (11) drives at most {} inputs with at most as many oscillators",
-                plant.inputs(),
-                es.oscillators.len(),
-                crate::math::plant::MAX_INPUTS
-            ),
-        );
-    }
     if es.inputs.len() != plant.inputs() {
         return refuse(ORIGIN, "es.inputs", format!("the plant has {} input(s); got {} input rule(s)", plant.inputs(), es.inputs.len()));
     }

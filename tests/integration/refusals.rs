@@ -174,18 +174,19 @@ fn a_horizon_past_two_to_the_fourteen_seconds_is_reached() {
     assert_eq!(summary["runs"][0]["termination"], "time reached", "{summary}");
 }
 
-/// A plant with more inputs than the law drives is refused by the settings' builder and by
-/// `simulation::run`, with a message (it panicked in the closed loop after the builder said Ok).
+/// A plant of five inputs (more than the lanes hold) runs on the library path; settings built for
+/// four inputs are refused on it by `simulation::run`, with a message (it once panicked in the
+/// closed loop after the builder said Ok).
 #[test]
-fn a_five_input_plant_is_refused_on_the_library_path() {
+fn a_five_input_plant_runs_and_settings_for_four_are_refused_on_the_library_path() {
     use synseek::prelude::*;
     let five = five::Five;
-    let e = RunSettings::builder(1.0).build(&five).unwrap_err();
-    assert!(e.to_string().contains("at most 4"), "{e}");
+    let settings = RunSettings::builder(1.0).build(&five).expect("five inputs, five oscillators");
+    assert!(synseek::simulation::run(&five, synseek::math::controller::Law::Hybrid, &settings).unwrap().trace.termination.is_normal());
     let four = five::Four;
     let settings = RunSettings::builder(1.0).build(&four).unwrap();
     let e = synseek::simulation::run(&five, synseek::math::controller::Law::Hybrid, &settings).unwrap_err();
-    assert!(e.to_string().contains("input"), "{e}");
+    assert!(e.to_string().contains("5 input(s)") && e.to_string().contains("4 input rule(s)"), "{e}");
 }
 
 mod five {

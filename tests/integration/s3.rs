@@ -2,9 +2,8 @@
 //! quaternion on S3 ⊂ R^4 with four inputs (b_1..b_3 the left multiplications by i, j, k, a frame
 //! of every tangent space; b_4 the right multiplication by i), W(p) = 1 - <p, p*>. It writes no
 //! scenario key beyond its name, its example and `[system]`; noise moves it through a
-//! displacement of its own (a rotation of S3 in the tangent directions b_1..b_3); and a 5-input
-//! plant is refused with a message on every path (registration, `RunSettings::builder`,
-//! `simulation::run`), never a panic.
+//! displacement of its own (a rotation of S3 in the tangent directions b_1..b_3); and with six
+//! inputs (any number runs) it tracks its averaged system.
 
 use std::sync::Arc;
 
@@ -33,8 +32,7 @@ fn b(p: &SVector<f64, 4>, k: usize) -> SVector<f64, 4> {
     }
 }
 
-/// The rotor's plant: `inputs` of the four directions b_k (5 for the refusal tests, whose fifth
-/// repeats the first).
+/// The rotor's plant: `inputs` of the four directions b_k, repeated beyond four (b_5 = b_1, ...).
 #[derive(Debug, Clone, Copy)]
 struct Rotor {
     inputs: usize,
@@ -185,7 +183,7 @@ struct Params {
     /// "turn" (the default), "stretch" or "none".
     #[serde(default)]
     displacement: Option<String>,
-    /// 4, or 5 for the refusal.
+    /// How many inputs (default 4; beyond four they repeat b_1, b_2, ...).
     #[serde(default)]
     inputs: Option<usize>,
 }
@@ -287,15 +285,49 @@ fn an_example_without_a_displacement_refuses_noise_and_a_misfit_displacement_is_
     assert!(synseek::math::uncertainty::displacement::check(&Turn, &[e.initial(), Vector4::new(0.5, 0.5, 0.5, 0.5)], &off).is_ok());
 }
 
+/// Any number of inputs: the rotor with six, its fifth and sixth repeating b_1 and b_2 (redundant
+/// inputs, each with an oscillator of its own, periods 1..6). Its ES run on W tracks the averaged
+/// system of all six inputs, eq. (8)-(9), to within the dither itself: input i moves p by at most
+/// its integrated amplitude ε sqrt(γ T_i / (π κ)) (u_i of (11a) integrated over one period of ω_i),
+/// so the six together by their sum; a run that dropped or mis-drove an input would follow another
+/// averaged flow (the four-input rotor's ends 0.1 and more away, measured below).
 #[test]
-fn a_plant_of_five_inputs_is_refused_with_a_message_on_every_path() {
-    let registered = prepare(&["system.inputs=5"]).unwrap_err();
-    assert!(registered.to_string().contains("5 inputs") && registered.to_string().contains("at most 4"), "{registered}");
-    let e = rotor(Vector4::new(0.0, 0.0, 0.6, 0.8), 5, None);
-    let built = synseek::simulation::RunSettings::builder(10.0).build(&e).unwrap_err();
-    assert!(built.to_string().contains("5 input(s)"), "{built}");
-    // Settings built for the 4-input rotor, run on the 5-input one.
+fn a_plant_of_six_inputs_runs_and_tracks_its_averaged_system() {
+    let sets = ["system.inputs=6", "epsilon=0.05", "t_end=3"];
+    let p = prepare(&sets).expect("a six-input rotor is a valid scenario");
+    assert_eq!(p.config.periods, vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0], "one oscillator per input");
+    let es = p.run(Law::Nonhybrid).trace;
+    let avg = p.run(Law::Averaged).trace;
+    assert!(es.termination.is_normal() && avg.termination.is_normal(), "{} / {}", es.termination, avg.termination);
+    assert_eq!(es.u.len(), 6, "six inputs recorded");
+    assert!(es.u.iter().all(|u| u.iter().any(|&x| x.abs() > 1.0)), "every input is driven");
+    let (gamma, kappa, eps) = (p.config.gamma, p.config.kappa, p.config.epsilon);
+    let dither: f64 = p.config.periods.iter().map(|t| eps * (gamma * t / (std::f64::consts::PI * kappa)).sqrt()).sum();
+    let at = |tr: &synseek::simulation::trace::Trace, t: f64| {
+        let i = tr.t.iter().position(|&s| s >= t).expect("sampled");
+        Vector4::from_column_slice(&tr.state[i])
+    };
+    let mut worst = 0.0f64;
+    for k in 1..=30 {
+        let t = 0.1 * k as f64;
+        let (a, b) = (at(&es, t), at(&avg, t));
+        assert!((a.norm() - 1.0).abs() < 1e-9, "the ES run leaves S3 at t = {t}");
+        worst = worst.max((a - b).norm());
+    }
+    assert!(worst < dither, "ES is {worst:.4} from the averaged system of six inputs, beyond the dither's {dither:.4}");
+    // The averaged flow of the first four inputs alone ends elsewhere: the comparison can fail.
+    let four = prepare(&["system.inputs=4", "epsilon=0.05", "t_end=3"]).unwrap().run(Law::Averaged).trace;
+    let apart = (at(&four, 1.0) - at(&avg, 1.0)).norm();
+    assert!(apart > worst, "four inputs' averaged flow is {apart:.4} from six's at t = 1, the ES run {worst:.4}");
+}
+
+/// Settings built for a plant of four inputs, run on one of five: refused with the counts named,
+/// not a panic, on the builder's path and on `simulation::run`'s.
+#[test]
+fn settings_for_another_number_of_inputs_are_refused_with_a_message() {
+    let five = rotor(Vector4::new(0.0, 0.0, 0.6, 0.8), 5, None);
     let settings = synseek::simulation::RunSettings::builder(10.0).build(&rotor(Vector4::new(0.0, 0.0, 0.6, 0.8), 4, None)).unwrap();
-    let run = synseek::simulation::run(&e, Law::Hybrid, &settings).unwrap_err();
-    assert!(run.to_string().contains("5 input(s)"), "{run}");
+    let run = synseek::simulation::run(&five, Law::Hybrid, &settings).unwrap_err();
+    assert!(run.to_string().contains("5 input(s)") && run.to_string().contains("4 input rule(s)"), "{run}");
+    assert!(synseek::simulation::RunSettings::builder(10.0).build(&five).is_ok(), "the builder gives five inputs five rules");
 }

@@ -7,7 +7,7 @@ use nalgebra::Vector2;
 
 use super::Oscillator;
 use crate::math::lanes::Real;
-use crate::math::plant::MAX_INPUTS;
+use crate::math::plant::PerInput;
 
 /// How input i is driven: by oscillator `oscillator`, either η_k itself or S η_k (quadrature, used
 /// when one oscillator drives two inputs, Section 4.2), or by a constant (u_2 = 2π/ε, Section 4.5).
@@ -73,26 +73,21 @@ impl Drive {
     }
 }
 
-/// The drives of every input of a run (at most `MAX_INPUTS`), from [`MinimumSeeking::drives`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The drives of every input of a run, from [`MinimumSeeking::drives`].
+#[derive(Debug, Clone, PartialEq)]
 pub struct Drives {
-    drives: [Drive; MAX_INPUTS],
-    count: usize,
+    drives: PerInput<Drive>,
 }
 
 impl Drives {
     /// The drives of the inputs, in order.
     pub fn as_slice(&self) -> &[Drive] {
-        &self.drives[..self.count]
+        &self.drives
     }
 
     /// Every u_i at once, given the phase of V and the oscillators' states.
-    pub fn inputs(&self, phase: (f64, f64), etas: &[Vector2<f64>]) -> [f64; MAX_INPUTS] {
-        let mut u = [0.0; MAX_INPUTS];
-        for (ui, d) in u.iter_mut().zip(&self.drives[..self.count]) {
-            *ui = d.value(phase, etas);
-        }
-        u
+    pub fn inputs(&self, phase: (f64, f64), etas: &[Vector2<f64>]) -> PerInput<f64> {
+        self.drives.iter().map(|d| d.value(phase, etas)).collect()
     }
 }
 
@@ -152,12 +147,7 @@ impl MinimumSeeking {
     /// Every input's [`Drive`], worked out once for a run: the gains' square root and divisions
     /// would otherwise run at every integrator stage. Gives the values of `input_with`, bit for bit.
     pub fn drives(&self) -> Drives {
-        let mut drives = [Drive::Constant(0.0); MAX_INPUTS];
-        let count = self.inputs.len().min(MAX_INPUTS);
-        for (i, d) in drives.iter_mut().enumerate().take(count) {
-            *d = self.drive(i);
-        }
-        Drives { drives, count }
+        Drives { drives: (0..self.inputs.len()).map(|i| self.drive(i)).collect() }
     }
 
     /// The shortest true oscillator period, which the solver step must resolve.

@@ -19,7 +19,7 @@ mod oscillator;
 pub use gradient::{averaged_inputs, synergistic_inputs};
 pub use minimum_seeking::{Drive, Drives, EsInput, MinimumSeeking, oscillators_used, phase};
 pub(crate) use oscillator::CHAIN;
-pub use oscillator::{Oscillator, StageEtas};
+pub use oscillator::{Oscillator, StageEtas, StepRotations};
 
 use serde::{Deserialize, Serialize};
 

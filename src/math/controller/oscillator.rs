@@ -8,7 +8,9 @@
 use nalgebra::Vector2;
 
 use crate::math::manifold::exp_as;
-use crate::math::plant::MAX_INPUTS;
+use smallvec::smallvec;
+
+use crate::math::plant::PerInput;
 
 /// One oscillator η_i with its period T_i (in units of ε², i.e. its true period is T_i ε²).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,11 +48,14 @@ impl Oscillator {
 pub(crate) const CHAIN: u32 = 64;
 
 /// exp(ω h/2 S) and exp(ω h S) of every oscillator, as (cos, sin), for one step length h.
-#[derive(Debug, Clone, Copy)]
-struct StepRotations {
-    h: f64,
-    half: [(f64, f64); MAX_INPUTS],
-    full: [(f64, f64); MAX_INPUTS],
+#[derive(Debug, Clone)]
+pub struct StepRotations {
+    /// The step length h (NaN: none yet).
+    pub h: f64,
+    /// exp(ω_k h/2 S) of each oscillator k.
+    pub half: PerInput<(f64, f64)>,
+    /// exp(ω_k h S) of each oscillator k.
+    pub full: PerInput<(f64, f64)>,
 }
 
 /// The oscillators η_k at the stage times of the current flow step, t, t + h/2 and t + h (as
@@ -61,12 +66,11 @@ struct StepRotations {
 /// kept, so the regular step's survive it). Any other time gets the closed form.
 #[derive(Debug, Clone)]
 pub struct StageEtas {
-    oscillators: [Oscillator; MAX_INPUTS],
-    count: usize,
+    oscillators: Vec<Oscillator>,
     /// The stage times as RK4 computes them, t, t + 0.5 h, t + h.
     times: [f64; 3],
     /// η_k at those times.
-    etas: [[Vector2<f64>; MAX_INPUTS]; 3],
+    etas: [PerInput<Vector2<f64>>; 3],
     /// The current step's length (its start is `times[0]`).
     h: f64,
     /// Steps since the closed form was last used.
@@ -75,38 +79,35 @@ pub struct StageEtas {
 }
 
 impl StageEtas {
-    /// The stage oscillators of `oscillators` (at most `MAX_INPUTS`), before any step.
+    /// The stage oscillators of `oscillators` (any number), before any step.
     pub fn new(oscillators: &[Oscillator]) -> Self {
-        assert!(oscillators.len() <= MAX_INPUTS, "at most {MAX_INPUTS} oscillators");
-        let mut all = [Oscillator { period: 1.0, omega: 0.0, eta0: Vector2::x() }; MAX_INPUTS];
-        all[..oscillators.len()].copy_from_slice(oscillators);
-        let none = StepRotations { h: f64::NAN, half: [(1.0, 0.0); MAX_INPUTS], full: [(1.0, 0.0); MAX_INPUTS] };
-        StageEtas { oscillators: all, count: oscillators.len(), times: [f64::NAN; 3], etas: [[Vector2::zeros(); MAX_INPUTS]; 3], h: f64::NAN, chained: 0, rotations: [none; 2] }
+        let n = oscillators.len();
+        let none = StepRotations { h: f64::NAN, half: smallvec![(1.0, 0.0); n], full: smallvec![(1.0, 0.0); n] };
+        let zeros: PerInput<Vector2<f64>> = smallvec![Vector2::zeros(); n];
+        StageEtas { oscillators: oscillators.to_vec(), times: [f64::NAN; 3], etas: [zeros.clone(), zeros.clone(), zeros], h: f64::NAN, chained: 0, rotations: [none.clone(), none] }
     }
 
     /// η_k(t) of every oscillator by the closed form.
-    pub fn exact(&self, t: f64) -> [Vector2<f64>; MAX_INPUTS] {
-        let mut e = [Vector2::zeros(); MAX_INPUTS];
-        for (ek, o) in e.iter_mut().zip(&self.oscillators[..self.count]) {
-            *ek = o.eta(t);
-        }
-        e
+    pub fn exact(&self, t: f64) -> PerInput<Vector2<f64>> {
+        self.oscillators.iter().map(|o| o.eta(t)).collect()
     }
 
-    /// The rotations of step length h (computed once per distinct length, two kept).
-    fn rotations(&mut self, h: f64) -> StepRotations {
-        if let Some(r) = self.rotations.iter().find(|r| r.h == h) {
-            return *r;
+    /// The index of the rotations of step length h in `rotations` (computed once per distinct
+    /// length, two kept).
+    fn rotations(&mut self, h: f64) -> usize {
+        if let Some(i) = self.rotations.iter().position(|r| r.h == h) {
+            return i;
         }
-        let mut r = StepRotations { h, half: [(1.0, 0.0); MAX_INPUTS], full: [(1.0, 0.0); MAX_INPUTS] };
-        for (k, o) in self.oscillators[..self.count].iter().enumerate() {
+        let mut r = StepRotations { h, half: PerInput::with_capacity(self.oscillators.len()), full: PerInput::with_capacity(self.oscillators.len()) };
+        for o in &self.oscillators {
             let (s, c) = (o.omega * (0.5 * h)).sin_cos();
-            r.half[k] = (c, s);
+            r.half.push((c, s));
             let (s, c) = (o.omega * h).sin_cos();
-            r.full[k] = (c, s);
+            r.full.push((c, s));
         }
-        self.rotations = [r, self.rotations[0]];
-        r
+        self.rotations.swap(0, 1);
+        self.rotations[0] = r;
+        0
     }
 
     /// A flow step of length h starts at t: prepare η_k at its three stage times.
@@ -114,48 +115,55 @@ impl StageEtas {
         // t minus the last start is exact here (Sterbenz: the solver's step ends are within a
         // factor 2 of their starts), so equality means this step starts where the last one ended.
         let continues = t - self.times[0] == self.h && self.chained < CHAIN;
-        let first = if continues {
+        if continues {
             self.chained += 1;
-            self.etas[2]
+            let [first, _, end] = &mut self.etas;
+            std::mem::swap(first, end);
         } else {
             self.chained = 0;
-            self.exact(t)
-        };
+            self.etas[0] = self.exact(t);
+        }
         let r = self.rotations(h);
         self.times = [t, t + 0.5 * h, t + h];
-        self.etas[0] = first;
-        for k in 0..self.count {
-            self.etas[1][k] = exp_as(r.half[k], &first[k]);
-            self.etas[2][k] = exp_as(r.full[k], &first[k]);
+        let r = &self.rotations[r];
+        let [first, half, end] = &mut self.etas;
+        for k in 0..self.oscillators.len() {
+            half[k] = exp_as(r.half[k], &first[k]);
+            end[k] = exp_as(r.full[k], &first[k]);
         }
         self.h = h;
     }
 
-    /// How many steps have been chained since the closed form, and the two step rotations kept,
-    /// as (h, exp(ω h/2 S), exp(ω h S)) per oscillator, (cos, sin) each: what decides the next
-    /// `begin_step` (for the lanes of `simulation::lanes`, which take plain steps themselves).
-    pub fn chain(&self) -> (u32, [(f64, [(f64, f64); MAX_INPUTS], [(f64, f64); MAX_INPUTS]); 2]) {
-        (self.chained, self.rotations.map(|r| (r.h, r.half, r.full)))
+    /// How many steps have been chained since the closed form, and the two step rotations kept:
+    /// what decides the next `begin_step` (for the lanes of `simulation::lanes`, which take plain
+    /// steps themselves).
+    pub fn chain(&self) -> (u32, &[StepRotations; 2]) {
+        (self.chained, &self.rotations)
     }
 
     /// Takes over `extra` more chained steps computed elsewhere, by the rotations `chain` gave
-    /// (so no rotation is new): the current step is from t by h, with stage values `etas`.
-    pub fn take_chained(&mut self, extra: u32, t: f64, h: f64, etas: [[Vector2<f64>; MAX_INPUTS]; 3]) {
+    /// (so no rotation is new): the current step is from t by h, with stage values `eta(stage,
+    /// k)` of each oscillator k.
+    pub fn take_chained(&mut self, extra: u32, t: f64, h: f64, eta: impl Fn(usize, usize) -> Vector2<f64>) {
         self.chained += extra;
         self.times = [t, t + 0.5 * h, t + h];
-        self.etas = etas;
+        for (stage, etas) in self.etas.iter_mut().enumerate() {
+            for (k, e) in etas.iter_mut().enumerate() {
+                *e = eta(stage, k);
+            }
+        }
         self.h = h;
     }
 
     /// η_k at stage `i` (0: t, 1: t + h/2, 2: t + h) of the step `begin_step` prepared.
-    pub fn stage(&self, i: usize) -> [Vector2<f64>; MAX_INPUTS] {
-        self.etas[i]
+    pub fn stage(&self, i: usize) -> &[Vector2<f64>] {
+        &self.etas[i]
     }
 
     /// η_k(t): the prepared value at a stage time of the current step, else the closed form.
-    pub fn at(&self, t: f64) -> [Vector2<f64>; MAX_INPUTS] {
+    pub fn at(&self, t: f64) -> PerInput<Vector2<f64>> {
         match self.times.iter().position(|&s| s == t) {
-            Some(i) => self.etas[i],
+            Some(i) => PerInput::from_slice(&self.etas[i]),
             None => self.exact(t),
         }
     }

@@ -3,8 +3,12 @@
 //! have its studies run in lanes (`Built::with_lanes` registers it).
 
 use super::{Real, dot};
-use crate::math::plant::MAX_INPUTS;
 use crate::math::uncertainty::displacement::LANE_MAP;
+
+/// The most inputs, and oscillators, of a run that steps in lanes: the lanes hold them in
+/// fixed-size arrays inside the kernel. The lane models (the paper's examples) have at most three;
+/// a run with more steps on the scalar path (`simulation::lanes`, where a job `takes` its lane), with the same results.
+pub const LANE_INPUTS: usize = 4;
 
 /// How many numbers of an example its lane formulas may read (p*, a centre, a radius, ...).
 pub const MAX_CONSTANTS: usize = 8;
@@ -18,7 +22,7 @@ pub trait LaneModel<const N: usize>: Sized + 'static {
     /// The numbers of this example that the formulas read, e.g. p* (the rest zero).
     fn constants(&self) -> [f64; MAX_CONSTANTS];
     /// Σ_i b_i(p) w_i with w_i = θ_σ(i) u_i, as `plant::drive` sums it (from zero, input by input).
-    fn drive<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; N], w: &[R; MAX_INPUTS]) -> [R; N];
+    fn drive<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; N], w: &[R; LANE_INPUTS]) -> [R; N];
     /// W(p).
     fn w<R: Real>(k: &[R; MAX_CONSTANTS], p: &[R; N]) -> R;
     /// (V_q(p), min_q' V_q'(p)), q per lane as a number.

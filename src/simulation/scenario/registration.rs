@@ -10,7 +10,7 @@ use super::{Checker, Dimensions, ScenarioConfig};
 use crate::error::InputError;
 use crate::example::StudyExample;
 use crate::math::lanes::model::LaneModel;
-use crate::math::plant::{MAX_INPUTS, Plant};
+use crate::math::plant::Plant;
 use crate::math::synergy::PotentialFamily;
 use crate::simulation::{Runnable, Typed};
 
@@ -59,8 +59,7 @@ impl Built {
     /// Erases a typed example on `manifold` (its name, for messages). The numbers of directions,
     /// oscillators and modes, and the δ range, come from the plant, the law's inputs and the
     /// family; every direction may switch (see [`Built::holding`]). Only examples with what the
-    /// studies need ([`StudyExample`]) can be registered. A plant with more inputs than the law's
-    /// fixed-size arrays hold ([`MAX_INPUTS`]) is refused here, before any run.
+    /// studies need ([`StudyExample`]) can be registered. A plant may have any number of inputs.
     pub fn new<const N: usize, E>(example: E, manifold: &'static str) -> Result<Built, InputError>
     where
         E: StudyExample<N> + std::fmt::Debug + Send + Sync + 'static,
@@ -82,10 +81,6 @@ impl Built {
         E: StudyExample<N> + std::fmt::Debug + Send + Sync + 'static,
     {
         let example = &typed.example;
-        let inputs = example.plant().inputs();
-        if inputs > MAX_INPUTS {
-            return Err(InputError::new("example", format!("its plant on {manifold} has {inputs} inputs; synseek's law (11) drives at most {MAX_INPUTS} (MAX_INPUTS)")));
-        }
         // A start the example's chart cannot hold (a vehicle's p0 of 1e306 maps to infinity) is
         // refused here, naming p0, before any map is evaluated on it.
         for (what, state) in [("initial state (from p0)", example.initial()), ("target state", example.target())] {
