@@ -145,6 +145,8 @@ pub fn bench(repeats: usize) -> Result<String> {
     }
 
     stop_if_asked()?;
+    md += &typed(repeats)?;
+    stop_if_asked()?;
     md += &lanes(repeats)?;
     stop_if_asked()?;
 
@@ -182,6 +184,32 @@ pub fn bench(repeats: usize) -> Result<String> {
     md += &growth(repeats, &dir)?;
     stop_if_asked()?;
     drop(guard);
+    Ok(md)
+}
+
+/// The paper's circle, sphere and SO(3) typed in their scenario files (`example = "custom"`:
+/// expressions evaluated by `math::expression`, the catalogue's manifold) against the built-in
+/// examples (compiled Rust), one run of each controller, one thread: the typed system's cost.
+fn typed(repeats: usize) -> Result<String> {
+    const FILES: [(&str, &str); 3] = [
+        ("circle", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/custom-circle.toml"))),
+        ("sphere", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/custom-sphere.toml"))),
+        ("so3", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/custom-so3.toml"))),
+    ];
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    let mut md = String::from(
+        "\nSystems typed in the scenario file (`assets/scenarios/custom-*.toml`: the same systems as expressions and from the catalogue) against the built-in examples, one run, one thread:\n\n| scenario | controller | built-in ms | typed ms | typed / built-in (goal <= 3) |\n|---|---|---|---|---|\n",
+    );
+    for (name, text) in FILES {
+        let builtin = scenario::prepare(scenario::load(Some(name), None, &[])?)?;
+        let typed = scenario::prepare(scenario::Registry::builtin().load_text(text, &[])?)?;
+        for &law in &builtin.config.controllers {
+            stop_if_asked()?;
+            let (a, _) = one.install(|| fastest(repeats, || builtin.run(law)));
+            let (b, _) = one.install(|| fastest(repeats, || typed.run(law)));
+            md += &format!("| {name} | {law} | {:.2} | {:.2} | {:.2} |\n", a * 1e3, b * 1e3, b / a);
+        }
+    }
     Ok(md)
 }
 

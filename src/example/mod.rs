@@ -7,6 +7,7 @@
 //! built-in (registered) example, with no defaults, so that a forgotten piece is a compile error.
 
 mod circle;
+pub mod custom;
 mod holonomic;
 mod nonholonomic;
 pub mod scene;

@@ -6,9 +6,11 @@
 //! θ (the automaton (14)) and measurement noise; [`plant`] the plants of eq. (16); [`perturbation`]
 //! the adversarial pull; [`controller`] the laws; [`rng`] the seeded random source of every draw;
 //! [`level_sets`] the level sets of a function of the plane (the figures' contours of V_q);
-//! [`lanes`] arithmetic on one value or on a SIMD register of them, and the one sine both use.
+//! [`lanes`] arithmetic on one value or on a SIMD register of them, and the one sine both use;
+//! [`expression`] the formulas a user types for a system of their own.
 
 pub mod controller;
+pub mod expression;
 pub mod hybrid;
 pub mod lanes;
 pub mod level_sets;

@@ -2,6 +2,7 @@
 
 mod arm;
 mod cli;
+mod custom;
 mod escape;
 mod examples;
 mod export;

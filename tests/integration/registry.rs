@@ -16,7 +16,12 @@ fn every_registered_example_has_a_claim_a_scenario_a_sampler_and_a_figure() {
     let dir = tempfile::tempdir().unwrap();
     for r in examples {
         assert!(r.claim.len() > 20 && r.claim.contains("Sec."), "{}: the claim names the paper's section: {:?}", r.name, r.claim);
-        let builtin: Vec<_> = scenario::builtin_names().into_iter().map(|n| scenario::load(Some(n), None, &[]).unwrap()).filter(|s| s.config.example == r.name).collect();
+        let mut builtin: Vec<_> = scenario::builtin_names().into_iter().map(|n| scenario::load(Some(n), None, &[]).unwrap()).filter(|s| s.config.example == r.name).collect();
+        if r.name == "custom" {
+            // Typed systems bring no built-in scenario: the files that type the paper's are theirs.
+            let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenarios/custom-so3.toml");
+            builtin.push(scenario::load(None, Some(&file), &[]).unwrap());
+        }
         assert!(!builtin.is_empty(), "{}: no built-in scenario uses it", r.name);
         let source = &builtin[0];
         let p = scenario::prepare(source.clone()).unwrap();
@@ -132,7 +137,7 @@ fn the_counts_of_periods_and_theta_come_from_the_example() {
 }
 
 mod five_inputs {
-    //! A user's plant with more inputs than the law's arrays hold is refused before any run.
+    //! A user's plant with more inputs than the lanes hold runs (on the scalar path).
     use synseek::example::scene::{Projection, Scene, SceneDim};
     use synseek::example::{Example, Initial, StudyExample, TrackingMetric};
     use synseek::math::manifold::UnitSphere;
@@ -200,12 +205,17 @@ mod five_inputs {
         Built::new::<2, _>(FiveCircle(CircleFamily { target: Vector2::new(0.0, 1.0) }), "S1")
     }
 
+    /// Five inputs on S1, more than the lanes hold (`LANE_INPUTS`): registered, and a scenario of
+    /// the builder's defaults (an oscillator per input) runs on it.
     #[test]
-    fn a_plant_with_more_inputs_than_the_law_drives_is_refused_when_registered() {
-        let text = include_str!("../../assets/scenarios/circle.toml").replace("example = \"circle\"", "example = \"five\"").replace("name = \"circle\"", "name = \"five\"");
-        let text: &'static str = Box::leak(text.into_boxed_str());
-        let e = Registry::empty().with(Registration::new("five", "five inputs", build).scenario("five", text)).unwrap_err();
-        assert!(e.context.contains("registration `five`") && e.message.contains("5 inputs") && e.message.contains("MAX_INPUTS"), "{e}");
+    fn a_plant_with_more_inputs_than_the_lanes_hold_registers_and_runs() {
+        let text = "name = \"five\"\nexample = \"five\"\nt_end = 2.0\n";
+        let registry = Registry::empty().with(Registration::new("five", "five inputs", build).scenario("five", text)).expect("five inputs register");
+        let p = synseek::simulation::scenario::prepare(registry.load(Some("five"), None, &[]).unwrap()).expect("the defaults give five oscillators");
+        assert_eq!(p.config.periods, vec![1.0, 2.0, 3.0, 4.0, 5.0]);
+        let out = p.run(synseek::math::controller::Law::Hybrid);
+        assert!(out.trace.termination.is_normal(), "{}", out.trace.termination);
+        assert_eq!(out.trace.u.len(), 5);
     }
 }
 

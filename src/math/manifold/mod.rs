@@ -3,12 +3,14 @@
 //! solver step, and the ambient distance used for targets and perturbations. The vehicles' R × S1
 //! (and R × S1 × S1 with the heading) are the images of the plane under φ of eq. (24).
 
+pub mod catalogue;
 mod cylinder;
 pub mod product;
 pub mod rotation;
 pub mod sampler;
 mod sphere;
 
+pub use catalogue::Catalogued;
 pub use cylinder::Cylinder;
 pub use product::Product;
 pub use rotation::SO3;

@@ -16,8 +16,8 @@ pub mod verify;
 pub use circle::CircleFamily;
 pub use cylinder::CylinderFamily;
 pub use product::ProductFamily;
-pub use rotation::RotationFamily;
-pub use sphere::SphereFamily;
+pub use rotation::{RotationFamily, exp_hat};
+pub use sphere::{SphereFamily, rodrigues};
 
 use nalgebra::{RealField, SVector};
 use num_dual::DualSVec64;

@@ -24,7 +24,7 @@ struct Inner {
 }
 
 static BUILTIN: LazyLock<Registry> =
-    LazyLock::new(|| builders::paper().into_iter().try_fold(Registry::empty(), Registry::with).unwrap_or_else(|e| panic!("the paper's registrations are refused by their own checks: {e}")));
+    LazyLock::new(|| builders::builtin().into_iter().try_fold(Registry::empty(), Registry::with).unwrap_or_else(|e| panic!("the paper's registrations are refused by their own checks: {e}")));
 
 impl Registry {
     /// No examples, no scenarios: a program that registers only its own systems starts here.
@@ -32,7 +32,8 @@ impl Registry {
         Registry(Arc::new(Inner { examples: Vec::new(), scenarios: Vec::new(), program: "synseek".into() }))
     }
 
-    /// The paper's five examples and their ten scenarios (the figures' and the escapes').
+    /// The paper's five examples and their ten scenarios (the figures' and the escapes'), and
+    /// `custom` (a system typed in a scenario file).
     pub fn builtin() -> Registry {
         BUILTIN.clone()
     }

@@ -3,6 +3,7 @@
 //! The checks every example shares are in `validate`; the list of builders is `registry`.
 
 pub mod circle;
+pub mod custom;
 pub mod holonomic;
 pub mod nonholonomic;
 pub mod so3;
@@ -21,6 +22,14 @@ use crate::math::obstacle::ShapeConfig;
 /// The paper's five examples, each with its scenario files, in the order `synseek list` shows them.
 pub fn paper() -> Vec<Registration> {
     vec![circle::registration(), sphere::registration(), so3::registration(), holonomic::registration(), nonholonomic::registration()]
+}
+
+/// What the stock program registers: the paper's five examples, and `custom`, the systems a
+/// scenario file types itself.
+pub fn builtin() -> Vec<Registration> {
+    let mut all = paper();
+    all.push(custom::registration());
+    all
 }
 
 /// A point of S^{N-1} given in R^N, within 1e-6 of the sphere, then normalised.
