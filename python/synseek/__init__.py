@@ -45,10 +45,12 @@ __all__ = [
     "merge",
     "monte_carlo",
     "run",
+    "scenario_toml",
     "scenarios",
     "sweep_eps",
     "sweep_grid",
     "sweep_noise",
+    "system",
     "use_extension",
 ]
 
@@ -61,6 +63,9 @@ SEED_MAX = 2**63 - 1
 Value = Union[bool, int, float, str, Sequence[Any], Mapping[str, Any]]
 #: What ``set=`` takes: a mapping of dotted keys to values, or ``key=value`` strings in TOML syntax.
 Overrides = Union[Mapping[str, Value], Sequence[str], None]
+#: What ``config=`` takes: a scenario file's path, a whole scenario as TOML text, or as a mapping
+#: (its tables as nested mappings, e.g. from :func:`system`).
+Config = Union[str, "os.PathLike[str]", Mapping[str, Any], None]
 #: What ``progress=`` takes: ``None`` (a tqdm bar in a terminal or notebook when tqdm is
 #: installed, else nothing), ``False`` (nothing), ``True`` (a tqdm bar) or ``callback(done, total)``.
 ProgressArg = Union[bool, Callable[[int, int], Any], None]
@@ -228,11 +233,13 @@ def _controllers(controllers: Union[str, Sequence[str], None]) -> Optional[List[
     return [str(c) for c in controllers]
 
 
-def _config(config: Union[str, "os.PathLike[str]", None]) -> Tuple[Optional[str], Optional[str]]:
+def _config(config: Config) -> Tuple[Optional[str], Optional[str]]:
     """A path (``os.PathLike``, or a string of one line, which may hold ``=`` as a file name may),
     or TOML text (a string of several lines: a scenario has one key a line)."""
     if config is None:
         return None, None
+    if isinstance(config, Mapping):
+        return None, scenario_toml(config)
     if isinstance(config, os.PathLike):
         return os.fspath(config), None
     if not isinstance(config, str):
@@ -242,7 +249,47 @@ def _config(config: Union[str, "os.PathLike[str]", None]) -> Tuple[Optional[str]
     return config, None
 
 
-def _scenario(scenario: Optional[str], config: Union[str, "os.PathLike[str]", None]) -> Dict[str, Any]:
+def scenario_toml(scenario: Mapping[str, Any]) -> str:
+    """A whole scenario given as a mapping, as the TOML text of its file: one key a line, its
+    tables (``system``, ``perturbation``, ``solver``, ...) as inline tables."""
+    if not isinstance(scenario, Mapping):
+        raise ScenarioError(f"config: a scenario as a mapping of its keys, got {scenario!r}")
+    return "".join(f"{json.dumps(str(k))} = {_toml(v, str(k))}\n" for k, v in scenario.items())
+
+
+def system(
+    manifold: str,
+    p0: Sequence[float],
+    target: Sequence[float],
+    b: Union[str, Sequence[Sequence[str]]],
+    W: str,
+    V: Optional[Sequence[str]] = None,
+    *,
+    family: Optional[Mapping[str, Any]] = None,
+    bad_point: Optional[Sequence[float]] = None,
+    define: Optional[Mapping[str, str]] = None,
+    constants: Optional[Mapping[str, float]] = None,
+    display: Optional[Sequence[int]] = None,
+    spread: Optional[float] = None,
+    name: str = "custom",
+    **scenario: Any,
+) -> Dict[str, Any]:
+    """A whole scenario of a system typed in expressions (``example = "custom"``), for
+    ``config=`` of every call: the manifold from the catalogue (``"R3"``, ``"S3"``, ``"SO3"``,
+    ``"T2"``, ``"S2 x R1"``), the start, target and bad point as values, ``b`` the plant's b_i
+    (``"tangent"``, ``"body"`` on SO(3), or a list of r lists of N expressions of p1..pN), ``W``
+    and the family ``V`` (V_1..V_m) as expressions, or ``family`` from the catalogue
+    (``{"kind": "rotation", "gains": [0.5, -0.5], "axis": [0, 1, 0]}``). Every other keyword is a
+    key of the scenario itself (``epsilon=0.2``, ``periods=[1, 2, 3, 4]``, ``perturbation={...}``).
+    The same checks as a scenario file's refuse it with :class:`ScenarioError` when it is run."""
+    table: Dict[str, Any] = {"manifold": manifold, "p0": list(p0), "target": list(target), "b": b, "W": W}
+    for key, value in [("V", V), ("family", family), ("bad_point", bad_point), ("define", define), ("constants", constants), ("display", display), ("spread", spread)]:
+        if value is not None:
+            table[key] = value
+    return {"name": name, "example": "custom", **scenario, "system": table}
+
+
+def _scenario(scenario: Optional[str], config: Config) -> Dict[str, Any]:
     path, text = _config(config)
     if scenario is None and path is None and text is None:
         raise ScenarioError("scenario: name a scenario (see synseek.scenarios()) or give config= a file or TOML text")
@@ -354,7 +401,7 @@ def run(
     seed: Optional[int] = None,
     t_end: Optional[float] = None,
     set: Overrides = None,
-    config: Union[str, "os.PathLike[str]", None] = None,
+    config: Config = None,
     record: Union[str, "os.PathLike[str]", None] = None,
 ) -> RunResult:
     """Runs one scenario, every controller side by side (as ``synseek run``).
@@ -398,7 +445,7 @@ def monte_carlo(
     seed: Optional[int] = None,
     t_end: Optional[float] = None,
     set: Overrides = None,
-    config: Union[str, "os.PathLike[str]", None] = None,
+    config: Config = None,
     progress: ProgressArg = None,
 ) -> StudyResult:
     """Success rates from `runs` initial states (``synseek sweep monte-carlo``), drawn from `start`
@@ -447,7 +494,7 @@ def sweep_grid(
     seed: Optional[int] = None,
     t_end: Optional[float] = None,
     set: Overrides = None,
-    config: Union[str, "os.PathLike[str]", None] = None,
+    config: Config = None,
     progress: ProgressArg = None,
 ) -> StudyResult:
     """Where a method breaks as its parameters vary (``synseek sweep grid``): every cell of the
@@ -469,7 +516,7 @@ def sweep_eps(
     seed: Optional[int] = None,
     t_end: Optional[float] = None,
     set: Overrides = None,
-    config: Union[str, "os.PathLike[str]", None] = None,
+    config: Config = None,
     progress: ProgressArg = None,
 ) -> StudyResult:
     """The ES runs against the averaged runs as ε = f ε_paper shrinks (Theorem 2, ``synseek sweep
@@ -490,7 +537,7 @@ def sweep_noise(
     seed: Optional[int] = None,
     t_end: Optional[float] = None,
     set: Overrides = None,
-    config: Union[str, "os.PathLike[str]", None] = None,
+    config: Config = None,
     progress: ProgressArg = None,
 ) -> StudyResult:
     """The q-logic's hysteresis under measurement noise (``synseek sweep noise``): ``table`` has one

@@ -428,3 +428,36 @@ fn the_openapi_description_names_every_route_and_status_the_server_answers() {
     assert!(paths.contains_key("/api/openapi.json"));
     assert_eq!(paths.len(), 12, "every described path is a route: {:?}", paths.keys().collect::<Vec<_>>());
 }
+
+/// A system typed in expressions, sent whole as a JSON object (`config`): it runs, with the
+/// scenario file's verdicts; a bad expression is a 400 naming its key and position, and nothing
+/// runs for it.
+#[test]
+fn a_typed_system_sent_as_an_object_runs_and_a_bad_expression_is_refused() {
+    let out = tempfile::tempdir().unwrap();
+    let server = Server::start(out.path(), &[]);
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/s3-rotor.toml")).unwrap();
+    let table: toml::Table = toml::from_str(&text).unwrap();
+    let object: Value = serde_json::to_value(&table).unwrap();
+    let id = server.submit(json!({"config": object, "controllers": ["hybrid", "nonhybrid"]}));
+    let done = server.wait(&id, |s| s == "done" || s == "failed");
+    assert_eq!(done["status"], "done", "{done}");
+    assert_eq!(done["scenario"], "s3-rotor");
+    let (code, summary) = server.json("GET", &format!("/api/runs/{id}/summary.json"), None);
+    assert_eq!(code, 200);
+    let success: Vec<bool> = summary["runs"].as_array().unwrap().iter().map(|r| r["success"].as_bool().unwrap()).collect();
+    assert_eq!(success, [true, false], "hybrid reaches p*, the non-hybrid law stays trapped: {summary}");
+
+    let mut bad = object.clone();
+    bad["system"]["W"] = json!("1 - p1 +");
+    let (code, v) = server.json("POST", "/api/runs", Some(json!({"config": bad})));
+    assert_eq!(code, 400, "{v}");
+    let message = v["error"].as_str().unwrap();
+    assert!(message.contains("system.W") && message.contains("at character 9 of `1 - p1 +`"), "{message}");
+    let (code, v) = server.json("POST", "/api/runs", Some(json!({"config": {"name": "x", "example": "custom", "system": {"W": null}}})));
+    assert_eq!(code, 400, "{v}");
+    assert!(v["error"].as_str().unwrap().contains("config.system"), "{v}");
+    let (_, list) = server.json("GET", "/api/runs", None);
+    assert_eq!(list["runs"].as_array().unwrap().len(), 1, "only the good run ran");
+    drop(server);
+}

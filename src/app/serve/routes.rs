@@ -422,7 +422,7 @@ fn submit_run(api: &Api, rq: &Request) -> Reply {
         Ok(x) => x,
         Err(e) => return bad_input(&e),
     };
-    let asked = json!({"scenario": spec.scenario, "toml": spec.toml, "set": spec.set, "controllers": spec.controllers, "seed": spec.seed, "t_end": spec.t_end});
+    let asked = json!({"scenario": spec.scenario, "toml": spec.toml, "config": spec.config, "set": spec.set, "controllers": spec.controllers, "seed": spec.seed, "t_end": spec.t_end});
     match api.runs.submit(prepared, asked, false) {
         Ok(info) => Reply::json(202, &json!(info)).with("Location", info.urls.this.clone()),
         Err(e) => accepted_or_not(e),

@@ -67,6 +67,9 @@ pub struct StudySpec {
     /// A whole scenario as TOML text, in place of `scenario`.
     #[serde(default)]
     pub toml: Option<String>,
+    /// A whole scenario as a JSON object, in place of `scenario` (as `POST /api/runs` takes it).
+    #[serde(default)]
+    pub config: Option<serde_json::Map<String, serde_json::Value>>,
     /// Overrides as `--set` takes them.
     #[serde(default)]
     pub set: serde_json::Map<String, serde_json::Value>,
@@ -153,7 +156,15 @@ pub struct Checked {
 /// Checks `spec` as its `sweep` command would (every refusal before any run, naming the field),
 /// and its cost against `limits`; `threads` is what each study may use.
 pub fn check(registry: &Registry, spec: &StudySpec, limits: &Limits, threads: usize) -> Result<Checked, InputError> {
-    let run = RunSpec { scenario: spec.scenario.clone(), toml: spec.toml.clone(), set: spec.set.clone(), controllers: spec.controllers.clone(), seed: spec.seed, t_end: spec.t_end };
+    let run = RunSpec {
+        scenario: spec.scenario.clone(),
+        toml: spec.toml.clone(),
+        config: spec.config.clone(),
+        set: spec.set.clone(),
+        controllers: spec.controllers.clone(),
+        seed: spec.seed,
+        t_end: spec.t_end,
+    };
     let mut selection = submit::selection(registry, &run)?;
     let kind = spec.kind;
     let foreign = |field: &str, given: bool| if given { Err(InputError::new(field, format!("is not a field of a {} study", kind.name()))) } else { Ok(()) };

@@ -18,6 +18,10 @@ pub struct RunSpec {
     /// A whole scenario as TOML text, in place of `scenario`.
     #[serde(default)]
     pub toml: Option<String>,
+    /// A whole scenario as a JSON object (its tables as objects: `{"name": ..., "example":
+    /// "custom", "system": {...}}`), in place of `scenario`.
+    #[serde(default)]
+    pub config: Option<serde_json::Map<String, serde_json::Value>>,
     /// Overrides as `--set` takes them: dotted keys and their values (`{"epsilon": 0.1}`).
     #[serde(default)]
     pub set: serde_json::Map<String, serde_json::Value>,
@@ -39,18 +43,21 @@ pub fn parse(body: &[u8]) -> Result<RunSpec, InputError> {
         let what = e.to_string();
         // serde names the field of a type error but not of a missing or unknown one precisely
         // enough for a form: add what the body may hold.
-        InputError::new("body", format!("{what}; expected a JSON object with \"scenario\" (a name) or \"toml\" (a whole scenario), and optionally \"set\", \"controllers\", \"seed\", \"t_end\""))
+        InputError::new("body", format!("{what}; expected a JSON object with \"scenario\" (a name), \"toml\" (a whole scenario as TOML text) or \"config\" (a whole scenario as an object), and optionally \"set\", \"controllers\", \"seed\", \"t_end\""))
     })
 }
 
 /// The selection `spec` asks for, on `registry`; nothing is loaded or checked yet (that is
 /// `prepare`'s, as for `run`).
 pub fn selection(registry: &Registry, spec: &RunSpec) -> Result<Selection, InputError> {
-    let (names, config_text) = match (&spec.scenario, &spec.toml) {
-        (Some(name), None) => (vec![name.clone()], None),
-        (None, Some(text)) => (Vec::new(), Some(text.clone())),
-        (Some(_), Some(_)) => return Err(InputError::new("body", "give \"scenario\" (a name) or \"toml\" (a whole scenario), not both")),
-        (None, None) => return Err(InputError::new("body", "give \"scenario\" (a name, see GET /api/scenarios) or \"toml\" (a whole scenario as TOML text)")),
+    let (names, config_text) = match (&spec.scenario, &spec.toml, &spec.config) {
+        (Some(name), None, None) => (vec![name.clone()], None),
+        (None, Some(text), None) => (Vec::new(), Some(text.clone())),
+        (None, None, Some(object)) => (Vec::new(), Some(scenario_text(object)?)),
+        (None, None, None) => {
+            return Err(InputError::new("body", "give \"scenario\" (a name, see GET /api/scenarios), \"toml\" (a whole scenario as TOML text) or \"config\" (a whole scenario as an object)"));
+        }
+        _ => return Err(InputError::new("body", "give one of \"scenario\" (a name), \"toml\" (a whole scenario) and \"config\" (a whole scenario as an object), not two of them")),
     };
     if let Some(seed) = spec.seed
         && seed > i64::MAX as u64
@@ -59,6 +66,16 @@ pub fn selection(registry: &Registry, spec: &RunSpec) -> Result<Selection, Input
     }
     let sets = spec.set.iter().map(|(k, v)| assignment(k, v)).collect::<Result<Vec<_>, _>>()?;
     Ok(Selection { registry: registry.clone(), names, config: None, config_text, sets, seed: spec.seed, t_end: spec.t_end, controllers: spec.controllers.clone(), stop: None })
+}
+
+/// A whole scenario sent as a JSON object, as the TOML text of its file (what the loader reads):
+/// a value TOML cannot hold (`null`) is refused naming its key.
+fn scenario_text(object: &serde_json::Map<String, serde_json::Value>) -> Result<String, InputError> {
+    let lines = object
+        .iter()
+        .map(|(k, v)| Ok(format!("{} = {}", toml::Value::String(k.clone()), toml_literal(v).map_err(|why| InputError::new(format!("config.{k}"), why))?)))
+        .collect::<Result<Vec<_>, InputError>>()?;
+    Ok(lines.join("\n") + "\n")
 }
 
 /// `key=value` in `--set`'s syntax, the value written as TOML.
@@ -128,7 +145,7 @@ mod tests {
         }
         let spec = |json: &str| selection(&Registry::builtin(), &parse(json.as_bytes()).unwrap());
         assert!(spec(r#"{}"#).unwrap_err().message.contains("give \"scenario\""));
-        assert!(spec(r#"{"scenario": "circle", "toml": "x = 1"}"#).unwrap_err().message.contains("not both"));
+        assert!(spec(r#"{"scenario": "circle", "toml": "x = 1"}"#).unwrap_err().message.contains("not two of them"));
         assert_eq!(spec(r#"{"scenario": "circle", "set": {"epsilon": null}}"#).unwrap_err().context, "set.epsilon");
         assert_eq!(spec(r#"{"scenario": "circle", "set": {"a=b": 1}}"#).unwrap_err().context, "set.a=b");
         assert!(spec(r#"{"scenario": "circle", "seed": 9223372036854775808}"#).unwrap_err().message.contains("2^63"));
