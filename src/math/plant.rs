@@ -16,6 +16,20 @@ pub const INLINE_INPUTS: usize = 4;
 /// manifold needs (SE(3)'s six) while the paper's examples allocate nothing per stage.
 pub type PerInput<T> = smallvec::SmallVec<[T; INLINE_INPUTS]>;
 
+/// Runs `f` on a buffer of `n` default values: on the stack for up to [`INLINE_INPUTS`] (what
+/// every integrator stage of the paper's examples takes, as fast as the fixed arrays were), on
+/// the heap beyond.
+#[inline(always)]
+pub fn with_buffer<T: Copy + Default, R>(n: usize, f: impl FnOnce(&mut [T]) -> R) -> R {
+    if n <= INLINE_INPUTS {
+        let mut a = [T::default(); INLINE_INPUTS];
+        f(&mut a[..n])
+    } else {
+        let mut v = vec![T::default(); n];
+        f(&mut v)
+    }
+}
+
 /// A plant p' = Σ_i b_i(p) θ_{σ(i)} u_i on M.
 pub trait Plant<const N: usize>: Sync {
     /// The manifold M the plant evolves on.
@@ -60,8 +74,12 @@ pub trait Plant<const N: usize>: Sync {
 
 /// The sum Σ_i b_i(p) θ_{σ(i)} u_i for given inputs (eq. (16)), by [`Plant::weighted`].
 pub fn drive<const N: usize, P: Plant<N>>(plant: &P, p: &SVector<f64, N>, theta: &[i8], u: &[f64]) -> SVector<f64, N> {
-    let w: PerInput<f64> = (0..plant.inputs()).map(|i| plant.direction_of(i).map_or(1.0, |k| theta[k] as f64) * u[i]).collect();
-    plant.weighted(p, &w)
+    with_buffer(plant.inputs(), |w: &mut [f64]| {
+        for (i, w) in w.iter_mut().enumerate() {
+            *w = plant.direction_of(i).map_or(1.0, |k| theta[k] as f64) * u[i];
+        }
+        plant.weighted(p, w)
+    })
 }
 
 /// Σ_i b_i w_i over the first `inputs` inputs, w_i = θ_σ(i) u_i, summed from zero input by input:

@@ -17,7 +17,7 @@ use crate::math::controller::{Drives, Law, MinimumSeeking, StageEtas, StepRotati
 use crate::math::hybrid::{HybridSystem, State};
 use crate::math::lanes::Real;
 use crate::math::manifold::Manifold;
-use crate::math::plant::{PerInput, Plant, drive};
+use crate::math::plant::{PerInput, Plant, drive, with_buffer};
 use crate::math::synergy::{PotentialFamily, best_mode, grad_v_q, mu};
 use crate::math::uncertainty::Schedule;
 use crate::math::uncertainty::noise::HeldNoise;
@@ -119,11 +119,6 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
         v
     }
 
-    /// η_k(t) for every oscillator (prepared for the current step's stage times).
-    fn etas(&self, t: f64) -> PerInput<Vector2<f64>> {
-        self.etas.borrow().at(t)
-    }
-
     /// The noise's interval at time t (0 without noise).
     fn interval(&self, t: f64) -> u64 {
         self.noise.as_ref().map_or(0, |n| n.settings.interval(t))
@@ -169,24 +164,24 @@ impl<'a, const N: usize, E: Example<N>> ClosedLoop<'a, N, E> {
     /// The inputs u_i the controller applies at (t, p, q).
     /// (Inline, not a Vec, for the paper's examples: this runs at every integrator stage.)
     pub fn inputs(&self, t: f64, p: &SVector<f64, N>, d: &Mode) -> PerInput<f64> {
-        self.inputs_in(t, p, d, self.interval(t))
+        let mut u: PerInput<f64> = smallvec::smallvec![0.0; self.plant.inputs()];
+        self.inputs_in(t, p, d, self.interval(t), &mut u);
+        u
     }
 
-    /// The inputs in noise interval k: the law measures at p̃_M.
-    fn inputs_in(&self, t: f64, x: &SVector<f64, N>, d: &Mode, k: u64) -> PerInput<f64> {
+    /// The inputs in noise interval k into `u` (one per input): the law measures at p̃_M.
+    fn inputs_in(&self, t: f64, x: &SVector<f64, N>, d: &Mode, k: u64, u: &mut [f64]) {
         let pm = self.measured_point(k, x, d.q);
         let p = &pm;
-        let mut u: PerInput<f64> = smallvec::smallvec![0.0; self.plant.inputs()];
         match self.law {
             Law::Hybrid | Law::Nonhybrid | Law::FixedMode => {
                 let phase = self.es.phase(self.potential(p, d.q));
-                return self.drives.inputs(phase, &self.etas(t));
+                self.etas.borrow().with_at(t, |etas| self.drives.inputs_into(phase, etas, u));
             }
             // Shown for reference; the averaged flow is the plant's averaged field.
-            Law::Averaged => averaged_inputs(self.plant, x, &grad_v_q(self.family, p, d.q), self.schedule.theta(d.k), self.es.gamma, &mut u),
-            Law::Synergistic => synergistic_inputs(self.plant, x, &grad_v_q(self.family, p, d.q), self.es.gamma, &mut u),
+            Law::Averaged => averaged_inputs(self.plant, x, &grad_v_q(self.family, p, d.q), self.schedule.theta(d.k), self.es.gamma, u),
+            Law::Synergistic => synergistic_inputs(self.plant, x, &grad_v_q(self.family, p, d.q), self.es.gamma, u),
         }
-        u
     }
 
     /// What the closed loop shows at (t, s): V, μ, the inputs and |d|.
@@ -266,7 +261,10 @@ impl<const N: usize, E: Example<N>> HybridSystem<N> for ClosedLoop<'_, N, E> {
                 let g = grad_v_q(self.family, &self.measured_point(k, p, d.q), d.q);
                 self.plant.averaged_flow(p, &g, theta, self.es.gamma)
             }
-            _ => drive(self.plant, p, theta, &self.inputs_in(t, p, d, k)),
+            _ => with_buffer(self.plant.inputs(), |u: &mut [f64]| {
+                self.inputs_in(t, p, d, k, u);
+                drive(self.plant, p, theta, u)
+            }),
         };
         flow + self.perturbation(p)
     }

@@ -87,7 +87,17 @@ impl Drives {
 
     /// Every u_i at once, given the phase of V and the oscillators' states.
     pub fn inputs(&self, phase: (f64, f64), etas: &[Vector2<f64>]) -> PerInput<f64> {
-        self.drives.iter().map(|d| d.value(phase, etas)).collect()
+        let mut u: PerInput<f64> = smallvec::smallvec![0.0; self.drives.len()];
+        self.inputs_into(phase, etas, &mut u);
+        u
+    }
+
+    /// Every u_i into `u` (one per input; what each integrator stage asks, without a collection).
+    #[inline]
+    pub fn inputs_into(&self, phase: (f64, f64), etas: &[Vector2<f64>], u: &mut [f64]) {
+        for (ui, d) in u.iter_mut().zip(self.drives.iter()) {
+            *ui = d.value(phase, etas);
+        }
     }
 }
 

@@ -160,6 +160,20 @@ impl StageEtas {
         &self.etas[i]
     }
 
+    /// `f` of η_k(t) (as [`Self::at`] gives it), without a copy at a stage time.
+    #[inline]
+    pub fn with_at<R>(&self, t: f64, f: impl FnOnce(&[Vector2<f64>]) -> R) -> R {
+        match self.times.iter().position(|&s| s == t) {
+            Some(i) => f(&self.etas[i]),
+            None => crate::math::plant::with_buffer(self.oscillators.len(), |e: &mut [Vector2<f64>]| {
+                for (ek, o) in e.iter_mut().zip(&self.oscillators) {
+                    *ek = o.eta(t);
+                }
+                f(e)
+            }),
+        }
+    }
+
     /// η_k(t): the prepared value at a stage time of the current step, else the closed form.
     pub fn at(&self, t: f64) -> PerInput<Vector2<f64>> {
         match self.times.iter().position(|&s| s == t) {

@@ -17,6 +17,7 @@ pub struct CircleFamily {
 
 impl CircleFamily {
     /// Φ_q(p) = exp((3/2 - q) W(p) S) p.
+    #[inline]
     pub fn phi_q<T: RealField + Copy>(&self, p: &SVector<T, 2>, q: usize) -> SVector<T, 2> {
         let a = c::<T>(1.5 - q as f64) * self.w(p);
         exp_as((a.cos(), a.sin()), p)
@@ -43,6 +44,7 @@ impl CircleFamily {
 }
 
 impl PotentialFamily<2> for CircleFamily {
+    #[inline]
     fn v_q<T: RealField + Copy>(&self, p: &SVector<T, 2>, q: usize) -> T {
         self.w(&self.phi_q(p, q))
     }
@@ -57,6 +59,8 @@ impl PotentialFamily<2> for CircleFamily {
         let target = [self.target[0], self.target[1]];
         Self::value_and_min_lanes(&target, &[p[0], p[1]], q as f64)
     }
+
+    #[inline]
 
     fn w<T: RealField + Copy>(&self, p: &SVector<T, 2>) -> T {
         T::one() - (c::<T>(self.target[0]) * p[0] + c::<T>(self.target[1]) * p[1])

@@ -25,6 +25,7 @@ pub struct CylinderFamily {
 
 impl CylinderFamily {
     /// (ρ - ρ*)²/2 + sqrt((e^ρ - e^ρ*)² + 1) - 1: the part of V_q that sees the distance to the obstacle.
+    #[inline]
     fn radial<T: RealField + Copy>(&self, rho: T) -> T {
         let d = rho - c::<T>(self.rho_star);
         let e = rho.exp() - c::<T>(self.rho_star.exp());
@@ -65,6 +66,7 @@ impl CylinderFamily {
 }
 
 impl<const N: usize> PotentialFamily<N> for CylinderFamily {
+    #[inline]
     fn v_q<T: RealField + Copy>(&self, p: &SVector<T, N>, q: usize) -> T {
         self.radial(p[0]) + self.circle.v_q(&Vector2::new(p[1], p[2]), q)
     }
@@ -78,6 +80,8 @@ impl<const N: usize> PotentialFamily<N> for CylinderFamily {
     fn value_and_min(&self, p: &SVector<f64, N>, q: usize) -> (f64, f64) {
         Self::value_and_min_lanes(&self.constants(), &[p[0], p[1], p[2]], q as f64)
     }
+
+    #[inline]
 
     fn w<T: RealField + Copy>(&self, p: &SVector<T, N>) -> T {
         self.radial(p[0]) + self.circle.w(&Vector2::new(p[1], p[2]))

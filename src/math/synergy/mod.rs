@@ -100,6 +100,7 @@ pub trait PotentialFamily<const N: usize>: Sync {
     /// The ambient gradient ∇V_q(p) (what the averaged and model-based laws follow): by
     /// forward-mode automatic differentiation of `v_q` ([`grad_v_q_dual`]) unless a family has
     /// a closed form (SO(3)'s: its averaged run took 5.5 ms with it, 67 ms with dual numbers).
+    #[inline]
     fn gradient(&self, p: &SVector<f64, N>, q: usize) -> SVector<f64, N>
     where
         Self: Sized,
@@ -154,11 +155,13 @@ pub fn grad_v_q<const N: usize, F: PotentialFamily<N>>(f: &F, p: &SVector<f64, N
 }
 
 /// The ambient gradient ∇V_q(p) by forward-mode automatic differentiation of `v_q`.
+#[inline]
 pub fn grad_v_q_dual<const N: usize, F: PotentialFamily<N>>(f: &F, p: &SVector<f64, N>, q: usize) -> SVector<f64, N> {
     num_dual::gradient(|x: SVector<DualSVec64<N>, N>| f.v_q(&x, q), p).1
 }
 
 /// The ambient gradient ∇W(p).
+#[inline]
 pub fn grad_w<const N: usize, F: PotentialFamily<N>>(f: &F, p: &SVector<f64, N>) -> SVector<f64, N> {
     num_dual::gradient(|x: SVector<DualSVec64<N>, N>| f.w(&x), p).1
 }

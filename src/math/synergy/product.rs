@@ -69,6 +69,7 @@ where
     }
 
     /// V_(q1, q2)(p) = V1_q1(p1) + V2_q2(p2).
+    #[inline]
     fn v_q<T: RealField + Copy>(&self, p: &SVector<T, N>, q: usize) -> T {
         let (q1, q2) = self.modes_of(q);
         let (p1, p2) = split::<T, N1, N2, N>(p);
@@ -76,6 +77,7 @@ where
     }
 
     /// W(p) = W1(p1) + W2(p2).
+    #[inline]
     fn w<T: RealField + Copy>(&self, p: &SVector<T, N>) -> T {
         let (p1, p2) = split::<T, N1, N2, N>(p);
         self.first.w(&p1) + self.second.w(&p2)
@@ -112,9 +114,11 @@ mod tests {
     #[derive(Clone, Copy)]
     struct Scaled(CircleFamily, f64);
     impl PotentialFamily<2> for Scaled {
+        #[inline]
         fn v_q<T: RealField + Copy>(&self, p: &SVector<T, 2>, q: usize) -> T {
             self.0.v_q(p, q) * crate::math::synergy::c::<T>(self.1)
         }
+        #[inline]
         fn w<T: RealField + Copy>(&self, p: &SVector<T, 2>) -> T {
             self.0.w(p) * crate::math::synergy::c::<T>(self.1)
         }

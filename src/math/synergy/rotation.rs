@@ -23,6 +23,7 @@ impl RotationFamily {
     }
 
     /// Φ_q(R) as a matrix, from vec(R).
+    #[inline]
     pub fn phi_q<T: RealField + Copy>(&self, p: &SVector<T, 9>, q: usize) -> Matrix3<T> {
         let r = Matrix3::from_column_slice(p.as_slice());
         let angle = c::<T>((3.0 - 2.0 * q as f64) / 4.0) * self.w(p);
@@ -75,6 +76,7 @@ impl RotationFamily {
 }
 
 /// exp(a [k]x) = I + sin a [k]x + (1 - cos a) [k]x² for a unit axis k (Rodrigues).
+#[inline]
 pub fn exp_hat<T: RealField + Copy>(k: &Vector3<f64>, a: T) -> Matrix3<T> {
     let k: Vector3<T> = k.map(c::<T>);
     let z = T::zero();
@@ -83,9 +85,12 @@ pub fn exp_hat<T: RealField + Copy>(k: &Vector3<f64>, a: T) -> Matrix3<T> {
 }
 
 impl PotentialFamily<9> for RotationFamily {
+    #[inline]
     fn v_q<T: RealField + Copy>(&self, p: &SVector<T, 9>, q: usize) -> T {
         self.w_of(&self.phi_q(p, q))
     }
+
+    #[inline]
 
     fn w<T: RealField + Copy>(&self, p: &SVector<T, 9>) -> T {
         self.w_of(&Matrix3::from_column_slice(p.as_slice()))

@@ -17,6 +17,7 @@ pub struct SphereFamily {
 }
 
 /// exp(a [k]x) p by Rodrigues' formula, for a unit axis k.
+#[inline]
 pub fn rodrigues<T: RealField + Copy>(k: &Vector3<f64>, a: T, p: &SVector<T, 3>) -> SVector<T, 3> {
     let k: SVector<T, 3> = k.map(c::<T>);
     let (s, co) = (a.sin(), a.cos());
@@ -25,6 +26,7 @@ pub fn rodrigues<T: RealField + Copy>(k: &Vector3<f64>, a: T, p: &SVector<T, 3>)
 
 impl SphereFamily {
     /// Φ_q(p).
+    #[inline]
     pub fn phi_q<T: RealField + Copy>(&self, p: &SVector<T, 3>, q: usize) -> SVector<T, 3> {
         rodrigues(&self.perp, c::<T>(1.5 - q as f64) * self.w(p), p)
     }
@@ -63,9 +65,12 @@ fn rodrigues_lanes<R: Real>(k: &[R; 3], co: R, s: R, p: &[R; 3]) -> [R; 3] {
 }
 
 impl PotentialFamily<3> for SphereFamily {
+    #[inline]
     fn v_q<T: RealField + Copy>(&self, p: &SVector<T, 3>, q: usize) -> T {
         self.w(&self.phi_q(p, q))
     }
+
+    #[inline]
 
     fn w<T: RealField + Copy>(&self, p: &SVector<T, 3>) -> T {
         T::one() - p.dot(&self.target.map(c::<T>))
