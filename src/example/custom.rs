@@ -191,6 +191,28 @@ impl<const N: usize> PotentialFamily<N> for Custom<N> {
         self.spec.w.eval(p.as_slice(), 0)
     }
 
+    /// V_q and min_q' V_q' (μ of eq. (19), at every solver step): typed potentials evaluated
+    /// together, so that the definitions they share are computed once for all modes.
+    fn value_and_min(&self, p: &SVector<f64, N>, q: usize) -> (f64, f64) {
+        match &self.spec.family {
+            FamilyForm::Expressions(v) => crate::math::plant::with_buffer(v.len(), |values: &mut [f64]| {
+                v.eval_into(p.as_slice(), values);
+                (values[q - 1], values.iter().fold(f64::INFINITY, |m, &x| m.min(x)))
+            }),
+            _ => {
+                let (mut vq, mut min) = (f64::NAN, f64::INFINITY);
+                for m in 1..=self.modes() {
+                    let v = self.value(p, m);
+                    if m == q {
+                        vq = v;
+                    }
+                    min = min.min(v);
+                }
+                (vq, min)
+            }
+        }
+    }
+
     fn delta_range(&self) -> (f64, f64) {
         self.spec.delta_range
     }

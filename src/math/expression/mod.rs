@@ -1,7 +1,7 @@
 //! Expressions a user types for a system of their own (a scenario's `[system]` with
 //! `example = "custom"`): the plant's b_i(p), the potentials W(p) and V_q(p), as text.
 //!
-//! [`parse`] turns the text into a tree, [`program`] resolves its names (the coordinates
+//! [`parse`](mod@parse) turns the text into a tree, [`program`] resolves its names (the coordinates
 //! p1..pN, constants, definitions shared by several expressions) and compiles it to a program
 //! that evaluates over any `RealField` scalar: `f64` for a run, num-dual's numbers for the
 //! gradients of the averaged and model-based laws (eq. (8)-(9)), as a Rust family's `v_q` does.

@@ -4,7 +4,7 @@
 //! a product by stacking its factors' coordinates, T^k ⊂ R^(2k)).
 //!
 //! Projection and retraction act on each factor's block alone (T_p(M1 × M2) = T M1 × T M2), with
-//! the same operations as [`UnitSphere`](super::UnitSphere) and [`SO3`](super::SO3), so a
+//! the same operations as [`UnitSphere`](super::UnitSphere) and [`SO3`], so a
 //! catalogued S2 or SO(3) steps bit for bit as the built-in examples' manifolds.
 
 use nalgebra::SVector;

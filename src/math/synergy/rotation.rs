@@ -75,7 +75,7 @@ impl RotationFamily {
     }
 }
 
-/// exp(a [k]x) = I + sin a [k]x + (1 - cos a) [k]x² for a unit axis k (Rodrigues).
+/// exp(a \[k\]x) = I + sin a \[k\]x + (1 - cos a) \[k\]x² for a unit axis k (Rodrigues).
 #[inline]
 pub fn exp_hat<T: RealField + Copy>(k: &Vector3<f64>, a: T) -> Matrix3<T> {
     let k: Vector3<T> = k.map(c::<T>);

@@ -16,7 +16,7 @@ pub struct SphereFamily {
     pub perp: Vector3<f64>,
 }
 
-/// exp(a [k]x) p by Rodrigues' formula, for a unit axis k.
+/// exp(a \[k\]x) p by Rodrigues' formula, for a unit axis k.
 #[inline]
 pub fn rodrigues<T: RealField + Copy>(k: &Vector3<f64>, a: T, p: &SVector<T, 3>) -> SVector<T, 3> {
     let k: SVector<T, 3> = k.map(c::<T>);
