@@ -199,17 +199,7 @@ impl<const N: usize> PotentialFamily<N> for Custom<N> {
                 v.eval_into(p.as_slice(), values);
                 (values[q - 1], values.iter().fold(f64::INFINITY, |m, &x| m.min(x)))
             }),
-            _ => {
-                let (mut vq, mut min) = (f64::NAN, f64::INFINITY);
-                for m in 1..=self.modes() {
-                    let v = self.value(p, m);
-                    if m == q {
-                        vq = v;
-                    }
-                    min = min.min(v);
-                }
-                (vq, min)
-            }
+            _ => crate::math::synergy::value_and_min_by_mode(self, p, q),
         }
     }
 

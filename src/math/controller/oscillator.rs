@@ -176,10 +176,7 @@ impl StageEtas {
 
     /// η_k(t): the prepared value at a stage time of the current step, else the closed form.
     pub fn at(&self, t: f64) -> PerInput<Vector2<f64>> {
-        match self.times.iter().position(|&s| s == t) {
-            Some(i) => PerInput::from_slice(&self.etas[i]),
-            None => self.exact(t),
-        }
+        self.with_at(t, PerInput::from_slice)
     }
 }
 

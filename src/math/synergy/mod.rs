@@ -86,15 +86,7 @@ pub trait PotentialFamily<const N: usize>: Sync {
     /// `value` gives them. By default every V_q' once; a family whose potentials share work
     /// overrides it (the circle's two rotations by ±W/2 share one sine and cosine).
     fn value_and_min(&self, p: &SVector<f64, N>, q: usize) -> (f64, f64) {
-        let (mut vq, mut min) = (f64::NAN, f64::INFINITY);
-        for m in 1..=self.modes() {
-            let v = self.value(p, m);
-            if m == q {
-                vq = v;
-            }
-            min = min.min(v);
-        }
-        (vq, min)
+        value_and_min_by_mode(self, p, q)
     }
 
     /// The ambient gradient ∇V_q(p) (what the averaged and model-based laws follow): by
@@ -124,6 +116,20 @@ pub trait PotentialFamily<const N: usize>: Sync {
 /// Converts an `f64` constant into the generic scalar.
 pub fn c<T: RealField + Copy>(x: f64) -> T {
     nalgebra::convert(x)
+}
+
+/// V_q(p) and min_q' V_q'(p) from every V_q' once, by `value` (the default of
+/// [`PotentialFamily::value_and_min`], for a family that overrides it only for some forms).
+pub fn value_and_min_by_mode<const N: usize, F: PotentialFamily<N> + ?Sized>(f: &F, p: &SVector<f64, N>, q: usize) -> (f64, f64) {
+    let (mut vq, mut min) = (f64::NAN, f64::INFINITY);
+    for m in 1..=f.modes() {
+        let v = f.value(p, m);
+        if m == q {
+            vq = v;
+        }
+        min = min.min(v);
+    }
+    (vq, min)
 }
 
 /// μ(p, q) = V_q(p) - min_q' V_q'(p), eq. (19).
