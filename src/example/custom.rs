@@ -12,7 +12,6 @@
 use std::sync::Arc;
 
 use nalgebra::{RealField, SVector, Vector3};
-use smallvec::SmallVec;
 
 use super::{Example, Initial, StudyExample, TrackingMetric};
 use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
@@ -95,53 +94,87 @@ pub struct Custom<const N: usize> {
 }
 
 impl<const N: usize> Custom<N> {
-    /// Every b_i(p) from the fields, input by input.
-    fn columns(&self, p: &SVector<f64, N>) -> SmallVec<[[f64; N]; 4]> {
-        let spec = &self.spec;
-        match &spec.fields {
-            Fields::Tangent => (0..N)
-                .map(|i| {
-                    let mut e = SVector::<f64, N>::zeros();
-                    e[i] = 1.0;
-                    crate::math::manifold::Manifold::<N>::project_tangent(&spec.manifold, p, &e).data.0[0]
-                })
-                .collect(),
-            Fields::Body => (0..3)
-                .map(|i| {
-                    let b = crate::example::AttitudePlant::b_lanes(p.as_slice().try_into().expect("SO(3) has nine coordinates"), i);
-                    std::array::from_fn(|n| b[n])
-                })
-                .collect(),
-            Fields::Expressions { set, inputs } => {
-                let mut values = vec![0.0; inputs * N];
-                set.eval_into(p.as_slice(), &mut values);
-                values.chunks(N).map(|c| std::array::from_fn(|n| c[n])).collect()
+    /// b_i(p) of one field (input i) from the catalogue's fields.
+    fn catalogued_column(&self, p: &SVector<f64, N>, i: usize) -> [f64; N] {
+        match &self.spec.fields {
+            Fields::Tangent => {
+                let mut e = SVector::<f64, N>::zeros();
+                e[i] = 1.0;
+                crate::math::manifold::Manifold::<N>::project_tangent(&self.spec.manifold, p, &e).data.0[0]
             }
+            Fields::Body => {
+                let b = crate::example::AttitudePlant::b_lanes(p.as_slice().try_into().expect("SO(3) has nine coordinates"), i);
+                std::array::from_fn(|n| b[n])
+            }
+            Fields::Expressions { .. } => unreachable!("typed fields are evaluated together (with_columns)"),
         }
     }
 
-    /// Φ_q(p) of the rotation family.
-    fn rotated<T: RealField + Copy>(&self, p: &SVector<T, N>, angle: T, axis: &Vector3<f64>) -> SVector<T, N> {
+    /// `f` of b_i(p) as a function of i, every field from one pass over the typed fields' tape.
+    #[inline(always)]
+    fn with_columns<R>(&self, p: &SVector<f64, N>, f: impl FnOnce(&dyn Fn(usize) -> [f64; N]) -> R) -> R {
+        match &self.spec.fields {
+            Fields::Expressions { set, .. } => set.with_eval(p.as_slice(), |value| f(&|i| std::array::from_fn(|n| value(i * N + n)))),
+            _ => f(&|i| self.catalogued_column(p, i)),
+        }
+    }
+
+    /// ∇W(p) by the reverse sweep, with W(p).
+    fn w_and_gradient(&self, p: &SVector<f64, N>) -> (f64, SVector<f64, N>) {
+        let mut g = SVector::<f64, N>::zeros();
+        let w = self.spec.w.value_and_gradient(p.as_slice(), 0, g.as_mut_slice());
+        (w, g)
+    }
+
+    /// K Φ: the derivative of the rotation family's Φ = exp(a K) p with respect to its angle a,
+    /// at Φ (S1's S Φ with the sign of `rotated`, S2's k × Φ, SO(3)'s [k]x R column by column).
+    fn generator(&self, phi: &SVector<f64, N>, axis: &Vector3<f64>) -> SVector<f64, N> {
         match self.spec.manifold.factors() {
             [Factor::Sphere(1)] => {
-                let (s, co) = (angle.sin(), angle.cos());
-                let mut out = *p;
-                out[0] = co * p[0] + s * p[1];
-                out[1] = -s * p[0] + co * p[1];
+                let mut out = *phi;
+                out[0] = phi[1];
+                out[1] = -phi[0];
                 out
             }
             [Factor::Sphere(2)] => {
-                let q = SVector::<T, 3>::from_fn(|i, _| p[i]);
-                let r = crate::math::synergy::rodrigues(axis, angle, &q);
-                SVector::from_fn(|i, _| r[i])
+                let k = axis.cross(&Vector3::new(phi[0], phi[1], phi[2]));
+                SVector::from_fn(|i, _| k[i])
             }
-            [Factor::Rotations] => {
-                let r = nalgebra::Matrix3::from_fn(|i, j| p[i + 3 * j]);
-                let e = crate::math::synergy::exp_hat(axis, angle) * r;
-                SVector::from_fn(|k, _| e[(k % 3, k / 3)])
+            [Factor::Rotations] => SVector::from_fn(|n, _| {
+                let column = Vector3::new(phi[3 * (n / 3)], phi[3 * (n / 3) + 1], phi[3 * (n / 3) + 2]);
+                axis.cross(&column)[n % 3]
+            }),
+            _ => unreachable!("the builder allows the rotation family on S1, S2 and SO(3) only"),
+        }
+    }
+
+    /// Φ_q(p) of the rotation family, exp(a K) p.
+    fn rotated<T: RealField + Copy>(&self, p: &SVector<T, N>, angle: T, axis: &Vector3<f64>) -> SVector<T, N> {
+        self.rotated_by(p, angle.sin(), angle.cos(), axis)
+    }
+
+    /// exp(a K) p from sin a and cos a (so that exp(a K)ᵀ = exp(-a K) reuses them): S1's turn,
+    /// and on S2 and on each column of R ∈ SO(3) Rodrigues' p cos a + k × p sin a + k <k, p> (1 - cos a).
+    fn rotated_by<T: RealField + Copy>(&self, p: &SVector<T, N>, s: T, co: T, axis: &Vector3<f64>) -> SVector<T, N> {
+        let rodrigues = |x: Vector3<T>| {
+            let k: Vector3<T> = axis.map(c::<T>);
+            x * co + k.cross(&x) * s + k * (k.dot(&x) * (T::one() - co))
+        };
+        let mut out = *p;
+        match self.spec.manifold.factors() {
+            [Factor::Sphere(1)] => {
+                out[0] = co * p[0] + s * p[1];
+                out[1] = -s * p[0] + co * p[1];
+            }
+            [Factor::Sphere(2)] | [Factor::Rotations] => {
+                for j in 0..N / 3 {
+                    let r = rodrigues(Vector3::new(p[3 * j], p[3 * j + 1], p[3 * j + 2]));
+                    out.fixed_rows_mut::<3>(3 * j).copy_from(&r);
+                }
             }
             _ => unreachable!("the builder allows the rotation family on S1, S2 and SO(3) only"),
         }
+        out
     }
 }
 
@@ -158,12 +191,14 @@ impl<const N: usize> Plant<N> for Custom<N> {
         }
     }
     fn b(&self, p: &SVector<f64, N>, i: usize) -> SVector<f64, N> {
-        SVector::from(self.columns(p)[i])
+        match &self.spec.fields {
+            Fields::Expressions { .. } => SVector::from(self.with_columns(p, |column| column(i))),
+            _ => SVector::from(self.catalogued_column(p, i)),
+        }
     }
     /// Σ_i b_i(p) w_i (eq. (16)) from one evaluation of every field.
     fn weighted(&self, p: &SVector<f64, N>, w: &[f64]) -> SVector<f64, N> {
-        let columns = self.columns(p);
-        SVector::from(drive_sum(self.inputs(), w, |i| columns[i]))
+        SVector::from(self.with_columns(p, |column| drive_sum(self.inputs(), w, column)))
     }
 }
 
@@ -200,6 +235,27 @@ impl<const N: usize> PotentialFamily<N> for Custom<N> {
                 (values[q - 1], values.iter().fold(f64::INFINITY, |m, &x| m.min(x)))
             }),
             _ => crate::math::synergy::value_and_min_by_mode(self, p, q),
+        }
+    }
+
+    /// ∇V_q(p) by the reverse sweep of the tape. For the rotation family V_q = W ∘ Φ_q with
+    /// Φ_q(p) = exp(a K) p, a = c_q W(p), the chain rule gives
+    /// ∇V_q(p) = exp(a K)ᵀ ∇W(Φ) + c_q <∇W(Φ), K Φ> ∇W(p), and exp(a K)ᵀ = exp(-a K).
+    fn gradient(&self, p: &SVector<f64, N>, q: usize) -> SVector<f64, N> {
+        match &self.spec.family {
+            FamilyForm::Expressions(v) => {
+                let mut g = SVector::<f64, N>::zeros();
+                v.value_and_gradient(p.as_slice(), q - 1, g.as_mut_slice());
+                g
+            }
+            FamilyForm::Rotation { gains, axis } => {
+                let (w, grad_w) = self.w_and_gradient(p);
+                let (s, co) = (gains[q - 1] * w).sin_cos();
+                let phi = self.rotated_by(p, s, co, axis);
+                let (_, g) = self.w_and_gradient(&phi);
+                self.rotated_by(&g, -s, co, axis) + grad_w * (gains[q - 1] * g.dot(&self.generator(&phi, axis)))
+            }
+            FamilyForm::Single => self.w_and_gradient(p).1,
         }
     }
 
@@ -285,5 +341,61 @@ impl<const N: usize> StudyExample<N> for Custom<N> {
     }
     fn tracking_metric(&self) -> TrackingMetric {
         TrackingMetric::State
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::BTreeMap;
+
+    use super::*;
+    use crate::math::expression::Names;
+    use crate::math::synergy::grad_v_q_dual;
+
+    fn system<const N: usize>(manifold: &str, w: &str, family: impl FnOnce(Names<'_>) -> FamilyForm) -> Custom<N> {
+        let (constants, definitions) = (BTreeMap::new(), BTreeMap::from([("a".to_string(), "(1 - p2) / 2".to_string())]));
+        let names = Names { coordinates: N, constants: &constants, definitions: &definitions, definitions_key: "system.define" };
+        let spec = Spec {
+            manifold: Catalogued::parse(manifold).unwrap(),
+            manifold_name: "test",
+            fields: Fields::Tangent,
+            w: Set::compile(names, &[("system.W".into(), w.into())]).unwrap(),
+            family: family(names),
+            delta_range: (0.0, 1.0),
+            display: vec![0, 1],
+            spread: 1.0,
+        };
+        Custom { spec: Arc::new(spec), p0: SVector::zeros(), target: SVector::zeros(), bad: SVector::zeros() }
+    }
+
+    /// The closed-form chain rule of the rotation family and the reverse sweep of a typed family
+    /// against forward-mode dual numbers through `v_q` (num-dual's derivatives, another route),
+    /// at points of M and off it (the gradient is the ambient one).
+    fn agrees<const N: usize>(f: &Custom<N>, points: usize) {
+        let mut rng = Rng::new(7);
+        for _ in 0..points {
+            let mut p = SVector::<f64, N>::from_fn(|_, _| 2.0 * rng.uniform() - 1.0);
+            if rng.uniform() < 0.5 {
+                f.spec.manifold.retract_slice(p.as_mut_slice());
+            }
+            for q in 1..=f.modes() {
+                let (closed, dual) = (f.gradient(&p, q), grad_v_q_dual(f, &p, q));
+                assert!((closed - dual).norm() < 1e-12 * (1.0 + dual.norm()), "{} q = {q} at {p:?}: {closed:?} vs {dual:?}", f.spec.manifold.name());
+            }
+        }
+    }
+
+    #[test]
+    fn the_typed_families_gradients_are_the_dual_numbers_ones() {
+        let rotation = |gains: Vec<f64>, axis: Vector3<f64>| move |_: Names<'_>| FamilyForm::Rotation { gains, axis };
+        agrees(&system::<2>("S1", "1 - p2 + 0.3 * p1 * p2", rotation(vec![0.5, -0.5], Vector3::zeros())), 50);
+        agrees(&system::<3>("S2", "1 - p3 + 0.2 * p1^2", rotation(vec![0.5, -0.5], Vector3::new(0.0, 0.6, 0.8))), 50);
+        agrees(&system::<9>("SO3", "0.9 * (1 - p1) + 1.1 * (1 - p5) + (1 - p9) + 0.1 * p2 * p4", rotation(vec![0.25, -0.25], Vector3::new(11.0, 12.0, 13.0).normalize())), 50);
+        let typed = |names: Names<'_>| {
+            let v = ["1 - (-sin(a) * p1 + cos(a) * p2)", "1 - (sin(a) * p1 + cos(a) * p2)"];
+            FamilyForm::Expressions(Set::compile(names, &v.iter().enumerate().map(|(i, t)| (format!("system.V[{i}]"), t.to_string())).collect::<Vec<_>>()).unwrap())
+        };
+        agrees(&system::<2>("S1", "1 - p2", typed), 50);
+        agrees(&system::<2>("S1", "1 - p2", |_| FamilyForm::Single), 10);
     }
 }

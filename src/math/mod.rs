@@ -7,7 +7,8 @@
 //! the adversarial pull; [`controller`] the laws; [`rng`] the seeded random source of every draw;
 //! [`level_sets`] the level sets of a function of the plane (the figures' contours of V_q);
 //! [`lanes`] arithmetic on one value or on a SIMD register of them, and the one sine both use;
-//! [`expression`] the formulas a user types for a system of their own.
+//! [`expression`] the formulas a user types for a system of their own; [`scratch`] the buffers
+//! a stage works in.
 
 pub mod controller;
 pub mod expression;
@@ -19,5 +20,6 @@ pub mod obstacle;
 pub mod perturbation;
 pub mod plant;
 pub mod rng;
+pub mod scratch;
 pub mod synergy;
 pub mod uncertainty;

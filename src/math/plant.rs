@@ -21,13 +21,7 @@ pub type PerInput<T> = smallvec::SmallVec<[T; INLINE_INPUTS]>;
 /// the heap beyond.
 #[inline(always)]
 pub fn with_buffer<T: Copy + Default, R>(n: usize, f: impl FnOnce(&mut [T]) -> R) -> R {
-    if n <= INLINE_INPUTS {
-        let mut a = [T::default(); INLINE_INPUTS];
-        f(&mut a[..n])
-    } else {
-        let mut v = vec![T::default(); n];
-        f(&mut v)
-    }
+    crate::math::scratch::with_scratch::<INLINE_INPUTS, T, R>(n, T::default(), f)
 }
 
 /// A plant p' = Σ_i b_i(p) θ_{σ(i)} u_i on M.

@@ -2,22 +2,23 @@
 //! `example = "custom"`): the plant's b_i(p), the potentials W(p) and V_q(p), as text.
 //!
 //! [`parse`](mod@parse) turns the text into a tree, [`program`] resolves its names (the coordinates
-//! p1..pN, constants, definitions shared by several expressions) and compiles it to a program
-//! that evaluates over any `RealField` scalar: `f64` for a run, num-dual's numbers for the
-//! gradients of the averaged and model-based laws (eq. (8)-(9)), as a Rust family's `v_q` does.
+//! p1..pN, constants, definitions shared by several expressions) and compiles the expressions of
+//! one part of a system into one tape, each shared step once, that evaluates over any
+//! `RealField` scalar as a Rust family's `v_q` does and gives gradients by a reverse sweep (what
+//! the averaged and model-based laws of eq. (8)-(9) and the synergy check follow).
 //! Nothing in an expression can reach a file, the network or the clock, and its cost is bounded
 //! by its length (no loops, no recursion: a definition that names itself is refused).
 //!
 //! Why not a crate: of the maintained ones, evalexpr is AGPL-3.0 (synseek is MIT or Apache-2.0),
 //! exmex keeps its tree private and evaluates only types with `FromStr` and num-traits' `Float`
 //! (neither num-dual's numbers nor nalgebra's `RealField`), fasteval is f64 only and unmaintained
-//! since 2020. The derivatives are num-dual's.
+//! since 2020. The reverse sweep is checked against num-dual's forward-mode derivatives.
 
 pub mod parse;
 pub mod program;
 
 pub use parse::{Ast, parse};
-pub use program::{Names, Program, Set};
+pub use program::{Names, Set};
 
 /// A fault in an expression, at a position (in characters from its start).
 #[derive(Debug, Clone, PartialEq)]

@@ -1,17 +1,27 @@
-//! A parsed expression with its names resolved, compiled to a postfix program over any
-//! `RealField` scalar. A [`Set`] holds the expressions of one part of a system (the plant's b_i,
-//! or W and the V_q) with the definitions they use, each definition computed once per point.
+//! A parsed expression with its names resolved, compiled into a tape: the expressions of one
+//! part of a system (the plant's b_i, or W and the V_q) and the definitions they use, as one list
+//! of steps in which every step reads only earlier ones. A step met twice (the same operation on
+//! the same operands, in any of the set's expressions) is one step, computed once per point, and
+//! a step whose operands are numbers is a number.
+//!
+//! A tape evaluates over any `RealField` scalar (`f64` for a run, num-dual's numbers where a
+//! derivative of higher order or a check is wanted), and gives an expression's gradient in one
+//! reverse sweep ([`Set::value_and_gradient`]): the adjoint of each step, from the last to the
+//! first, by the chain rule of its operation. That is what the averaged and model-based laws
+//! (eq. (8)-(9)) and the synergy check need, at the cost of about two evaluations whatever the
+//! dimension N, where forward-mode dual numbers carry N derivatives through every step.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 
 use nalgebra::RealField;
 use smallvec::SmallVec;
 
 use super::{Ast, ExprError, parse};
 use crate::error::InputError;
+use crate::math::scratch::with_scratch;
 
 /// A function of one argument.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 enum F1 {
     Sin,
     Cos,
@@ -28,13 +38,17 @@ enum F1 {
     Abs,
 }
 
-/// A function of two arguments.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// An operation of two arguments: the operators and the functions of two arguments.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 enum F2 {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Pow,
     Atan2,
     Min,
     Max,
-    Pow,
 }
 
 /// The functions an expression may call, by name, with their arity.
@@ -65,251 +79,54 @@ enum Func {
     Two(F2),
 }
 
-/// One step of a postfix program.
+/// One step of a tape; its operands are earlier steps, by index.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Op {
+enum Step {
     Const(f64),
     /// p_{i+1}.
-    Coord(usize),
-    /// The value of definition slot k.
-    Slot(usize),
-    Neg,
-    Add,
-    Sub,
-    Mul,
-    Div,
-    Pow,
-    /// a^k for an integer constant k (what `x^2` compiles to: exact, and cheap for dual numbers).
-    PowI(i32),
-    F1(F1),
-    F2(F2),
+    Coord(u32),
+    Neg(u32),
+    /// a^k for an integer constant k (what `x^2` and `x^-2` compile to: exact, and cheap for
+    /// dual numbers).
+    PowI(u32, i32),
+    F1(F1, u32),
+    F2(F2, u32, u32),
 }
 
-/// One compiled expression: its postfix steps and where in the text each comes from.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Program {
-    ops: Vec<Op>,
-    at: Vec<usize>,
-    /// The key and text it was compiled from (for refusals found later, at the start state).
-    key: String,
-    text: String,
-}
-
-/// What names an expression may use: the coordinates p1..pN, `pi`, named constants and named
-/// definitions (expressions of their own, which may use one another but not themselves).
-#[derive(Debug, Clone, Copy)]
-pub struct Names<'a> {
-    /// N: the state's coordinates are p1..pN.
-    pub coordinates: usize,
-    /// Named numbers.
-    pub constants: &'a BTreeMap<String, f64>,
-    /// Named expressions.
-    pub definitions: &'a BTreeMap<String, String>,
-    /// The key the definitions are under (`system.define`), for refusals.
-    pub definitions_key: &'a str,
-}
-
-/// Expressions that share definitions: each definition they use is computed once per point, in
-/// an order where each comes after those it uses.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Set {
-    slots: Vec<Program>,
-    bodies: Vec<Program>,
-}
-
-/// What is compiled while a [`Set`] is built: the definitions' slots so far.
-struct Compiler<'a> {
-    names: Names<'a>,
-    slots: Vec<Program>,
-    slot_of: BTreeMap<String, usize>,
-    /// Definitions being compiled (a name met again here is a cycle).
-    open: Vec<String>,
-}
-
-impl Compiler<'_> {
-    fn program(&mut self, key: &str, text: &str) -> Result<Program, InputError> {
-        let ast = parse(text).map_err(|e| e.refusal(key, text))?;
-        let mut p = Program { ops: Vec::new(), at: Vec::new(), key: key.to_string(), text: text.to_string() };
-        self.emit(&ast, &mut p).map_err(|e| match e {
-            Fault::Here(e) => e.refusal(key, text),
-            Fault::Inner(e) => e,
-        })?;
-        Ok(p)
-    }
-
-    fn emit(&mut self, ast: &Ast, p: &mut Program) -> Result<(), Fault> {
-        match ast {
-            Ast::Number(x) => p.push(Op::Const(*x), 0),
-            Ast::Name { name, at } => {
-                let op = self.name(name, *at)?;
-                p.push(op, *at);
-            }
-            Ast::Neg(inner) => {
-                self.emit(inner, p)?;
-                p.push(Op::Neg, 0);
-            }
-            Ast::Binary { op, at, left, right } => {
-                let at = *at;
-                self.emit(left, p)?;
-                if *op == '^'
-                    && let Ast::Number(k) = **right
-                    && k.fract() == 0.0
-                    && k.abs() <= 64.0
-                {
-                    p.push(Op::PowI(k as i32), at);
-                    return Ok(());
-                }
-                self.emit(right, p)?;
-                let code = match op {
-                    '+' => Op::Add,
-                    '-' => Op::Sub,
-                    '*' => Op::Mul,
-                    '/' => Op::Div,
-                    _ => Op::Pow,
-                };
-                p.push(code, at);
-            }
-            Ast::Call { name, at, args } => {
-                let Some(&(_, f)) = FUNCTIONS.iter().find(|(n, _)| n == name) else {
-                    let known: Vec<&str> = FUNCTIONS.iter().map(|(n, _)| *n).collect();
-                    return Err(Fault::Here(ExprError::at(*at, format!("unknown function `{name}` (the functions are {})", known.join(", ")))));
-                };
-                let arity = match f {
-                    Func::One(_) => 1,
-                    Func::Two(_) => 2,
-                };
-                if args.len() != arity {
-                    return Err(Fault::Here(ExprError::at(*at, format!("`{name}` takes {arity} argument(s), got {}", args.len()))));
-                }
-                for a in args {
-                    self.emit(a, p)?;
-                }
-                p.push(
-                    match f {
-                        Func::One(g) => Op::F1(g),
-                        Func::Two(g) => Op::F2(g),
-                    },
-                    *at,
-                );
-            }
-        }
-        Ok(())
-    }
-
-    /// The step that reads `name`: a coordinate, `pi`, a constant or a definition's slot
-    /// (compiled here the first time it is met).
-    fn name(&mut self, name: &str, at: usize) -> Result<Op, Fault> {
-        let n = self.names.coordinates;
-        if let Some(k) = name.strip_prefix('p').and_then(|d| d.parse::<usize>().ok()) {
-            if (1..=n).contains(&k) && !name.starts_with("p0") {
-                return Ok(Op::Coord(k - 1));
-            }
-            return Err(Fault::Here(ExprError::at(at, format!("`{name}` is not a coordinate: the state has p1..p{n}"))));
-        }
-        if name == "pi" {
-            return Ok(Op::Const(std::f64::consts::PI));
-        }
-        if let Some(&x) = self.names.constants.get(name) {
-            return Ok(Op::Const(x));
-        }
-        if let Some(&k) = self.slot_of.get(name) {
-            return Ok(Op::Slot(k));
-        }
-        if let Some(text) = self.names.definitions.get(name) {
-            if self.open.iter().any(|o| o == name) {
-                let chain = self.open.iter().chain(std::iter::once(&name.to_string())).cloned().collect::<Vec<_>>().join(" -> ");
-                return Err(Fault::Here(ExprError::at(at, format!("the definitions name one another in a circle ({chain})"))));
-            }
-            self.open.push(name.to_string());
-            let key = format!("{}.{name}", self.names.definitions_key);
-            let program = self.program(&key, text).map_err(Fault::Inner)?;
-            self.open.pop();
-            self.slots.push(program);
-            self.slot_of.insert(name.to_string(), self.slots.len() - 1);
-            return Ok(Op::Slot(self.slots.len() - 1));
-        }
-        let mut known = vec![format!("p1..p{n}"), "pi".to_string()];
-        known.extend(self.names.constants.keys().cloned());
-        known.extend(self.names.definitions.keys().cloned());
-        Err(Fault::Here(ExprError::at(at, format!("unknown name `{name}` (the names are {})", known.join(", ")))))
-    }
-}
-
-/// A fault in this expression (refused with its key and text) or in a definition it uses
-/// (already refused with the definition's).
-enum Fault {
-    Here(ExprError),
-    Inner(InputError),
-}
-
-impl Program {
-    /// Appends a step, folding it into a constant where its operands are constants.
-    fn push(&mut self, op: Op, at: usize) {
-        let n = self.ops.len();
-        let folded = match (op, &self.ops[..]) {
-            (Op::Neg | Op::PowI(_) | Op::F1(_), [.., Op::Const(_)]) => Some(1),
-            (Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Pow | Op::F2(_), [.., Op::Const(_), Op::Const(_)]) => Some(2),
-            _ => None,
-        };
-        self.ops.push(op);
-        self.at.push(at);
-        if let Some(k) = folded {
-            let start = n - k;
-            let value = run::<f64>(&self.ops[start..], &[], &[]);
-            self.ops.truncate(start);
-            self.at.truncate(start + 1);
-            self.ops.push(Op::Const(value));
+impl Step {
+    /// What finds the same step again; a sum and a product with their operands in order, since
+    /// a + b and b + a are the same number in floating point.
+    fn key(self) -> (u8, u8, u64, u64) {
+        match self {
+            Step::Const(c) => (0, 0, c.to_bits(), 0),
+            Step::Coord(i) => (1, 0, i.into(), 0),
+            Step::Neg(a) => (2, 0, a.into(), 0),
+            Step::PowI(a, k) => (3, 0, a.into(), k as u64),
+            Step::F1(f, a) => (4, f as u8, a.into(), 0),
+            Step::F2(f @ (F2::Add | F2::Mul), a, b) => (5, f as u8, a.min(b).into(), a.max(b).into()),
+            Step::F2(f, a, b) => (5, f as u8, a.into(), b.into()),
         }
     }
 
-    /// Its value at p, with the definitions' values `slots`.
-    #[inline]
-    fn value<T: RealField + Copy>(&self, p: &[T], slots: &[T]) -> T {
-        run(&self.ops, p, slots)
-    }
-
-    /// The first step whose operands are finite and whose result is not, at p (f64), with
-    /// why: where a division by zero or a logarithm of zero at the start is.
-    fn fault(&self, p: &[f64], slots: &[f64]) -> Option<(usize, String)> {
-        let mut stack: Vec<f64> = Vec::new();
-        for (op, &at) in self.ops.iter().zip(&self.at) {
-            let arity = match op {
-                Op::Const(_) | Op::Coord(_) | Op::Slot(_) => 0,
-                Op::Neg | Op::PowI(_) | Op::F1(_) => 1,
-                _ => 2,
-            };
-            let args: Vec<f64> = stack.split_off(stack.len() - arity);
-            let v = run::<f64>(&[args.iter().map(|&x| Op::Const(x)).collect::<Vec<_>>(), vec![*op]].concat(), p, slots);
-            if !v.is_finite() && args.iter().all(|x| x.is_finite()) {
-                let why = match (op, args.as_slice()) {
-                    (Op::Div, [_, b]) if *b == 0.0 => "a division by zero".to_string(),
-                    (Op::F1(F1::Ln), [a]) if *a <= 0.0 => format!("the logarithm of {a}"),
-                    (Op::F1(F1::Sqrt), [a]) if *a < 0.0 => format!("the square root of {a}"),
-                    (Op::F1(F1::Asin | F1::Acos), [a]) => format!("asin or acos of {a}, outside [-1, 1]"),
-                    (Op::Slot(k), _) => format!("definition {} is {v}", k + 1),
-                    _ => format!("a value of {v}"),
-                };
-                return Some((at, why));
-            }
-            stack.push(v);
+    /// Its operands.
+    fn operands(self) -> SmallVec<[u32; 2]> {
+        match self {
+            Step::Const(_) | Step::Coord(_) => SmallVec::new(),
+            Step::Neg(a) | Step::PowI(a, _) | Step::F1(_, a) => smallvec::smallvec![a],
+            Step::F2(_, a, b) => smallvec::smallvec![a, b],
         }
-        None
     }
-}
 
-/// Runs a postfix program.
-#[inline]
-fn run<T: RealField + Copy>(ops: &[Op], p: &[T], slots: &[T]) -> T {
-    let mut stack: SmallVec<[T; 16]> = SmallVec::new();
-    for op in ops {
-        let v = match *op {
-            Op::Const(c) => nalgebra::convert(c),
-            Op::Coord(i) => p[i],
-            Op::Slot(k) => slots[k],
-            Op::Neg => -stack.pop().expect("an operand"),
-            Op::PowI(k) => stack.pop().expect("an operand").powi(k),
-            Op::F1(f) => {
-                let a = stack.pop().expect("an operand");
+    /// Its value at p, its operands' values given by `v`.
+    #[inline(always)]
+    fn apply<T: RealField + Copy>(self, p: &[T], v: impl Fn(u32) -> T) -> T {
+        match self {
+            Step::Const(c) => nalgebra::convert(c),
+            Step::Coord(i) => p[i as usize],
+            Step::Neg(a) => -v(a),
+            Step::PowI(a, k) => v(a).powi(k),
+            Step::F1(f, a) => {
+                let a = v(a);
                 match f {
                     F1::Sin => a.sin(),
                     F1::Cos => a.cos(),
@@ -326,83 +143,421 @@ fn run<T: RealField + Copy>(ops: &[Op], p: &[T], slots: &[T]) -> T {
                     F1::Abs => a.abs(),
                 }
             }
-            _ => {
-                let b = stack.pop().expect("an operand");
-                let a = stack.pop().expect("an operand");
-                match *op {
-                    Op::Add => a + b,
-                    Op::Sub => a - b,
-                    Op::Mul => a * b,
-                    Op::Div => a / b,
-                    Op::Pow | Op::F2(F2::Pow) => a.powf(b),
-                    Op::F2(F2::Atan2) => a.atan2(b),
-                    Op::F2(F2::Min) => a.min(b),
-                    Op::F2(F2::Max) => a.max(b),
-                    _ => unreachable!("every step with two operands is matched"),
+            Step::F2(f, a, b) => {
+                let (a, b) = (v(a), v(b));
+                match f {
+                    F2::Add => a + b,
+                    F2::Sub => a - b,
+                    F2::Mul => a * b,
+                    F2::Div => a / b,
+                    F2::Pow => a.powf(b),
+                    F2::Atan2 => a.atan2(b),
+                    F2::Min => a.min(b),
+                    F2::Max => a.max(b),
                 }
             }
-        };
-        stack.push(v);
+        }
     }
-    stack.pop().expect("a program leaves its value")
+
+    /// Why this step is not finite where its operands `args` are (its value `v`).
+    fn why(self, args: &[f64], v: f64) -> String {
+        match (self, args) {
+            (Step::F2(F2::Div, ..), [_, b]) if *b == 0.0 => "a division by zero".to_string(),
+            (Step::F1(F1::Ln, _), [a]) if *a <= 0.0 => format!("the logarithm of {a}"),
+            (Step::F1(F1::Sqrt, _), [a]) if *a < 0.0 => format!("the square root of {a}"),
+            (Step::F1(F1::Asin | F1::Acos, _), [a]) => format!("asin or acos of {a}, outside [-1, 1]"),
+            _ => format!("a value of {v}"),
+        }
+    }
+}
+
+/// What names an expression may use: the coordinates p1..pN, `pi`, named constants and named
+/// definitions (expressions of their own, which may use one another but not themselves).
+#[derive(Debug, Clone, Copy)]
+pub struct Names<'a> {
+    /// N: the state's coordinates are p1..pN.
+    pub coordinates: usize,
+    /// Named numbers.
+    pub constants: &'a BTreeMap<String, f64>,
+    /// Named expressions.
+    pub definitions: &'a BTreeMap<String, String>,
+    /// The key the definitions are under (`system.define`), for refusals.
+    pub definitions_key: &'a str,
+}
+
+/// Expressions compiled together into one tape: each step they share (a definition they use,
+/// a common subexpression) is computed once per point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Set {
+    steps: Vec<Step>,
+    /// Where each step was first written: the index of its source and its position there.
+    origin: Vec<(u32, u32)>,
+    /// The key and the text of every expression compiled: the set's and its definitions'.
+    sources: Vec<(String, String)>,
+    /// The step whose value is each expression's.
+    outputs: Vec<u32>,
+    /// For each sin(a) the step of cos(a) if the tape has it, and the other way round (else
+    /// `u32::MAX`): one's derivative is the other's value, read rather than computed again.
+    partner: Vec<u32>,
+}
+
+/// The tape length whose values live on the stack while it is evaluated.
+const INLINE_STEPS: usize = 64;
+
+/// An operand while compiling: a number (folded, not yet a step) or a step.
+#[derive(Debug, Clone, Copy)]
+enum Val {
+    Num(f64),
+    At(u32),
+}
+
+/// What is compiled while a [`Set`] is built.
+struct Compiler<'a> {
+    names: Names<'a>,
+    set: Set,
+    /// Every step by its key, to find it again.
+    index: HashMap<(u8, u8, u64, u64), u32>,
+    /// The definitions compiled so far: their steps.
+    defined: BTreeMap<String, Val>,
+    /// Definitions being compiled (a name met again here is a cycle).
+    open: Vec<String>,
+}
+
+/// A fault in this expression (refused with its key and text) or in a definition it uses
+/// (already refused with the definition's).
+enum Fault {
+    Here(ExprError),
+    Inner(InputError),
+}
+
+impl Compiler<'_> {
+    /// Compiles one expression (of the set or a definition) into the tape.
+    fn program(&mut self, key: &str, text: &str) -> Result<Val, InputError> {
+        let ast = parse(text).map_err(|e| e.refusal(key, text))?;
+        let source = self.set.sources.len() as u32;
+        self.set.sources.push((key.to_string(), text.to_string()));
+        self.emit(&ast, source).map_err(|e| match e {
+            Fault::Here(e) => e.refusal(key, text),
+            Fault::Inner(e) => e,
+        })
+    }
+
+    /// The step of `v`, adding a number as a step if it is not one yet.
+    fn at(&mut self, v: Val, source: u32, at: usize) -> u32 {
+        match v {
+            Val::At(i) => i,
+            Val::Num(x) => self.push(Step::Const(x), source, at),
+        }
+    }
+
+    /// Adds a step, or finds the same step already there.
+    fn push(&mut self, step: Step, source: u32, at: usize) -> u32 {
+        let key = step.key();
+        if let Some(&i) = self.index.get(&key) {
+            return i;
+        }
+        let i = self.set.steps.len() as u32;
+        self.set.steps.push(step);
+        self.set.origin.push((source, at as u32));
+        self.index.insert(key, i);
+        i
+    }
+
+    /// The operation `make` (given its operands' steps) on `args`: a number where every operand
+    /// is one and the result is finite (a result that is not stays a step, so that the check at
+    /// the start names its cause), else a step.
+    fn op(&mut self, args: &[Val], make: impl Fn(&[u32]) -> Step, source: u32, at: usize) -> Val {
+        let nums: SmallVec<[f64; 2]> = args.iter().filter_map(|v| if let Val::Num(x) = v { Some(*x) } else { None }).collect();
+        if nums.len() == args.len() {
+            let local: SmallVec<[u32; 2]> = (0..args.len() as u32).collect();
+            let value = make(&local).apply::<f64>(&[], |k| nums[k as usize]);
+            if value.is_finite() {
+                return Val::Num(value);
+            }
+        }
+        let steps: SmallVec<[u32; 2]> = args.iter().map(|&v| self.at(v, source, at)).collect();
+        Val::At(self.push(make(&steps), source, at))
+    }
+
+    fn emit(&mut self, ast: &Ast, source: u32) -> Result<Val, Fault> {
+        Ok(match ast {
+            Ast::Number(x) => Val::Num(*x),
+            Ast::Name { name, at } => self.name(name, *at, source)?,
+            Ast::Neg(inner) => {
+                let a = self.emit(inner, source)?;
+                self.op(&[a], |s| Step::Neg(s[0]), source, 0)
+            }
+            Ast::Binary { op, at, left, right } => {
+                let a = self.emit(left, source)?;
+                // An integer exponent, negative ones included (`x^-2`): exact, and defined for
+                // a negative base, where a^b by logarithms is not.
+                let integer = |k: f64| (k.fract() == 0.0 && k.abs() <= 64.0).then_some(k as i32);
+                let exponent = match &**right {
+                    Ast::Number(k) => integer(*k),
+                    Ast::Neg(inner) => match **inner {
+                        Ast::Number(k) => integer(-k),
+                        _ => None,
+                    },
+                    _ => None,
+                };
+                if *op == '^'
+                    && let Some(k) = exponent
+                {
+                    return Ok(self.op(&[a], |s| Step::PowI(s[0], k), source, *at));
+                }
+                let b = self.emit(right, source)?;
+                let f = match op {
+                    '+' => F2::Add,
+                    '-' => F2::Sub,
+                    '*' => F2::Mul,
+                    '/' => F2::Div,
+                    _ => F2::Pow,
+                };
+                self.op(&[a, b], |s| Step::F2(f, s[0], s[1]), source, *at)
+            }
+            Ast::Call { name, at, args } => {
+                let Some(&(_, f)) = FUNCTIONS.iter().find(|(n, _)| n == name) else {
+                    let known: Vec<&str> = FUNCTIONS.iter().map(|(n, _)| *n).collect();
+                    return Err(Fault::Here(ExprError::at(*at, format!("unknown function `{name}` (the functions are {})", known.join(", ")))));
+                };
+                let arity = match f {
+                    Func::One(_) => 1,
+                    Func::Two(_) => 2,
+                };
+                if args.len() != arity {
+                    return Err(Fault::Here(ExprError::at(*at, format!("`{name}` takes {arity} argument(s), got {}", args.len()))));
+                }
+                let vals = args.iter().map(|a| self.emit(a, source)).collect::<Result<SmallVec<[Val; 2]>, _>>()?;
+                match f {
+                    Func::One(g) => self.op(&vals, |s| Step::F1(g, s[0]), source, *at),
+                    Func::Two(g) => self.op(&vals, |s| Step::F2(g, s[0], s[1]), source, *at),
+                }
+            }
+        })
+    }
+
+    /// What `name` reads: a coordinate, `pi`, a constant or a definition (compiled here the
+    /// first time it is met).
+    fn name(&mut self, name: &str, at: usize, source: u32) -> Result<Val, Fault> {
+        let n = self.names.coordinates;
+        if let Some(k) = name.strip_prefix('p').and_then(|d| d.parse::<usize>().ok()) {
+            if (1..=n).contains(&k) && !name.starts_with("p0") {
+                return Ok(Val::At(self.push(Step::Coord(k as u32 - 1), source, at)));
+            }
+            return Err(Fault::Here(ExprError::at(at, format!("`{name}` is not a coordinate: the state has p1..p{n}"))));
+        }
+        if name == "pi" {
+            return Ok(Val::Num(std::f64::consts::PI));
+        }
+        if let Some(&x) = self.names.constants.get(name) {
+            return Ok(Val::Num(x));
+        }
+        if let Some(&v) = self.defined.get(name) {
+            return Ok(v);
+        }
+        if let Some(text) = self.names.definitions.get(name) {
+            if self.open.iter().any(|o| o == name) {
+                let chain = self.open.iter().chain(std::iter::once(&name.to_string())).cloned().collect::<Vec<_>>().join(" -> ");
+                return Err(Fault::Here(ExprError::at(at, format!("the definitions name one another in a circle ({chain})"))));
+            }
+            self.open.push(name.to_string());
+            let key = format!("{}.{name}", self.names.definitions_key);
+            let v = self.program(&key, text).map_err(Fault::Inner)?;
+            self.open.pop();
+            self.defined.insert(name.to_string(), v);
+            return Ok(v);
+        }
+        let mut known = vec![format!("p1..p{n}"), "pi".to_string()];
+        known.extend(self.names.constants.keys().cloned());
+        known.extend(self.names.definitions.keys().cloned());
+        Err(Fault::Here(ExprError::at(at, format!("unknown name `{name}` (the names are {})", known.join(", ")))))
+    }
 }
 
 impl Set {
     /// Compiles `items` (key, text) with `names`; the first fault is the error, naming its key,
     /// its text and its position.
     pub fn compile(names: Names<'_>, items: &[(String, String)]) -> Result<Set, InputError> {
-        let mut c = Compiler { names, slots: Vec::new(), slot_of: BTreeMap::new(), open: Vec::new() };
-        let bodies = items.iter().map(|(key, text)| c.program(key, text)).collect::<Result<Vec<_>, _>>()?;
-        Ok(Set { slots: c.slots, bodies })
+        let empty = Set { steps: Vec::new(), origin: Vec::new(), sources: Vec::new(), outputs: Vec::new(), partner: Vec::new() };
+        let mut c = Compiler { names, set: empty, index: HashMap::new(), defined: BTreeMap::new(), open: Vec::new() };
+        for (key, text) in items {
+            let v = c.program(key, text)?;
+            let source = c.set.sources.iter().position(|(k, _)| k == key).unwrap_or(0) as u32;
+            let out = c.at(v, source, 0);
+            c.set.outputs.push(out);
+        }
+        let partner_of = |step: Step| match step {
+            Step::F1(F1::Sin, a) => c.index.get(&Step::F1(F1::Cos, a).key()).copied(),
+            Step::F1(F1::Cos, a) => c.index.get(&Step::F1(F1::Sin, a).key()).copied(),
+            _ => None,
+        };
+        c.set.partner = c.set.steps.iter().map(|&step| partner_of(step).unwrap_or(u32::MAX)).collect();
+        Ok(c.set)
     }
 
     /// How many expressions.
     pub fn len(&self) -> usize {
-        self.bodies.len()
+        self.outputs.len()
     }
 
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
-        self.bodies.is_empty()
+        self.outputs.is_empty()
     }
 
-    /// The definitions' values at p.
-    #[inline]
-    fn slots<T: RealField + Copy>(&self, p: &[T]) -> SmallVec<[T; 8]> {
-        let mut slots: SmallVec<[T; 8]> = SmallVec::with_capacity(self.slots.len());
-        for s in &self.slots {
-            let v = s.value(p, &slots);
-            slots.push(v);
-        }
-        slots
+    /// `f` of the values of the first `count` steps at p (kept in this frame: a tape of up to
+    /// [`INLINE_STEPS`] steps needs no allocation, and its values are not copied out).
+    #[inline(always)]
+    fn with_values<T: RealField + Copy, R>(&self, p: &[T], count: usize, f: impl FnOnce(&[T]) -> R) -> R {
+        with_scratch::<INLINE_STEPS, T, R>(count, T::zero(), |v: &mut [T]| {
+            for (k, &s) in self.steps[..count].iter().enumerate() {
+                let x = s.apply(p, |j| v[j as usize]);
+                v[k] = x;
+            }
+            f(v)
+        })
+    }
+
+    /// `f` of every expression's value at p (`value(k)` is expression k's), from one pass over
+    /// the tape, with nothing copied out of it.
+    #[inline(always)]
+    pub fn with_eval<T: RealField + Copy, R>(&self, p: &[T], f: impl FnOnce(&dyn Fn(usize) -> T) -> R) -> R {
+        self.with_values(p, self.steps.len(), |v| f(&|k| v[self.outputs[k] as usize]))
     }
 
     /// Every expression's value at p, in order, into `out`.
     #[inline]
     pub fn eval_into<T: RealField + Copy>(&self, p: &[T], out: &mut [T]) {
-        let slots = self.slots(p);
-        for (o, b) in out.iter_mut().zip(&self.bodies) {
-            *o = b.value(p, &slots);
-        }
+        self.with_values(p, self.steps.len(), |v| {
+            for (o, &k) in out.iter_mut().zip(&self.outputs) {
+                *o = v[k as usize];
+            }
+        })
     }
 
-    /// Expression i's value at p.
+    /// Expression i's value at p (the steps up to its own, no further).
     #[inline]
     pub fn eval<T: RealField + Copy>(&self, p: &[T], i: usize) -> T {
-        let slots = self.slots(p);
-        self.bodies[i].value(p, &slots)
+        let root = self.outputs[i] as usize;
+        self.with_values(p, root + 1, |v| v[root])
+    }
+
+    /// Expression i's value at p and its gradient with respect to p1..pN into `grad`, by one
+    /// sweep forward (the values) and one back (each step's adjoint, the derivative of the
+    /// expression with respect to that step's value, passed to its operands by the chain rule).
+    pub fn value_and_gradient(&self, p: &[f64], i: usize, grad: &mut [f64]) -> f64 {
+        let root = self.outputs[i] as usize;
+        self.with_values(p, root + 1, |v| self.sweep_back(v, root, grad))
+    }
+
+    /// The reverse sweep from step `root` over the values `v`: the gradient into `grad`, and
+    /// the root's value.
+    fn sweep_back(&self, v: &[f64], root: usize, grad: &mut [f64]) -> f64 {
+        with_scratch::<INLINE_STEPS, f64, f64>(root + 1, 0.0, |adj| self.adjoints(v, root, adj, grad))
+    }
+
+    /// The adjoints of steps 0..=root into `adj` (zeros on entry), the gradient into `grad`.
+    #[inline(always)]
+    fn adjoints(&self, v: &[f64], root: usize, adj: &mut [f64], grad: &mut [f64]) -> f64 {
+        adj[root] = 1.0;
+        grad.fill(0.0);
+        for k in (0..=root).rev() {
+            let d = adj[k];
+            // A step the expression does not depend on (another expression's, earlier on the
+            // tape) has adjoint 0: passing nothing keeps its non-finite derivatives out.
+            if d == 0.0 {
+                continue;
+            }
+            match self.steps[k] {
+                Step::Const(_) => {}
+                Step::Coord(j) => grad[j as usize] += d,
+                Step::Neg(a) => adj[a as usize] -= d,
+                Step::PowI(a, n) => {
+                    if n != 0 {
+                        adj[a as usize] += d * f64::from(n) * v[a as usize].powi(n - 1);
+                    }
+                }
+                Step::F1(f, a) => {
+                    let (x, y) = (v[a as usize], v[k]);
+                    let partner = self.partner[k] as usize;
+                    let dy_dx = match f {
+                        F1::Sin if partner < v.len() => v[partner],
+                        F1::Cos if partner < v.len() => -v[partner],
+                        F1::Sin => x.cos(),
+                        F1::Cos => -x.sin(),
+                        F1::Tan => 1.0 + y * y,
+                        F1::Asin => 1.0 / (1.0 - x * x).sqrt(),
+                        F1::Acos => -1.0 / (1.0 - x * x).sqrt(),
+                        F1::Atan => 1.0 / (1.0 + x * x),
+                        F1::Sinh => x.cosh(),
+                        F1::Cosh => x.sinh(),
+                        F1::Tanh => 1.0 - y * y,
+                        F1::Exp => y,
+                        F1::Ln => 1.0 / x,
+                        F1::Sqrt => 0.5 / y,
+                        // num-dual's |x|' (what the dual-number gradients give): +1 where x has a positive sign.
+                        F1::Abs => {
+                            if x.is_sign_positive() {
+                                1.0
+                            } else {
+                                -1.0
+                            }
+                        }
+                    };
+                    adj[a as usize] += d * dy_dx;
+                }
+                Step::F2(f, a, b) => {
+                    let (x, y, z) = (v[a as usize], v[b as usize], v[k]);
+                    let (a, b) = (a as usize, b as usize);
+                    match f {
+                        F2::Add => {
+                            adj[a] += d;
+                            adj[b] += d;
+                        }
+                        F2::Sub => {
+                            adj[a] += d;
+                            adj[b] -= d;
+                        }
+                        F2::Mul => {
+                            adj[a] += d * y;
+                            adj[b] += d * x;
+                        }
+                        F2::Div => {
+                            adj[a] += d / y;
+                            adj[b] -= d * z / y;
+                        }
+                        F2::Pow => {
+                            adj[a] += d * y * x.powf(y - 1.0);
+                            // d(x^y)/dy = x^y ln x, wanted only where the exponent varies.
+                            if !matches!(self.steps[b], Step::Const(_)) {
+                                adj[b] += d * z * x.ln();
+                            }
+                        }
+                        F2::Atan2 => {
+                            let r = x * x + y * y;
+                            adj[a] += d * y / r;
+                            adj[b] -= d * x / r;
+                        }
+                        // The operand chosen gets the derivative (as num-dual's min and max).
+                        F2::Min => adj[if y < x { b } else { a }] += d,
+                        F2::Max => adj[if y > x { b } else { a }] += d,
+                    }
+                }
+            }
+        }
+        v[root]
     }
 
     /// Refuses a point where some expression (or a definition it uses) is not finite, naming
     /// the key, the text and the position of the first step that made it so.
     pub fn check_finite_at(&self, p: &[f64], point: &str) -> Result<(), InputError> {
-        let mut slots: Vec<f64> = Vec::new();
-        for program in self.slots.iter().chain(&self.bodies) {
-            if let Some((at, why)) = program.fault(p, &slots) {
-                return Err(ExprError::at(at, format!("is not finite at {point} {:?}: {why}", p)).refusal(&program.key, &program.text));
-            }
-            if slots.len() < self.slots.len() {
-                slots.push(program.value(p, &slots));
+        let v: Vec<f64> = self.with_values(p, self.steps.len(), <[f64]>::to_vec);
+        for (k, &s) in self.steps.iter().enumerate() {
+            let args: SmallVec<[f64; 2]> = s.operands().iter().map(|&a| v[a as usize]).collect();
+            if !v[k].is_finite() && args.iter().all(|x| x.is_finite()) {
+                let (source, at) = self.origin[k];
+                let (key, text) = &self.sources[source as usize];
+                return Err(ExprError::at(at as usize, format!("is not finite at {point} {:?}: {}", p, s.why(&args, v[k]))).refusal(key, text));
             }
         }
         Ok(())
@@ -431,8 +586,9 @@ mod tests {
         let want = [0.2, 1.0, 512.0, -0.09, 0.8f64.atan2(0.3) / std::f64::consts::PI, 0.5 * 0.2 + 0.3, 0.8f64.powf(1.5) + 3.0];
         let mut got = [0.0; 7];
         s.eval_into(&p, &mut got);
-        for (g, w) in got.iter().zip(want) {
+        for (i, (g, w)) in got.iter().zip(want).enumerate() {
             assert!((g - w).abs() < 1e-15, "{g} vs {w}");
+            assert_eq!(s.eval(&p, i), *g, "one expression alone gives what the whole set does");
         }
     }
 
@@ -450,14 +606,65 @@ mod tests {
         let h = 1e-6;
         let fd = (s.eval(&[x, y + h], 0) - s.eval(&[x, y - h], 0)) / (2.0 * h);
         assert!((fd - dy).abs() < 1e-8);
+        let mut r = [0.0; 2];
+        let value = s.value_and_gradient(p.as_slice(), 0, &mut r);
+        assert_eq!(value, s.eval(p.as_slice(), 0));
+        assert!((r[0] - dx).abs() < 1e-14 && (r[1] - dy).abs() < 1e-14, "reverse sweep {r:?} vs ({dx}, {dy})");
     }
 
+    /// The reverse sweep's chain rule, operation by operation, against forward-mode dual
+    /// numbers (num-dual's own derivatives of each function) and central differences, at
+    /// points inside every function's domain; and a set whose earlier expression is not
+    /// differentiable where a later one is.
     #[test]
-    fn constants_fold_and_integer_powers_are_exact() {
+    fn the_reverse_sweep_agrees_with_dual_numbers_for_every_operation() {
+        let texts = [
+            "sin(p1 * p2) + cos(p2) - tan(p3)",
+            "asin(p1) * acos(p3) + atan(p2 / p3)",
+            "sinh(p1) + cosh(p2) * tanh(p3)",
+            "exp(p1 * p3) / ln(p2) + sqrt(p2 + p3)",
+            "abs(p1 - p3) + abs(p3 - p1) + p2^3 - p1^-2 + p3^0",
+            "pow(p2, p3) + p2^p1 + 2^p3 + p2 ^ 2.5",
+            "atan2(p1, p3) + atan2(p3, -p2)",
+            "min(p1, p2) * max(p2, p3) - min(p3, 1) * max(p1, -1)",
+            "-(p1 * p2 - p3) / (p2 * p1 + p3^2)",
+        ];
+        let s = set(&texts, 3, &[]).unwrap();
+        for p in [[0.3, 1.7, 0.6], [-0.45, 2.2, 0.15], [0.7, 1.1, -0.4]] {
+            let x = SVector::<f64, 3>::from(p);
+            for (i, text) in texts.iter().enumerate() {
+                let dual = num_dual::gradient(|y: SVector<DualSVec64<3>, 3>| s.eval(y.as_slice(), i), &x).1;
+                let mut reverse = [0.0; 3];
+                s.value_and_gradient(&p, i, &mut reverse);
+                for j in 0..3 {
+                    assert!((reverse[j] - dual[j]).abs() < 1e-12 * (1.0 + dual[j].abs()), "`{text}` at {p:?}, d/dp{}: {} vs {}", j + 1, reverse[j], dual[j]);
+                    let (mut a, mut b) = (p, p);
+                    a[j] += 1e-6;
+                    b[j] -= 1e-6;
+                    let fd = (s.eval(&a, i) - s.eval(&b, i)) / 2e-6;
+                    assert!((reverse[j] - fd).abs() < 1e-6 * (1.0 + fd.abs()), "`{text}` at {p:?} against differences: {} vs {fd}", reverse[j]);
+                }
+            }
+        }
+        let s = set(&["sqrt(p1)", "p1 + p2"], 2, &[]).unwrap();
+        let mut g = [0.0; 2];
+        s.value_and_gradient(&[0.0, 1.0], 1, &mut g);
+        assert_eq!(g, [1.0, 1.0]);
+    }
+
+    /// Numbers fold, integer powers stay exact, and a step written twice (a product either way
+    /// round, a definition used by two expressions) is on the tape once.
+    #[test]
+    fn constants_fold_and_shared_steps_are_computed_once() {
         let s = set(&["2 * pi * 3", "p1^2"], 1, &[]).unwrap();
-        assert_eq!(s.bodies[0].ops, vec![Op::Const(2.0 * std::f64::consts::PI * 3.0)]);
-        assert_eq!(s.bodies[1].ops, vec![Op::Coord(0), Op::PowI(2)]);
+        assert_eq!(s.steps, vec![Step::Const(2.0 * std::f64::consts::PI * 3.0), Step::Coord(0), Step::PowI(1, 2)]);
         assert_eq!(s.eval(&[0.1], 1), 0.1 * 0.1);
+        let s = set(&["sin(a) * p2", "p2 * sin(a) + 1"], 2, &[("a", "p1 / 2")]).unwrap();
+        // p1, 2, p1 / 2, sin, p2, the product, 1, the sum.
+        assert_eq!(s.steps.len(), 8, "{:?}", s.steps);
+        let mut out = [0.0; 2];
+        s.eval_into(&[0.6, 0.9], &mut out);
+        assert_eq!(out, [0.3f64.sin() * 0.9, 0.3f64.sin() * 0.9 + 1.0]);
     }
 
     #[test]
@@ -488,5 +695,9 @@ mod tests {
         let s = set(&["W"], 1, &[("W", "ln(p1)")]).unwrap();
         let e = s.check_finite_at(&[0.0], "p0").unwrap_err();
         assert!(e.context == "system.define.W" && e.message.contains("the logarithm of 0"), "{e}");
+        // Numbers alone whose value is not finite stay steps, so that the cause is named.
+        let s = set(&["p1 + ln(-1)"], 1, &[]).unwrap();
+        let e = s.check_finite_at(&[0.5], "p0").unwrap_err();
+        assert!(e.message.contains("the logarithm of -1") && e.message.contains("at character 6"), "{e}");
     }
 }
