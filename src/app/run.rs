@@ -217,7 +217,9 @@ pub struct Files {
 /// recording, after `--no-record`; an arc of another controller) is removed with the commit.
 pub fn write_files(out: &std::path::Path, p: &Prepared, summary: &ScenarioSummary, traces: &[crate::simulation::trace::Trace], files: &Files) -> anyhow::Result<()> {
     let mut set = OutputSet::new(out, run_family(p.name()));
-    let options = crate::io::record::RecordOptions::of(&p);
+    // The "as in the paper" tab (level sets on a grid, for a planar system) only where a
+    // recording is written: the export needs the ids alone.
+    let options = if files.recording { crate::io::record::RecordOptions::of(p) } else { crate::io::record::RecordOptions::stream_of(p) };
     if !files.export.is_empty() {
         // Built once, written in each format.
         let arcs = crate::io::export::arcs_of_runs(p.name(), p.config.seed, &options.recording_id(p.name()), &traces.iter().collect::<Vec<_>>());

@@ -75,6 +75,8 @@ impl Prepared {
             "so3" => PaperLayout::Columns,
             "holonomic" | "nonholonomic" => PaperLayout::Plane,
             _ if self.example.has_rigid_body() => PaperLayout::Columns,
+            // A typed circle as the paper draws the circle's runs: lifted by time.
+            _ if self.shape.manifold.eq_ignore_ascii_case("S1") => PaperLayout::Cylinder,
             _ => match self.example.projection() {
                 crate::example::scene::Projection::SphereSide => PaperLayout::Sphere,
                 crate::example::scene::Projection::Plane => PaperLayout::Plane,
