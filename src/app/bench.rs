@@ -116,8 +116,16 @@ fn growth(repeats: usize, dir: &std::path::Path) -> Result<String> {
     Ok(md)
 }
 
-/// Runs the benchmarks; returns the Markdown the README's "Performance" section shows.
-pub fn bench(repeats: usize) -> Result<String> {
+/// The benchmark's sections, in the order a whole run takes them (`synseek bench --only`).
+pub const SECTIONS: [&str; 7] = ["solver", "throughput", "typed", "lanes", "recording", "goals", "growth"];
+
+/// Runs the benchmarks (every section, or those of `only`); returns the Markdown the README's
+/// "Performance" section shows.
+pub fn bench(repeats: usize, only: &[String]) -> Result<String> {
+    if let Some(bad) = only.iter().find(|s| !SECTIONS.contains(&s.as_str())) {
+        return Err(crate::error::InputError::new("--only", format!("`{bad}` is not a section; the sections are {}", SECTIONS.join(", "))).into());
+    }
+    let wants = |section: &str| only.is_empty() || only.iter().any(|s| s == section);
     let mut md = String::new();
     let machine = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
@@ -126,14 +134,54 @@ pub fn bench(repeats: usize) -> Result<String> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     md += &format!("Measured by `synseek bench --readme README.md` (release build, {cores} cores, {machine}); each figure is the fastest of {repeats} runs.\n\n");
 
-    md += "Solver overhead: `hybrid::simulate` (guards, jump location, scheduled switches) against a plain fixed-step RK4 loop over the same vector field and step, hybrid law, one thread:\n\n| scenario | solver steps | plain steps | solver ms | plain ms | ratio (goal <= 1.15) |\n|---|---|---|---|---|---|\n";
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    if wants("solver") {
+        md += &solver(&pool, repeats)?;
+    }
+    if wants("throughput") {
+        md += &throughput(&pool, repeats)?;
+    }
+    stop_if_asked()?;
+    if wants("typed") {
+        md += &typed(repeats)?;
+    }
+    stop_if_asked()?;
+    if wants("lanes") {
+        md += &lanes(repeats)?;
+    }
+    stop_if_asked()?;
+    let guard = tempfile_dir()?;
+    let dir = guard.path().to_path_buf();
+    if wants("recording") {
+        md += &recording(repeats, &dir)?;
+    }
+    if wants("goals") {
+        md += &goals(repeats, &dir, cores)?;
+    }
+    stop_if_asked()?;
+    if wants("growth") {
+        md += &growth(repeats, &dir)?;
+    }
+    stop_if_asked()?;
+    drop(guard);
+    Ok(md)
+}
+
+/// The solver's own cost against a plain RK4 loop.
+fn solver(pool: &rayon::ThreadPool, repeats: usize) -> Result<String> {
+    let mut md = String::new();
+    md += "Solver overhead: `hybrid::simulate` (guards, jump location, scheduled switches) against a plain fixed-step RK4 loop over the same vector field and step, hybrid law, one thread:\n\n| scenario | solver steps | plain steps | solver ms | plain ms | ratio (goal <= 1.15) |\n|---|---|---|---|---|---|\n";
     for name in ["circle", "so3"] {
         let p = scenario::prepare(scenario::load(Some(name), None, &[])?)?;
         let Overhead { solver_seconds: s, plain_seconds: pl, solver_steps: ss, plain_steps: ps } = pool.install(|| overhead(&p, Law::Hybrid, repeats));
         md += &format!("| {name} | {ss} | {ps} | {:.2} | {:.2} | {:.2} |\n", s * 1e3, pl * 1e3, s / pl);
     }
+    Ok(md)
+}
 
+/// Every built-in scenario's runs, one thread.
+fn throughput(pool: &rayon::ThreadPool, repeats: usize) -> Result<String> {
+    let mut md = String::new();
     md += "\nThroughput, one thread (solver steps per second, recording samples included):\n\n| scenario | controller | steps | ms | steps/s |\n|---|---|---|---|---|\n";
     for name in scenario::builtin_names() {
         let p = scenario::prepare(scenario::load(Some(name), None, &[])?)?;
@@ -143,16 +191,13 @@ pub fn bench(repeats: usize) -> Result<String> {
             md += &format!("| {name} | {law} | {} | {:.2} | {:.2e} |\n", out.trace.steps, secs * 1e3, out.trace.steps as f64 / secs);
         }
     }
+    Ok(md)
+}
 
-    stop_if_asked()?;
-    md += &typed(repeats)?;
-    stop_if_asked()?;
-    md += &lanes(repeats)?;
-    stop_if_asked()?;
-
-    let guard = tempfile_dir()?;
-    let dir = guard.path().to_path_buf();
-    let args = |record: bool| RunRequest { record, ..RunRequest::new(Selection::builtin("all"), dir.clone()) };
+/// What writing recordings adds to `run all`, and what each part of a recording costs.
+fn recording(repeats: usize, dir: &std::path::Path) -> Result<String> {
+    let mut md = String::new();
+    let args = |record: bool| RunRequest { record, ..RunRequest::new(Selection::builtin("all"), dir.to_path_buf()) };
     // The goal's measure: the median of five of each, taken in turns so that the machine's drift
     // falls on both.
     let (mut with, mut without) = (Vec::new(), Vec::new());
@@ -168,8 +213,13 @@ pub fn bench(repeats: usize) -> Result<String> {
         without * 1e3,
         with / without
     );
-    md += &recording_costs(repeats, &dir)?;
+    md += &recording_costs(repeats, dir)?;
+    Ok(md)
+}
 
+/// The whole-task goals: `run all` as a fresh process, a Monte Carlo study, an ε-sweep.
+fn goals(repeats: usize, dir: &std::path::Path, cores: usize) -> Result<String> {
+    let mut md = String::new();
     let (child_secs, peak_kb) = child(&["run", "all", "--out", &dir.to_string_lossy()])?;
     let circle = scenario::load(Some("circle"), None, &["controllers=[\"hybrid\", \"nonhybrid\"]".to_string()])?;
     let (mc, _) = fastest(repeats, || crate::app::sweep::monte_carlo::monte_carlo(&circle, 1000, crate::app::sweep::monte_carlo::Shard::WHOLE, &|| ()));
@@ -180,10 +230,6 @@ pub fn bench(repeats: usize) -> Result<String> {
         "\nGoals ({cores} cores):\n\n| task | measured | goal |\n|---|---|---|\n| `synseek run all` (every built-in scenario, recordings written; a fresh process) | {child_secs:.2} s | <= 1 s |\n| Monte Carlo, 1000 circle states, hybrid and nonhybrid | {mc:.2} s | <= 1.0 s |\n| circle eps-sweep, factors 1 to 1/8 | {eps:.2} s | <= 3 s |\n| peak memory of `run all` | {:.0} MB | <= 200 MB |\n",
         peak_kb as f64 / 1024.0
     );
-    stop_if_asked()?;
-    md += &growth(repeats, &dir)?;
-    stop_if_asked()?;
-    drop(guard);
     Ok(md)
 }
 

@@ -56,9 +56,12 @@ pub enum Command {
         /// Repetitions of each measurement (the fastest is reported).
         #[arg(long, default_value_t = 5)]
         repeats: usize,
-        /// Also replace the performance block of this README.
-        #[arg(long)]
+        /// Also replace the performance block of this README (a whole run only).
+        #[arg(long, conflicts_with = "only")]
         readme: Option<PathBuf>,
+        /// Run only these sections, comma-separated (solver, throughput, typed, lanes, recording, goals, growth).
+        #[arg(long, value_delimiter = ',')]
+        only: Vec<String>,
     },
     /// Print what a recording holds (entities, timelines, samples, blueprint); exit 1 if it does not decode.
     Inspect {

@@ -199,14 +199,14 @@ fn dispatch(registry: &Registry, command: Command) -> anyhow::Result<u8> {
             say(&format!("wrote {}\n", out.join("REPORT.md").display()))?;
             Ok(0)
         }
-        Command::Bench { repeats, readme } => {
+        Command::Bench { repeats, readme, only } => {
             if repeats == 0 {
                 return Err(InputError::new("--repeats", "must be at least 1 (each figure is the fastest of that many runs)").into());
             }
             if let Some(readme) = &readme {
                 crate::app::report::check_block(readme, BENCH_BEGIN, BENCH_END)?;
             }
-            let md = crate::app::bench::bench(repeats)?;
+            let md = crate::app::bench::bench(repeats, &only)?;
             if let Some(readme) = readme {
                 crate::app::report::replace_block(&readme, BENCH_BEGIN, BENCH_END, &md)?;
             }
