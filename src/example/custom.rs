@@ -354,7 +354,8 @@ mod tests {
 
     fn system<const N: usize>(manifold: &str, w: &str, family: impl FnOnce(Names<'_>) -> FamilyForm) -> Custom<N> {
         let (constants, definitions) = (BTreeMap::new(), BTreeMap::from([("a".to_string(), "(1 - p2) / 2".to_string())]));
-        let names = Names { coordinates: N, constants: &constants, definitions: &definitions, definitions_key: "system.define" };
+        let points = BTreeMap::new();
+        let names = Names { coordinates: N, constants: &constants, definitions: &definitions, points: &points, definitions_key: "system.define" };
         let spec = Spec {
             manifold: Catalogued::parse(manifold).unwrap(),
             manifold_name: "test",

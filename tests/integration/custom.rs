@@ -51,6 +51,13 @@ fn the_sphere_typed_from_the_catalogue_reproduces_the_built_in_sphere() {
     reproduces("custom-sphere.toml", "sphere", &[]);
 }
 
+/// W written with vectors, 1 - <p, p*> as `1 - dot(p, target)` (the target named, not typed
+/// out), is the same system.
+#[test]
+fn the_sphere_with_w_written_as_vectors_reproduces_the_built_in_sphere() {
+    reproduces("custom-sphere.toml", "sphere", &["system.W=\"1 - dot(p, target)\""]);
+}
+
 #[test]
 fn so3_typed_from_the_catalogue_reproduces_the_built_in_rigid_body() {
     reproduces("custom-so3.toml", "so3", &[]);

@@ -181,6 +181,8 @@ pub struct Names<'a> {
     pub constants: &'a BTreeMap<String, f64>,
     /// Named expressions.
     pub definitions: &'a BTreeMap<String, String>,
+    /// Named points of R^N (the system's `p0`, `target`, `bad_point`), vectors as `p` is.
+    pub points: &'a BTreeMap<String, Vec<f64>>,
     /// The key the definitions are under (`system.define`), for refusals.
     pub definitions_key: &'a str,
 }
@@ -211,14 +213,22 @@ enum Val {
     At(u32),
 }
 
+/// A value while compiling: one number, or a vector of them (the state `p`, a named point, and
+/// what operations on them give entry by entry).
+#[derive(Debug, Clone)]
+enum Value {
+    One(Val),
+    Many(SmallVec<[Val; 9]>),
+}
+
 /// What is compiled while a [`Set`] is built.
 struct Compiler<'a> {
     names: Names<'a>,
     set: Set,
     /// Every step by its key, to find it again.
     index: HashMap<(u8, u8, u64, u64), u32>,
-    /// The definitions compiled so far: their steps.
-    defined: BTreeMap<String, Val>,
+    /// The definitions compiled so far: their values.
+    defined: BTreeMap<String, Value>,
     /// Definitions being compiled (a name met again here is a cycle).
     open: Vec<String>,
 }
@@ -232,7 +242,7 @@ enum Fault {
 
 impl Compiler<'_> {
     /// Compiles one expression (of the set or a definition) into the tape.
-    fn program(&mut self, key: &str, text: &str) -> Result<Val, InputError> {
+    fn program(&mut self, key: &str, text: &str) -> Result<Value, InputError> {
         let ast = parse(text).map_err(|e| e.refusal(key, text))?;
         let source = self.set.sources.len() as u32;
         self.set.sources.push((key.to_string(), text.to_string()));
@@ -279,15 +289,53 @@ impl Compiler<'_> {
         Val::At(self.push(make(&steps), source, at))
     }
 
-    fn emit(&mut self, ast: &Ast, source: u32) -> Result<Val, Fault> {
-        Ok(match ast {
-            Ast::Number(x) => Val::Num(*x),
-            Ast::Name { name, at } => self.name(name, *at, source)?,
+    /// `make` entry by entry over `args`: one number if every argument is one, else a vector
+    /// (numbers broadcast; vectors must have the same length).
+    fn each(&mut self, args: &[Value], at: usize, make: impl Fn(&mut Self, &[Val]) -> Val) -> Result<Value, Fault> {
+        let lengths: SmallVec<[usize; 2]> = args.iter().filter_map(|a| if let Value::Many(v) = a { Some(v.len()) } else { None }).collect();
+        let Some(&n) = lengths.first() else {
+            let vals: SmallVec<[Val; 2]> = args.iter().map(|a| if let Value::One(v) = a { *v } else { unreachable!("no vector among the arguments") }).collect();
+            return Ok(Value::One(make(self, &vals)));
+        };
+        if lengths.iter().any(|&m| m != n) {
+            return Err(Fault::Here(ExprError::at(
+                at,
+                format!("the vectors have {} coordinates; an operation on two vectors needs the same number", lengths.iter().map(usize::to_string).collect::<Vec<_>>().join(" and ")),
+            )));
+        }
+        let entries = (0..n)
+            .map(|i| {
+                let vals: SmallVec<[Val; 2]> = args
+                    .iter()
+                    .map(|a| match a {
+                        Value::One(v) => *v,
+                        Value::Many(v) => v[i],
+                    })
+                    .collect();
+                make(self, &vals)
+            })
+            .collect();
+        Ok(Value::Many(entries))
+    }
+
+    /// The sum of a vector's entries, in order (a number is its own sum).
+    fn sum(&mut self, v: Value, at: usize, source: u32) -> Val {
+        match v {
+            Value::One(x) => x,
+            Value::Many(xs) => xs.iter().skip(1).fold(xs[0], |acc, &x| self.op(&[acc, x], |s| Step::F2(F2::Add, s[0], s[1]), source, at)),
+        }
+    }
+
+    fn emit(&mut self, ast: &Ast, source: u32) -> Result<Value, Fault> {
+        match ast {
+            Ast::Number(x) => Ok(Value::One(Val::Num(*x))),
+            Ast::Name { name, at } => self.name(name, *at, source),
             Ast::Neg(inner) => {
                 let a = self.emit(inner, source)?;
-                self.op(&[a], |s| Step::Neg(s[0]), source, 0)
+                self.each(&[a], 0, |c, v| c.op(v, |s| Step::Neg(s[0]), source, 0))
             }
             Ast::Binary { op, at, left, right } => {
+                let at = *at;
                 let a = self.emit(left, source)?;
                 // An integer exponent, negative ones included (`x^-2`): exact, and defined for
                 // a negative base, where a^b by logarithms is not.
@@ -303,7 +351,7 @@ impl Compiler<'_> {
                 if *op == '^'
                     && let Some(k) = exponent
                 {
-                    return Ok(self.op(&[a], |s| Step::PowI(s[0], k), source, *at));
+                    return self.each(&[a], at, |c, v| c.op(v, |s| Step::PowI(s[0], k), source, at));
                 }
                 let b = self.emit(right, source)?;
                 let f = match op {
@@ -313,47 +361,68 @@ impl Compiler<'_> {
                     '/' => F2::Div,
                     _ => F2::Pow,
                 };
-                self.op(&[a, b], |s| Step::F2(f, s[0], s[1]), source, *at)
+                self.each(&[a, b], at, |c, v| c.op(v, |s| Step::F2(f, s[0], s[1]), source, at))
             }
             Ast::Call { name, at, args } => {
-                let Some(&(_, f)) = FUNCTIONS.iter().find(|(n, _)| n == name) else {
-                    let known: Vec<&str> = FUNCTIONS.iter().map(|(n, _)| *n).collect();
-                    return Err(Fault::Here(ExprError::at(*at, format!("unknown function `{name}` (the functions are {})", known.join(", ")))));
-                };
-                let arity = match f {
-                    Func::One(_) => 1,
-                    Func::Two(_) => 2,
+                let at = *at;
+                let arity = match name.as_str() {
+                    "sum" | "norm" => 1,
+                    "dot" => 2,
+                    _ => match FUNCTIONS.iter().find(|(n, _)| n == name) {
+                        Some((_, Func::One(_))) => 1,
+                        Some((_, Func::Two(_))) => 2,
+                        None => {
+                            let known: Vec<&str> = FUNCTIONS.iter().map(|(n, _)| *n).chain(["sum", "dot", "norm"]).collect();
+                            return Err(Fault::Here(ExprError::at(at, format!("unknown function `{name}` (the functions are {})", known.join(", ")))));
+                        }
+                    },
                 };
                 if args.len() != arity {
-                    return Err(Fault::Here(ExprError::at(*at, format!("`{name}` takes {arity} argument(s), got {}", args.len()))));
+                    return Err(Fault::Here(ExprError::at(at, format!("`{name}` takes {arity} argument(s), got {}", args.len()))));
                 }
-                let vals = args.iter().map(|a| self.emit(a, source)).collect::<Result<SmallVec<[Val; 2]>, _>>()?;
-                match f {
-                    Func::One(g) => self.op(&vals, |s| Step::F1(g, s[0]), source, *at),
-                    Func::Two(g) => self.op(&vals, |s| Step::F2(g, s[0], s[1]), source, *at),
+                let vals = args.iter().map(|a| self.emit(a, source)).collect::<Result<SmallVec<[Value; 2]>, _>>()?;
+                let product = |c: &mut Self, v: &[Val]| c.op(v, |s| Step::F2(F2::Mul, s[0], s[1]), source, at);
+                match name.as_str() {
+                    "sum" => Ok(Value::One(self.sum(vals[0].clone(), at, source))),
+                    "dot" => {
+                        let products = self.each(&vals, at, product)?;
+                        Ok(Value::One(self.sum(products, at, source)))
+                    }
+                    "norm" => {
+                        let squares = self.each(&[vals[0].clone(), vals[0].clone()], at, product)?;
+                        let total = self.sum(squares, at, source);
+                        Ok(Value::One(self.op(&[total], |s| Step::F1(F1::Sqrt, s[0]), source, at)))
+                    }
+                    _ => match FUNCTIONS.iter().find(|(n, _)| n == name).map(|(_, f)| *f) {
+                        Some(Func::One(g)) => self.each(&vals, at, |c, v| c.op(v, |s| Step::F1(g, s[0]), source, at)),
+                        Some(Func::Two(g)) => self.each(&vals, at, |c, v| c.op(v, |s| Step::F2(g, s[0], s[1]), source, at)),
+                        None => unreachable!("the arity above found the function"),
+                    },
                 }
             }
-        })
+        }
     }
 
     /// What `name` reads: a coordinate, `pi`, a constant or a definition (compiled here the
     /// first time it is met).
-    fn name(&mut self, name: &str, at: usize, source: u32) -> Result<Val, Fault> {
+    fn name(&mut self, name: &str, at: usize, source: u32) -> Result<Value, Fault> {
         let n = self.names.coordinates;
-        if let Some(k) = name.strip_prefix('p').and_then(|d| d.parse::<usize>().ok()) {
+        if let Some(k) = name.strip_prefix('p').and_then(|d| d.parse::<usize>().ok())
+            && !self.names.points.contains_key(name)
+        {
             if (1..=n).contains(&k) && !name.starts_with("p0") {
-                return Ok(Val::At(self.push(Step::Coord(k as u32 - 1), source, at)));
+                return Ok(Value::One(Val::At(self.push(Step::Coord(k as u32 - 1), source, at))));
             }
             return Err(Fault::Here(ExprError::at(at, format!("`{name}` is not a coordinate: the state has p1..p{n}"))));
         }
         if name == "pi" {
-            return Ok(Val::Num(std::f64::consts::PI));
+            return Ok(Value::One(Val::Num(std::f64::consts::PI)));
         }
         if let Some(&x) = self.names.constants.get(name) {
-            return Ok(Val::Num(x));
+            return Ok(Value::One(Val::Num(x)));
         }
-        if let Some(&v) = self.defined.get(name) {
-            return Ok(v);
+        if let Some(v) = self.defined.get(name) {
+            return Ok(v.clone());
         }
         if let Some(text) = self.names.definitions.get(name) {
             if self.open.iter().any(|o| o == name) {
@@ -364,10 +433,17 @@ impl Compiler<'_> {
             let key = format!("{}.{name}", self.names.definitions_key);
             let v = self.program(&key, text).map_err(Fault::Inner)?;
             self.open.pop();
-            self.defined.insert(name.to_string(), v);
+            self.defined.insert(name.to_string(), v.clone());
             return Ok(v);
         }
-        let mut known = vec![format!("p1..p{n}"), "pi".to_string()];
+        if name == "p" {
+            return Ok(Value::Many((0..n as u32).map(|k| Val::At(self.push(Step::Coord(k), source, at))).collect()));
+        }
+        if let Some(x) = self.names.points.get(name) {
+            return Ok(Value::Many(x.iter().map(|&x| Val::Num(x)).collect()));
+        }
+        let mut known = vec![format!("p1..p{n}"), "p (the state, a vector)".to_string(), "pi".to_string()];
+        known.extend(self.names.points.keys().map(|k| format!("{k} (a vector)")));
         known.extend(self.names.constants.keys().cloned());
         known.extend(self.names.definitions.keys().cloned());
         Err(Fault::Here(ExprError::at(at, format!("unknown name `{name}` (the names are {})", known.join(", ")))))
@@ -381,7 +457,13 @@ impl Set {
         let empty = Set { steps: Vec::new(), origin: Vec::new(), sources: Vec::new(), outputs: Vec::new(), partner: Vec::new() };
         let mut c = Compiler { names, set: empty, index: HashMap::new(), defined: BTreeMap::new(), open: Vec::new() };
         for (key, text) in items {
-            let v = c.program(key, text)?;
+            let v = match c.program(key, text)? {
+                Value::One(v) => v,
+                Value::Many(v) => {
+                    let why = format!("is a vector of {} numbers; an expression here is one number (sum(...), dot(..., ...) or norm(...) make one of a vector)", v.len());
+                    return Err(ExprError::at(0, why).refusal(key, text));
+                }
+            };
             let source = c.set.sources.iter().position(|(k, _)| k == key).unwrap_or(0) as u32;
             let out = c.at(v, source, 0);
             c.set.outputs.push(out);
@@ -574,7 +656,8 @@ mod tests {
     fn set(texts: &[&str], n: usize, defs: &[(&str, &str)]) -> Result<Set, InputError> {
         let constants: BTreeMap<String, f64> = [("k".to_string(), 0.5)].into();
         let definitions: BTreeMap<String, String> = defs.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect();
-        let names = Names { coordinates: n, constants: &constants, definitions: &definitions, definitions_key: "system.define" };
+        let points: BTreeMap<String, Vec<f64>> = [("target".to_string(), (0..n).map(|i| i as f64 + 1.0).collect()), ("p0".to_string(), vec![0.0; n])].into();
+        let names = Names { coordinates: n, constants: &constants, definitions: &definitions, points: &points, definitions_key: "system.define" };
         Set::compile(names, &texts.iter().enumerate().map(|(i, t)| (format!("system.V[{i}]"), t.to_string())).collect::<Vec<_>>())
     }
 
@@ -667,13 +750,43 @@ mod tests {
         assert_eq!(out, [0.3f64.sin() * 0.9, 0.3f64.sin() * 0.9 + 1.0]);
     }
 
+    /// Vectors: the state `p` and the named points, entry by entry with numbers broadcast, and
+    /// the reductions that make one number of them, against the sums written out.
+    #[test]
+    fn vectors_reduce_to_the_sums_written_out() {
+        let s = set(&["sum((p - target)^2)", "dot(p, target) / norm(p)", "sum(2 * v) - sum(p)", "sum(k)"], 3, &[("v", "sin(p) + 1")]).unwrap();
+        let p: [f64; 3] = [0.3, -0.8, 0.5];
+        let (t, mut got): ([f64; 3], _) = ([1.0, 2.0, 3.0], [0.0; 4]);
+        s.eval_into(&p, &mut got);
+        let norm = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+        let want = [
+            (p[0] - t[0]).powi(2) + (p[1] - t[1]).powi(2) + (p[2] - t[2]).powi(2),
+            (p[0] * t[0] + p[1] * t[1] + p[2] * t[2]) / norm,
+            (2.0 * (p[0].sin() + 1.0) + 2.0 * (p[1].sin() + 1.0) + 2.0 * (p[2].sin() + 1.0)) - (p[0] + p[1] + p[2]),
+            0.5,
+        ];
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-15, "{g} vs {w}");
+        }
+        let mut g = [0.0; 3];
+        s.value_and_gradient(&p, 0, &mut g);
+        assert_eq!(g, [2.0 * (p[0] - 1.0), 2.0 * (p[1] - 2.0), 2.0 * (p[2] - 3.0)]);
+        let e = set(&["p - target"], 3, &[]).unwrap_err();
+        assert!(e.message.contains("is a vector of 3 numbers") && e.message.contains("sum(...)"), "{e}");
+        let e = set(&["sum(p * v)"], 3, &[("v", "p1 + 1")]).unwrap();
+        assert_eq!(e.len(), 1, "a number times a vector is a vector");
+        let t2 = set(&["dot(p, target)", "norm(p - p0)"], 2, &[]).unwrap();
+        assert_eq!(t2.eval(&[0.5, 0.25], 0), 0.5 + 0.5);
+        assert_eq!(t2.eval(&[0.6, 0.8], 1), 1.0, "p0 is the point, not a coordinate");
+    }
+
     #[test]
     fn refusals_name_the_key_the_text_and_the_position() {
         let e = set(&["1 - p3"], 2, &[]).unwrap_err();
         assert_eq!(e.context, "system.V[0]");
         assert!(e.message.contains("`p3` is not a coordinate: the state has p1..p2") && e.message.contains("at character 5 of `1 - p3`"), "{e}");
         let e = set(&["q + 1"], 2, &[]).unwrap_err();
-        assert!(e.message.contains("unknown name `q`") && e.message.contains("p1..p2, pi, k"), "{e}");
+        assert!(e.message.contains("unknown name `q`") && e.message.contains("p1..p2, p (the state, a vector), pi, p0 (a vector), target (a vector), k"), "{e}");
         let e = set(&["sinus(p1)"], 2, &[]).unwrap_err();
         assert!(e.message.contains("unknown function `sinus`"), "{e}");
         let e = set(&["atan2(p1)"], 2, &[]).unwrap_err();
@@ -682,8 +795,8 @@ mod tests {
         assert!(e.context.starts_with("system.define.") && e.message.contains("in a circle (A -> B -> A)"), "{e}");
         let e = set(&["A"], 2, &[("A", "p1 +")]).unwrap_err();
         assert_eq!(e.context, "system.define.A", "{e}");
-        let e = set(&["p0"], 2, &[]).unwrap_err();
-        assert!(e.message.contains("`p0` is not a coordinate"), "{e}");
+        let e = set(&["p00"], 2, &[]).unwrap_err();
+        assert!(e.message.contains("`p00` is not a coordinate"), "{e}");
     }
 
     #[test]

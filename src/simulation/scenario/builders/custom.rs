@@ -157,7 +157,9 @@ fn build_in<const N: usize>(c: &ScenarioConfig, ck: &Checker, params: Params, ma
         return refuse(ck.origin, "system.V", format!("has {} potentials, more than {MAX_MODES} logic modes", params.v.as_ref().map_or(0, Vec::len)));
     }
     let definitions_key = format!("{}: system.define", ck.origin);
-    let names = Names { coordinates: N, constants: &params.constants, definitions: &params.define, definitions_key: &definitions_key };
+    // The points as vectors an expression may name (`sum((p - target)^2)`).
+    let points: BTreeMap<String, Vec<f64>> = [("p0", &p0), ("target", &target), ("bad_point", &bad)].into_iter().map(|(k, v)| (k.to_string(), v.as_slice().to_vec())).collect();
+    let names = Names { coordinates: N, constants: &params.constants, definitions: &params.define, points: &points, definitions_key: &definitions_key };
     for (k, x) in &params.constants {
         ck.finite(&format!("system.constants.{k}"), *x)?;
     }
