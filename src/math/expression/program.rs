@@ -79,7 +79,8 @@ enum Func {
     Two(F2),
 }
 
-/// One step of a tape; its operands are earlier steps, by index.
+/// One step of a tape; its operands are earlier steps, by index. One flat list of operations,
+/// so that evaluating a step is one dispatch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Step {
     Const(f64),
@@ -89,31 +90,126 @@ enum Step {
     /// a^k for an integer constant k (what `x^2` and `x^-2` compile to: exact, and cheap for
     /// dual numbers).
     PowI(u32, i32),
-    F1(F1, u32),
-    F2(F2, u32, u32),
+    Sin(u32),
+    Cos(u32),
+    Tan(u32),
+    Asin(u32),
+    Acos(u32),
+    Atan(u32),
+    Sinh(u32),
+    Cosh(u32),
+    Tanh(u32),
+    Exp(u32),
+    Ln(u32),
+    Sqrt(u32),
+    Abs(u32),
+    Add(u32, u32),
+    Sub(u32, u32),
+    Mul(u32, u32),
+    Div(u32, u32),
+    Pow(u32, u32),
+    Atan2(u32, u32),
+    Min(u32, u32),
+    Max(u32, u32),
 }
 
 impl Step {
+    /// The step of a function of one argument.
+    fn one(f: F1, a: u32) -> Step {
+        match f {
+            F1::Sin => Step::Sin(a),
+            F1::Cos => Step::Cos(a),
+            F1::Tan => Step::Tan(a),
+            F1::Asin => Step::Asin(a),
+            F1::Acos => Step::Acos(a),
+            F1::Atan => Step::Atan(a),
+            F1::Sinh => Step::Sinh(a),
+            F1::Cosh => Step::Cosh(a),
+            F1::Tanh => Step::Tanh(a),
+            F1::Exp => Step::Exp(a),
+            F1::Ln => Step::Ln(a),
+            F1::Sqrt => Step::Sqrt(a),
+            F1::Abs => Step::Abs(a),
+        }
+    }
+
+    /// The step of an operation of two arguments.
+    fn two(f: F2, a: u32, b: u32) -> Step {
+        match f {
+            F2::Add => Step::Add(a, b),
+            F2::Sub => Step::Sub(a, b),
+            F2::Mul => Step::Mul(a, b),
+            F2::Div => Step::Div(a, b),
+            F2::Pow => Step::Pow(a, b),
+            F2::Atan2 => Step::Atan2(a, b),
+            F2::Min => Step::Min(a, b),
+            F2::Max => Step::Max(a, b),
+        }
+    }
+
+    /// The function of one argument and its operand, if the step is one.
+    fn as_one(self) -> Option<(F1, u32)> {
+        Some(match self {
+            Step::Sin(a) => (F1::Sin, a),
+            Step::Cos(a) => (F1::Cos, a),
+            Step::Tan(a) => (F1::Tan, a),
+            Step::Asin(a) => (F1::Asin, a),
+            Step::Acos(a) => (F1::Acos, a),
+            Step::Atan(a) => (F1::Atan, a),
+            Step::Sinh(a) => (F1::Sinh, a),
+            Step::Cosh(a) => (F1::Cosh, a),
+            Step::Tanh(a) => (F1::Tanh, a),
+            Step::Exp(a) => (F1::Exp, a),
+            Step::Ln(a) => (F1::Ln, a),
+            Step::Sqrt(a) => (F1::Sqrt, a),
+            Step::Abs(a) => (F1::Abs, a),
+            _ => return None,
+        })
+    }
+
+    /// The operation of two arguments and its operands, if the step is one.
+    fn as_two(self) -> Option<(F2, u32, u32)> {
+        Some(match self {
+            Step::Add(a, b) => (F2::Add, a, b),
+            Step::Sub(a, b) => (F2::Sub, a, b),
+            Step::Mul(a, b) => (F2::Mul, a, b),
+            Step::Div(a, b) => (F2::Div, a, b),
+            Step::Pow(a, b) => (F2::Pow, a, b),
+            Step::Atan2(a, b) => (F2::Atan2, a, b),
+            Step::Min(a, b) => (F2::Min, a, b),
+            Step::Max(a, b) => (F2::Max, a, b),
+            _ => return None,
+        })
+    }
+
     /// What finds the same step again; a sum and a product with their operands in order, since
     /// a + b and b + a are the same number in floating point.
     fn key(self) -> (u8, u8, u64, u64) {
+        if let Some((f, a)) = self.as_one() {
+            return (4, f as u8, a.into(), 0);
+        }
+        if let Some((f, a, b)) = self.as_two() {
+            return match f {
+                F2::Add | F2::Mul => (5, f as u8, a.min(b).into(), a.max(b).into()),
+                _ => (5, f as u8, a.into(), b.into()),
+            };
+        }
         match self {
             Step::Const(c) => (0, 0, c.to_bits(), 0),
             Step::Coord(i) => (1, 0, i.into(), 0),
             Step::Neg(a) => (2, 0, a.into(), 0),
             Step::PowI(a, k) => (3, 0, a.into(), k as u64),
-            Step::F1(f, a) => (4, f as u8, a.into(), 0),
-            Step::F2(f @ (F2::Add | F2::Mul), a, b) => (5, f as u8, a.min(b).into(), a.max(b).into()),
-            Step::F2(f, a, b) => (5, f as u8, a.into(), b.into()),
+            _ => unreachable!("the functions are keyed above"),
         }
     }
 
     /// Its operands.
     fn operands(self) -> SmallVec<[u32; 2]> {
-        match self {
-            Step::Const(_) | Step::Coord(_) => SmallVec::new(),
-            Step::Neg(a) | Step::PowI(a, _) | Step::F1(_, a) => smallvec::smallvec![a],
-            Step::F2(_, a, b) => smallvec::smallvec![a, b],
+        match (self, self.as_one(), self.as_two()) {
+            (Step::Const(_) | Step::Coord(_), ..) => SmallVec::new(),
+            (Step::Neg(a) | Step::PowI(a, _), ..) | (_, Some((_, a)), _) => smallvec::smallvec![a],
+            (_, _, Some((_, a, b))) => smallvec::smallvec![a, b],
+            _ => unreachable!("every step is one of these"),
         }
     }
 
@@ -125,47 +221,37 @@ impl Step {
             Step::Coord(i) => p[i as usize],
             Step::Neg(a) => -v(a),
             Step::PowI(a, k) => v(a).powi(k),
-            Step::F1(f, a) => {
-                let a = v(a);
-                match f {
-                    F1::Sin => a.sin(),
-                    F1::Cos => a.cos(),
-                    F1::Tan => a.tan(),
-                    F1::Asin => a.asin(),
-                    F1::Acos => a.acos(),
-                    F1::Atan => a.atan(),
-                    F1::Sinh => a.sinh(),
-                    F1::Cosh => a.cosh(),
-                    F1::Tanh => a.tanh(),
-                    F1::Exp => a.exp(),
-                    F1::Ln => a.ln(),
-                    F1::Sqrt => a.sqrt(),
-                    F1::Abs => a.abs(),
-                }
-            }
-            Step::F2(f, a, b) => {
-                let (a, b) = (v(a), v(b));
-                match f {
-                    F2::Add => a + b,
-                    F2::Sub => a - b,
-                    F2::Mul => a * b,
-                    F2::Div => a / b,
-                    F2::Pow => a.powf(b),
-                    F2::Atan2 => a.atan2(b),
-                    F2::Min => a.min(b),
-                    F2::Max => a.max(b),
-                }
-            }
+            Step::Sin(a) => v(a).sin(),
+            Step::Cos(a) => v(a).cos(),
+            Step::Tan(a) => v(a).tan(),
+            Step::Asin(a) => v(a).asin(),
+            Step::Acos(a) => v(a).acos(),
+            Step::Atan(a) => v(a).atan(),
+            Step::Sinh(a) => v(a).sinh(),
+            Step::Cosh(a) => v(a).cosh(),
+            Step::Tanh(a) => v(a).tanh(),
+            Step::Exp(a) => v(a).exp(),
+            Step::Ln(a) => v(a).ln(),
+            Step::Sqrt(a) => v(a).sqrt(),
+            Step::Abs(a) => v(a).abs(),
+            Step::Add(a, b) => v(a) + v(b),
+            Step::Sub(a, b) => v(a) - v(b),
+            Step::Mul(a, b) => v(a) * v(b),
+            Step::Div(a, b) => v(a) / v(b),
+            Step::Pow(a, b) => v(a).powf(v(b)),
+            Step::Atan2(a, b) => v(a).atan2(v(b)),
+            Step::Min(a, b) => v(a).min(v(b)),
+            Step::Max(a, b) => v(a).max(v(b)),
         }
     }
 
     /// Why this step is not finite where its operands `args` are (its value `v`).
     fn why(self, args: &[f64], v: f64) -> String {
         match (self, args) {
-            (Step::F2(F2::Div, ..), [_, b]) if *b == 0.0 => "a division by zero".to_string(),
-            (Step::F1(F1::Ln, _), [a]) if *a <= 0.0 => format!("the logarithm of {a}"),
-            (Step::F1(F1::Sqrt, _), [a]) if *a < 0.0 => format!("the square root of {a}"),
-            (Step::F1(F1::Asin | F1::Acos, _), [a]) => format!("asin or acos of {a}, outside [-1, 1]"),
+            (Step::Div(..), [_, b]) if *b == 0.0 => "a division by zero".to_string(),
+            (Step::Ln(_), [a]) if *a <= 0.0 => format!("the logarithm of {a}"),
+            (Step::Sqrt(_), [a]) if *a < 0.0 => format!("the square root of {a}"),
+            (Step::Asin(_) | Step::Acos(_), [a]) => format!("asin or acos of {a}, outside [-1, 1]"),
             _ => format!("a value of {v}"),
         }
     }
@@ -204,7 +290,7 @@ pub struct Set {
 }
 
 /// The tape length whose values live on the stack while it is evaluated.
-const INLINE_STEPS: usize = 64;
+const INLINE_STEPS: usize = 32;
 
 /// An operand while compiling: a number (folded, not yet a step) or a step.
 #[derive(Debug, Clone, Copy)]
@@ -322,7 +408,7 @@ impl Compiler<'_> {
     fn sum(&mut self, v: Value, at: usize, source: u32) -> Val {
         match v {
             Value::One(x) => x,
-            Value::Many(xs) => xs.iter().skip(1).fold(xs[0], |acc, &x| self.op(&[acc, x], |s| Step::F2(F2::Add, s[0], s[1]), source, at)),
+            Value::Many(xs) => xs.iter().skip(1).fold(xs[0], |acc, &x| self.op(&[acc, x], |s| Step::Add(s[0], s[1]), source, at)),
         }
     }
 
@@ -361,7 +447,7 @@ impl Compiler<'_> {
                     '/' => F2::Div,
                     _ => F2::Pow,
                 };
-                self.each(&[a, b], at, |c, v| c.op(v, |s| Step::F2(f, s[0], s[1]), source, at))
+                self.each(&[a, b], at, |c, v| c.op(v, |s| Step::two(f, s[0], s[1]), source, at))
             }
             Ast::Call { name, at, args } => {
                 let at = *at;
@@ -381,7 +467,7 @@ impl Compiler<'_> {
                     return Err(Fault::Here(ExprError::at(at, format!("`{name}` takes {arity} argument(s), got {}", args.len()))));
                 }
                 let vals = args.iter().map(|a| self.emit(a, source)).collect::<Result<SmallVec<[Value; 2]>, _>>()?;
-                let product = |c: &mut Self, v: &[Val]| c.op(v, |s| Step::F2(F2::Mul, s[0], s[1]), source, at);
+                let product = |c: &mut Self, v: &[Val]| c.op(v, |s| Step::Mul(s[0], s[1]), source, at);
                 match name.as_str() {
                     "sum" => Ok(Value::One(self.sum(vals[0].clone(), at, source))),
                     "dot" => {
@@ -391,11 +477,11 @@ impl Compiler<'_> {
                     "norm" => {
                         let squares = self.each(&[vals[0].clone(), vals[0].clone()], at, product)?;
                         let total = self.sum(squares, at, source);
-                        Ok(Value::One(self.op(&[total], |s| Step::F1(F1::Sqrt, s[0]), source, at)))
+                        Ok(Value::One(self.op(&[total], |s| Step::Sqrt(s[0]), source, at)))
                     }
                     _ => match FUNCTIONS.iter().find(|(n, _)| n == name).map(|(_, f)| *f) {
-                        Some(Func::One(g)) => self.each(&vals, at, |c, v| c.op(v, |s| Step::F1(g, s[0]), source, at)),
-                        Some(Func::Two(g)) => self.each(&vals, at, |c, v| c.op(v, |s| Step::F2(g, s[0], s[1]), source, at)),
+                        Some(Func::One(g)) => self.each(&vals, at, |c, v| c.op(v, |s| Step::one(g, s[0]), source, at)),
+                        Some(Func::Two(g)) => self.each(&vals, at, |c, v| c.op(v, |s| Step::two(g, s[0], s[1]), source, at)),
                         None => unreachable!("the arity above found the function"),
                     },
                 }
@@ -469,8 +555,8 @@ impl Set {
             c.set.outputs.push(out);
         }
         let partner_of = |step: Step| match step {
-            Step::F1(F1::Sin, a) => c.index.get(&Step::F1(F1::Cos, a).key()).copied(),
-            Step::F1(F1::Cos, a) => c.index.get(&Step::F1(F1::Sin, a).key()).copied(),
+            Step::Sin(a) => c.index.get(&Step::Cos(a).key()).copied(),
+            Step::Cos(a) => c.index.get(&Step::Sin(a).key()).copied(),
             _ => None,
         };
         c.set.partner = c.set.steps.iter().map(|&step| partner_of(step).unwrap_or(u32::MAX)).collect();
@@ -550,81 +636,62 @@ impl Set {
             if d == 0.0 {
                 continue;
             }
+            let partner = self.partner[k] as usize;
+            let x = |i: u32| v[i as usize];
             match self.steps[k] {
                 Step::Const(_) => {}
                 Step::Coord(j) => grad[j as usize] += d,
                 Step::Neg(a) => adj[a as usize] -= d,
                 Step::PowI(a, n) => {
                     if n != 0 {
-                        adj[a as usize] += d * f64::from(n) * v[a as usize].powi(n - 1);
+                        adj[a as usize] += d * f64::from(n) * x(a).powi(n - 1);
                     }
                 }
-                Step::F1(f, a) => {
-                    let (x, y) = (v[a as usize], v[k]);
-                    let partner = self.partner[k] as usize;
-                    let dy_dx = match f {
-                        F1::Sin if partner < v.len() => v[partner],
-                        F1::Cos if partner < v.len() => -v[partner],
-                        F1::Sin => x.cos(),
-                        F1::Cos => -x.sin(),
-                        F1::Tan => 1.0 + y * y,
-                        F1::Asin => 1.0 / (1.0 - x * x).sqrt(),
-                        F1::Acos => -1.0 / (1.0 - x * x).sqrt(),
-                        F1::Atan => 1.0 / (1.0 + x * x),
-                        F1::Sinh => x.cosh(),
-                        F1::Cosh => x.sinh(),
-                        F1::Tanh => 1.0 - y * y,
-                        F1::Exp => y,
-                        F1::Ln => 1.0 / x,
-                        F1::Sqrt => 0.5 / y,
-                        // num-dual's |x|' (what the dual-number gradients give): +1 where x has a positive sign.
-                        F1::Abs => {
-                            if x.is_sign_positive() {
-                                1.0
-                            } else {
-                                -1.0
-                            }
-                        }
-                    };
-                    adj[a as usize] += d * dy_dx;
+                Step::Sin(a) => adj[a as usize] += d * if partner < v.len() { v[partner] } else { x(a).cos() },
+                Step::Cos(a) => adj[a as usize] -= d * if partner < v.len() { v[partner] } else { x(a).sin() },
+                Step::Tan(a) => adj[a as usize] += d * (1.0 + v[k] * v[k]),
+                Step::Asin(a) => adj[a as usize] += d / (1.0 - x(a) * x(a)).sqrt(),
+                Step::Acos(a) => adj[a as usize] -= d / (1.0 - x(a) * x(a)).sqrt(),
+                Step::Atan(a) => adj[a as usize] += d / (1.0 + x(a) * x(a)),
+                Step::Sinh(a) => adj[a as usize] += d * x(a).cosh(),
+                Step::Cosh(a) => adj[a as usize] += d * x(a).sinh(),
+                Step::Tanh(a) => adj[a as usize] += d * (1.0 - v[k] * v[k]),
+                Step::Exp(a) => adj[a as usize] += d * v[k],
+                Step::Ln(a) => adj[a as usize] += d / x(a),
+                Step::Sqrt(a) => adj[a as usize] += d * 0.5 / v[k],
+                // num-dual's |x|' (what the dual-number gradients give): +1 where x has a positive sign.
+                Step::Abs(a) => adj[a as usize] += if x(a).is_sign_positive() { d } else { -d },
+                Step::Add(a, b) => {
+                    adj[a as usize] += d;
+                    adj[b as usize] += d;
                 }
-                Step::F2(f, a, b) => {
-                    let (x, y, z) = (v[a as usize], v[b as usize], v[k]);
-                    let (a, b) = (a as usize, b as usize);
-                    match f {
-                        F2::Add => {
-                            adj[a] += d;
-                            adj[b] += d;
-                        }
-                        F2::Sub => {
-                            adj[a] += d;
-                            adj[b] -= d;
-                        }
-                        F2::Mul => {
-                            adj[a] += d * y;
-                            adj[b] += d * x;
-                        }
-                        F2::Div => {
-                            adj[a] += d / y;
-                            adj[b] -= d * z / y;
-                        }
-                        F2::Pow => {
-                            adj[a] += d * y * x.powf(y - 1.0);
-                            // d(x^y)/dy = x^y ln x, wanted only where the exponent varies.
-                            if !matches!(self.steps[b], Step::Const(_)) {
-                                adj[b] += d * z * x.ln();
-                            }
-                        }
-                        F2::Atan2 => {
-                            let r = x * x + y * y;
-                            adj[a] += d * y / r;
-                            adj[b] -= d * x / r;
-                        }
-                        // The operand chosen gets the derivative (as num-dual's min and max).
-                        F2::Min => adj[if y < x { b } else { a }] += d,
-                        F2::Max => adj[if y > x { b } else { a }] += d,
+                Step::Sub(a, b) => {
+                    adj[a as usize] += d;
+                    adj[b as usize] -= d;
+                }
+                Step::Mul(a, b) => {
+                    adj[a as usize] += d * x(b);
+                    adj[b as usize] += d * x(a);
+                }
+                Step::Div(a, b) => {
+                    adj[a as usize] += d / x(b);
+                    adj[b as usize] -= d * v[k] / x(b);
+                }
+                Step::Pow(a, b) => {
+                    adj[a as usize] += d * x(b) * x(a).powf(x(b) - 1.0);
+                    // d(x^y)/dy = x^y ln x, wanted only where the exponent varies.
+                    if !matches!(self.steps[b as usize], Step::Const(_)) {
+                        adj[b as usize] += d * v[k] * x(a).ln();
                     }
                 }
+                Step::Atan2(a, b) => {
+                    let r = x(a) * x(a) + x(b) * x(b);
+                    adj[a as usize] += d * x(b) / r;
+                    adj[b as usize] -= d * x(a) / r;
+                }
+                // The operand chosen gets the derivative (as num-dual's min and max).
+                Step::Min(a, b) => adj[if x(b) < x(a) { b } else { a } as usize] += d,
+                Step::Max(a, b) => adj[if x(b) > x(a) { b } else { a } as usize] += d,
             }
         }
         v[root]
