@@ -156,10 +156,6 @@ impl<const N: usize> Custom<N> {
     /// exp(a K) p from sin a and cos a (so that exp(a K)ᵀ = exp(-a K) reuses them): S1's turn,
     /// and on S2 and on each column of R ∈ SO(3) Rodrigues' p cos a + k × p sin a + k <k, p> (1 - cos a).
     fn rotated_by<T: RealField + Copy>(&self, p: &SVector<T, N>, s: T, co: T, axis: &Vector3<f64>) -> SVector<T, N> {
-        let rodrigues = |x: Vector3<T>| {
-            let k: Vector3<T> = axis.map(c::<T>);
-            x * co + k.cross(&x) * s + k * (k.dot(&x) * (T::one() - co))
-        };
         let mut out = *p;
         match self.spec.manifold.factors() {
             [Factor::Sphere(1)] => {
@@ -168,7 +164,7 @@ impl<const N: usize> Custom<N> {
             }
             [Factor::Sphere(2)] | [Factor::Rotations] => {
                 for j in 0..N / 3 {
-                    let r = rodrigues(Vector3::new(p[3 * j], p[3 * j + 1], p[3 * j + 2]));
+                    let r = crate::math::synergy::rodrigues_sin_cos(axis, s, co, &Vector3::new(p[3 * j], p[3 * j + 1], p[3 * j + 2]));
                     out.fixed_rows_mut::<3>(3 * j).copy_from(&r);
                 }
             }
@@ -191,10 +187,7 @@ impl<const N: usize> Plant<N> for Custom<N> {
         }
     }
     fn b(&self, p: &SVector<f64, N>, i: usize) -> SVector<f64, N> {
-        match &self.spec.fields {
-            Fields::Expressions { .. } => SVector::from(self.with_columns(p, |column| column(i))),
-            _ => SVector::from(self.catalogued_column(p, i)),
-        }
+        SVector::from(self.with_columns(p, |column| column(i)))
     }
     /// Σ_i b_i(p) w_i (eq. (16)) from one evaluation of every field.
     fn weighted(&self, p: &SVector<f64, N>, w: &[f64]) -> SVector<f64, N> {
@@ -230,10 +223,7 @@ impl<const N: usize> PotentialFamily<N> for Custom<N> {
     /// together, so that the definitions they share are computed once for all modes.
     fn value_and_min(&self, p: &SVector<f64, N>, q: usize) -> (f64, f64) {
         match &self.spec.family {
-            FamilyForm::Expressions(v) => crate::math::plant::with_buffer(v.len(), |values: &mut [f64]| {
-                v.eval_into(p.as_slice(), values);
-                (values[q - 1], values.iter().fold(f64::INFINITY, |m, &x| m.min(x)))
-            }),
+            FamilyForm::Expressions(v) => v.with_eval(p.as_slice(), |value| (value(q - 1), (0..v.len()).map(value).fold(f64::INFINITY, f64::min))),
             _ => crate::math::synergy::value_and_min_by_mode(self, p, q),
         }
     }

@@ -17,7 +17,7 @@ pub use circle::CircleFamily;
 pub use cylinder::CylinderFamily;
 pub use product::ProductFamily;
 pub use rotation::{RotationFamily, exp_hat};
-pub use sphere::{SphereFamily, rodrigues};
+pub use sphere::{SphereFamily, rodrigues, rodrigues_sin_cos};
 
 use nalgebra::{RealField, SVector};
 use num_dual::DualSVec64;

@@ -19,8 +19,13 @@ pub struct SphereFamily {
 /// exp(a \[k\]x) p by Rodrigues' formula, for a unit axis k.
 #[inline]
 pub fn rodrigues<T: RealField + Copy>(k: &Vector3<f64>, a: T, p: &SVector<T, 3>) -> SVector<T, 3> {
+    rodrigues_sin_cos(k, a.sin(), a.cos(), p)
+}
+
+/// [`rodrigues`] from sin a and cos a (so that the rotation by -a reuses them).
+#[inline]
+pub fn rodrigues_sin_cos<T: RealField + Copy>(k: &Vector3<f64>, s: T, co: T, p: &SVector<T, 3>) -> SVector<T, 3> {
     let k: SVector<T, 3> = k.map(c::<T>);
-    let (s, co) = (a.sin(), a.cos());
     p * co + k.cross(p) * s + k * (k.dot(p) * (T::one() - co))
 }
 
