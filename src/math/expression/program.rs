@@ -20,64 +20,38 @@ use super::{Ast, ExprError, parse};
 use crate::error::InputError;
 use crate::math::scratch::with_scratch;
 
-/// A function of one argument.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-enum F1 {
-    Sin,
-    Cos,
-    Tan,
-    Asin,
-    Acos,
-    Atan,
-    Sinh,
-    Cosh,
-    Tanh,
-    Exp,
-    Ln,
-    Sqrt,
-    Abs,
-}
-
-/// An operation of two arguments: the operators and the functions of two arguments.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-enum F2 {
-    Add,
-    Sub,
-    Mul,
-    Div,
-    Pow,
-    Atan2,
-    Min,
-    Max,
-}
-
-/// The functions an expression may call, by name, with their arity.
+/// The functions an expression may call, by name: each its step's constructor, which gives the
+/// arity.
 const FUNCTIONS: [(&str, Func); 18] = [
-    ("sin", Func::One(F1::Sin)),
-    ("cos", Func::One(F1::Cos)),
-    ("tan", Func::One(F1::Tan)),
-    ("asin", Func::One(F1::Asin)),
-    ("acos", Func::One(F1::Acos)),
-    ("atan", Func::One(F1::Atan)),
-    ("sinh", Func::One(F1::Sinh)),
-    ("cosh", Func::One(F1::Cosh)),
-    ("tanh", Func::One(F1::Tanh)),
-    ("exp", Func::One(F1::Exp)),
-    ("ln", Func::One(F1::Ln)),
-    ("log", Func::One(F1::Ln)),
-    ("sqrt", Func::One(F1::Sqrt)),
-    ("abs", Func::One(F1::Abs)),
-    ("atan2", Func::Two(F2::Atan2)),
-    ("min", Func::Two(F2::Min)),
-    ("max", Func::Two(F2::Max)),
-    ("pow", Func::Two(F2::Pow)),
+    ("sin", Func::One(Step::Sin)),
+    ("cos", Func::One(Step::Cos)),
+    ("tan", Func::One(Step::Tan)),
+    ("asin", Func::One(Step::Asin)),
+    ("acos", Func::One(Step::Acos)),
+    ("atan", Func::One(Step::Atan)),
+    ("sinh", Func::One(Step::Sinh)),
+    ("cosh", Func::One(Step::Cosh)),
+    ("tanh", Func::One(Step::Tanh)),
+    ("exp", Func::One(Step::Exp)),
+    ("ln", Func::One(Step::Ln)),
+    ("log", Func::One(Step::Ln)),
+    ("sqrt", Func::One(Step::Sqrt)),
+    ("abs", Func::One(Step::Abs)),
+    ("atan2", Func::Two(Step::Atan2)),
+    ("min", Func::Two(Step::Min)),
+    ("max", Func::Two(Step::Max)),
+    ("pow", Func::Two(Step::Pow)),
 ];
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// A function's step, of one argument or of two.
+#[derive(Clone, Copy)]
 enum Func {
-    One(F1),
-    Two(F2),
+    One(fn(u32) -> Step),
+    Two(fn(u32, u32) -> Step),
 }
+
+/// What finds a step again: its operation and its operands (or its number, or its exponent).
+type Key = (std::mem::Discriminant<Step>, u64, u64);
 
 /// One step of a tape; its operands are earlier steps, by index. One flat list of operations,
 /// so that evaluating a step is one dispatch.
@@ -114,102 +88,42 @@ enum Step {
 }
 
 impl Step {
-    /// The step of a function of one argument.
-    fn one(f: F1, a: u32) -> Step {
-        match f {
-            F1::Sin => Step::Sin(a),
-            F1::Cos => Step::Cos(a),
-            F1::Tan => Step::Tan(a),
-            F1::Asin => Step::Asin(a),
-            F1::Acos => Step::Acos(a),
-            F1::Atan => Step::Atan(a),
-            F1::Sinh => Step::Sinh(a),
-            F1::Cosh => Step::Cosh(a),
-            F1::Tanh => Step::Tanh(a),
-            F1::Exp => Step::Exp(a),
-            F1::Ln => Step::Ln(a),
-            F1::Sqrt => Step::Sqrt(a),
-            F1::Abs => Step::Abs(a),
-        }
-    }
-
-    /// The step of an operation of two arguments.
-    fn two(f: F2, a: u32, b: u32) -> Step {
-        match f {
-            F2::Add => Step::Add(a, b),
-            F2::Sub => Step::Sub(a, b),
-            F2::Mul => Step::Mul(a, b),
-            F2::Div => Step::Div(a, b),
-            F2::Pow => Step::Pow(a, b),
-            F2::Atan2 => Step::Atan2(a, b),
-            F2::Min => Step::Min(a, b),
-            F2::Max => Step::Max(a, b),
-        }
-    }
-
-    /// The function of one argument and its operand, if the step is one.
-    fn as_one(self) -> Option<(F1, u32)> {
-        Some(match self {
-            Step::Sin(a) => (F1::Sin, a),
-            Step::Cos(a) => (F1::Cos, a),
-            Step::Tan(a) => (F1::Tan, a),
-            Step::Asin(a) => (F1::Asin, a),
-            Step::Acos(a) => (F1::Acos, a),
-            Step::Atan(a) => (F1::Atan, a),
-            Step::Sinh(a) => (F1::Sinh, a),
-            Step::Cosh(a) => (F1::Cosh, a),
-            Step::Tanh(a) => (F1::Tanh, a),
-            Step::Exp(a) => (F1::Exp, a),
-            Step::Ln(a) => (F1::Ln, a),
-            Step::Sqrt(a) => (F1::Sqrt, a),
-            Step::Abs(a) => (F1::Abs, a),
-            _ => return None,
-        })
-    }
-
-    /// The operation of two arguments and its operands, if the step is one.
-    fn as_two(self) -> Option<(F2, u32, u32)> {
-        Some(match self {
-            Step::Add(a, b) => (F2::Add, a, b),
-            Step::Sub(a, b) => (F2::Sub, a, b),
-            Step::Mul(a, b) => (F2::Mul, a, b),
-            Step::Div(a, b) => (F2::Div, a, b),
-            Step::Pow(a, b) => (F2::Pow, a, b),
-            Step::Atan2(a, b) => (F2::Atan2, a, b),
-            Step::Min(a, b) => (F2::Min, a, b),
-            Step::Max(a, b) => (F2::Max, a, b),
-            _ => return None,
-        })
-    }
-
     /// What finds the same step again; a sum and a product with their operands in order, since
     /// a + b and b + a are the same number in floating point.
-    fn key(self) -> (u8, u8, u64, u64) {
-        if let Some((f, a)) = self.as_one() {
-            return (4, f as u8, a.into(), 0);
-        }
-        if let Some((f, a, b)) = self.as_two() {
-            return match f {
-                F2::Add | F2::Mul => (5, f as u8, a.min(b).into(), a.max(b).into()),
-                _ => (5, f as u8, a.into(), b.into()),
-            };
-        }
+    fn key(self) -> Key {
+        let d = std::mem::discriminant(&self);
         match self {
-            Step::Const(c) => (0, 0, c.to_bits(), 0),
-            Step::Coord(i) => (1, 0, i.into(), 0),
-            Step::Neg(a) => (2, 0, a.into(), 0),
-            Step::PowI(a, k) => (3, 0, a.into(), k as u64),
-            _ => unreachable!("the functions are keyed above"),
+            Step::Const(c) => (d, c.to_bits(), 0),
+            Step::Coord(i) => (d, i.into(), 0),
+            Step::PowI(a, k) => (d, a.into(), k as u64),
+            Step::Add(a, b) | Step::Mul(a, b) => (d, a.min(b).into(), a.max(b).into()),
+            _ => {
+                let o = self.operands();
+                (d, o[0].into(), o.get(1).map_or(0, |&b| b.into()))
+            }
         }
     }
 
     /// Its operands.
     fn operands(self) -> SmallVec<[u32; 2]> {
-        match (self, self.as_one(), self.as_two()) {
-            (Step::Const(_) | Step::Coord(_), ..) => SmallVec::new(),
-            (Step::Neg(a) | Step::PowI(a, _), ..) | (_, Some((_, a)), _) => smallvec::smallvec![a],
-            (_, _, Some((_, a, b))) => smallvec::smallvec![a, b],
-            _ => unreachable!("every step is one of these"),
+        match self {
+            Step::Const(_) | Step::Coord(_) => SmallVec::new(),
+            Step::Neg(a)
+            | Step::PowI(a, _)
+            | Step::Sin(a)
+            | Step::Cos(a)
+            | Step::Tan(a)
+            | Step::Asin(a)
+            | Step::Acos(a)
+            | Step::Atan(a)
+            | Step::Sinh(a)
+            | Step::Cosh(a)
+            | Step::Tanh(a)
+            | Step::Exp(a)
+            | Step::Ln(a)
+            | Step::Sqrt(a)
+            | Step::Abs(a) => smallvec::smallvec![a],
+            Step::Add(a, b) | Step::Sub(a, b) | Step::Mul(a, b) | Step::Div(a, b) | Step::Pow(a, b) | Step::Atan2(a, b) | Step::Min(a, b) | Step::Max(a, b) => smallvec::smallvec![a, b],
         }
     }
 
@@ -312,7 +226,7 @@ struct Compiler<'a> {
     names: Names<'a>,
     set: Set,
     /// Every step by its key, to find it again.
-    index: HashMap<(u8, u8, u64, u64), u32>,
+    index: HashMap<Key, u32>,
     /// The definitions compiled so far: their values.
     defined: BTreeMap<String, Value>,
     /// Definitions being compiled (a name met again here is a cycle).
@@ -440,14 +354,14 @@ impl Compiler<'_> {
                     return self.each(&[a], at, |c, v| c.op(v, |s| Step::PowI(s[0], k), source, at));
                 }
                 let b = self.emit(right, source)?;
-                let f = match op {
-                    '+' => F2::Add,
-                    '-' => F2::Sub,
-                    '*' => F2::Mul,
-                    '/' => F2::Div,
-                    _ => F2::Pow,
+                let f: fn(u32, u32) -> Step = match op {
+                    '+' => Step::Add,
+                    '-' => Step::Sub,
+                    '*' => Step::Mul,
+                    '/' => Step::Div,
+                    _ => Step::Pow,
                 };
-                self.each(&[a, b], at, |c, v| c.op(v, |s| Step::two(f, s[0], s[1]), source, at))
+                self.each(&[a, b], at, |c, v| c.op(v, |s| f(s[0], s[1]), source, at))
             }
             Ast::Call { name, at, args } => {
                 let at = *at;
@@ -480,8 +394,8 @@ impl Compiler<'_> {
                         Ok(Value::One(self.op(&[total], |s| Step::Sqrt(s[0]), source, at)))
                     }
                     _ => match FUNCTIONS.iter().find(|(n, _)| n == name).map(|(_, f)| *f) {
-                        Some(Func::One(g)) => self.each(&vals, at, |c, v| c.op(v, |s| Step::one(g, s[0]), source, at)),
-                        Some(Func::Two(g)) => self.each(&vals, at, |c, v| c.op(v, |s| Step::two(g, s[0], s[1]), source, at)),
+                        Some(Func::One(g)) => self.each(&vals, at, |c, v| c.op(v, |s| g(s[0]), source, at)),
+                        Some(Func::Two(g)) => self.each(&vals, at, |c, v| c.op(v, |s| g(s[0], s[1]), source, at)),
                         None => unreachable!("the arity above found the function"),
                     },
                 }
