@@ -4,7 +4,7 @@
 use nalgebra::{SVector, Vector2};
 
 use super::{Example, Initial, StudyExample, TrackingMetric, point3};
-use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
+use crate::example::scene::{PaperLayout, Projection, Scene, SceneDim, SceneItem};
 use crate::math::lanes::Real;
 use crate::math::lanes::model::{LANE_INPUTS, LaneModel, MAX_CONSTANTS};
 use crate::math::manifold::{UnitSphere, sampler};
@@ -105,6 +105,10 @@ impl StudyExample<2> for Circle {
     }
     fn tracking_metric(&self) -> TrackingMetric {
         TrackingMetric::State
+    }
+    /// Fig. 1: the runs on the cylinder S1 × [0, T].
+    fn paper_layout(&self) -> PaperLayout {
+        PaperLayout::Cylinder
     }
 }
 

@@ -14,7 +14,7 @@ use std::sync::Arc;
 use nalgebra::{RealField, SVector, Vector3};
 
 use super::{Example, Initial, StudyExample, TrackingMetric};
-use crate::example::scene::{Projection, Scene, SceneDim, SceneItem};
+use crate::example::scene::{PaperLayout, Projection, Scene, SceneDim, SceneItem};
 use crate::math::expression::Set;
 use crate::math::manifold::catalogue::{Catalogued, Factor};
 use crate::math::plant::{Plant, drive_sum};
@@ -331,6 +331,14 @@ impl<const N: usize> StudyExample<N> for Custom<N> {
     }
     fn tracking_metric(&self) -> TrackingMetric {
         TrackingMetric::State
+    }
+    /// A typed circle as the paper draws the circle's runs (Fig. 1, lifted by time); anything
+    /// else as it draws itself.
+    fn paper_layout(&self) -> PaperLayout {
+        match self.spec.manifold.factors() {
+            [Factor::Sphere(1)] => PaperLayout::Cylinder,
+            _ => PaperLayout::of(self.projection(), self.attitude(&self.initial()).is_some()),
+        }
     }
 }
 

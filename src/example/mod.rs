@@ -24,7 +24,7 @@ pub use vehicle::Vehicle;
 
 use nalgebra::SVector;
 
-use crate::example::scene::{Projection, Scene};
+use crate::example::scene::{PaperLayout, Projection, Scene};
 use crate::math::controller::EsInput;
 use crate::math::perturbation::Perturbation;
 use crate::math::plant::Plant;
@@ -127,7 +127,7 @@ pub trait Example<const N: usize>: Sync {
 
 /// What the studies (Monte Carlo, the eps-sweep), the report and its figures need to know about
 /// an example beyond running it. Every registered example implements it (the registration
-/// requires it), with no defaults but [`StudyExample::start_of`]. (Its ensembles in SIMD lanes come with its lane model,
+/// requires it), with defaults for [`StudyExample::start_of`] and [`StudyExample::paper_layout`]. (Its ensembles in SIMD lanes come with its lane model,
 /// `math::lanes::model::LaneModel`, registered by `Built::with_lanes`.)
 pub trait StudyExample<const N: usize>: Example<N> {
     /// A uniformly drawn start for Monte Carlo studies (global practical stability is checked
@@ -145,6 +145,13 @@ pub trait StudyExample<const N: usize>: Example<N> {
     /// it otherwise (the vehicles: their position in the plane).
     fn start_of(&self, p: &SVector<f64, N>) -> Vec<f64> {
         p.as_slice().to_vec()
+    }
+
+    /// How the report's figure and the recordings' "as in the paper" tab lay the example out
+    /// (Section 4): by default as it draws itself ([`PaperLayout::of`]); the circle is drawn
+    /// lifted by time (Fig. 1).
+    fn paper_layout(&self) -> PaperLayout {
+        PaperLayout::of(self.projection(), self.attitude(&self.initial()).is_some())
     }
 }
 

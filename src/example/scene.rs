@@ -86,6 +86,19 @@ pub enum PaperLayout {
     Columns,
 }
 
+impl PaperLayout {
+    /// The layout of an example as it draws itself: a rigid body in Fig. 4's columns, else by
+    /// its projection (a sphere's side as Fig. 3, the plane as Figs. 2 and 5). The default of
+    /// [`crate::example::StudyExample::paper_layout`].
+    pub fn of(projection: Projection, rigid_body: bool) -> PaperLayout {
+        match (rigid_body, projection) {
+            (true, _) => PaperLayout::Columns,
+            (false, Projection::SphereSide) => PaperLayout::Sphere,
+            (false, Projection::Plane) => PaperLayout::Plane,
+        }
+    }
+}
+
 /// What the recordings' "as in the paper" tab shows beyond the runs themselves.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PaperView {

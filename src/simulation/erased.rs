@@ -9,7 +9,7 @@ use super::lanes::{LaneChoice, RunMany};
 use super::reference::{Overhead, overhead};
 use super::{RunOutput, RunSettings, run_watched};
 use crate::error::InputError;
-use crate::example::scene::{Projection, Scene};
+use crate::example::scene::{PaperLayout, Projection, Scene};
 use crate::example::{Initial, StudyExample, TrackingMetric};
 use crate::math::controller::{EsInput, Law};
 use crate::math::lanes::model::LaneModel;
@@ -36,6 +36,8 @@ pub trait Runnable: Send + Sync + Debug {
     fn draw_initial(&self, rng: &mut Rng) -> Initial;
     /// The figure's projection (see [`StudyExample::projection`]).
     fn projection(&self) -> Projection;
+    /// The paper's layout of the example (see [`StudyExample::paper_layout`]).
+    fn paper_layout(&self) -> PaperLayout;
     /// The eps-sweep's distance (see [`StudyExample::tracking_metric`]).
     fn tracking_metric(&self) -> TrackingMetric;
     /// Whether runs measure a clearance to an obstacle: the example reports one at its start.
@@ -130,6 +132,9 @@ where
     }
     fn projection(&self) -> Projection {
         self.example.projection()
+    }
+    fn paper_layout(&self) -> PaperLayout {
+        self.example.paper_layout()
     }
     fn tracking_metric(&self) -> TrackingMetric {
         self.example.tracking_metric()

@@ -66,22 +66,9 @@ impl Prepared {
         self.example.scene()
     }
 
-    /// How the paper lays this example out: by its registered name for the paper's five, else by
-    /// what it draws (a rigid body, a sphere, the plane).
+    /// How the paper lays this example out (see `StudyExample::paper_layout`).
     pub fn paper_layout(&self) -> PaperLayout {
-        match self.config.example.as_str() {
-            "circle" => PaperLayout::Cylinder,
-            "sphere" => PaperLayout::Sphere,
-            "so3" => PaperLayout::Columns,
-            "holonomic" | "nonholonomic" => PaperLayout::Plane,
-            _ if self.example.has_rigid_body() => PaperLayout::Columns,
-            // A typed circle as the paper draws the circle's runs: lifted by time.
-            _ if self.shape.manifold.eq_ignore_ascii_case("S1") => PaperLayout::Cylinder,
-            _ => match self.example.projection() {
-                crate::example::scene::Projection::SphereSide => PaperLayout::Sphere,
-                crate::example::scene::Projection::Plane => PaperLayout::Plane,
-            },
-        }
+        self.example.paper_layout()
     }
 
     /// What the recordings' "as in the paper" tab draws: its layout, and for the plane the level
