@@ -121,8 +121,10 @@ const BIN: &str = env!("CARGO_BIN_EXE_synseek");
 /// Load on the simulation server: 16 clients submit 200 short runs in all over HTTP (a full queue
 /// answers 429, and the client tries again after its Retry-After) while 8 gRPC viewers watch the
 /// stream. Every accepted run reaches `done`, every viewer receives every run (its recording with
-/// each controller's termination), `GET /api/runs/{id}` answers within 50 ms at the 99th
-/// percentile, and the server's peak resident memory stays below a quarter of the machine's
+/// each controller's termination), `GET /api/runs/{id}` answers at the 99th percentile within
+/// half of a run's mean time under this load (a poll that waited for a run, the fault this guards
+/// against, would take about a run's time; both scale alike with how busy the machine is, where a
+/// fixed bound in milliseconds failed on a shared machine), and the server's peak resident memory stays below a quarter of the machine's
 /// memory (its stream keeps at most `--stream-memory`, 512 MiB by default). The figures are printed for the README.
 #[test]
 fn sixteen_clients_submit_two_hundred_runs_while_eight_viewers_watch() {
@@ -240,7 +242,9 @@ fn sixteen_clients_submit_two_hundred_runs_while_eight_viewers_watch() {
         limit / 1024
     );
     assert!(seen.iter().all(|&n| n == RUNS), "every viewer saw every run: {seen:?}");
-    assert!(pct(0.99) < 50.0, "p99 {:.2} ms", pct(0.99));
+    // `--jobs 2`: two runs at a time, so a run's mean time is 2 · wall / RUNS.
+    let run_ms = 2.0 * wall.as_secs_f64() * 1e3 / RUNS as f64;
+    assert!(pct(0.99) < run_ms / 2.0, "p99 {:.2} ms of GET /api/runs/{{id}}, a run's mean time {run_ms:.1} ms", pct(0.99));
     assert!(peak < limit, "peak {peak} KiB, limit {limit} KiB");
     let _ = child.kill();
     let _ = child.wait();
