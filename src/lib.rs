@@ -2,7 +2,8 @@
 //! (Abdelgalil and Poveda, "Hybrid Minimum-Seeking in Synergistic Lyapunov Functions"), simulated
 //! on hybrid time domains and written to Rerun recordings.
 //!
-//! The crate is in layers, each using only those below it:
+//! The crate is in layers, each using only those below it; the first three are the crate
+//! `synseek-core` (in `core/`, which builds without Rerun), re-exported here at the same paths:
 //!
 //! 1. [`math`]: a generic hybrid system (C, F, D, G) and its solver ([`math::hybrid`]), the
 //!    manifolds, the synergistic potentials and the q-logic ([`math::synergy`]), the unknown
@@ -82,15 +83,14 @@ pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 pub mod app;
 #[cfg(feature = "cli")]
 pub mod cli;
-pub mod error;
-pub mod example;
 pub mod io;
-pub mod math;
-pub mod simulation;
+/// The layers that need no recording, from their own crate (`synseek-core`, which builds without
+/// Rerun), at the same paths as the rest.
+pub use synseek_core::{error, example, math, simulation};
 
 /// The linear algebra crate synseek's types are written in, re-exported so that a user's
 /// `SVector` is synseek's (no second, mismatched version of nalgebra).
-pub use nalgebra;
+pub use synseek_core::nalgebra;
 
 /// The Rerun SDK synseek records with (pinned to 0.36.3), re-exported so that a user's own
 /// logging into synseek's recordings (as `examples/two_link_arm/arm.rs` draws the arm) uses the same

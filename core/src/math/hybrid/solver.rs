@@ -167,8 +167,8 @@ pub fn rk4<R: Real, const N: usize, S: Stages<R, N>>(x: &[R; N], h: R, stages: &
 ///
 /// ```
 /// use nalgebra::Vector2;
-/// use synseek::math::hybrid::{HybridArc, SolverOptions, State, Termination, simulate};
-/// use synseek::math::hybrid::test_models::TextbookBall;
+/// use synseek_core::math::hybrid::{HybridArc, SolverOptions, State, Termination, simulate};
+/// use synseek_core::math::hybrid::test_models::TextbookBall;
 ///
 /// let ball = TextbookBall { gravity: 9.81, restitution: 0.8 };
 /// let opts = SolverOptions { step: 1e-3, t_end: 10.0, j_max: 5, ..Default::default() };

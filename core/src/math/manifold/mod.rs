@@ -26,7 +26,7 @@ use nalgebra::SVector;
 ///
 /// ```
 /// use nalgebra::{SVector, Vector2};
-/// use synseek::math::manifold::Manifold;
+/// use synseek_core::math::manifold::Manifold;
 ///
 /// struct BigCircle;
 /// impl Manifold<2> for BigCircle {

@@ -56,7 +56,7 @@ pub struct State<const N: usize, Dsc> {
 ///
 /// ```
 /// use nalgebra::Vector1;
-/// use synseek::math::hybrid::{HybridSystem, NoObserver, SolverOptions, State, simulate};
+/// use synseek_core::math::hybrid::{HybridSystem, NoObserver, SolverOptions, State, simulate};
 ///
 /// struct Clock;
 /// impl HybridSystem<1> for Clock {

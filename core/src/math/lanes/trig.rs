@@ -62,7 +62,7 @@ fn poly5<R: Real>(y: R, c: &[f64; 6]) -> R {
 /// (sin x, cos x) in every lane.
 ///
 /// ```
-/// use synseek::math::lanes::{Lanes, trig::sin_cos};
+/// use synseek_core::math::lanes::{Lanes, trig::sin_cos};
 ///
 /// let (s, c) = sin_cos(1.0f64);
 /// assert!((s - 1.0f64.sin()).abs() <= f64::EPSILON && (c - 1.0f64.cos()).abs() <= f64::EPSILON);

@@ -23,8 +23,8 @@ struct Params {
 /// The nonholonomic vehicle's registration, with its two scenario files.
 pub fn registration() -> Registration {
     Registration::new("nonholonomic", "Sec. 4.5, Fig. 5: the hybrid law steers the unicycle to z* = (0, 2); the non-hybrid ES law is trapped behind the obstacle by the adversarial pull.", build)
-        .scenario("nonholonomic", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/nonholonomic.toml")))
-        .scenario("nonholonomic-escape", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/nonholonomic-escape.toml")))
+        .scenario("nonholonomic", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenarios/nonholonomic.toml")))
+        .scenario("nonholonomic-escape", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenarios/nonholonomic-escape.toml")))
 }
 
 fn build(c: &ScenarioConfig, ck: &Checker) -> Result<Built, InputError> {

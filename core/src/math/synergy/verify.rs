@@ -149,8 +149,8 @@ pub fn synergy_gap<const N: usize, F: PotentialFamily<N>>(
 ///
 /// ```
 /// use nalgebra::Vector2;
-/// use synseek::math::manifold::UnitSphere;
-/// use synseek::math::synergy::{CircleFamily, verify};
+/// use synseek_core::math::manifold::UnitSphere;
+/// use synseek_core::math::synergy::{CircleFamily, verify};
 ///
 /// let family = CircleFamily { target: Vector2::new(0.0, 1.0) };
 /// let starts: Vec<Vector2<f64>> =

@@ -4,7 +4,7 @@
 mod build;
 pub mod builders;
 mod config;
-pub(crate) mod overrides;
+pub mod overrides;
 mod registration;
 pub mod registry;
 pub mod robustness;
@@ -185,8 +185,8 @@ fn field_at(doc: &str, offset: usize) -> Option<String> {
 /// [`Source::prepare`]:
 ///
 /// ```
-/// use synseek::math::controller::Law;
-/// use synseek::simulation::scenario::Registry;
+/// use synseek_core::math::controller::Law;
+/// use synseek_core::simulation::scenario::Registry;
 ///
 /// let scenario = Registry::builtin().scenario("circle").unwrap()
 ///     .t_end(2.0).seed(3).epsilon(0.2).controllers(&[Law::Hybrid]).perturbation(0.0, 0.3)

@@ -35,14 +35,14 @@ use num_dual::DualSVec64;
 /// V_q's own maximum is where the other is lower: the q-logic can leave it. [`verify`] finds Δ*.
 ///
 /// ```
-/// use synseek::nalgebra::{RealField, SVector, Vector2};
-/// use synseek::math::manifold::UnitSphere;
-/// use synseek::math::synergy::{PotentialFamily, best_mode, grad_v_q, mu, verify};
+/// use synseek_core::nalgebra::{RealField, SVector, Vector2};
+/// use synseek_core::math::manifold::UnitSphere;
+/// use synseek_core::math::synergy::{PotentialFamily, best_mode, grad_v_q, mu, verify};
 ///
 /// struct Tilted { k: f64 }
 /// impl PotentialFamily<2> for Tilted {
 ///     fn v_q<T: RealField + Copy>(&self, p: &SVector<T, 2>, q: usize) -> T {
-///         let k: T = synseek::math::synergy::c(if q == 1 { self.k } else { -self.k });
+///         let k: T = synseek_core::math::synergy::c(if q == 1 { self.k } else { -self.k });
 ///         self.w(p) * (T::one() + k * p[1])
 ///     }
 ///     fn w<T: RealField + Copy>(&self, p: &SVector<T, 2>) -> T {

@@ -19,8 +19,8 @@ pub struct ArcRow<const N: usize, Dsc> {
 ///
 /// ```
 /// use nalgebra::Vector1;
-/// use synseek::math::hybrid::{HybridArc, SolverOptions, State, simulate};
-/// use synseek::math::hybrid::test_models::DecayTimer;
+/// use synseek_core::math::hybrid::{HybridArc, SolverOptions, State, simulate};
+/// use synseek_core::math::hybrid::test_models::DecayTimer;
 ///
 /// // x' = -x from 1, reset to 1 when x falls to 0.5: jumps at t = k ln 2.
 /// let opts = SolverOptions { step: 0.01, t_end: 2.0, ..Default::default() };

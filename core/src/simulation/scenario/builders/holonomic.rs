@@ -13,8 +13,8 @@ pub fn registration() -> Registration {
         "Sec. 4.2, Fig. 2: the hybrid law reaches z* = (0, 2) around the obstacle under switching and vanishing theta_1; the vanilla synergistic feedback (designed for theta = 1) fails.",
         build,
     )
-    .scenario("holonomic", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/holonomic.toml")))
-    .scenario("holonomic-escape", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/holonomic-escape.toml")))
+    .scenario("holonomic", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenarios/holonomic.toml")))
+    .scenario("holonomic-escape", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenarios/holonomic-escape.toml")))
 }
 
 fn build(c: &ScenarioConfig, ck: &Checker) -> Result<Built, InputError> {

@@ -20,8 +20,8 @@ struct Params {
 /// The sphere's registration, with its two scenario files.
 pub fn registration() -> Registration {
     Registration::new("sphere", "Sec. 4.3, Fig. 3: from p# = (0, 0, -1) the hybrid law reaches p* = (0, 0, 1); the non-hybrid ES law is trapped near p#.", build)
-        .scenario("sphere", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/sphere.toml")))
-        .scenario("sphere-escape", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/sphere-escape.toml")))
+        .scenario("sphere", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenarios/sphere.toml")))
+        .scenario("sphere-escape", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenarios/sphere-escape.toml")))
 }
 
 fn build(c: &ScenarioConfig, ck: &Checker) -> Result<Built, InputError> {

@@ -20,7 +20,7 @@ use crate::math::manifold::product::split;
 ///
 /// ```
 /// use nalgebra::{Vector2, Vector4};
-/// use synseek::math::synergy::{CircleFamily, PotentialFamily, ProductFamily};
+/// use synseek_core::math::synergy::{CircleFamily, PotentialFamily, ProductFamily};
 ///
 /// // Two joint angles on the torus T² ⊂ R^4, each with the circle family of eq. (22).
 /// let joint = CircleFamily { target: Vector2::new(1.0, 0.0) };

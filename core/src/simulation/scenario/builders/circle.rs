@@ -19,8 +19,8 @@ struct Params {
 /// The circle's registration, with its two scenario files.
 pub fn registration() -> Registration {
     Registration::new("circle", "Sec. 4.1, Fig. 1: from p# = (0, -1) the hybrid law reaches p* = (0, 1) despite the adversarial pull; the non-hybrid ES law is trapped near p#.", build)
-        .scenario("circle", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/circle.toml")))
-        .scenario("circle-escape", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/circle-escape.toml")))
+        .scenario("circle", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenarios/circle.toml")))
+        .scenario("circle-escape", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenarios/circle-escape.toml")))
 }
 
 fn build(c: &ScenarioConfig, ck: &Checker) -> Result<Built, InputError> {

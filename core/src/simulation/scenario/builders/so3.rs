@@ -21,8 +21,8 @@ struct Params {
 /// The rigid body's registration, with its two scenario files.
 pub fn registration() -> Registration {
     Registration::new("so3", "Sec. 4.4, Fig. 4: from R# = diag(-1, 1, -1) the hybrid law reaches R* = I; the non-hybrid ES law is trapped near R#.", build)
-        .scenario("so3", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/so3.toml")))
-        .scenario("so3-escape", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenarios/so3-escape.toml")))
+        .scenario("so3", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenarios/so3.toml")))
+        .scenario("so3-escape", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/scenarios/so3-escape.toml")))
 }
 
 fn build(c: &ScenarioConfig, ck: &Checker) -> Result<Built, InputError> {

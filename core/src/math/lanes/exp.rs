@@ -37,7 +37,7 @@ fn round<R: Real>(v: R) -> R {
 /// e^x in every lane.
 ///
 /// ```
-/// use synseek::math::lanes::{Lanes, exp::exp};
+/// use synseek_core::math::lanes::{Lanes, exp::exp};
 ///
 /// assert!((exp(1.0f64) - std::f64::consts::E).abs() <= f64::EPSILON * 3.0);
 /// let l = exp(Lanes([1.0, -2.0, 30.0, 0.5]));

@@ -14,7 +14,7 @@ use super::Manifold;
 ///
 /// ```
 /// use nalgebra::Vector4;
-/// use synseek::math::manifold::{Manifold, Product, UnitSphere};
+/// use synseek_core::math::manifold::{Manifold, Product, UnitSphere};
 ///
 /// let torus = Product::<UnitSphere, UnitSphere, 2, 2>::new(UnitSphere, UnitSphere);
 /// let p = torus.retract(&Vector4::new(3.0, 4.0, 0.0, -2.0));

@@ -9,8 +9,8 @@ use super::{HybridTime, State, Termination};
 ///
 /// ```
 /// use nalgebra::Vector1;
-/// use synseek::math::hybrid::{HybridTime, Observer, SolverOptions, State, simulate};
-/// use synseek::math::hybrid::test_models::DecayTimer;
+/// use synseek_core::math::hybrid::{HybridTime, Observer, SolverOptions, State, simulate};
+/// use synseek_core::math::hybrid::test_models::DecayTimer;
 ///
 /// /// The times of the jumps, nothing else.
 /// #[derive(Default)]
