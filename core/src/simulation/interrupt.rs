@@ -7,7 +7,6 @@
 //! second signal does not wait: it removes the temporary files being written and exits at once.
 //! Only the binary installs the handler ([`install`]), so the library never stops on its own.
 
-#[cfg(feature = "signals")]
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -37,7 +36,6 @@ fn remove(path: &Path) {
 }
 
 /// Installs the signal handler (once per process; the binary does, a library user may).
-#[cfg(feature = "signals")]
 pub fn install() -> Result<(), ctrlc::Error> {
     ctrlc::set_handler(|| {
         if INTERRUPTED.swap(true, Ordering::SeqCst) {
