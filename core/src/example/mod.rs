@@ -4,7 +4,8 @@
 //!
 //! Two traits: [`Example`] is what a run needs (any user system implements it and runs with
 //! `simulation::run`); [`StudyExample`] adds what the studies, the report and the figures need of a
-//! built-in (registered) example, with no defaults, so that a forgotten piece is a compile error.
+//! built-in (registered) example, with defaults only where one follows from the rest (`start_of`,
+//! `paper_layout`), so that a forgotten piece is a compile error.
 
 mod circle;
 pub mod custom;
