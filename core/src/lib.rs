@@ -25,6 +25,8 @@
 
 pub mod error;
 pub mod example;
+#[doc(hidden)]
+pub mod internals;
 pub mod math;
 pub mod simulation;
 

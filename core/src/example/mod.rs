@@ -10,7 +10,7 @@
 mod circle;
 pub mod custom;
 mod holonomic;
-mod nonholonomic;
+pub(crate) mod nonholonomic;
 pub mod scene;
 mod so3;
 mod sphere;
@@ -152,8 +152,14 @@ pub trait StudyExample<const N: usize>: Example<N> {
     /// (Section 4): by default as it draws itself ([`PaperLayout::of`]); the circle is drawn
     /// lifted by time (Fig. 1).
     fn paper_layout(&self) -> PaperLayout {
-        PaperLayout::of(self.projection(), self.attitude(&self.initial()).is_some())
+        drawn_as_itself(self)
     }
+}
+
+/// The layout of an example drawn as it draws itself (its projection, and a body frame if it has
+/// an attitude): the default of [`StudyExample::paper_layout`], for an override's other cases.
+pub fn drawn_as_itself<const N: usize, E: StudyExample<N> + ?Sized>(example: &E) -> PaperLayout {
+    PaperLayout::of(example.projection(), example.attitude(&example.initial()).is_some())
 }
 
 /// A drawn initial state, as scenario values.

@@ -62,24 +62,3 @@ impl<const N: usize> Perturbation<N> {
         SVector::from(ambient_lanes(&p.data.0[0], self.amplitude, self.radius, &self.toward.data.0[0]))
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use nalgebra::Vector2;
-
-    use super::*;
-    use crate::math::manifold::UnitSphere;
-
-    #[test]
-    fn vanishes_outside_its_radius_and_pulls_towards_p_sharp() {
-        let d = Perturbation { amplitude: 3.0, radius: 0.3, toward: Vector2::new(0.0, -1.0) };
-        let far = Vector2::new(1.0, 0.0);
-        assert_eq!(d.at(&UnitSphere, &far), Vector2::zeros());
-        let a = 0.1f64;
-        let near = Vector2::new(a.sin(), -a.cos());
-        let v = d.at(&UnitSphere, &near);
-        assert!(v.dot(&near).abs() < 1e-15, "tangent");
-        assert!(v[0] < 0.0, "towards p# = (0, -1)");
-        assert_eq!(d.at(&UnitSphere, &d.toward), Vector2::zeros(), "p# is an equilibrium of d");
-    }
-}

@@ -40,11 +40,3 @@ pub const SAMPLES_PER_SECOND: f64 = 50.0;
 pub fn periods(oscillators: usize) -> Vec<f64> {
     (1..=oscillators).map(|k| k as f64).collect()
 }
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn epsilon_is_one_over_the_root_of_four_pi() {
-        assert_eq!(super::EPSILON, 1.0 / (4.0 * std::f64::consts::PI).sqrt());
-    }
-}

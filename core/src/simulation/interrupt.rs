@@ -21,7 +21,8 @@ pub const EXIT_CODE: u8 = 130;
 
 /// Temporary files (and folders) being written, so that a second signal can remove them before
 /// exiting.
-static TEMPORARY: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+#[doc(hidden)]
+pub static TEMPORARY: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
 /// Child processes running for this one (`bench`'s), so that a second signal ends them too.
 static CHILDREN: Mutex<Vec<u32>> = Mutex::new(Vec::new());
@@ -180,23 +181,5 @@ impl Drop for Child {
         }
         let id = self.child.id();
         CHILDREN.lock().unwrap_or_else(|e| e.into_inner()).retain(|&p| p != id);
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_temporary_file_is_removed_when_dropped_and_forgotten() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join(".x.tmp");
-        {
-            let tmp = TemporaryFile::new(path.clone());
-            std::fs::write(tmp.path(), b"partial").unwrap();
-            assert!(TEMPORARY.lock().unwrap().contains(&path));
-        }
-        assert!(!path.exists());
-        assert!(!TEMPORARY.lock().unwrap().contains(&path));
     }
 }

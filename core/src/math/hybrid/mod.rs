@@ -7,7 +7,7 @@
 
 mod arc;
 mod observer;
-mod solver;
+pub(crate) mod solver;
 mod termination;
 pub mod test_models;
 

@@ -49,20 +49,3 @@ impl<const N: usize> Manifold<N> for UnitSphere {
         SVector::from(Self::retract_lanes(&p.data.0[0]))
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use nalgebra::Vector3;
-
-    use super::*;
-
-    #[test]
-    fn projection_is_tangent_and_idempotent() {
-        let p = Vector3::new(1.0, 2.0, 2.0) / 3.0;
-        let v = Vector3::new(0.3, -1.0, 0.7);
-        let pv = UnitSphere.project_tangent(&p, &v);
-        assert!(pv.dot(&p).abs() < 1e-15);
-        assert!((UnitSphere.project_tangent(&p, &pv) - pv).norm() < 1e-15);
-        assert!((UnitSphere.retract(&(p * 1.3)) - p).norm() < 1e-15);
-    }
-}

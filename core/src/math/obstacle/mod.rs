@@ -4,7 +4,7 @@
 //! maps the plane outside the ball onto R × S1.
 
 mod clearance;
-mod convert;
+pub(crate) mod convert;
 pub mod diffeomorphism;
 mod shape;
 

@@ -6,7 +6,7 @@
 //! `noise` is the other uncertainty of the Corollary "Robustness": perturbed measurements.
 
 mod automaton;
-mod bounds;
+pub(crate) mod bounds;
 pub mod displacement;
 pub mod noise;
 

@@ -1,0 +1,40 @@
+//! synseek-core's tests, one module per module of the crate, compiled once against the library
+//! (unit tests inside the crate would compile all of it a second time for the test harness).
+
+mod example_custom;
+mod example_holonomic;
+mod example_nonholonomic;
+mod example_vehicle;
+mod math_controller_fixed_mode;
+mod math_controller_minimum_seeking;
+mod math_controller_oscillator;
+mod math_expression_parse;
+mod math_expression_program;
+mod math_hybrid_solver;
+mod math_lanes;
+mod math_lanes_exp;
+mod math_lanes_trig;
+mod math_level_sets;
+mod math_manifold_catalogue;
+mod math_manifold_cylinder;
+mod math_manifold_product;
+mod math_manifold_rotation;
+mod math_manifold_sampler;
+mod math_manifold_sphere;
+mod math_obstacle_clearance;
+mod math_obstacle_convert;
+mod math_obstacle_diffeomorphism;
+mod math_obstacle_shape;
+mod math_perturbation;
+mod math_synergy_circle;
+mod math_synergy_cylinder;
+mod math_synergy_product;
+mod math_synergy_rotation;
+mod math_synergy_sphere;
+mod math_uncertainty_automaton;
+mod math_uncertainty_bounds;
+mod math_uncertainty_noise;
+mod simulation_defaults;
+mod simulation_interrupt;
+mod simulation_scenario_overrides;
+mod simulation_scenario_robustness;
